@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(jamscope VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(JAMSCOPE_WERROR "Treat warnings as errors in jamscope's own code" ON)
+option(JAMSCOPE_NATIVE "Tune for the build machine (-march=native)" OFF)
+
+# Warnings and floating-point policy live on one INTERFACE target that every
+# jamscope target links, so third-party headers (linked as SYSTEM) stay quiet.
+add_library(jamscope_options INTERFACE)
+target_compile_options(jamscope_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  # No FMA contraction: the same source gives the same bits on every build,
+  # which the determinism tests and --resume rely on.
+  -ffp-contract=off
+  # GCC 12 reports false -Wrestrict positives inside std::string at -O3 (GCC bug 105329).
+  -Wno-restrict
+  $<$<BOOL:${JAMSCOPE_WERROR}>:-Werror>
+  $<$<BOOL:${JAMSCOPE_NATIVE}>:-march=native>)
+target_include_directories(jamscope_options INTERFACE ${PROJECT_SOURCE_DIR})
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+enable_testing()
+
+add_subdirectory(sim)
+add_subdirectory(analysis)
+add_subdirectory(apps)
+add_subdirectory(tests)
+

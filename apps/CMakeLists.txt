@@ -1,0 +1,4 @@
+# The jamscope command line: one file per subcommand, thin.
+file(GLOB JAMSCOPE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(jamscope ${JAMSCOPE_APP_SOURCES})
+target_link_libraries(jamscope PRIVATE jamscope::sim CLI11::CLI11 nlohmann_json::nlohmann_json)

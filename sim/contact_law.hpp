@@ -1,0 +1,132 @@
+#pragma once
+// The full contact law for one contact, shared by particle-particle and
+// particle-wall contacts (a wall is a partner of infinite mass and, for planes
+// and blocks, infinite radius):
+//   normal      JKR (jkr.hpp) + Hertz-Mindlin viscous damping
+//               F_n^d = 2 sqrt(5/6) beta sqrt(S_n m*) v_n,  S_n = 2 E* a
+//   tangential  Mindlin no-slip spring with history, S_t = 8 G* a,
+//               F_t = -S_t xi + 2 sqrt(5/6) beta sqrt(S_t m*) v_t,
+//               Coulomb limit mu * F_Hertz (the repulsive part, as EDEM's JKR friction)
+//   rolling     EPSD2 / Ai et al. (2011) type C (paper Eqs. 2-6):
+//               M^k += -k_r omega_r dt, |M^k| <= mu_r R_r |F_n|, k_r = f k_n mu_r^2 R_r^2,
+//               M^d = -2 eta sqrt(I_r k_r) omega_r only while |M^k| is below its cap.
+// With a = sqrt(R* delta) (w = 0) S_n and S_t are exactly EDEM's Hertz-Mindlin
+// stiffnesses 2E* sqrt(R* delta) and 8G* sqrt(R* delta); with JKR the contact
+// radius replaces sqrt(R* delta), which keeps them real for negative overlaps.
+// Sign conventions: n points from the partner to particle i; forces are on i.
+#include <cmath>
+
+#include "sim/jkr.hpp"
+#include "sim/pair_table.hpp"
+#include "sim/vec.hpp"
+
+namespace jam {
+
+// Per-contact memory, carried from step to step while the contact lasts.
+struct ContactHistory {
+  Vec3 xi = Vec3::Zero();      // tangential spring elongation [m]
+  Vec3 m_roll = Vec3::Zero();  // rolling spring moment on i [N m]
+  double a = 0.0;              // contact radius of the last step [m] (Newton warm start)
+};
+
+struct ContactGeometry {
+  Vec3 n;              // unit normal, partner -> i
+  double overlap;      // delta [m] (negative while a JKR neck is stretched)
+  double r_eff;        // R* [m]
+  double m_eff;        // m* [kg]
+  double arm_i;        // centre of i to the contact point [m]
+  double arm_j;        // centre of the partner to the contact point [m] (0 for flat walls)
+  double inertia_r;    // I_r [kg m2], rolling vibration mode about the contact point
+};
+
+struct ContactMotion {
+  Vec3 v_i, w_i;  // particle i
+  Vec3 v_j, w_j;  // partner (wall: its velocity, zero spin)
+  double spin_n;  // rate at which the contact frame turns about n [rad s-1]
+};
+
+struct ContactResult {
+  Vec3 force_i;      // total force on i [N]
+  Vec3 torque_i;     // [N m]
+  Vec3 torque_j;     // torque on the partner about its centre [N m]
+  double fn;         // signed normal force incl. damping [N] (> 0 repulsive)
+  Vec3 ft;           // tangential force on i [N]
+};
+
+// Rotate a history vector that lives in the tangent plane into the current
+// plane: drop the component along the new normal, keep the length (tilt), and
+// turn it with the frame about n (spin). Rigid rotations of a loaded pair then
+// rotate its forces with it (objectivity).
+inline void carry_into_plane(Vec3& h, const Vec3& n, double spin_angle) {
+  const double len2 = h.squaredNorm();
+  if (len2 == 0.0) return;
+  h -= n.dot(h) * n;
+  h += spin_angle * n.cross(h);
+  const double now2 = h.squaredNorm();
+  if (now2 > 0.0) h *= std::sqrt(len2 / now2);
+}
+
+inline ContactResult evaluate_contact(const PairParams& p, const ContactGeometry& g, const ContactMotion& m,
+                                      double dt, ContactHistory& h) {
+  constexpr double kDamp = 1.8257418583505538;  // 2 sqrt(5/6)
+  const Vec3& n = g.n;
+  const double a = jkr_contact_radius(g.overlap, g.r_eff, p.e_star, p.work_of_adhesion, h.a);
+  h.a = a;
+  const double a3 = a * a * a;
+  const double f_hertz = 4.0 * p.e_star * a3 / (3.0 * g.r_eff);
+  const double f_elastic =
+      p.work_of_adhesion > 0.0 ? f_hertz - std::sqrt(8.0 * std::numbers::pi * p.work_of_adhesion * p.e_star * a3)
+                               : f_hertz;
+
+  // Relative velocity of i's surface against the partner's at the contact point.
+  const Vec3 v_rel = (m.v_i - g.arm_i * m.w_i.cross(n)) - (m.v_j + g.arm_j * m.w_j.cross(n));
+  const double vn = v_rel.dot(n);
+  const Vec3 vt = v_rel - vn * n;
+
+  const double s_n = 2.0 * p.e_star * a;
+  const double fn = f_elastic + kDamp * p.beta * std::sqrt(s_n * g.m_eff) * vn;
+
+  // Tangential: spring with history, viscous part, Coulomb cap on the Hertz part.
+  const double s_t = 8.0 * p.g_star * a;
+  const double spin_angle = m.spin_n * dt;
+  carry_into_plane(h.xi, n, spin_angle);
+  h.xi += vt * dt;
+  Vec3 ft = -s_t * h.xi + kDamp * p.beta * std::sqrt(s_t * g.m_eff) * vt;
+  const double ft_cap = p.friction * std::max(f_hertz, 0.0);
+  const double ft2 = ft.squaredNorm();
+  if (ft2 > ft_cap * ft_cap) {
+    ft *= ft_cap / std::sqrt(ft2);
+    // Sliding: the spring holds exactly the Coulomb force, so un-loading starts from it.
+    h.xi = s_t > 0.0 ? Vec3(-ft / s_t) : Vec3::Zero();
+  }
+
+  ContactResult out;
+  out.fn = fn;
+  out.ft = ft;
+  out.force_i = fn * n + ft;
+  const Vec3 n_x_ft = n.cross(ft);
+  out.torque_i = -g.arm_i * n_x_ft;
+  out.torque_j = -g.arm_j * n_x_ft;
+
+  if (p.rolling_friction > 0.0) {
+    Vec3 w_r = m.w_i - m.w_j;
+    w_r -= w_r.dot(n) * n;  // rolling only; twisting is left free
+    carry_into_plane(h.m_roll, n, spin_angle);
+    const double k_r = p.rolling_stiffness_factor * s_n * p.rolling_friction * p.rolling_friction * g.r_eff * g.r_eff;
+    h.m_roll -= k_r * dt * w_r;
+    const double m_cap = p.rolling_friction * g.r_eff * std::abs(f_elastic);
+    const double m2 = h.m_roll.squaredNorm();
+    Vec3 m_total;
+    if (m2 > m_cap * m_cap) {
+      h.m_roll *= m_cap / std::sqrt(m2);
+      m_total = h.m_roll;
+    } else {
+      m_total = h.m_roll - 2.0 * p.rolling_damping * std::sqrt(g.inertia_r * k_r) * w_r;
+    }
+    out.torque_i += m_total;
+    out.torque_j -= m_total;
+  }
+  return out;
+}
+
+}  // namespace jam

@@ -1,0 +1,172 @@
+#include "sim/parallel.hpp"
+#include "sim/forces.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <limits>
+
+#include "sim/errors.hpp"
+
+namespace jam {
+
+namespace {
+
+// An overlap beyond half the smaller radius means the step is far too large or
+// the state is broken; stop instead of writing garbage.
+constexpr double kMaxOverlapFraction = 0.5;
+constexpr std::size_t kBlock = 512;  // particles per deterministic reduction block
+
+inline double reduced(double a, double b) { return a * b / (a + b); }
+
+void pair_forces(World& w, std::size_t& bad) {
+  Particles& p = w.p;
+  PairList& nl = w.nl;
+  const std::size_t n = p.size();
+  const double dt = w.dt;
+  std::size_t first_bad = std::numeric_limits<std::size_t>::max();
+#pragma omp parallel for schedule(static, 64) if (n >= kParallelMin) reduction(min : first_bad)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 xi = p.x[i];
+    const double ri = p.radius[i];
+    const int si = p.species[i];
+    for (std::uint32_t k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+      const std::uint32_t j = nl.j[k];
+      const Vec3 d = w.box.separation(xi, p.x[j]);
+      const double rsum = ri + p.radius[j];
+      const double d2 = d.squaredNorm();
+      if (!nl.active[k] && d2 >= rsum * rsum) continue;
+      const PairParams& pp = w.pairs(si, p.species[j]);
+      const double dist = std::sqrt(d2);
+      const double overlap = rsum - dist;
+      const double r_eff = reduced(ri, p.radius[j]);
+      if (overlap < 0.0 && overlap < jkr_detach_overlap(r_eff, pp.e_star, pp.work_of_adhesion)) {
+        nl.active[k] = 0;  // the neck broke: the contact and its memory end
+        nl.hist[k] = ContactHistory{};
+        continue;
+      }
+      if (overlap > kMaxOverlapFraction * std::min(ri, p.radius[j])) first_bad = std::min(first_bad, i);
+      nl.active[k] = 1;
+      ContactGeometry g;
+      g.n = d / dist;
+      g.overlap = overlap;
+      g.r_eff = r_eff;
+      g.m_eff = reduced(p.mass[i], p.mass[j]);
+      g.arm_i = ri - 0.5 * overlap;
+      g.arm_j = p.radius[j] - 0.5 * overlap;
+      g.inertia_r = reduced(p.inertia[i] + p.mass[i] * ri * ri, p.inertia[j] + p.mass[j] * p.radius[j] * p.radius[j]);
+      ContactMotion m{p.v[i], p.w[i], p.v[j], p.w[j], 0.5 * (p.w[i] + p.w[j]).dot(g.n)};
+      const ContactResult r = evaluate_contact(pp, g, m, dt, nl.hist[k]);
+      nl.force[k] = r.force_i;
+      nl.torque_i[k] = r.torque_i;
+      nl.torque_j[k] = r.torque_j;
+    }
+  }
+  bad = first_bad;
+}
+
+// One particle against a flat or block wall, or a cap; accumulates into f, t
+// and the wall's block sum.
+struct WallAccumulator {
+  Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+};
+
+inline void wall_contact(const World& w, std::size_t i, const PairParams& pp, const Vec3& n, double overlap,
+                         double r_eff, double arm_j, const Vec3& wall_velocity, ContactHistory& h,
+                         std::uint8_t& active, WallAccumulator& acc, Vec3& wall_force) {
+  const Particles& p = w.p;
+  if (!active && overlap <= 0.0) return;
+  if (overlap < 0.0 && overlap < jkr_detach_overlap(r_eff, pp.e_star, pp.work_of_adhesion)) {
+    active = 0;
+    h = ContactHistory{};
+    return;
+  }
+  active = 1;
+  const double ri = p.radius[i];
+  ContactGeometry g;
+  g.n = n;
+  g.overlap = overlap;
+  g.r_eff = r_eff;
+  g.m_eff = p.mass[i];
+  g.arm_i = arm_j > 0.0 ? ri - 0.5 * overlap : ri - overlap;
+  g.arm_j = arm_j;
+  g.inertia_r = p.inertia[i] + p.mass[i] * ri * ri;
+  ContactMotion m{p.v[i], p.w[i], wall_velocity, Vec3::Zero(), 0.0};
+  const ContactResult r = evaluate_contact(pp, g, m, w.dt, h);
+  acc.f += r.force_i;
+  acc.t += r.torque_i;
+  wall_force -= r.force_i;
+}
+
+}  // namespace
+
+void compute_forces(World& w) {
+  Particles& p = w.p;
+  const std::size_t n = p.size();
+  std::size_t bad = std::numeric_limits<std::size_t>::max();
+  pair_forces(w, bad);
+  if (bad != std::numeric_limits<std::size_t>::max())
+    throw SimulationError(w.step, p.id[bad], "overlap above half the particle radius (time step too large?)");
+
+  PairList& nl = w.nl;
+  const std::size_t nw = w.walls.size();
+  const std::size_t nblocks = (n + kBlock - 1) / kBlock;
+  std::vector<Vec3> block_force(nblocks * nw, Vec3::Zero());
+  const int rough_wall = w.rough.empty() ? -1 : w.rough.wall;
+
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t b = 0; b < nblocks; ++b) {
+    Vec3* wall_force = block_force.data() + b * nw;
+    const std::size_t end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) {
+      WallAccumulator acc;
+      acc.f = p.mass[i] * w.gravity;
+      // Fixed order: entries where i is the row, then where it is the partner.
+      for (std::uint32_t k = nl.start[i]; k < nl.start[i + 1]; ++k)
+        if (nl.active[k]) {
+          acc.f += nl.force[k];
+          acc.t += nl.torque_i[k];
+        }
+      for (std::uint32_t q = nl.rev_start[i]; q < nl.rev_start[i + 1]; ++q) {
+        const std::uint32_t k = nl.rev_entry[q];
+        if (nl.active[k]) {
+          acc.f -= nl.force[k];
+          acc.t += nl.torque_j[k];
+        }
+      }
+      const double ri = p.radius[i];
+      for (std::size_t wi = 0; wi < nw; ++wi) {
+        const Wall& wall = w.walls[wi];
+        if (wall.kind == WallKind::rough_plane) continue;
+        const WallHit hit = wall.kind == WallKind::plane ? plane_hit(wall, p.x[i]) : block_hit(wall, p.x[i]);
+        const std::size_t slot = wi * n + i;
+        const PairParams& pp = w.pairs(p.species[i], wall.material);
+        const Vec3 vel = wall.kind == WallKind::block ? wall.velocity : Vec3::Zero();
+        wall_contact(w, i, pp, hit.n, ri - hit.dist, ri, 0.0, vel, w.wall_contacts.hist[slot],
+                     w.wall_contacts.active[slot], acc, wall_force[wi]);
+      }
+      if (rough_wall >= 0) {
+        const RoughBase& rb = w.rough;
+        const PairParams& pp = w.pairs(p.species[i], w.walls[static_cast<std::size_t>(rough_wall)].material);
+        const double r_eff = reduced(ri, rb.cap_radius);
+        for (std::uint32_t k = w.caps.start[i]; k < w.caps.start[i + 1]; ++k) {
+          const Vec3 d = w.box.separation(p.x[i], rb.centres[w.caps.cap[k]]);
+          const double dist = d.norm();
+          const double overlap = ri + rb.cap_radius - dist;
+          if (!w.caps.active[k] && overlap <= 0.0) continue;
+          wall_contact(w, i, pp, d / dist, overlap, r_eff, rb.cap_radius - 0.5 * overlap, Vec3::Zero(),
+                       w.caps.hist[k], w.caps.active[k], acc, wall_force[rough_wall]);
+        }
+      }
+      p.f[i] = acc.f;
+      p.t[i] = acc.t;
+    }
+  }
+  for (std::size_t wi = 0; wi < nw; ++wi) {
+    Vec3 total = Vec3::Zero();
+    for (std::size_t b = 0; b < nblocks; ++b) total += block_force[b * nw + wi];
+    w.walls[wi].force = total;
+  }
+}
+
+}  // namespace jam

@@ -1,0 +1,94 @@
+#include "sim/parallel.hpp"
+#include "sim/integrate.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <limits>
+
+#include "sim/errors.hpp"
+#include "sim/forces.hpp"
+#include "sim/neighbor_update.hpp"
+
+namespace jam {
+
+void update_walls(World& w) {
+  for (Wall& wall : w.walls) {
+    if (wall.kind != WallKind::block) continue;
+    wall.offset = wall.motion.displacement(w.time);
+    wall.velocity = wall.motion.velocity(w.time);
+  }
+}
+
+namespace {
+
+void half_kick(Particles& p, double half_dt) {
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.v[i] += (half_dt * p.inv_mass[i]) * p.f[i];
+    p.w[i] += (half_dt * p.inv_inertia[i]) * p.t[i];
+  }
+}
+
+// Drift and, in the same pass, the largest squared displacement since the last
+// neighbour build and whether anyone left the box.
+bool drift(World& w) {
+  Particles& p = w.p;
+  const std::size_t n = p.size();
+  const double dt = w.dt;
+  double max_d2 = 0.0;
+  int left = 0;
+#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(max : max_d2) reduction(| : left)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 x = p.x[i] + dt * p.v[i];
+    x.y() = w.box.wrap_y(x.y());
+    p.x[i] = x;
+    max_d2 = std::max(max_d2, w.box.separation(x, w.x_at_build[i]).squaredNorm());
+    left |= w.box.contains_xz(x) ? 0 : 1;
+  }
+  const double thr = rebuild_threshold(w);
+  return left != 0 || max_d2 > thr * thr;
+}
+
+void check_finite(const World& w) {
+  const Particles& p = w.p;
+  const std::size_t n = p.size();
+  std::size_t first = std::numeric_limits<std::size_t>::max();
+#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(min : first)
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(p.x[i].allFinite() && p.v[i].allFinite() && p.w[i].allFinite())) first = std::min(first, i);
+  if (first != std::numeric_limits<std::size_t>::max())
+    throw SimulationError(w.step, p.id[first], "position or velocity is not finite");
+}
+
+}  // namespace
+
+void advance(World& w) {
+  double t0 = omp_get_wtime();
+  half_kick(w.p, 0.5 * w.dt);
+  const bool stale = drift(w);
+  w.time = static_cast<double>(w.step + 1) * w.dt;
+  update_walls(w);
+  double t1 = omp_get_wtime();
+  w.timers.integrate += t1 - t0;
+  if (stale || w.needs_rebuild) {
+    rebuild_neighbors(w);
+    const double t2 = omp_get_wtime();
+    w.timers.neighbor += t2 - t1;
+    t1 = t2;
+  }
+  compute_forces(w);
+  const double t2 = omp_get_wtime();
+  w.timers.force += t2 - t1;
+  half_kick(w.p, 0.5 * w.dt);
+  ++w.step;
+  check_finite(w);
+  w.timers.integrate += omp_get_wtime() - t2;
+}
+
+void advance(World& w, std::int64_t n) {
+  for (std::int64_t k = 0; k < n; ++k) advance(w);
+}
+
+}  // namespace jam

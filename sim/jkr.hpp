@@ -1,0 +1,78 @@
+#pragma once
+// JKR normal contact (Johnson, Kendall & Roberts 1971; paper Eq. 1), written in
+// the contact radius a:
+//   F(a)     = 4 E* a^3 / (3 R*) - sqrt(8 pi w E* a^3)      (repulsive > 0)
+//   delta(a) = a^2 / R* - sqrt(2 pi w a / E*)
+// w is the work of adhesion (w = 2 gamma in EDEM's convention, see pair_table).
+// Landmarks used by the solver and checked by the tests:
+//   pull-off (force minimum):       F = -(3/2) pi w R*   at a^3 = 9 pi w R*^2 / (8 E*)
+//   zero force:                     a^3 = 9 pi w R*^2 / (2 E*)
+//   detachment (d delta / da = 0):  a_c^3 = pi w R*^2 / (8 E*), delta_c < 0
+// Under displacement control a contact that has formed stays attractive down to
+// delta_c, then snaps; it forms when the surfaces touch (delta = 0).
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace jam {
+
+inline double jkr_overlap(double a, double r, double e, double w) {
+  return a * a / r - std::sqrt(2.0 * std::numbers::pi * w * a / e);
+}
+
+inline double jkr_force(double a, double r, double e, double w) {
+  const double a3 = a * a * a;
+  return 4.0 * e * a3 / (3.0 * r) - std::sqrt(8.0 * std::numbers::pi * w * e * a3);
+}
+
+inline double jkr_hertz_part(double a, double r, double e) { return 4.0 * e * a * a * a / (3.0 * r); }
+
+inline double jkr_pulloff_force(double r, double w) { return 1.5 * std::numbers::pi * w * r; }
+
+inline double jkr_critical_radius(double r, double e, double w) {
+  return std::cbrt(std::numbers::pi * w * r * r / (8.0 * e));
+}
+
+// Most negative overlap a formed contact survives (<= 0; 0 when w = 0).
+inline double jkr_detach_overlap(double r, double e, double w) {
+  if (w <= 0.0) return 0.0;
+  return jkr_overlap(jkr_critical_radius(r, e, w), r, e, w);
+}
+
+// Contact radius on the stable branch (a >= a_c) for an overlap delta >= delta_c.
+// Newton on x = sqrt(a): f(x) = x^4/R - c x - delta with c = sqrt(2 pi w / E*)
+// is convex and increasing for x >= x_c, so Newton from any start x >= x_c
+// overshoots at most once and then converges monotonically. `guess` is the
+// previous step's radius (warm start: one or two iterations); pass 0 when unknown.
+inline double jkr_contact_radius(double delta, double r, double e, double w, double guess) {
+  if (w <= 0.0) return delta > 0.0 ? std::sqrt(r * delta) : 0.0;
+  const double c = std::sqrt(2.0 * std::numbers::pi * w / e);
+  const double xc = std::cbrt(0.25 * c * r);
+  double x;
+  if (guess > 0.0) {
+    x = std::max(std::sqrt(guess), xc);
+  } else {
+    // Upper bound of the root: x^4/R = delta + c x <= 2 max(delta, c x).
+    x = std::max(std::sqrt(std::sqrt(2.0 * r * std::abs(delta))), std::cbrt(2.0 * r * c));
+  }
+  const double inv_r = 1.0 / r;
+  for (int it = 0; it < 50; ++it) {
+    const double x2 = x * x;
+    const double fx = x2 * x2 * inv_r - c * x - delta;
+    const double fp = 4.0 * x2 * x * inv_r - c;
+    if (fp <= 0.0) {  // at the turning point: delta <= delta_c, the neck is at its limit
+      x = xc;
+      break;
+    }
+    const double dx = fx / fp;
+    const double xn = std::max(x - dx, xc);
+    if (std::abs(xn - x) <= 1e-13 * x) {
+      x = xn;
+      break;
+    }
+    x = xn;
+  }
+  return x * x;
+}
+
+}  // namespace jam

@@ -1,0 +1,143 @@
+#include "sim/parallel.hpp"
+#include "sim/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace jam {
+
+std::int64_t PairList::find(std::uint32_t i, std::uint32_t jj) const {
+  const auto b = j.begin() + start[i], e = j.begin() + start[i + 1];
+  const auto it = std::lower_bound(b, e, jj);
+  return (it != e && *it == jj) ? static_cast<std::int64_t>(it - j.begin()) : -1;
+}
+
+int CellGrid::cell_of(const Vec3& x) const {
+  const auto clampi = [](double v, int n) { return std::clamp(static_cast<int>(std::floor(v)), 0, n - 1); };
+  const int ix = clampi((x.x() - lower.x()) / cell_x, nx);
+  const int iy = clampi((x.y() - lower.y()) / cell_y, ny);
+  const int iz = clampi((x.z() - lower.z()) / cell_z, nz);
+  return (ix * ny + iy) * nz + iz;
+}
+
+CellGrid make_cell_grid(const Box& box, double min_cell) {
+  CellGrid g;
+  g.lower = box.lower;
+  const Vec3 len = box.upper - box.lower;
+  const auto count = [&](double l) { return std::max(1, static_cast<int>(std::floor(l / min_cell))); };
+  g.nx = count(len.x());
+  g.ny = count(len.y());
+  g.nz = count(len.z());
+  // With fewer than 3 cells across the periodic width the 3-cell stencil would
+  // visit a cell twice; then y is one cell and every particle of the column is a candidate.
+  if (g.ny < 3) g.ny = 1;
+  g.y_stencil_wraps = g.ny >= 3;
+  g.cell_x = len.x() / g.nx;
+  g.cell_y = len.y() / g.ny;
+  g.cell_z = len.z() / g.nz;
+  return g;
+}
+
+std::vector<std::size_t> cell_order(const Particles& p, const CellGrid& grid) {
+  const std::size_t ncell = static_cast<std::size_t>(grid.nx) * grid.ny * grid.nz;
+  std::vector<std::uint32_t> count(ncell + 1, 0);
+  std::vector<int> cell(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    cell[i] = grid.cell_of(p.x[i]);
+    ++count[static_cast<std::size_t>(cell[i]) + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) count[c + 1] += count[c];
+  std::vector<std::size_t> order(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) order[count[static_cast<std::size_t>(cell[i])]++] = i;
+  return order;
+}
+
+void build_pair_list(const Particles& p, const Box& box, const CellGrid& g, double skin, PairList& out) {
+  const std::size_t n = p.size();
+  const std::size_t ncell = static_cast<std::size_t>(g.nx) * g.ny * g.nz;
+  // Bin particles (their current order is kept inside each cell).
+  std::vector<std::uint32_t> cell_start(ncell + 1, 0), cell_items(n);
+  std::vector<int> cell(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell[i] = g.cell_of(p.x[i]);
+    ++cell_start[static_cast<std::size_t>(cell[i]) + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_items[fill[static_cast<std::size_t>(cell[i])]++] = static_cast<std::uint32_t>(i);
+  }
+
+  const auto for_each_candidate = [&](std::size_t i, auto&& visit) {
+    const int c = cell[i];
+    const int iz = c % g.nz, iy = (c / g.nz) % g.ny, ix = c / (g.nz * g.ny);
+    const int ylo = g.y_stencil_wraps ? -1 : 0, yhi = g.y_stencil_wraps ? 1 : 0;
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int cx = ix + dx;
+      if (cx < 0 || cx >= g.nx) continue;
+      for (int dy = ylo; dy <= yhi; ++dy) {
+        const int cy = (iy + dy + g.ny) % g.ny;
+        for (int dz = -1; dz <= 1; ++dz) {
+          const int cz = iz + dz;
+          if (cz < 0 || cz >= g.nz) continue;
+          const std::size_t cc = (static_cast<std::size_t>(cx) * g.ny + cy) * g.nz + cz;
+          for (std::uint32_t k = cell_start[cc]; k < cell_start[cc + 1]; ++k) {
+            const std::uint32_t jj = cell_items[k];
+            if (jj <= i) continue;
+            const double cut = p.radius[i] + p.radius[jj] + skin;
+            if (box.separation(p.x[i], p.x[jj]).squaredNorm() < cut * cut) visit(jj);
+          }
+        }
+      }
+    }
+  };
+
+  // Two passes (count, then fill) keep the build parallel and its result
+  // independent of the thread count.
+  std::vector<std::uint32_t> row_count(n + 1, 0);
+#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t c = 0;
+    for_each_candidate(i, [&](std::uint32_t) { ++c; });
+    row_count[i + 1] = c;
+  }
+  out.start.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) out.start[i + 1] = out.start[i] + row_count[i + 1];
+  out.j.resize(out.start[n]);
+#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t w = out.start[i];
+    for_each_candidate(i, [&](std::uint32_t jj) { out.j[w++] = jj; });
+    std::sort(out.j.begin() + out.start[i], out.j.begin() + out.start[i + 1]);
+  }
+
+  // Reverse index by counting sort over partners; entries stay in increasing order.
+  out.rev_start.assign(n + 1, 0);
+  for (std::uint32_t jj : out.j) ++out.rev_start[jj + 1];
+  for (std::size_t i = 0; i < n; ++i) out.rev_start[i + 1] += out.rev_start[i];
+  out.rev_entry.resize(out.j.size());
+  {
+    std::vector<std::uint32_t> fill(out.rev_start.begin(), out.rev_start.end() - 1);
+    for (std::size_t e = 0; e < out.j.size(); ++e) out.rev_entry[fill[out.j[e]]++] = static_cast<std::uint32_t>(e);
+  }
+
+  const std::size_t m = out.j.size();
+  out.hist.assign(m, ContactHistory{});
+  out.active.assign(m, 0);
+  out.force.resize(m);
+  out.torque_i.resize(m);
+  out.torque_j.resize(m);
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& p, const Box& box,
+                                                                       double skin) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t jj = i + 1; jj < p.size(); ++jj) {
+      const double cut = p.radius[i] + p.radius[jj] + skin;
+      if (box.separation(p.x[i], p.x[jj]).squaredNorm() < cut * cut) pairs.emplace_back(i, jj);
+    }
+  return pairs;
+}
+
+}  // namespace jam

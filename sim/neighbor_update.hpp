@@ -1,0 +1,13 @@
+#pragma once
+// Keeps the neighbour structures valid: decides when the Verlet list is stale,
+// removes particles that left the box, re-sorts particles by cell for memory
+// locality and carries every contact history over to the new lists.
+#include "sim/world.hpp"
+
+namespace jam {
+
+// Maximum displacement a particle may make before the list can miss a contact.
+double rebuild_threshold(const World& w);
+void rebuild_neighbors(World& w);
+
+}  // namespace jam

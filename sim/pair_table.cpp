@@ -1,0 +1,57 @@
+#include "sim/pair_table.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace jam {
+
+double work_of_adhesion(double surface_energy, AdhesionConvention convention) {
+  // EDEM writes F = 4E*a^3/(3R*) - 4 sqrt(pi gamma E*) a^(3/2), i.e. JKR with w = 2 gamma.
+  return convention == AdhesionConvention::edem ? 2.0 * surface_energy : surface_energy;
+}
+
+double damping_ratio_from_restitution(double e) {
+  const double l = std::log(e);
+  return l / std::sqrt(l * l + std::numbers::pi * std::numbers::pi);
+}
+
+int material_index(const Scene& scene, const std::string& name) {
+  for (std::size_t i = 0; i < scene.materials.size(); ++i)
+    if (scene.materials[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+namespace {
+const InteractionSpec& interaction_for(const Scene& s, const std::string& a, const std::string& b) {
+  for (const auto& it : s.interactions)
+    if ((it.material_a == a && it.material_b == b) || (it.material_a == b && it.material_b == a)) return it;
+  return s.default_interaction;
+}
+}  // namespace
+
+PairTable build_pair_table(const Scene& scene) {
+  PairTable t;
+  t.n = scene.materials.size();
+  t.table.resize(t.n * t.n);
+  for (std::size_t i = 0; i < t.n; ++i) {
+    for (std::size_t j = 0; j < t.n; ++j) {
+      const auto& mi = scene.materials[i];
+      const auto& mj = scene.materials[j];
+      const auto& it = interaction_for(scene, mi.name, mj.name);
+      PairParams& p = t.table[i * t.n + j];
+      const double ni = mi.poisson_ratio, nj = mj.poisson_ratio;
+      p.e_star = 1.0 / ((1.0 - ni * ni) / mi.youngs_modulus + (1.0 - nj * nj) / mj.youngs_modulus);
+      p.g_star = 1.0 / (2.0 * (2.0 - ni) * (1.0 + ni) / mi.youngs_modulus +
+                        2.0 * (2.0 - nj) * (1.0 + nj) / mj.youngs_modulus);
+      p.beta = damping_ratio_from_restitution(it.restitution);
+      p.friction = it.friction;
+      p.rolling_friction = it.rolling_friction;
+      p.rolling_damping = it.rolling_damping;
+      p.work_of_adhesion = work_of_adhesion(it.surface_energy, scene.contact.adhesion_convention);
+      p.rolling_stiffness_factor = scene.contact.rolling_stiffness_factor;
+    }
+  }
+  return t;
+}
+
+}  // namespace jam

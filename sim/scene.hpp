@@ -1,0 +1,106 @@
+#pragma once
+// A scene is plain data: what a config file describes, before any derived
+// quantity (pair tables, cell grids, histories) is built from it. Scenes are
+// loaded from TOML (scene_toml.hpp), written by case builders, or filled in
+// directly by tests.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/kinematic_path.hpp"
+#include "sim/vec.hpp"
+
+namespace jam {
+
+struct MaterialSpec {
+  std::string name;
+  double density = 0.0;         // [kg m-3]
+  double youngs_modulus = 0.0;  // [Pa]
+  double poisson_ratio = 0.0;   // [-]
+};
+
+// Contact parameters of one pair of materials. A pair not listed uses
+// Scene::default_interaction ("unless specified, particle-wall parameters equal
+// particle-particle ones").
+struct InteractionSpec {
+  std::string material_a, material_b;  // empty for the default interaction
+  double friction = 0.5;               // sliding friction mu [-]
+  double restitution = 0.7;            // e in (0, 1] [-]
+  double rolling_friction = 0.0;       // mu_r [-]; 0 switches rolling resistance off
+  double rolling_damping = 0.3;        // eta [-], rolling viscous damping ratio (Ai et al. 2011)
+  double surface_energy = 0.0;         // gamma [J m-2]; 0 gives pure Hertz
+};
+
+enum class AdhesionConvention {
+  edem,              // work of adhesion w = 2*gamma (EDEM's JKR, the paper's Gamma)
+  work_of_adhesion,  // w = gamma: the given value is the work of adhesion itself
+};
+
+struct ContactModelSpec {
+  AdhesionConvention adhesion_convention = AdhesionConvention::edem;
+  double rolling_stiffness_factor = 3.0;  // k_r = factor * k_n * mu_r^2 * R_r^2 (paper Eq. 6; LIGGGHTS 2.25)
+};
+
+struct ParticleSpec {
+  std::int64_t id = -1;  // -1: assigned in file order
+  Vec3 position = Vec3::Zero();          // [m]
+  Vec3 velocity = Vec3::Zero();          // [m s-1]
+  Vec3 angular_velocity = Vec3::Zero();  // [rad s-1]
+  double radius = 0.0;                   // [m]
+  std::string material;
+};
+
+enum class WallKind { plane, block, rough_plane };
+
+struct WallSpec {
+  WallKind kind = WallKind::plane;
+  std::string name;      // "base", "blade", ... (base and blade have dump ids -1 and -2)
+  std::string material;
+  // plane: a point on it and the normal pointing into the particles' side
+  Vec3 point = Vec3::Zero();
+  Vec3 normal = Vec3(0, 0, 1);
+  // block: axis-aligned box at t = 0, then moved by `motion`
+  Vec3 lower = Vec3::Zero();
+  Vec3 upper = Vec3::Zero();
+  KinematicPath motion;
+  // rough_plane: fixed overlapping spherical caps whose tops reach z = top_z;
+  // they cover the whole x range of the domain and the periodic y width.
+  double top_z = 0.0;         // [m]
+  double cap_radius = 0.0;    // [m]
+  double cap_spacing = 0.0;   // [m], square lattice pitch (< 2*cap_radius: caps overlap)
+  double cap_jitter = 0.0;    // [m], random lateral offset of each cap (0: regular lattice)
+  std::uint64_t cap_seed = 1;  // seed of the jitter
+};
+
+struct DomainSpec {
+  Vec3 lower = Vec3::Zero();  // [m]
+  Vec3 upper = Vec3::Zero();  // [m]; y is periodic with width upper.y - lower.y
+};
+
+struct RunSpec {
+  double time_step = 0.0;        // [s]; 0: automatic, time_step_fraction * Rayleigh time
+  double time_step_fraction = 0.2;
+  bool force_time_step = false;  // allow a time step above the safe bound
+  double duration = 0.0;         // [s]
+  double output_interval = 0.0;  // [s]; 0: only the final state
+  Vec3 gravity = Vec3(0, 0, -9.81);  // [m s-2]
+  int threads = 0;               // 0: OpenMP default
+  double skin = 0.0;             // Verlet skin [m]; 0: automatic (a fraction of the smallest radius)
+  std::uint64_t seed = 1;
+};
+
+struct Scene {
+  std::string source_file;  // for messages; "<string>" when parsed from memory
+  std::string source_text;  // the full input, stored with every dump
+  DomainSpec domain;
+  RunSpec run;
+  ContactModelSpec contact;
+  std::vector<MaterialSpec> materials;
+  InteractionSpec default_interaction;
+  std::vector<InteractionSpec> interactions;
+  std::vector<WallSpec> walls;
+  std::vector<ParticleSpec> particles;
+};
+
+}  // namespace jam

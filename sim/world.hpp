@@ -1,0 +1,74 @@
+#pragma once
+// Everything a running simulation is: plain data advanced by free functions
+// (forces.hpp, integrate.hpp). Built once from a Scene by make_world.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim/box.hpp"
+#include "sim/contact_law.hpp"
+#include "sim/neighbor_list.hpp"
+#include "sim/pair_table.hpp"
+#include "sim/particles.hpp"
+#include "sim/scene.hpp"
+#include "sim/walls.hpp"
+
+namespace jam {
+
+// Contacts of each particle with the caps of the rough base (CSR by particle).
+struct CapList {
+  std::vector<std::uint32_t> start;  // n + 1
+  std::vector<std::uint32_t> cap;    // index into RoughBase::centres
+  std::vector<ContactHistory> hist;
+  std::vector<std::uint8_t> active;
+};
+
+// Contacts with planes and blocks: one slot per (wall, particle), checked every
+// step because blocks move.
+struct WallContacts {
+  std::vector<ContactHistory> hist;  // wall-major: w * n + i
+  std::vector<std::uint8_t> active;
+};
+
+struct Timers {
+  double neighbor = 0.0, force = 0.0, integrate = 0.0;  // wall-clock [s]
+  std::int64_t rebuilds = 0;
+};
+
+struct World {
+  Box box;
+  PairTable pairs;
+  std::vector<Wall> walls;
+  RoughBase rough;
+  Particles p;
+  PairList nl;
+  CapList caps;
+  WallContacts wall_contacts;
+  CellGrid grid;
+
+  Vec3 gravity = Vec3(0, 0, -9.81);
+  double dt = 0.0;          // [s]
+  double time = 0.0;        // [s]
+  std::int64_t step = 0;
+  double skin = 0.0;        // Verlet skin [m]
+  double detach_margin = 0.0;  // largest |delta_c| of any pair type [m]
+  double max_radius = 0.0;
+  std::vector<Vec3> x_at_build;  // positions at the last neighbour build
+  bool needs_rebuild = true;
+
+  std::int64_t removed = 0;  // particles that left the box, since the start
+  std::vector<std::int64_t> removed_ids;
+  Timers timers;
+};
+
+// Builds the world (pair table, walls, rough base, particles, first neighbour
+// list and forces). Throws ConfigError for scenes that cannot be run, e.g. a
+// time step above the safe bound without force_time_step.
+World make_world(const Scene& scene);
+
+// Rayleigh time of the smallest particle, minimum over materials in use [s].
+double rayleigh_time(const Scene& scene);
+// Largest time step accepted without force_time_step, as a fraction of the Rayleigh time.
+inline constexpr double kMaxTimeStepFraction = 0.35;
+
+}  // namespace jam

@@ -1,0 +1,18 @@
+include(GoogleTest)
+
+# One line per test binary: jamscope_test(NAME SOURCES... LIBS lib...)
+function(jamscope_test name)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                       PROPERTIES ENVIRONMENT "JAMSCOPE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(sim)
+if(TARGET jamscope_analysis)
+  add_subdirectory(analysis)
+endif()
+add_subdirectory(apps)
+add_subdirectory(bench)

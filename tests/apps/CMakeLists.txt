@@ -1,0 +1,1 @@
+# CLI smoke tests (added with the jamscope commands).

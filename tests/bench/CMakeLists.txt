@@ -1,0 +1,1 @@
+# Benchmarks (Google Benchmark): built by default, not run by ctest.
