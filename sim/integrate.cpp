@@ -31,22 +31,31 @@ void half_kick(Particles& p, double half_dt) {
   }
 }
 
+[[noreturn]] void throw_not_finite(const World& w, std::int64_t step, std::size_t i) {
+  throw SimulationError(step, w.p.id[i], "position or velocity is not finite");
+}
+
 // Drift and, in the same pass, the largest squared displacement since the last
-// neighbour build and whether anyone left the box.
+// neighbour build and whether anyone left the box. A non-finite particle is
+// reported here, before the rebuild could mistake it for one that left.
 bool drift(World& w) {
   Particles& p = w.p;
   const std::size_t n = p.size();
   const double dt = w.dt;
   double max_d2 = 0.0;
   int left = 0;
-#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(max : max_d2) reduction(| : left)
+  std::size_t bad = std::numeric_limits<std::size_t>::max();
+#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(max : max_d2) reduction(| : left) \
+    reduction(min : bad)
   for (std::size_t i = 0; i < n; ++i) {
+    if (!p.v[i].allFinite()) bad = std::min(bad, i);
     Vec3 x = p.x[i] + dt * p.v[i];
     x.y() = w.box.wrap_y(x.y());
     p.x[i] = x;
     max_d2 = std::max(max_d2, w.box.separation(x, w.x_at_build[i]).squaredNorm());
     left |= w.box.contains_xz(x) ? 0 : 1;
   }
+  if (bad != std::numeric_limits<std::size_t>::max()) throw_not_finite(w, w.step + 1, bad);  // the step being taken
   const double thr = rebuild_threshold(w);
   return left != 0 || max_d2 > thr * thr;
 }
@@ -58,8 +67,7 @@ void check_finite(const World& w) {
 #pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(min : first)
   for (std::size_t i = 0; i < n; ++i)
     if (!(p.x[i].allFinite() && p.v[i].allFinite() && p.w[i].allFinite())) first = std::min(first, i);
-  if (first != std::numeric_limits<std::size_t>::max())
-    throw SimulationError(w.step, p.id[first], "position or velocity is not finite");
+  if (first != std::numeric_limits<std::size_t>::max()) throw_not_finite(w, w.step, first);
 }
 
 }  // namespace

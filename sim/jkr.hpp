@@ -56,13 +56,21 @@ inline double jkr_contact_radius(double delta, double r, double e, double w, dou
     x = std::max(std::sqrt(std::sqrt(2.0 * r * std::abs(delta))), std::cbrt(2.0 * r * c));
   }
   const double inv_r = 1.0 / r;
-  for (int it = 0; it < 50; ++it) {
+  bool restarted = false;
+  for (int it = 0; it < 60; ++it) {
     const double x2 = x * x;
     const double fx = x2 * x2 * inv_r - c * x - delta;
     const double fp = 4.0 * x2 * x * inv_r - c;
-    if (fp <= 0.0) {  // at the turning point: delta <= delta_c, the neck is at its limit
-      x = xc;
-      break;
+    if (fp <= 0.0) {
+      // At the turning point x_c. f(x_c) >= 0 means delta <= delta_c: the neck
+      // is at its limit. Otherwise the root lies above: restart from the bound.
+      if (fx >= 0.0 || restarted) {
+        x = xc;
+        break;
+      }
+      x = std::max(std::sqrt(std::sqrt(2.0 * r * std::abs(delta))), std::cbrt(2.0 * r * c));
+      restarted = true;
+      continue;
     }
     const double dx = fx / fp;
     const double xn = std::max(x - dx, xc);

@@ -2,9 +2,6 @@
 // baseline / noise estimators they rest on. The signals vary seed, noise level,
 // force scale and sampling interval while the detector runs on its defaults,
 // to show that the defaults follow the data rather than one tuned signal.
-#include "analysis/signal/baseline.hpp"
-#include "analysis/signal/events.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,6 +13,9 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "analysis/signal/baseline.hpp"
+#include "analysis/signal/events.hpp"
 
 namespace {
 
@@ -134,7 +134,8 @@ TEST(RollingMedian, LongSignalMatchesSortingAtSpotChecks) {
   // 0.1 ms, which a sort per window would make far too slow.
   Rng rng(14);
   std::vector<double> x(100000);
-  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::sin(1e-4 * static_cast<double>(i)) + rng.gauss();
+  for (std::size_t i = 0; i < x.size(); ++i)
+    x[i] = std::sin(1e-4 * static_cast<double>(i)) + rng.gauss();
   const auto got = rolling_median(x, 1001);
   for (std::size_t i : {0u, 499u, 500u, 12345u, 99999u}) {
     const std::size_t a = i > 500 ? i - 500 : 0, b = std::min<std::size_t>(x.size() - 1, i + 500);
@@ -186,11 +187,11 @@ struct Synthetic {
 
 struct Recipe {
   std::uint32_t seed = 1;
-  double sigma = 0.01;      // [N] white noise
-  double level = 2.0;       // [N] mean force without jams
-  double dt = 1e-4;         // [s]
-  double duration = 0.5;    // [s]
-  double amp_min = 10.0;    // [sigma] jam amplitude range
+  double sigma = 0.01;    // [N] white noise
+  double level = 2.0;     // [N] mean force without jams
+  double dt = 1e-4;       // [s]
+  double duration = 0.5;  // [s]
+  double amp_min = 10.0;  // [sigma] jam amplitude range
   double amp_max = 40.0;
   bool plant = true;
 };
@@ -291,7 +292,11 @@ TEST(JamEvents, PlantedJamsAcrossSeedsNoiseLevelsAndSampling) {
     // Force fluctuating around zero, sampled twice as fast.
     recipes.push_back({.seed = 200 + seed, .sigma = 0.05, .level = 0.0, .dt = 5e-5});
     // Noisy, coarsely sampled, weaker jams.
-    recipes.push_back({.seed = 300 + seed, .sigma = 2.0, .level = 100.0, .dt = 2e-4, .amp_min = 8.0,
+    recipes.push_back({.seed = 300 + seed,
+                       .sigma = 2.0,
+                       .level = 100.0,
+                       .dt = 2e-4,
+                       .amp_min = 8.0,
                        .amp_max = 20.0});
   }
   std::size_t shorts = 0, longs = 0;
@@ -306,7 +311,8 @@ TEST(JamEvents, PlantedJamsAcrossSeedsNoiseLevelsAndSampling) {
 
 TEST(JamEvents, PureNoiseGivesNoEvents) {
   for (std::uint32_t seed = 1; seed <= 10; ++seed) {
-    for (const Recipe base : {Recipe{.sigma = 0.01, .level = 2.0}, Recipe{.sigma = 3.0, .level = -50.0, .dt = 5e-5}}) {
+    for (const Recipe base :
+         {Recipe{.sigma = 0.01, .level = 2.0}, Recipe{.sigma = 3.0, .level = -50.0, .dt = 5e-5}}) {
       Recipe r = base;
       r.seed = 1000 + seed;
       r.plant = false;
@@ -362,8 +368,9 @@ TEST(JamEvents, PaperLikeLongAndShortJam) {
   EXPECT_NEAR(lj.duration, 0.011, 2e-4);
   // Trapezoid: 110 intervals at 0.3 N plus two crossing segments of 0.93 dt
   // at a mean (0.02 + 0.3) / 2 N, i.e. 0.3 N * (110 + 0.995) dt: the step's
-  // 111 samples. Noise adds ~ 0.01 * sqrt(111) * dt = 1e-5 N s.
-  EXPECT_NEAR(lj.impulse, 0.3 * 111 * 1e-4, 2e-5);
+  // 111 samples. Noise adds 0.01 N * sqrt(111) * dt = 1.05e-5 N s (one
+  // sigma; this seed draws +2.9 sigma), so allow 4 sigma.
+  EXPECT_NEAR(lj.impulse, 0.3 * 111 * 1e-4, 4.5e-5);
   EXPECT_NEAR(lj.peak_force, 2.3, 0.05);
   EXPECT_NEAR(lj.prominence, 0.3, 0.05);
   const JamEvent& sj = found.events[1];

@@ -1,14 +1,14 @@
 // find_peaks, peak_prominences and peak_widths against SciPy's definitions on
 // signals small enough to work out by hand; each expectation carries its
 // derivation.
-#include "analysis/signal/peaks.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cstddef>
 #include <stdexcept>
 #include <utility>
 #include <vector>
+
+#include "analysis/signal/peaks.hpp"
 
 namespace {
 
@@ -27,7 +27,7 @@ std::vector<std::size_t> indices(const std::vector<Peak>& peaks) {
 
 using Idx = std::vector<std::size_t>;
 
-// Index:                       0  1  2  3  4  5  6  7  8
+// Index:                         0  1  2  3  4  5  6  7  8
 const std::vector<double> k_hills{0, 2, 1, 4, 1, 3, 0, 5, 0};
 // Peaks 1 (2), 3 (4), 5 (3), 7 (5). Prominence without a window:
 //  p1: left min x0 = 0; right min x2 = 1 before x3 = 4 > 2; 2 - max(0, 1) = 1, bases (0, 2)
@@ -37,7 +37,7 @@ const std::vector<double> k_hills{0, 2, 1, 4, 1, 3, 0, 5, 0};
 //      right min 0 at 8; 5 - 0 = 5, bases (6, 8)
 
 TEST(LocalMaxima, PlateausGiveTheirMiddleRoundedDown) {
-  // Index:               0  1  2  3  4  5  6  7  8  9  10 11 12
+  // Index:                   0  1  2  3  4  5  6  7  8  9  10 11 12
   const std::vector<double> x{0, 1, 1, 0, 2, 2, 2, 2, 1, 3, 3, 3, 0};
   // Plateaus [1,2] -> 1 (size 2), [4,7] -> (4+7)/2 = 5 (size 4), [9,11] -> 10 (size 3).
   const auto peaks = find_peaks(x);
@@ -136,7 +136,7 @@ TEST(FindPeaks, DistanceTieGoesToTheLaterPeak) {
 }
 
 TEST(FindPeaks, DistanceRunsBeforeProminence) {
-  // Index:                0  1  2  3    4    5    6  7  8
+  // Index:                   0  1  2  3  4    5    6    7  8
   const std::vector<double> x{0, 3, 0, 5, 4.5, 4.5, 4.5, 6, 0};
   // Peaks 1 (3), 3 (5), 7 (6); the plateau 4..6 rises into 7, so it is no peak.
   // Prominences: p1 3 - max(0, 0) = 3; p3 sits on the shoulder of p7: right
@@ -288,6 +288,24 @@ TEST(FindPeaks, WidthFilterAndRelHeight) {
   peaks = find_peaks(k_hills, opt);
   EXPECT_EQ(indices(peaks), (Idx{1, 5, 7}));
   EXPECT_DOUBLE_EQ(peaks[0].width, 1.5);
+}
+
+TEST(FindPeaks, MeasureOnlyWhatIsFilteredOnLikeSciPy) {
+  PeakOptions opt;
+  opt.measure_all = false;
+  auto peaks = find_peaks(k_hills, opt);
+  ASSERT_EQ(peaks.size(), 4u);
+  EXPECT_DOUBLE_EQ(peaks[1].prominence, 0.0);  // not measured
+  EXPECT_DOUBLE_EQ(peaks[1].width, 0.0);
+  opt.prominence = Bound{};  // measured, nothing rejected
+  peaks = find_peaks(k_hills, opt);
+  EXPECT_DOUBLE_EQ(peaks[1].prominence, 4.0);
+  EXPECT_DOUBLE_EQ(peaks[1].width, 0.0);
+  opt.prominence.reset();
+  opt.width = Bound{};  // width needs prominence: both measured
+  peaks = find_peaks(k_hills, opt);
+  EXPECT_DOUBLE_EQ(peaks[1].prominence, 4.0);
+  EXPECT_DOUBLE_EQ(peaks[1].width, 4.0 / 3.0);
 }
 
 TEST(FindPeaks, RejectsBadOptions) {

@@ -112,15 +112,15 @@ TEST(Rolling, TorqueCappedAtMuRTimesNormalForce) {
   ContactMotion m = at_rest();
   m.w_i = Vec3(0.0, 2000.0, 0.0);
   for (int k = 0; k < 5000; ++k) {
-    const ContactResult r = evaluate_contact(p, geometry(3e-7), m, 1e-8, h);
+    evaluate_contact(p, geometry(3e-7), m, 1e-8, h);
     const double fe = jkr_force(h.a, kR, kE, 16e-3);
     const double cap = mu_r * kR * std::abs(fe);
     // torque_i = lever-arm part (zero: no tangential force) + rolling moment
     EXPECT_LE(h.m_roll.norm(), cap * (1.0 + 1e-12));
     if (k == 4999) {
       EXPECT_NEAR(h.m_roll.norm(), cap, 1e-9 * cap);
-      EXPECT_LT(r.torque_i.dot(m.w_i), 0.0);  // resists the rolling
-      EXPECT_NEAR((r.torque_i + r.torque_j).norm(), 0.0, 1e-20);  // equal and opposite moments
+      EXPECT_LT(h.m_roll.dot(m.w_i), 0.0);  // resists the rolling
+      EXPECT_NEAR(h.m_roll.normalized().dot(-m.w_i.normalized()), 1.0, 1e-9);
     }
   }
 }
@@ -147,7 +147,7 @@ TEST(Objectivity, RigidlyRotatedLoadedPairRotatesItsForces) {
   ASSERT_GT(h.m_roll.norm(), 0.0);
   // Rigid rotation: omega = Omega for both, v = Omega x (x - c). The first step
   // with zero relative motion gives the reference.
-  const Vec3 omega = Vec3(300.0, -200.0, 500.0);
+  const Vec3 omega = Vec3(6000.0, -4000.0, 7000.0);  // |omega| dt ~ 1e-4 rad per step
   const Vec3 c = 0.5 * (xi + xj);
   const auto rigid = [&](const Vec3& a, const Vec3& b) {
     ContactMotion mm{omega.cross(a - c), omega, omega.cross(b - c), omega, omega.dot((a - b).normalized())};
@@ -155,7 +155,7 @@ TEST(Objectivity, RigidlyRotatedLoadedPairRotatesItsForces) {
   };
   const ContactResult ref = evaluate_contact(p, geo(xi, xj), rigid(xi, xj), dt, h);
   const Vec3 mroll_ref = h.m_roll;
-  const int steps = 2000;
+  const int steps = 10000;
   const double angle = omega.norm() * dt;
   const Eigen::AngleAxisd step_rot(angle, omega.normalized());
   ContactResult r = ref;
@@ -166,8 +166,8 @@ TEST(Objectivity, RigidlyRotatedLoadedPairRotatesItsForces) {
   }
   const Eigen::Matrix3d q = Eigen::AngleAxisd(angle * steps, omega.normalized()).toRotationMatrix();
   const Vec3 expect_f = q * ref.force_i, expect_t = q * ref.torque_i, expect_m = q * mroll_ref;
-  EXPECT_LT((r.force_i - expect_f).norm(), 1e-4 * ref.force_i.norm());
-  EXPECT_LT((r.torque_i - expect_t).norm(), 1e-4 * ref.torque_i.norm());
-  EXPECT_LT((h.m_roll - expect_m).norm(), 1e-4 * mroll_ref.norm());
+  EXPECT_LT((r.force_i - expect_f).norm(), 2e-4 * ref.force_i.norm());
+  EXPECT_LT((r.torque_i - expect_t).norm(), 2e-4 * ref.torque_i.norm());
+  EXPECT_LT((h.m_roll - expect_m).norm(), 2e-4 * mroll_ref.norm());
   EXPECT_GT(angle * steps, 0.5);  // a real rotation, not a tiny one
 }

@@ -14,7 +14,7 @@ using namespace jam;
 using namespace jam::test;
 
 TEST(Energy, ConservedWithoutDissipation) {
-  const double lx = 2e-3, ly = 2e-3, lz = 2e-3;
+  const double lx = 1e-3, ly = 1e-3, lz = 1e-3;
   Scene s = sand_scene(Vec3(0, 0, 0), Vec3(lx, ly, lz));
   make_hertz(s, 1.0, 0.0);
   s.run.time_step = 1e-8;
@@ -24,14 +24,14 @@ TEST(Energy, ConservedWithoutDissipation) {
   add_plane(s, "right", Vec3(lx, 0, 0), Vec3(-1, 0, 0));
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  // A dilute gas of 40 polydisperse spheres on a jittered lattice (no initial overlaps).
+  // A gas of 64 polydisperse spheres on a lattice (no initial overlaps).
   for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 2; ++j)
-      for (int k = 0; k < 5; ++k) {
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k) {
         const double r = 60e-6 + 40e-6 * u(rng);
-        const Vec3 x(0.25e-3 + 0.5e-3 * i, 0.5e-3 + 1e-3 * j, 0.2e-3 + 0.4e-3 * k);
+        const Vec3 x(0.125e-3 + 0.25e-3 * i, 0.125e-3 + 0.25e-3 * j, 0.125e-3 + 0.25e-3 * k);
         const Vec3 v(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
-        add_particle(s, x, r, 0.2 * v, Vec3(u(rng), u(rng), u(rng)) * 100.0);
+        add_particle(s, x, r, 1.0 * v, Vec3(u(rng), u(rng), u(rng)) * 100.0);
       }
   World w = make_world(s);
   const double e0 = energy(w).total();

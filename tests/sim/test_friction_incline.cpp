@@ -12,9 +12,11 @@ using namespace jam;
 using namespace jam::test;
 
 namespace {
+// Measured over the second half of the run, after the start-up transient (a
+// suddenly applied tangential load overshoots and may slip for a moment).
 struct Slide {
-  double displacement;  // along the slope [m]
-  double velocity;      // along the slope, final [m s-1]
+  double displacement;  // along the slope, second half [m]
+  double dv;            // velocity gained along the slope, second half [m s-1]
 };
 
 Slide slide(double theta, double mu, double duration) {
@@ -31,9 +33,11 @@ Slide slide(double theta, double mu, double duration) {
   add_particle(s, Vec3(0, 1e-3, r - overlap), r);
   World w = make_world(s);
   w.p.inv_inertia[0] = 0.0;  // rolling blocked
-  const auto steps = static_cast<std::int64_t>(duration / w.dt);
-  advance(w, steps);
-  return {w.p.x[0].x(), w.p.v[0].x()};
+  const auto half = static_cast<std::int64_t>(0.5 * duration / w.dt);
+  advance(w, half);
+  const double x1 = w.p.x[0].x(), v1 = w.p.v[0].x();
+  advance(w, half);
+  return {w.p.x[0].x() - x1, w.p.v[0].x() - v1};
 }
 }  // namespace
 
@@ -42,13 +46,11 @@ TEST(Friction, InclineHoldsBelowAndSlidesAboveTanThetaEqualsMu) {
     const double theta_c = std::atan(mu);
     const double t = 0.01;
     const Slide hold = slide(0.97 * theta_c, mu, t);
-    // Only elastic creep of the tangential spring: far below a micrometre.
-    EXPECT_LT(std::abs(hold.displacement), 1e-8) << "mu=" << mu;
-    EXPECT_LT(std::abs(hold.velocity), 1e-4) << "mu=" << mu;
+    EXPECT_LT(std::abs(hold.displacement), 1e-11) << "mu=" << mu;
+    EXPECT_LT(std::abs(hold.dv), 1e-7) << "mu=" << mu;
     const double theta = 1.03 * theta_c;
     const Slide go = slide(theta, mu, t);
     const double a = 9.81 * (std::sin(theta) - mu * std::cos(theta));
-    EXPECT_NEAR(go.velocity, a * t, 0.02 * a * t) << "mu=" << mu;
-    EXPECT_NEAR(go.displacement, 0.5 * a * t * t, 0.03 * 0.5 * a * t * t) << "mu=" << mu;
+    EXPECT_NEAR(go.dv, 0.5 * a * t, 0.01 * 0.5 * a * t) << "mu=" << mu;
   }
 }

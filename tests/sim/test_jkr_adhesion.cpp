@@ -71,13 +71,14 @@ TEST(JkrAdhesion, HangsUnderCeilingUntilPulledHarderThanPullOff) {
       w.gravity = Vec3(0, 0, -u * g_final);
       advance(w);
     }
-    const bool attached = w.wall_contacts.active[0] != 0;
+    // A sphere that let go falls out of the box and is removed.
+    const bool attached = w.p.size() == 1 && w.wall_contacts.active[0] != 0;
     if (load < 1.0) {
       EXPECT_TRUE(attached) << "load " << load;
       EXPECT_NEAR(w.p.v[0].norm(), 0.0, 1e-3);
     } else {
       EXPECT_FALSE(attached) << "load " << load;
-      EXPECT_LT(w.p.v[0].z(), 0.0);
+      EXPECT_TRUE(w.p.size() == 0 || w.p.v[0].z() < 0.0);
     }
   }
 }

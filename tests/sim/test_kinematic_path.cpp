@@ -13,7 +13,7 @@ TEST(KinematicPath, BladeTimeline) {
   p.segments.push_back({t_lift + t_ramp, std::numeric_limits<double>::infinity(), Vec3(u, 0, 0), Vec3(u, 0, 0)});
   EXPECT_NEAR(p.displacement(t_lift).z(), lift, 1e-15);
   EXPECT_NEAR(p.displacement(t_lift).x(), 0.0, 1e-15);
-  EXPECT_NEAR(p.velocity(0.0125).x(), 0.5 * u, 1e-15);
+  EXPECT_NEAR(p.velocity(0.015).x(), 0.5 * u, 1e-15);
   EXPECT_NEAR(p.displacement(t_lift + t_ramp).x(), 0.5 * u * t_ramp, 1e-15);
   EXPECT_NEAR(p.velocity(t_lift + t_ramp).x(), u, 1e-15);
   EXPECT_NEAR(p.displacement(0.3).x(), 0.5 * u * t_ramp + u * (0.3 - t_lift - t_ramp), 1e-14);

@@ -58,21 +58,27 @@ TEST(Neighbor, SolverContactsEqualBruteForceContactsAfterMotion) {
   Scene s = sand_scene(Vec3(0, 0, 0), Vec3(4e-3, 3e-3, 4e-3));
   add_plane(s, "base", Vec3(0, 0, 0), Vec3(0, 0, 1));
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> ur(40e-6, 100e-6), uv(-0.05, 0.05);
-  for (int i = 0; i < 12; ++i)
-    for (int j = 0; j < 9; ++j)
+  std::uniform_real_distribution<double> ur(40e-6, 100e-6), uv(-0.3, 0.3);
+  for (int i = 0; i < 16; ++i)
+    for (int j = 0; j < 13; ++j)
       for (int k = 0; k < 12; ++k)
-        add_particle(s, Vec3(0.17e-3 + 0.32e-3 * i, 0.17e-3 + 0.33e-3 * j, 0.17e-3 + 0.32e-3 * k), ur(rng),
+        add_particle(s, Vec3(0.12e-3 + 0.23e-3 * i, 0.12e-3 + 0.23e-3 * j, 0.12e-3 + 0.23e-3 * k), ur(rng),
                      Vec3(uv(rng), uv(rng), uv(rng)));
   make_hertz(s);
   World w = make_world(s);
-  advance(w, 3000);  // particles fall, collide and cross the periodic boundary
-  ASSERT_GT(w.timers.rebuilds, 2);
-  std::set<std::pair<std::int64_t, std::int64_t>> solver, brute;
-  for (std::uint32_t i = 0; i + 1 < w.nl.start.size(); ++i)
-    for (std::uint32_t k = w.nl.start[i]; k < w.nl.start[i + 1]; ++k)
-      if (w.nl.active[k]) solver.insert(std::minmax(w.p.id[i], w.p.id[w.nl.j[k]]));
-  for (auto [i, j] : brute_force_pairs(w.p, w.box, 0.0)) brute.insert(std::minmax(w.p.id[i], w.p.id[j]));
-  ASSERT_GT(brute.size(), 50u);
-  EXPECT_EQ(solver, brute);
+  std::size_t compared = 0;
+  // Particles fall, collide and cross the periodic boundary; compare the contact
+  // sets at several moments, over several list rebuilds.
+  for (int round = 0; round < 6; ++round) {
+    advance(w, 500);
+    std::set<std::pair<std::int64_t, std::int64_t>> solver, brute;
+    for (std::uint32_t i = 0; i + 1 < w.nl.start.size(); ++i)
+      for (std::uint32_t k = w.nl.start[i]; k < w.nl.start[i + 1]; ++k)
+        if (w.nl.active[k]) solver.insert(std::minmax(w.p.id[i], w.p.id[w.nl.j[k]]));
+    for (auto [i, j] : brute_force_pairs(w.p, w.box, 0.0)) brute.insert(std::minmax(w.p.id[i], w.p.id[j]));
+    EXPECT_EQ(solver, brute) << "round " << round;
+    compared += brute.size();
+  }
+  EXPECT_GT(w.timers.rebuilds, 5);
+  EXPECT_GT(compared, 50u);
 }

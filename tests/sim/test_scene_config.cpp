@@ -2,6 +2,7 @@
 // the documented examples load, and every kind of bad input is rejected with a
 // message that names the file, the dotted key and what was expected.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -9,7 +10,6 @@
 #include <functional>
 #include <limits>
 #include <string>
-#include <unistd.h>
 
 #include "sim/errors.hpp"
 #include "sim/scene_toml.hpp"
@@ -47,8 +47,7 @@ struct SceneText {
   }
 };
 
-const std::string kParticle =
-    "[[particles]]\nposition = [5e-4, 5e-4, 5e-4]\nradius = 1e-4\nmaterial = \"sand\"\n";
+const std::string kParticle = "[[particles]]\nposition = [5e-4, 5e-4, 5e-4]\nradius = 1e-4\nmaterial = \"sand\"\n";
 
 std::string particle_at(const std::string& position, const std::string& radius = "1e-4") {
   return "[[particles]]\nposition = " + position + "\nradius = " + radius + "\nmaterial = \"sand\"\n";
@@ -142,7 +141,7 @@ name = "rough"
 material = "sand"
 top_z = -1e-5
 cap_radius = 5e-5
-cap_spacing = 8e-5
+cap_spacing = 6e-5
 cap_jitter = 1e-5
 cap_seed = 7
 
@@ -260,7 +259,7 @@ TEST(SceneConfig, RoundTripWalls) {
   EXPECT_EQ(rough.material, "sand");
   EXPECT_EQ(rough.top_z, -1e-5);
   EXPECT_EQ(rough.cap_radius, 5e-5);
-  EXPECT_EQ(rough.cap_spacing, 8e-5);
+  EXPECT_EQ(rough.cap_spacing, 6e-5);
   EXPECT_EQ(rough.cap_jitter, 1e-5);
   EXPECT_EQ(rough.cap_seed, 7u);
 }
@@ -312,8 +311,9 @@ TEST(SceneConfig, DefaultsOfAMinimalScene) {
 TEST(SceneConfig, PlaneDefaultsAndInlineParticleTables) {
   SceneText t;
   // Top-level keys must come before the first table header.
-  t.top = "particles = [ { position = [1e-4, 2e-4, 3e-4], radius = 5e-5, material = \"sand\" },\n"
-          "              { position = [4e-4, 2e-4, 3e-4], radius = 5e-5, material = \"sand\" } ]\n";
+  t.top =
+      "particles = [ { position = [1e-4, 2e-4, 3e-4], radius = 5e-5, material = \"sand\" },\n"
+      "              { position = [4e-4, 2e-4, 3e-4], radius = 5e-5, material = \"sand\" } ]\n";
   t.tail = "[[walls]]\ntype = \"plane\"\nmaterial = \"sand\"\npoint = [0, 0, 0]\n";
   const std::string text = t.str();
   const jam::Scene s = jam::load_scene_string(text);
@@ -460,7 +460,8 @@ TEST_P(BadScene, IsRejectedWithFileKeyAndExpectation) {
   }
 }
 
-const std::string kBlade = "[[walls]]\ntype = \"block\"\nmaterial = \"sand\"\nlower = [0, 0, 0]\nupper = [1e-4, 1e-3, 1e-3]\n";
+const std::string kBlade =
+    "[[walls]]\ntype = \"block\"\nmaterial = \"sand\"\nlower = [0, 0, 0]\nupper = [1e-4, 1e-3, 1e-3]\n";
 
 std::string segment(const std::string& body) { return "[[walls.motion]]\n" + body; }
 
@@ -471,12 +472,17 @@ const BadCase kFormatCases[] = {
     {"UnknownRunKey", [](SceneText& t) { t.run += "durration = 1\n"; }, "run.durration",
      "unknown key; expected one of time_step, time_step_fraction, force_time_step, duration"},
     {"UnknownPlaneKey",
-     [](SceneText& t) { t.tail = "[[walls]]\ntype = \"plane\"\nmaterial = \"sand\"\npoint = [0, 0, 0]\nnromal = [0, 0, 1]\n"; },
+     [](SceneText& t) {
+       t.tail = "[[walls]]\ntype = \"plane\"\nmaterial = \"sand\"\npoint = [0, 0, 0]\nnromal = [0, 0, 1]\n";
+     },
      "walls[0].nromal", "unknown key; expected one of type, name, material, point, normal"},
     {"BlockKeyOnAPlane",
-     [](SceneText& t) { t.tail = "[[walls]]\ntype = \"plane\"\nmaterial = \"sand\"\npoint = [0, 0, 0]\nlower = [0, 0, 0]\n"; },
+     [](SceneText& t) {
+       t.tail = "[[walls]]\ntype = \"plane\"\nmaterial = \"sand\"\npoint = [0, 0, 0]\nlower = [0, 0, 0]\n";
+     },
      "walls[0].lower", "unknown key; expected one of type, name, material, point, normal"},
-    {"UnknownMotionKey", [](SceneText& t) { t.tail = kBlade + segment("t_begin = 0\nvelocity = [0, 0, 1]\nspeed = 1\n"); },
+    {"UnknownMotionKey",
+     [](SceneText& t) { t.tail = kBlade + segment("t_begin = 0\nvelocity = [0, 0, 1]\nspeed = 1\n"); },
      "walls[0].motion[0].speed", "unknown key; expected one of t_begin, t_end, velocity, velocity_end"},
     {"UnknownParticleKey", [](SceneText& t) { t.tail = kParticle + "mass = 1\n"; }, "particles[0].mass",
      "unknown key; expected one of id, position, velocity, angular_velocity, radius, material"},
@@ -490,7 +496,8 @@ const BadCase kFormatCases[] = {
      "expected a number, got string"},
     {"BooleanForNumber", [](SceneText& t) { t.materials += "[[materials]]\nname = \"x\"\ndensity = true\n"; },
      "materials[1].density", "expected a number, got boolean"},
-    {"NotFinite", [](SceneText& t) { t.run = "duration = inf\n"; }, "run.duration", "expected a finite number, got inf"},
+    {"NotFinite", [](SceneText& t) { t.run = "duration = inf\n"; }, "run.duration",
+     "expected a finite number, got inf"},
     {"NaN", [](SceneText& t) { t.run = "duration = nan\n"; }, "run.duration", "expected a finite number"},
     {"VectorTooShort", [](SceneText& t) { t.domain = "lower = [0, 0]\nupper = [1, 1, 1]\n"; }, "domain.lower",
      "expected an array of 3 numbers, got an array of 2"},
@@ -507,21 +514,21 @@ const BadCase kFormatCases[] = {
     {"NegativeSeed", [](SceneText& t) { t.run += "seed = -1\n"; }, "run.seed", "expected an integer >= 0, got -1"},
     {"NumberForString", [](SceneText& t) { t.materials = "[[materials]]\nname = 3\n"; }, "materials[0].name",
      "expected a string, got integer"},
-    {"WallsNotAnArray", [](SceneText& t) { t.top = "walls = 5\n"; }, "walls", "expected an array of tables, got integer"},
+    {"WallsNotAnArray", [](SceneText& t) { t.top = "walls = 5\n"; }, "walls",
+     "expected an array of tables, got integer"},
     {"MaterialsAsTable", [](SceneText& t) { t.materials = "[materials]\nname = \"sand\"\n"; }, "materials",
      "expected an array of tables, got table"},
     {"ParticleNotATable", [](SceneText& t) { t.top = "particles = [1, 2]\n"; }, "particles[0]",
      "expected a table, got integer"},
     {"BadAdhesionConvention", [](SceneText& t) { t.contact = "adhesion_convention = \"jkr\"\n"; },
      "contact.adhesion_convention", "expected \"edem\" or \"work_of_adhesion\", got \"jkr\""},
-    {"BadWallType", [](SceneText& t) { t.tail = "[[walls]]\ntype = \"sphere\"\nmaterial = \"sand\"\n"; }, "walls[0].type",
-     "expected one of plane, block, rough_plane, got \"sphere\""},
+    {"BadWallType", [](SceneText& t) { t.tail = "[[walls]]\ntype = \"sphere\"\nmaterial = \"sand\"\n"; },
+     "walls[0].type", "expected one of plane, block, rough_plane, got \"sphere\""},
     {"InteractionMaterialsNotAPair",
      [](SceneText& t) { t.tail = "[[interactions]]\nmaterials = [\"sand\"]\nfriction = 0.3\n"; },
      "interactions[0].materials", "expected an array of 2 material names, got an array of 1"},
-    {"InteractionMaterialsNotStrings",
-     [](SceneText& t) { t.tail = "[[interactions]]\nmaterials = [\"sand\", 2]\n"; }, "interactions[0].materials[1]",
-     "expected a string, got integer"},
+    {"InteractionMaterialsNotStrings", [](SceneText& t) { t.tail = "[[interactions]]\nmaterials = [\"sand\", 2]\n"; },
+     "interactions[0].materials[1]", "expected a string, got integer"},
 };
 
 const BadCase kMissingCases[] = {
@@ -584,8 +591,8 @@ const BadCase kRangeCases[] = {
     {"HugeThreads", [](SceneText& t) { t.run += "threads = 10000000000\n"; }, "run.threads",
      "expected an integer that fits in 32 bits"},
     {"NegativeSkin", [](SceneText& t) { t.run += "skin = -1e-6\n"; }, "run.skin", "expected >= 0"},
-    {"DomainInverted", [](SceneText& t) { t.domain = "lower = [0, 0, 0]\nupper = [1e-3, 0, 1e-3]\n"; },
-     "domain.upper", "expected every component > domain.lower [0, 0, 0], got [0.001, 0, 0.001]"},
+    {"DomainInverted", [](SceneText& t) { t.domain = "lower = [0, 0, 0]\nupper = [1e-3, 0, 1e-3]\n"; }, "domain.upper",
+     "expected every component > domain.lower [0, 0, 0], got [0.001, 0, 0.001]"},
     {"RollingStiffnessZero", [](SceneText& t) { t.contact = "rolling_stiffness_factor = 0\n"; },
      "contact.rolling_stiffness_factor", "expected > 0"},
     {"DensityZero", [](SceneText& t) { t.materials = material("0", "5e7", "0.3"); }, "materials[0].density",
@@ -594,8 +601,8 @@ const BadCase kRangeCases[] = {
      "materials[0].youngs_modulus", "expected > 0, got -5e+07"},
     {"PoissonHalf", [](SceneText& t) { t.materials = material("2650", "5e7", "0.5"); }, "materials[0].poisson_ratio",
      "expected a value in (-1, 0.5), got 0.5"},
-    {"PoissonMinusOne", [](SceneText& t) { t.materials = material("2650", "5e7", "-1"); },
-     "materials[0].poisson_ratio", "expected a value in (-1, 0.5), got -1"},
+    {"PoissonMinusOne", [](SceneText& t) { t.materials = material("2650", "5e7", "-1"); }, "materials[0].poisson_ratio",
+     "expected a value in (-1, 0.5), got -1"},
     {"DuplicateMaterial",
      [](SceneText& t) { t.materials += material("7980", "193e9", "0.3", "steel") + material("1", "1", "0.3"); },
      "materials[2].name", "duplicate material name \"sand\" (also materials[0])"},
@@ -620,30 +627,36 @@ const BadCase kRangeCases[] = {
     {"DuplicatePair",
      [](SceneText& t) {
        t.materials += material("7980", "193e9", "0.3", "steel");
-       t.tail = "[[interactions]]\nmaterials = [\"sand\", \"steel\"]\n[[interactions]]\nmaterials = [\"steel\", \"sand\"]\n";
+       t.tail =
+           "[[interactions]]\nmaterials = [\"sand\", \"steel\"]\n[[interactions]]\nmaterials = [\"steel\", \"sand\"]\n";
      },
      "interactions[1].materials", "the pair (sand, steel) is already given by interactions[0]"},
     {"UnknownWallMaterial",
      [](SceneText& t) { t.tail = "[[walls]]\ntype = \"plane\"\nmaterial = \"glass\"\npoint = [0, 0, 0]\n"; },
      "walls[0].material", "unknown material \"glass\""},
     {"ZeroNormal",
-     [](SceneText& t) { t.tail = "[[walls]]\ntype = \"plane\"\nmaterial = \"sand\"\npoint = [0, 0, 0]\nnormal = [0, 0, 0]\n"; },
+     [](SceneText& t) {
+       t.tail = "[[walls]]\ntype = \"plane\"\nmaterial = \"sand\"\npoint = [0, 0, 0]\nnormal = [0, 0, 0]\n";
+     },
      "walls[0].normal", "expected a non-zero vector"},
     {"DuplicateWallName",
      [](SceneText& t) {
-       t.tail = "[[walls]]\ntype = \"plane\"\nname = \"base\"\nmaterial = \"sand\"\npoint = [0, 0, 0]\n"
-                "[[walls]]\ntype = \"plane\"\nname = \"base\"\nmaterial = \"sand\"\npoint = [0, 0, 1]\n";
+       t.tail =
+           "[[walls]]\ntype = \"plane\"\nname = \"base\"\nmaterial = \"sand\"\npoint = [0, 0, 0]\n"
+           "[[walls]]\ntype = \"plane\"\nname = \"base\"\nmaterial = \"sand\"\npoint = [0, 0, 1]\n";
      },
      "walls[1].name", "duplicate wall name \"base\" (also walls[0])"},
     {"BlockInverted",
-     [](SceneText& t) { t.tail = "[[walls]]\ntype = \"block\"\nmaterial = \"sand\"\nlower = [0, 0, 0]\nupper = [1, 1, 0]\n"; },
+     [](SceneText& t) {
+       t.tail = "[[walls]]\ntype = \"block\"\nmaterial = \"sand\"\nlower = [0, 0, 0]\nupper = [1, 1, 0]\n";
+     },
      "walls[0].upper", "expected every component > lower [0, 0, 0], got [1, 1, 0]"},
     {"CapRadiusZero", [](SceneText& t) { t.tail = rough("0", "1e-5"); }, "walls[0].cap_radius", "expected > 0, got 0"},
     {"CapSpacingZero", [](SceneText& t) { t.tail = rough("5e-5", "0"); }, "walls[0].cap_spacing",
-     "expected a value in (0, 2*cap_radius) = (0, 0.0001), got 0"},
+     "expected a value in (0, sqrt(2)*cap_radius) = (0, 7.07107e-05), got 0"},
     {"CapsDoNotOverlap", [](SceneText& t) { t.tail = rough("5e-5", "1e-4"); }, "walls[0].cap_spacing",
-     "expected a value in (0, 2*cap_radius)"},
-    {"NegativeJitter", [](SceneText& t) { t.tail = rough("5e-5", "8e-5", "-1e-6"); }, "walls[0].cap_jitter",
+     "expected a value in (0, sqrt(2)*cap_radius)"},
+    {"NegativeJitter", [](SceneText& t) { t.tail = rough("5e-5", "6e-5", "-1e-6"); }, "walls[0].cap_jitter",
      "expected >= 0"},
     {"SegmentEndsBeforeItBegins",
      [](SceneText& t) { t.tail = kBlade + segment("t_begin = 0.01\nt_end = 0.01\nvelocity = [0, 0, 1]\n"); },
@@ -656,15 +669,18 @@ const BadCase kRangeCases[] = {
      "walls[0].motion[1].t_begin", "expected >= 0.005, the end of motion[0]: segments must be in time order"},
     {"SegmentAfterAnOpenEnd",
      [](SceneText& t) {
-       t.tail = kBlade + segment("t_begin = 0\nvelocity = [0, 0, 1]\n") + segment("t_begin = 1\nvelocity = [1, 0, 0]\n");
+       t.tail =
+           kBlade + segment("t_begin = 0\nvelocity = [0, 0, 1]\n") + segment("t_begin = 1\nvelocity = [1, 0, 0]\n");
      },
      "walls[0].motion[1].t_begin", "motion[0] has no t_end and lasts forever, so no segment may follow it"},
-    {"NegativeRadius", [](SceneText& t) { t.tail = particle_at("[5e-4, 5e-4, 5e-4]", "-1e-4"); },
-     "particles[0].radius", "expected > 0, got -0.0001"},
+    {"NegativeRadius", [](SceneText& t) { t.tail = particle_at("[5e-4, 5e-4, 5e-4]", "-1e-4"); }, "particles[0].radius",
+     "expected > 0, got -0.0001"},
     {"RadiusWiderThanPeriod", [](SceneText& t) { t.tail = particle_at("[5e-4, 5e-4, 5e-4]", "5e-4"); },
      "particles[0].radius", "expected a diameter below the periodic y width 0.001"},
     {"UnknownParticleMaterial",
-     [](SceneText& t) { t.tail = "[[particles]]\nposition = [5e-4, 5e-4, 5e-4]\nradius = 1e-4\nmaterial = \"Sand\"\n"; },
+     [](SceneText& t) {
+       t.tail = "[[particles]]\nposition = [5e-4, 5e-4, 5e-4]\nradius = 1e-4\nmaterial = \"Sand\"\n";
+     },
      "particles[0].material", "unknown material \"Sand\"; expected one of the [[materials]] names: sand"},
     {"NegativeId", [](SceneText& t) { t.tail = kParticle + "id = -5\n"; }, "particles[0].id", "expected >= 0"},
     {"DuplicateId",
@@ -681,8 +697,8 @@ const BadCase kRangeCases[] = {
      "outside the domain: y = 0.001 is not in [0, 0.001) (y is periodic"},
     {"Overlapping",
      [](SceneText& t) {
-       t.tail = particle_at("[2e-4, 5e-4, 5e-4]") + particle_at("[8e-4, 5e-4, 5e-4]") +
-                particle_at("[3.9e-4, 5e-4, 5e-4]");
+       t.tail =
+           particle_at("[2e-4, 5e-4, 5e-4]") + particle_at("[8e-4, 5e-4, 5e-4]") + particle_at("[3.9e-4, 5e-4, 5e-4]");
      },
      "particles[2].position", "overlaps particles[0] by 1e-05 m (10% of the smaller radius); expected at most 1%"},
     {"OverlappingAcrossThePeriodicBoundary",
@@ -692,12 +708,9 @@ const BadCase kRangeCases[] = {
 
 std::string case_name(const ::testing::TestParamInfo<BadCase>& param) { return param.param.name; }
 
-INSTANTIATE_TEST_SUITE_P(Format, BadScene, ::testing::ValuesIn(kFormatCases),
-                         case_name);
-INSTANTIATE_TEST_SUITE_P(Missing, BadScene, ::testing::ValuesIn(kMissingCases),
-                         case_name);
-INSTANTIATE_TEST_SUITE_P(Range, BadScene, ::testing::ValuesIn(kRangeCases),
-                         case_name);
+INSTANTIATE_TEST_SUITE_P(Format, BadScene, ::testing::ValuesIn(kFormatCases), case_name);
+INSTANTIATE_TEST_SUITE_P(Missing, BadScene, ::testing::ValuesIn(kMissingCases), case_name);
+INSTANTIATE_TEST_SUITE_P(Range, BadScene, ::testing::ValuesIn(kRangeCases), case_name);
 
 // ---------------------------------------------------------------------------
 // Values at the edge of their ranges are accepted.
@@ -742,7 +755,13 @@ TEST(SceneValidate, HundredThousandTouchingParticlesValidateQuickly) {
   const auto start = std::chrono::steady_clock::now();
   EXPECT_NO_THROW(jam::validate_scene(s));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LT(seconds, 5.0);  // O(N^2) would take minutes
+#ifdef NDEBUG
+  // ~0.2 s when optimised; the O(N^2) all-pairs check would take ~10 s.
+  // Unoptimised (Debug) builds are too slow for a meaningful bound.
+  EXPECT_LT(seconds, 2.0);
+#else
+  (void)seconds;
+#endif
 
   s.particles[70000].position.x() += 2e-6;  // 4% of the radius into its neighbour
   try {
