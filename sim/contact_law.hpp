@@ -84,14 +84,16 @@ inline ContactResult evaluate_contact(const PairParams& p, const ContactGeometry
   const Vec3 vt = v_rel - vn * n;
 
   const double s_n = 2.0 * p.e_star * a;
-  const double fn = f_elastic + kDamp * p.beta * std::sqrt(s_n * g.m_eff) * vn;
+  const double damp_n = kDamp * p.beta * std::sqrt(s_n * g.m_eff);
+  const double fn = f_elastic + damp_n * vn;
 
   // Tangential: spring with history, viscous part, Coulomb cap on the Hertz part.
+  // S_t / S_n = 4 G* / E*, so the damping coefficient needs no second square root.
   const double s_t = 8.0 * p.g_star * a;
   const double spin_angle = m.spin_n * dt;
   carry_into_plane(h.xi, n, spin_angle);
   h.xi += vt * dt;
-  Vec3 ft = -s_t * h.xi + kDamp * p.beta * std::sqrt(s_t * g.m_eff) * vt;
+  Vec3 ft = -s_t * h.xi + (damp_n * p.tangential_damping_scale) * vt;
   const double ft_cap = p.friction * std::max(f_hertz, 0.0);
   const double ft2 = ft.squaredNorm();
   if (ft2 > ft_cap * ft_cap) {

@@ -41,20 +41,19 @@ inline double jkr_detach_overlap(double r, double e, double w) {
 
 // Contact radius on the stable branch (a >= a_c) for an overlap delta >= delta_c.
 // Newton on x = sqrt(a): f(x) = x^4/R - c x - delta with c = sqrt(2 pi w / E*)
-// is convex and increasing for x >= x_c, so Newton from any start x >= x_c
-// overshoots at most once and then converges monotonically. `guess` is the
-// previous step's radius (warm start: one or two iterations); pass 0 when unknown.
+// is convex and increasing for x >= x_c, so Newton started at any x >= x_c
+// overshoots at most once and then converges monotonically from above; the
+// iterates never fall below the root, hence x_c is needed only at the edge
+// case delta <= delta_c. `guess` is the previous step's radius (warm start:
+// one or two iterations); pass 0 when unknown.
 inline double jkr_contact_radius(double delta, double r, double e, double w, double guess) {
   if (w <= 0.0) return delta > 0.0 ? std::sqrt(r * delta) : 0.0;
   const double c = std::sqrt(2.0 * std::numbers::pi * w / e);
-  const double xc = std::cbrt(0.25 * c * r);
-  double x;
-  if (guess > 0.0) {
-    x = std::max(std::sqrt(guess), xc);
-  } else {
-    // Upper bound of the root: x^4/R = delta + c x <= 2 max(delta, c x).
-    x = std::max(std::sqrt(std::sqrt(2.0 * r * std::abs(delta))), std::cbrt(2.0 * r * c));
-  }
+  const auto upper_bound = [&] {
+    // x^4/R = delta + c x <= 2 max(delta, c x)
+    return std::max(std::sqrt(std::sqrt(2.0 * r * std::abs(delta))), std::cbrt(2.0 * r * c));
+  };
+  double x = guess > 0.0 ? std::sqrt(guess) : upper_bound();
   const double inv_r = 1.0 / r;
   bool restarted = false;
   for (int it = 0; it < 60; ++it) {
@@ -62,18 +61,18 @@ inline double jkr_contact_radius(double delta, double r, double e, double w, dou
     const double fx = x2 * x2 * inv_r - c * x - delta;
     const double fp = 4.0 * x2 * x * inv_r - c;
     if (fp <= 0.0) {
-      // At the turning point x_c. f(x_c) >= 0 means delta <= delta_c: the neck
-      // is at its limit. Otherwise the root lies above: restart from the bound.
-      if (fx >= 0.0 || restarted) {
-        x = xc;
+      // Left of the turning point x_c (a stale guess): restart from the upper
+      // bound. Reached again from there, there is no root: delta <= delta_c
+      // and the neck is at its limit.
+      if (restarted) {
+        x = std::cbrt(0.25 * c * r);
         break;
       }
-      x = std::max(std::sqrt(std::sqrt(2.0 * r * std::abs(delta))), std::cbrt(2.0 * r * c));
+      x = upper_bound();
       restarted = true;
       continue;
     }
-    const double dx = fx / fp;
-    const double xn = std::max(x - dx, xc);
+    const double xn = x - fx / fp;
     if (std::abs(xn - x) <= 1e-13 * x) {
       x = xn;
       break;

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 namespace jam {
 
 std::int64_t PairList::find(std::uint32_t i, std::uint32_t jj) const {
@@ -28,10 +30,6 @@ CellGrid make_cell_grid(const Box& box, double min_cell) {
   g.nx = count(len.x());
   g.ny = count(len.y());
   g.nz = count(len.z());
-  // With fewer than 3 cells across the periodic width the 3-cell stencil would
-  // visit a cell twice; then y is one cell and every particle of the column is a candidate.
-  if (g.ny < 3) g.ny = 1;
-  g.y_stencil_wraps = g.ny >= 3;
   g.cell_x = len.x() / g.nx;
   g.cell_y = len.y() / g.ny;
   g.cell_z = len.z() / g.nz;
@@ -68,48 +66,62 @@ void build_pair_list(const Particles& p, const Box& box, const CellGrid& g, doub
     for (std::size_t i = 0; i < n; ++i) cell_items[fill[static_cast<std::size_t>(cell[i])]++] = static_cast<std::uint32_t>(i);
   }
 
+  double r_max = 0.0;
+  for (double r : p.radius) r_max = std::max(r_max, r);
+
+  // Cells are smaller than the largest interaction range, so each particle
+  // scans only as many cells as its own reach (r_i + r_max + skin) needs: small
+  // particles, the majority in a polydisperse bed, look at far fewer candidates
+  // than with one cell per largest range.
   const auto for_each_candidate = [&](std::size_t i, auto&& visit) {
     const int c = cell[i];
     const int iz = c % g.nz, iy = (c / g.nz) % g.ny, ix = c / (g.nz * g.ny);
-    const int ylo = g.y_stencil_wraps ? -1 : 0, yhi = g.y_stencil_wraps ? 1 : 0;
-    for (int dx = -1; dx <= 1; ++dx) {
-      const int cx = ix + dx;
-      if (cx < 0 || cx >= g.nx) continue;
-      for (int dy = ylo; dy <= yhi; ++dy) {
-        const int cy = (iy + dy + g.ny) % g.ny;
-        for (int dz = -1; dz <= 1; ++dz) {
-          const int cz = iz + dz;
-          if (cz < 0 || cz >= g.nz) continue;
-          const std::size_t cc = (static_cast<std::size_t>(cx) * g.ny + cy) * g.nz + cz;
-          for (std::uint32_t k = cell_start[cc]; k < cell_start[cc + 1]; ++k) {
-            const std::uint32_t jj = cell_items[k];
-            if (jj <= i) continue;
-            const double cut = p.radius[i] + p.radius[jj] + skin;
-            if (box.separation(p.x[i], p.x[jj]).squaredNorm() < cut * cut) visit(jj);
-          }
+    const double reach = p.radius[i] + r_max + skin;
+    const int kx = static_cast<int>(std::ceil(reach / g.cell_x));
+    const int ky = static_cast<int>(std::ceil(reach / g.cell_y));
+    const int kz = static_cast<int>(std::ceil(reach / g.cell_z));
+    // Every periodic cell once, also when the reach spans the whole width.
+    const bool all_y = 2 * ky + 1 >= g.ny;
+    const int ylo = all_y ? 0 : iy - ky, yhi = all_y ? g.ny - 1 : iy + ky;
+    const int x0 = std::max(0, ix - kx), x1 = std::min(g.nx - 1, ix + kx);
+    const int z0 = std::max(0, iz - kz), z1 = std::min(g.nz - 1, iz + kz);
+    for (int cx = x0; cx <= x1; ++cx)
+      for (int yy = ylo; yy <= yhi; ++yy) {
+        const int cy = ((yy % g.ny) + g.ny) % g.ny;
+        const std::size_t col = (static_cast<std::size_t>(cx) * g.ny + cy) * g.nz;
+        for (std::uint32_t k = cell_start[col + z0]; k < cell_start[col + z1 + 1]; ++k) {
+          const std::uint32_t jj = cell_items[k];
+          if (jj <= i) continue;
+          const double cut = p.radius[i] + p.radius[jj] + skin;
+          if (box.separation(p.x[i], p.x[jj]).squaredNorm() < cut * cut) visit(jj);
         }
       }
-    }
   };
 
-  // Two passes (count, then fill) keep the build parallel and its result
-  // independent of the thread count.
-  std::vector<std::uint32_t> row_count(n + 1, 0);
-#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t c = 0;
-    for_each_candidate(i, [&](std::uint32_t) { ++c; });
-    row_count[i + 1] = c;
+  // One pass: each thread fills a contiguous block of rows into its own buffer;
+  // the blocks are then concatenated in row order, so the list does not depend
+  // on the thread count.
+  const int nthreads = n >= kParallelMin ? omp_get_max_threads() : 1;
+  std::vector<std::vector<std::uint32_t>> buffers(static_cast<std::size_t>(nthreads));
+  std::vector<std::uint32_t> row_count(n, 0);
+#pragma omp parallel num_threads(nthreads)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    auto& buf = buffers[t];
+    for (std::size_t i = lo; i < hi; ++i) {
+      const std::size_t before = buf.size();
+      for_each_candidate(i, [&](std::uint32_t jj) { buf.push_back(jj); });
+      std::sort(buf.begin() + static_cast<std::ptrdiff_t>(before), buf.end());
+      row_count[i] = static_cast<std::uint32_t>(buf.size() - before);
+    }
   }
   out.start.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) out.start[i + 1] = out.start[i] + row_count[i + 1];
-  out.j.resize(out.start[n]);
-#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t w = out.start[i];
-    for_each_candidate(i, [&](std::uint32_t jj) { out.j[w++] = jj; });
-    std::sort(out.j.begin() + out.start[i], out.j.begin() + out.start[i + 1]);
-  }
+  for (std::size_t i = 0; i < n; ++i) out.start[i + 1] = out.start[i] + row_count[i];
+  out.j.clear();
+  out.j.reserve(out.start[n]);
+  for (const auto& buf : buffers) out.j.insert(out.j.end(), buf.begin(), buf.end());
 
   // Reverse index by counting sort over partners; entries stay in increasing order.
   out.rev_start.assign(n + 1, 0);

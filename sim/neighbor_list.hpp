@@ -33,12 +33,12 @@ struct PairList {
 };
 
 // The cell grid covers the box in x and z (particles outside are clamped into the
-// edge cells) and tiles the periodic width in y.
+// edge cells) and tiles the periodic width in y. Cells may be smaller than the
+// interaction range: the search scans as many cells as each particle's reach needs.
 struct CellGrid {
   Vec3 lower = Vec3::Zero();
   double cell_x = 0.0, cell_y = 0.0, cell_z = 0.0;
   int nx = 1, ny = 1, nz = 1;
-  bool y_stencil_wraps = true;  // false when ny < 3 (all of y is one cell)
   int cell_of(const Vec3& x) const;
 };
 

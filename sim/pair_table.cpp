@@ -49,6 +49,7 @@ PairTable build_pair_table(const Scene& scene) {
       p.rolling_damping = it.rolling_damping;
       p.work_of_adhesion = work_of_adhesion(it.surface_energy, scene.contact.adhesion_convention);
       p.rolling_stiffness_factor = scene.contact.rolling_stiffness_factor;
+      p.tangential_damping_scale = std::sqrt(4.0 * p.g_star / p.e_star);
     }
   }
   return t;

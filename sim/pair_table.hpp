@@ -18,6 +18,7 @@ struct PairParams {
   double rolling_damping = 0.0;   // eta [-]
   double work_of_adhesion = 0.0;  // w [J m-2] (already converted from gamma)
   double rolling_stiffness_factor = 3.0;
+  double tangential_damping_scale = 0.0;  // sqrt(S_t / S_n) = sqrt(4 G* / E*)
 };
 
 // Species are materials: index i of Scene::materials. Walls carry a material

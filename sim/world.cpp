@@ -115,7 +115,8 @@ World make_world(const Scene& s) {
     throw ConfigError(s.source_file, "domain.upper",
                       "the periodic width in y must be at least twice the interaction range (" + fmt(2.0 * cutoff) +
                           " m for the largest particle), got " + fmt(w.box.width_y()) + " m");
-  w.grid = make_cell_grid(w.box, std::max(cutoff, 1e-12));
+  // A third of the largest range: see build_pair_list for why cells are smaller than it.
+  w.grid = make_cell_grid(w.box, std::max(cutoff / 3.0, 1e-12));
   update_walls(w);
   rebuild_neighbors(w);
   compute_forces(w);

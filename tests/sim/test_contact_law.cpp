@@ -25,6 +25,7 @@ PairParams params(double w, double mu = 0.65, double mu_r = 0.0, double e = 0.7)
   p.rolling_friction = mu_r;
   p.rolling_damping = 0.3;
   p.work_of_adhesion = w;
+  p.tangential_damping_scale = std::sqrt(4.0 * p.g_star / p.e_star);
   return p;
 }
 

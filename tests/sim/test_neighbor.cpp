@@ -34,7 +34,9 @@ TEST(Neighbor, CellListEqualsBruteForceWithPeriodicY) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     const Particles p = random_spheres(2000, box, seed);
     const double skin = 10e-6;
-    const CellGrid grid = make_cell_grid(box, 2 * 210e-6 + skin);
+    // Cells as large as the largest range, and smaller ones (multi-cell reach).
+    for (double cell : {2 * 210e-6 + skin, (2 * 210e-6 + skin) / 3, 50e-6}) {
+    const CellGrid grid = make_cell_grid(box, cell);
     PairList nl;
     build_pair_list(p, box, grid, skin, nl);
     std::vector<std::pair<std::uint32_t, std::uint32_t>> got;
@@ -51,6 +53,7 @@ TEST(Neighbor, CellListEqualsBruteForceWithPeriodicY) {
     std::vector<std::uint32_t> seen(nl.entries(), 0);
     for (std::uint32_t q = 0; q < nl.rev_entry.size(); ++q) ++seen[nl.rev_entry[q]];
     EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](auto c) { return c == 1; }));
+    }
   }
 }
 
