@@ -1,1 +1,29 @@
-int main() { return 0; }
+// jamscope: simulate powder spreading and analyse jamming and layers.
+#include <iostream>
+
+#include "apps/commands.hpp"
+#include "sim/errors.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"jamscope: DEM of powder spreading, jamming and spread-layer analysis"};
+  app.footer(
+      "Examples:\n"
+      "  jamscope demo --out demo-output\n"
+      "  jamscope simulate --config docs/examples/two_particle_collision.toml --out run1\n"
+      "Run 'jamscope COMMAND --help' for the options of each command.");
+  app.require_subcommand(1);
+  jam::app::add_simulate_command(app);
+  jam::app::add_demo_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const jam::Error& e) {
+    std::cerr << "jamscope: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "jamscope: unexpected error: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}

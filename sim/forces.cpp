@@ -40,7 +40,7 @@ void pair_forces(World& w, std::size_t& bad) {
       const double dist = std::sqrt(d2);
       const double overlap = rsum - dist;
       const double r_eff = reduced(ri, p.radius[j]);
-      if (overlap < 0.0 && overlap < jkr_detach_overlap(r_eff, pp.e_star, pp.work_of_adhesion)) {
+      if (overlap < 0.0 && jkr_neck_broken(overlap, r_eff, pp.detach_k3)) {
         nl.active[k] = 0;  // the neck broke: the contact and its memory end
         nl.hist[k] = ContactHistory{};
         continue;
@@ -76,7 +76,7 @@ inline void wall_contact(const World& w, std::size_t i, const PairParams& pp, co
                          std::uint8_t& active, WallAccumulator& acc, Vec3& wall_force) {
   const Particles& p = w.p;
   if (!active && overlap <= 0.0) return;
-  if (overlap < 0.0 && overlap < jkr_detach_overlap(r_eff, pp.e_star, pp.work_of_adhesion)) {
+  if (overlap < 0.0 && jkr_neck_broken(overlap, r_eff, pp.detach_k3)) {
     active = 0;
     h = ContactHistory{};
     return;

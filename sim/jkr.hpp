@@ -39,6 +39,17 @@ inline double jkr_detach_overlap(double r, double e, double w) {
   return jkr_overlap(jkr_critical_radius(r, e, w), r, e, w);
 }
 
+// delta_c = -K R^(1/3) with K >= 0 fixed by E* and w; K^3 lets the force loop
+// test "delta < delta_c" as delta^3 < -K^3 R without a cube root per contact.
+inline double jkr_detach_coefficient_cubed(double e, double w) {
+  if (w <= 0.0) return 0.0;
+  const double k = -jkr_detach_overlap(1.0, e, w);
+  return k * k * k;
+}
+
+// Whether a stretched neck (delta < 0) has broken; exact for w = 0 too (any delta < 0 breaks).
+inline bool jkr_neck_broken(double delta, double r, double k3) { return delta * delta * delta < -k3 * r; }
+
 // Contact radius on the stable branch (a >= a_c) for an overlap delta >= delta_c.
 // Newton on x = sqrt(a): f(x) = x^4/R - c x - delta with c = sqrt(2 pi w / E*)
 // is convex and increasing for x >= x_c, so Newton started at any x >= x_c

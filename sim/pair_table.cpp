@@ -1,6 +1,8 @@
 #include "sim/pair_table.hpp"
 
 #include <cmath>
+
+#include "sim/jkr.hpp"
 #include <numbers>
 
 namespace jam {
@@ -50,6 +52,7 @@ PairTable build_pair_table(const Scene& scene) {
       p.work_of_adhesion = work_of_adhesion(it.surface_energy, scene.contact.adhesion_convention);
       p.rolling_stiffness_factor = scene.contact.rolling_stiffness_factor;
       p.tangential_damping_scale = std::sqrt(4.0 * p.g_star / p.e_star);
+      p.detach_k3 = jkr_detach_coefficient_cubed(p.e_star, p.work_of_adhesion);
     }
   }
   return t;

@@ -19,6 +19,7 @@ struct PairParams {
   double work_of_adhesion = 0.0;  // w [J m-2] (already converted from gamma)
   double rolling_stiffness_factor = 3.0;
   double tangential_damping_scale = 0.0;  // sqrt(S_t / S_n) = sqrt(4 G* / E*)
+  double detach_k3 = 0.0;                 // K^3 of delta_c = -K R*^(1/3) (jkr.hpp)
 };
 
 // Species are materials: index i of Scene::materials. Walls carry a material

@@ -284,7 +284,7 @@ FrameJams find_jammed_clusters(const ContactFrame& frame, const GapGeometry& geo
   out.time = frame.time;
   out.settings = resolve_settings(frame, geometry, params);
   const ParticleLookup lookup(frame.particles);
-  if (frame.particles.empty() && frame.contacts.empty()) return out;
+  if (frame.contacts.empty()) return out;
   if (!(out.settings.length_scale > 0.0))
     throw std::invalid_argument("jammed clusters: length scale must be > 0 (no particle radii?)");
 
@@ -298,6 +298,8 @@ FrameJams find_jammed_clusters(const ContactFrame& frame, const GapGeometry& geo
     if (e.v < n) sets.unite(e.u, e.v);
   std::vector<std::vector<Graph::Edge>> edges_of(n);  // by root
   for (const Graph::Edge& e : g.edges) edges_of[sets.find(e.u)].push_back(e);
+  std::vector<std::vector<std::int64_t>> members(n);  // by root, increasing id
+  for (std::size_t i = 0; i < n; ++i) members[sets.find(i)].push_back(g.ids[i]);
   std::vector<bool> touches_blade(n, false), touches_base(n, false);
   for (const Graph::Edge& e : g.edges) {
     if (e.v == g.blade) touches_blade[sets.find(e.u)] = true;
@@ -309,8 +311,7 @@ FrameJams find_jammed_clusters(const ContactFrame& frame, const GapGeometry& geo
     const std::vector<std::size_t> path = widest_path(g, edges_of[root]);
     if (path.empty()) continue;  // cannot happen: the cluster touches both
     JammedCluster c = describe_chain(frame, lookup, geometry, g, edges_of[root], path);
-    for (std::size_t i = 0; i < n; ++i)
-      if (sets.find(i) == root) c.cluster_ids.push_back(g.ids[i]);
+    c.cluster_ids = std::move(members[root]);
     out.clusters.push_back(std::move(c));
   }
   std::stable_sort(out.clusters.begin(), out.clusters.end(),

@@ -102,6 +102,15 @@ void run(benchmark::State& state, const Scene& scene) {
   for (auto a : w.nl.active) contacts += a;
   state.counters["contacts_per_particle"] = static_cast<double>(contacts) / n;
   state.counters["list_per_particle"] = static_cast<double>(w.nl.entries()) / n;
+  // How settled the bed is: fast particles force frequent list rebuilds.
+  double v_max = 0.0;
+  std::size_t fast = 0;
+  for (const Vec3& v : w.p.v) {
+    v_max = std::max(v_max, v.norm());
+    fast += v.norm() > 0.01 ? 1 : 0;
+  }
+  state.counters["v_max"] = v_max;
+  state.counters["n_faster_1cm_s"] = static_cast<double>(fast);
 }
 
 void BM_Settled10k(benchmark::State& state) { run(state, bed_scene(1, false, Law::full)); }

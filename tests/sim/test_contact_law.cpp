@@ -80,6 +80,14 @@ TEST(Jkr, Landmarks) {
   EXPECT_LT(dc, 0.0);
   EXPECT_GT(jkr_overlap(a_c * 1.01, kR, kE, w), dc);
   EXPECT_GT(jkr_overlap(a_c * 0.99, kR, kE, w), dc);
+  // The cube-root-free break test agrees with delta_c for any R*.
+  const double k3 = jkr_detach_coefficient_cubed(kE, w);
+  for (double r : {20e-6, 50e-6, 208e-6}) {
+    const double d = jkr_detach_overlap(r, kE, w);
+    EXPECT_TRUE(jkr_neck_broken(1.001 * d, r, k3));
+    EXPECT_FALSE(jkr_neck_broken(0.999 * d, r, k3));
+  }
+  EXPECT_TRUE(jkr_neck_broken(-1e-12, kR, jkr_detach_coefficient_cubed(kE, 0.0)));
   // EDEM convention: w = 2 gamma.
   EXPECT_DOUBLE_EQ(work_of_adhesion(8e-3, AdhesionConvention::edem), 16e-3);
   EXPECT_DOUBLE_EQ(work_of_adhesion(8e-3, AdhesionConvention::work_of_adhesion), 8e-3);

@@ -1,0 +1,10 @@
+#pragma once
+// Each subcommand registers itself on the CLI11 app; main() only dispatches.
+#include <CLI/CLI.hpp>
+
+namespace jam::app {
+
+void add_simulate_command(CLI::App& app);
+void add_demo_command(CLI::App& app);
+
+}  // namespace jam::app
