@@ -26,7 +26,7 @@ namespace jam {
 struct ContactHistory {
   Vec3 xi = Vec3::Zero();      // tangential spring elongation [m]
   Vec3 m_roll = Vec3::Zero();  // rolling spring moment on i [N m]
-  double a = 0.0;              // contact radius of the last step [m] (Newton warm start)
+  double sqrt_a = 0.0;         // square root of the last step's contact radius [m^1/2] (JKR warm start)
 };
 
 struct ContactGeometry {
@@ -66,17 +66,24 @@ inline void carry_into_plane(Vec3& h, const Vec3& n, double spin_angle) {
   if (now2 > 0.0) h *= std::sqrt(len2 / now2);
 }
 
-inline ContactResult evaluate_contact(const PairParams& p, const ContactGeometry& g, const ContactMotion& m,
+// Always inlined: it is the body of the force loop.
+[[gnu::always_inline]] inline ContactResult evaluate_contact(const PairParams& p, const ContactGeometry& g, const ContactMotion& m,
                                       double dt, ContactHistory& h) {
   constexpr double kDamp = 1.8257418583505538;  // 2 sqrt(5/6)
   const Vec3& n = g.n;
-  const double a = jkr_contact_radius(g.overlap, g.r_eff, p.e_star, p.work_of_adhesion, h.a);
-  h.a = a;
-  const double a3 = a * a * a;
-  const double f_hertz = 4.0 * p.e_star * a3 / (3.0 * g.r_eff);
-  const double f_elastic =
-      p.work_of_adhesion > 0.0 ? f_hertz - std::sqrt(8.0 * std::numbers::pi * p.work_of_adhesion * p.e_star * a3)
-                               : f_hertz;
+  double a, f_hertz, f_elastic;
+  if (p.work_of_adhesion > 0.0) {
+    const double x = jkr_sqrt_contact_radius(g.overlap, g.r_eff, p.jkr_c, h.sqrt_a);
+    h.sqrt_a = x;
+    a = x * x;
+    const double a3_2 = a * x;
+    f_hertz = 4.0 * p.e_star * a3_2 * a3_2 / (3.0 * g.r_eff);
+    f_elastic = f_hertz - p.jkr_pull * a3_2;  // sqrt(8 pi w E* a^3)
+  } else {
+    a = std::sqrt(g.r_eff * g.overlap);
+    f_hertz = 4.0 * p.e_star * a * a * a / (3.0 * g.r_eff);
+    f_elastic = f_hertz;
+  }
 
   // Relative velocity of i's surface against the partner's at the contact point.
   const Vec3 v_rel = (m.v_i - g.arm_i * m.w_i.cross(n)) - (m.v_j + g.arm_j * m.w_j.cross(n));

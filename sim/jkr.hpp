@@ -50,21 +50,21 @@ inline double jkr_detach_coefficient_cubed(double e, double w) {
 // Whether a stretched neck (delta < 0) has broken; exact for w = 0 too (any delta < 0 breaks).
 inline bool jkr_neck_broken(double delta, double r, double k3) { return delta * delta * delta < -k3 * r; }
 
-// Contact radius on the stable branch (a >= a_c) for an overlap delta >= delta_c.
-// Newton on x = sqrt(a): f(x) = x^4/R - c x - delta with c = sqrt(2 pi w / E*)
-// is convex and increasing for x >= x_c, so Newton started at any x >= x_c
-// overshoots at most once and then converges monotonically from above; the
-// iterates never fall below the root, hence x_c is needed only at the edge
-// case delta <= delta_c. `guess` is the previous step's radius (warm start:
-// one or two iterations); pass 0 when unknown.
-inline double jkr_contact_radius(double delta, double r, double e, double w, double guess) {
-  if (w <= 0.0) return delta > 0.0 ? std::sqrt(r * delta) : 0.0;
-  const double c = std::sqrt(2.0 * std::numbers::pi * w / e);
+// Square root x = sqrt(a) of the contact radius on the stable branch (a >= a_c)
+// for an overlap delta >= delta_c, with c = sqrt(2 pi w / E*) and w > 0.
+// Newton on f(x) = x^4/R - c x - delta: f is convex and increasing for
+// x >= x_c, so Newton started at any x >= x_c overshoots at most once and then
+// converges monotonically from above; the iterates never fall below the root,
+// hence x_c is needed only in the edge case delta <= delta_c. `guess` is the
+// previous step's x (warm start: usually one iteration); pass 0 when unknown.
+// Convergence is quadratic, so once a step is below 1e-7 x the result is
+// exact to ~1e-14 and no confirming iteration is spent.
+inline double jkr_sqrt_contact_radius(double delta, double r, double c, double guess) {
   const auto upper_bound = [&] {
     // x^4/R = delta + c x <= 2 max(delta, c x)
     return std::max(std::sqrt(std::sqrt(2.0 * r * std::abs(delta))), std::cbrt(2.0 * r * c));
   };
-  double x = guess > 0.0 ? std::sqrt(guess) : upper_bound();
+  double x = guess > 0.0 ? guess : upper_bound();
   const double inv_r = 1.0 / r;
   bool restarted = false;
   for (int it = 0; it < 60; ++it) {
@@ -75,21 +75,23 @@ inline double jkr_contact_radius(double delta, double r, double e, double w, dou
       // Left of the turning point x_c (a stale guess): restart from the upper
       // bound. Reached again from there, there is no root: delta <= delta_c
       // and the neck is at its limit.
-      if (restarted) {
-        x = std::cbrt(0.25 * c * r);
-        break;
-      }
+      if (restarted) return std::cbrt(0.25 * c * r);
       x = upper_bound();
       restarted = true;
       continue;
     }
-    const double xn = x - fx / fp;
-    if (std::abs(xn - x) <= 1e-13 * x) {
-      x = xn;
-      break;
-    }
-    x = xn;
+    const double dx = fx / fp;
+    x -= dx;
+    if (std::abs(dx) <= 1e-7 * x) break;
   }
+  return x;
+}
+
+// Contact radius a for an overlap delta (JKR for w > 0, Hertz a = sqrt(R delta) for w = 0).
+inline double jkr_contact_radius(double delta, double r, double e, double w, double guess_a) {
+  if (w <= 0.0) return delta > 0.0 ? std::sqrt(r * delta) : 0.0;
+  const double x = jkr_sqrt_contact_radius(delta, r, std::sqrt(2.0 * std::numbers::pi * w / e),
+                                           guess_a > 0.0 ? std::sqrt(guess_a) : 0.0);
   return x * x;
 }
 

@@ -31,6 +31,13 @@ const InteractionSpec& interaction_for(const Scene& s, const std::string& a, con
 }
 }  // namespace
 
+void finish_pair_params(PairParams& p) {
+  p.tangential_damping_scale = std::sqrt(4.0 * p.g_star / p.e_star);
+  p.detach_k3 = jkr_detach_coefficient_cubed(p.e_star, p.work_of_adhesion);
+  p.jkr_c = std::sqrt(2.0 * std::numbers::pi * p.work_of_adhesion / p.e_star);
+  p.jkr_pull = std::sqrt(8.0 * std::numbers::pi * p.work_of_adhesion * p.e_star);
+}
+
 PairTable build_pair_table(const Scene& scene) {
   PairTable t;
   t.n = scene.materials.size();
@@ -51,8 +58,7 @@ PairTable build_pair_table(const Scene& scene) {
       p.rolling_damping = it.rolling_damping;
       p.work_of_adhesion = work_of_adhesion(it.surface_energy, scene.contact.adhesion_convention);
       p.rolling_stiffness_factor = scene.contact.rolling_stiffness_factor;
-      p.tangential_damping_scale = std::sqrt(4.0 * p.g_star / p.e_star);
-      p.detach_k3 = jkr_detach_coefficient_cubed(p.e_star, p.work_of_adhesion);
+      finish_pair_params(p);
     }
   }
   return t;

@@ -20,6 +20,8 @@ struct PairParams {
   double rolling_stiffness_factor = 3.0;
   double tangential_damping_scale = 0.0;  // sqrt(S_t / S_n) = sqrt(4 G* / E*)
   double detach_k3 = 0.0;                 // K^3 of delta_c = -K R*^(1/3) (jkr.hpp)
+  double jkr_c = 0.0;                     // sqrt(2 pi w / E*) [m^1/2]
+  double jkr_pull = 0.0;                  // sqrt(8 pi w E*): adhesive force = jkr_pull a^(3/2) [N m^-3/2]
 };
 
 // Species are materials: index i of Scene::materials. Walls carry a material
@@ -31,6 +33,8 @@ struct PairTable {
 };
 
 PairTable build_pair_table(const Scene& scene);
+// Fills the derived constants of p from its primary ones.
+void finish_pair_params(PairParams& p);
 double work_of_adhesion(double surface_energy, AdhesionConvention convention);
 double damping_ratio_from_restitution(double e);  // beta
 int material_index(const Scene& scene, const std::string& name);  // -1 when absent

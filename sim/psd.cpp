@@ -9,7 +9,11 @@ namespace jam {
 
 std::vector<SizeClass> paper_psd() {
   std::vector<SizeClass> psd;
-  const double median = 138e-6, sigma = 0.27;
+  // sigma_ln 0.27 with the log-normal's median at 144.5 um puts the number-based
+  // D10, D50, D90 of the 13 classes on 104.7, 138.0 and 208.9 um: the classes
+  // nearest the paper's 100, 140 and 207 um, each with the widest margin (3%
+  // of the particles) from the neighbouring class.
+  const double median = 144.5e-6, sigma = 0.27;
   double sum = 0.0;
   for (int i = 0; i < 13; ++i) {
     const double d = std::pow(10.0, 1.90 + 0.06 * i) * 1e-6;

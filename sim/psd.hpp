@@ -13,8 +13,8 @@ struct SizeClass {
 };
 
 // The paper's 13 sizes d_i = 10^(1.90 + 0.06 i) um with the number fractions
-// of a log-normal (median 138 um, sigma_ln 0.27) evaluated per log-spaced bin
-// (model-notes.md).
+// of a log-normal (sigma_ln 0.27) evaluated per log-spaced bin (model-notes.md),
+// fitted so that D10/D50/D90 land on the classes nearest 100/140/207 um.
 std::vector<SizeClass> paper_psd();
 
 // Exact counts per class for n particles (sum = n).

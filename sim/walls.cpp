@@ -7,15 +7,9 @@
 
 namespace jam {
 
-WallHit plane_hit(const Wall& w, const Vec3& x) { return {w.normal, (x - w.point).dot(w.normal)}; }
-
-WallHit block_hit(const Wall& w, const Vec3& x) {
+// The centre is inside the block (a deep penetration): push out through the nearest face.
+WallHit block_hit_inside(const Wall& w, const Vec3& x) {
   const Vec3 lo = w.lower(), hi = w.upper();
-  const Vec3 q = x.cwiseMax(lo).cwiseMin(hi);
-  const Vec3 d = x - q;
-  const double dist = d.norm();
-  if (dist > 0.0) return {d / dist, dist};
-  // Centre inside the block (a deep penetration): push out through the nearest face.
   double best = std::numeric_limits<double>::infinity();
   WallHit hit{Vec3(0, 0, 1), 0.0};
   for (int k = 0; k < 3; ++k) {

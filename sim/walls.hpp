@@ -2,6 +2,7 @@
 // Walls at run time: infinite planes, moving blocks (the blade, with real
 // edges and corners), and the rough base made of fixed overlapping spherical
 // caps. A wall is a contact partner of infinite mass.
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -50,8 +51,21 @@ struct WallHit {
   double dist;  // centre to the closest wall point [m] (negative: centre inside)
 };
 
-WallHit plane_hit(const Wall& w, const Vec3& x);
-WallHit block_hit(const Wall& w, const Vec3& x);  // closest point of the box: faces, edges, corners
+// Inline: called for every particle and wall at every step.
+inline WallHit plane_hit(const Wall& w, const Vec3& x) { return {w.normal, (x - w.point).dot(w.normal)}; }
+
+// Closest point of the box: faces, edges and corners alike.
+WallHit block_hit_inside(const Wall& w, const Vec3& x);
+inline WallHit block_hit(const Wall& w, const Vec3& x) {
+  const Vec3 q = x.cwiseMax(w.lower()).cwiseMin(w.upper());
+  const Vec3 d = x - q;
+  const double dist2 = d.squaredNorm();
+  if (dist2 > 0.0) {
+    const double dist = std::sqrt(dist2);
+    return {d / dist, dist};
+  }
+  return block_hit_inside(w, x);
+}
 
 RoughBase build_rough_base(const WallSpec& spec, int wall_index, const Box& box);
 // Height of the cap surface at (x, y) [m]; used for Ra and for placing particles.

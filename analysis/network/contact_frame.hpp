@@ -29,11 +29,11 @@ inline constexpr std::int64_t blade_wall_id = -2;
 
 struct Contact {
   std::int64_t id_a = 0;
-  std::int64_t id_b = 0;        // < 0: a wall
-  Vec3 normal_force{};          // [N] on id_a
-  Vec3 tangential_force{};      // [N] on id_a
-  Vec3 point{};                 // [m] contact point
-  double overlap = 0.0;         // [m] negative while a JKR neck is stretched
+  std::int64_t id_b = 0;    // < 0: a wall
+  Vec3 normal_force{};      // [N] on id_a
+  Vec3 tangential_force{};  // [N] on id_a
+  Vec3 point{};             // [m] contact point
+  double overlap = 0.0;     // [m] negative while a JKR neck is stretched
 
   bool with_wall() const { return id_b < 0; }
 };
@@ -105,7 +105,9 @@ class ParticleLookup {
   }
 
   // Position of the particle in the frame's table (for per-particle arrays).
-  std::size_t slot(std::int64_t id) const { return static_cast<std::size_t>(&at(id) - particles_->data()); }
+  std::size_t slot(std::int64_t id) const {
+    return static_cast<std::size_t>(&at(id) - particles_->data());
+  }
 
   std::size_t size() const { return particles_->size(); }
 

@@ -29,7 +29,9 @@ struct Graph {
 
 class DisjointSets {
  public:
-  explicit DisjointSets(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+  explicit DisjointSets(std::size_t n) : parent_(n) {
+    std::iota(parent_.begin(), parent_.end(), 0);
+  }
   std::size_t find(std::size_t i) {
     while (parent_[i] != i) {
       parent_[i] = parent_[parent_[i]];
@@ -67,7 +69,8 @@ void check_params(const GapGeometry& g, const JamClusterParams& p) {
   if (bad(p.x_margin) || bad(p.z_margin) || p.x_margin < 0.0 || p.z_margin < 0.0)
     throw std::invalid_argument("jammed clusters: margins must be >= 0");
   if (p.blade_id >= 0 || p.base_id >= 0 || p.blade_id == p.base_id)
-    throw std::invalid_argument("jammed clusters: blade_id and base_id must be distinct walls (< 0)");
+    throw std::invalid_argument(
+        "jammed clusters: blade_id and base_id must be distinct walls (< 0)");
 }
 
 JamClusterSettings resolve_settings(const ContactFrame& frame, const GapGeometry& g,
@@ -143,7 +146,8 @@ Graph build_graph(const ContactFrame& frame, const ParticleLookup& lookup,
   const auto node = [&](std::int64_t id) {
     if (id == p.blade_id) return g.blade;
     if (id == p.base_id) return g.base;
-    return static_cast<std::size_t>(std::lower_bound(g.ids.begin(), g.ids.end(), id) - g.ids.begin());
+    return static_cast<std::size_t>(std::lower_bound(g.ids.begin(), g.ids.end(), id) -
+                                    g.ids.begin());
   };
   for (const Strong& e : strong) {
     std::size_t u = node(e.a), v = node(e.b);
@@ -254,8 +258,7 @@ JammedCluster describe_chain(const ContactFrame& frame, const ParticleLookup& lo
   c.base_point = frame.contacts[edge_of(path[path.size() - 2], path.back()).contact].point;
 
   const Vec3 v = minimum_image(frame, sub(c.blade_point, c.base_point));
-  c.angle_from_vertical_deg =
-      std::atan2(std::hypot(v[0], v[1]), v[2]) * 180.0 / std::numbers::pi;
+  c.angle_from_vertical_deg = std::atan2(std::hypot(v[0], v[1]), v[2]) * 180.0 / std::numbers::pi;
   return c;
 }
 

@@ -74,7 +74,7 @@ struct GapGeometry {
 };
 
 struct JamClusterParams {
-  double strong_factor = 1.0;         // threshold = factor * mean particle-particle |f|
+  double strong_factor = 1.0;          // threshold = factor * mean particle-particle |f|
   std::optional<double> strong_force;  // [N] absolute threshold; replaces the factor
   std::optional<double> length_scale;  // [m] L of the region; default: largest diameter
   double x_margin = 2.0;               // [L] beyond the blade's faces
@@ -82,8 +82,8 @@ struct JamClusterParams {
   std::int64_t blade_id = blade_wall_id;
   std::int64_t base_id = base_wall_id;
 
-  double min_jaccard = 2.0 / 3.0;        // same jam across frames
-  double persistent_fraction = 0.8;      // of the event's frames
+  double min_jaccard = 2.0 / 3.0;    // same jam across frames
+  double persistent_fraction = 0.8;  // of the event's frames
   std::size_t min_persistent_frames = 2;
 };
 

@@ -24,9 +24,9 @@ Vec3 canonical_direction(const Eigen::Vector3d& v) {
 }
 
 struct Link {
-  std::size_t other = 0;  // index into StressChains::particles
-  int side = 0;           // sign of l . e_1 at this particle
-  double alignment = 0.0; // |cos(l, e_1)| at this particle
+  std::size_t other = 0;   // index into StressChains::particles
+  int side = 0;            // sign of l . e_1 at this particle
+  double alignment = 0.0;  // |cos(l, e_1)| at this particle
 };
 
 }  // namespace
@@ -96,8 +96,9 @@ StressChains find_stress_chains(const ContactFrame& frame, const StressChainPara
   std::vector<bool> high(n);
   for (std::size_t i = 0; i < n; ++i) high[i] = out.particles[i].major() > out.threshold;
   const auto index_of = [&](std::int64_t id) {
-    const auto it = std::lower_bound(out.particles.begin(), out.particles.end(), id,
-                                     [](const ParticleStress& s, std::int64_t v) { return s.id < v; });
+    const auto it =
+        std::lower_bound(out.particles.begin(), out.particles.end(), id,
+                         [](const ParticleStress& s, std::int64_t v) { return s.id < v; });
     return static_cast<std::size_t>(it - out.particles.begin());
   };
 

@@ -48,9 +48,9 @@
 namespace jam::network {
 
 struct StressChainParams {
-  double stress_factor = 1.0;    // highly stressed: sigma_1 > factor * mean sigma_1
-  double max_angle_deg = 45.0;   // branch vector vs e_1, per particle of a link
-  std::size_t min_length = 3;    // particles
+  double stress_factor = 1.0;   // highly stressed: sigma_1 > factor * mean sigma_1
+  double max_angle_deg = 45.0;  // branch vector vs e_1, per particle of a link
+  std::size_t min_length = 3;   // particles
   // Tensile contacts (a stretched JKR neck, f . l > 0) hold particles
   // together but do not carry a compressive chain.
   bool compressive_links_only = true;
@@ -58,7 +58,7 @@ struct StressChainParams {
 
 struct ParticleStress {
   std::int64_t id = 0;
-  std::array<double, 9> tensor{};  // [Pa] row-major, symmetric, compressive positive
+  std::array<double, 9> tensor{};     // [Pa] row-major, symmetric, compressive positive
   std::array<double, 3> principal{};  // [Pa] eigenvalues, ascending (principal[2] = sigma_1)
   Vec3 major_direction{};             // unit e_1, sign fixed: largest-magnitude component > 0
   std::size_t contact_count = 0;
@@ -68,8 +68,8 @@ struct ParticleStress {
 
 struct StressChain {
   std::vector<std::int64_t> particle_ids;  // end to end
-  double mean_stress = 0.0;  // [Pa] mean sigma_1 of its particles
-  double length = 0.0;       // [m] sum of the centre-to-centre distances along it
+  double mean_stress = 0.0;                // [Pa] mean sigma_1 of its particles
+  double length = 0.0;                     // [m] sum of the centre-to-centre distances along it
 
   std::size_t size() const { return particle_ids.size(); }
 };

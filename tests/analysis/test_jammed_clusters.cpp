@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <numbers>
 #include <random>
+#include <span>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -23,9 +24,9 @@ namespace {
 using namespace jam::network;
 
 constexpr double um = 1e-6;
-constexpr double f_weak = 1e-4;    // [N] typical force of the weak background
-constexpr double f_jam = 5e-3;     // [N] a jam: ~50x the background
-constexpr double y_width = 3e-3;   // [m] periodic width, as in the paper
+constexpr double f_weak = 1e-4;   // [N] typical force of the weak background
+constexpr double f_jam = 5e-3;    // [N] a jam: ~50x the background
+constexpr double y_width = 3e-3;  // [m] periodic width, as in the paper
 
 // mt19937's output is fixed by the standard, the distributions are not.
 class Rng {
@@ -56,7 +57,9 @@ class FrameBuilder {
     frame_.period = {0.0, y_width, 0.0};
   }
 
-  void particle(std::int64_t id, const Vec3& x, double r) { frame_.particles.push_back({id, x, r}); }
+  void particle(std::int64_t id, const Vec3& x, double r) {
+    frame_.particles.push_back({id, x, r});
+  }
 
   const Particle& get(std::int64_t id) const {
     return *std::find_if(frame_.particles.begin(), frame_.particles.end(),
@@ -113,10 +116,11 @@ void add_background(FrameBuilder& fb, const GapGeometry& g, std::uint32_t seed, 
     const double r = rng.uniform(50 * um, 103.5 * um);
     // Two in five crowd the gap around the blade edge, where jams form.
     const bool gap = rng.uniform() < 0.4;
-    const Vec3 x = gap ? Vec3{rng.uniform(x_rear - 0.5e-3, g.blade_front_x + 1e-3),
-                              rng.uniform(0.0, y_width), rng.uniform(r, g.blade_bottom_z + 200 * um)}
-                       : Vec3{rng.uniform(x_rear - 2e-3, g.blade_front_x + 4e-3),
-                              rng.uniform(0.0, y_width), rng.uniform(r, 2e-3)};
+    const Vec3 x =
+        gap ? Vec3{rng.uniform(x_rear - 0.5e-3, g.blade_front_x + 1e-3), rng.uniform(0.0, y_width),
+                   rng.uniform(r, g.blade_bottom_z + 200 * um)}
+            : Vec3{rng.uniform(x_rear - 2e-3, g.blade_front_x + 4e-3), rng.uniform(0.0, y_width),
+                   rng.uniform(r, 2e-3)};
     // Nothing inside the blade, and only a layer of one gap height behind it.
     if (x[0] < g.blade_front_x && x[2] + r > g.blade_bottom_z) continue;
     const std::int64_t id = 1000 + static_cast<std::int64_t>(ids.size());
@@ -133,7 +137,8 @@ void add_background(FrameBuilder& fb, const GapGeometry& g, std::uint32_t seed, 
       near.push_back({norm(d), b});
     }
     std::partial_sort(near.begin(), near.begin() + 3, near.end());
-    for (int k = 0; k < 3; ++k) pairs.push_back({std::min(a, near[k].second), std::max(a, near[k].second)});
+    for (int k = 0; k < 3; ++k)
+      pairs.push_back({std::min(a, near[k].second), std::max(a, near[k].second)});
   }
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
@@ -141,7 +146,8 @@ void add_background(FrameBuilder& fb, const GapGeometry& g, std::uint32_t seed, 
   for (std::int64_t id : ids) {
     const Particle& p = fb.get(id);
     if (p.position[2] < 300 * um) {
-      fb.wall(id, base_wall_id, {p.position[0], p.position[1], g.base_z()}, rng.uniform(0.05, 0.3) * f_weak);
+      fb.wall(id, base_wall_id, {p.position[0], p.position[1], g.base_z()},
+              rng.uniform(0.05, 0.3) * f_weak);
     }
     if (p.position[0] < g.blade_front_x && p.position[0] > x_rear &&
         p.position[2] > g.blade_bottom_z - 250 * um) {
@@ -230,7 +236,9 @@ Planted plant_pair(FrameBuilder& fb, const GapGeometry& g, std::int64_t id_large
   const Vec3 small{xl + (rl + rs) * std::sin(phi), y, g.base_z() + rs};
   fb.particle(id_large, large, rl);
   fb.particle(id_small, small, rs);
-  Planted p{{id_large, id_small}, {d_large, d_small}, {g.blade_front_x, y, g.blade_bottom_z},
+  Planted p{{id_large, id_small},
+            {d_large, d_small},
+            {g.blade_front_x, y, g.blade_bottom_z},
             {small[0], y, g.base_z()}};
   fb.wall(id_large, blade_wall_id, p.blade_point, force);
   fb.pp(id_large, id_small, 0.9 * force);
@@ -268,7 +276,8 @@ GapGeometry gap400() { return {400 * um, 5e-3, 400 * um, 1e-3}; }
 void expect_chain(const JammedCluster& c, const Planted& p, double gap) {
   EXPECT_EQ(c.particle_ids, p.ids);
   ASSERT_EQ(c.diameters.size(), p.diameters.size());
-  for (std::size_t k = 0; k < p.diameters.size(); ++k) EXPECT_DOUBLE_EQ(c.diameters[k], p.diameters[k]);
+  for (std::size_t k = 0; k < p.diameters.size(); ++k)
+    EXPECT_DOUBLE_EQ(c.diameters[k], p.diameters[k]);
   const auto [lo, hi] = std::minmax_element(p.diameters.begin(), p.diameters.end());
   EXPECT_DOUBLE_EQ(c.size_ratio, *hi / *lo);
   EXPECT_DOUBLE_EQ(c.largest_to_gap, *hi / gap);
@@ -397,7 +406,8 @@ TEST(JammedClusters, WidestPathThenFewestParticlesThenSmallestIds) {
     const double r = 100 * um, fx = g.blade_front_x;
     // Long route 1-2-3, short route 5-6 beside it; 2 and 5 touch.
     fb.particle(1, {fx - 100 * um, 0.0, 300 * um}, r);
-    fb.particle(2, {fx - 100 * um + 2 * r * std::sin(0.5), 0.0, 300 * um - 2 * r * std::cos(0.5)}, r);
+    fb.particle(2, {fx - 100 * um + 2 * r * std::sin(0.5), 0.0, 300 * um - 2 * r * std::cos(0.5)},
+                r);
     fb.particle(3, {fx - 100 * um, 0.0, 100 * um}, r);
     fb.particle(5, {fx + 150 * um, 0.0, 300 * um}, r);
     fb.particle(6, {fx + 150 * um, 0.0, 100 * um}, r);
@@ -447,7 +457,8 @@ TEST(JammedClusters, ResultDoesNotDependOnInputOrderOrPairOrientation) {
   for (std::size_t k = 0; k < r.clusters.size(); ++k) {
     EXPECT_EQ(r.clusters[k].particle_ids, ref.clusters[k].particle_ids);
     EXPECT_EQ(r.clusters[k].cluster_ids, ref.clusters[k].cluster_ids);
-    EXPECT_DOUBLE_EQ(r.clusters[k].angle_from_vertical_deg, ref.clusters[k].angle_from_vertical_deg);
+    EXPECT_DOUBLE_EQ(r.clusters[k].angle_from_vertical_deg,
+                     ref.clusters[k].angle_from_vertical_deg);
   }
 }
 
@@ -611,10 +622,12 @@ TEST(JammedEvents, SingleFrameEventIsNotPersistent) {
   const EventJams two = find_event_clusters(e.frames, e.geometry);
   ASSERT_EQ(two.clusters.size(), 1u);
   EXPECT_TRUE(two.clusters[0].persistent);
-  const EventJams one = find_event_clusters(std::span(e.frames).first(1), std::span(e.geometry).first(1));
+  const EventJams one =
+      find_event_clusters(std::span(e.frames).first(1), std::span(e.geometry).first(1));
   ASSERT_EQ(one.clusters.size(), 1u);
   EXPECT_FALSE(one.clusters[0].persistent);
-  EXPECT_THROW(find_event_clusters(e.frames, std::span(e.geometry).first(1)), std::invalid_argument);
+  EXPECT_THROW(find_event_clusters(e.frames, std::span(e.geometry).first(1)),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -61,7 +61,7 @@ Scene bed_scene(int copies, bool half, Law law) {
   plane("right", s.domain.upper, Vec3(-1, 0, 0));
   for (int c = 0; c < (half ? 1 : copies); ++c)
     for (const LammpsAtom& a : d.atoms) {
-      if (half && a.x.x() > length) continue;
+      if (half && a.x.x() + 0.5 * a.diameter > length) continue;  // keep the ones inside the new wall
       ParticleSpec p;
       p.id = a.id + static_cast<std::int64_t>(c) * 1000000;
       p.position = a.x + Vec3(c * lx, 0, 0);

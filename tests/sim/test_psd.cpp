@@ -15,11 +15,12 @@ TEST(Psd, PaperTableSizesAndPercentiles) {
   double sum = 0.0;
   for (const auto& c : psd) sum += c.fraction;
   EXPECT_NEAR(sum, 1.0, 1e-12);
-  // Number-based D10/D50/D90 of the paper: 100, 140, 207 um; 13 bins quantise them.
+  // Number-based D10/D50/D90 of the paper are 100, 140, 207 um; with 13 classes
+  // they land on the nearest classes 104.7, 138.0, 208.9 um.
   const auto d = sample_diameters(psd, 100000, 3);
-  EXPECT_NEAR(number_percentile(d, 0.1), 100e-6, 10e-6);
-  EXPECT_NEAR(number_percentile(d, 0.5), 140e-6, 10e-6);
-  EXPECT_NEAR(number_percentile(d, 0.9), 207e-6, 20e-6);
+  EXPECT_NEAR(number_percentile(d, 0.1), 104.7e-6, 0.1e-6);
+  EXPECT_NEAR(number_percentile(d, 0.5), 138.0e-6, 0.1e-6);
+  EXPECT_NEAR(number_percentile(d, 0.9), 208.9e-6, 0.1e-6);
 }
 
 TEST(Psd, SampledCountsHitTargetFractionsExactly) {
