@@ -33,6 +33,7 @@ struct ContactGeometry {
   Vec3 n;              // unit normal, partner -> i
   double overlap;      // delta [m] (negative while a JKR neck is stretched)
   double r_eff;        // R* [m]
+  double inv_r_eff;    // 1 / R* [m-1]
   double m_eff;        // m* [kg]
   double arm_i;        // centre of i to the contact point [m]
   double arm_j;        // centre of the partner to the contact point [m] (0 for flat walls)
@@ -53,17 +54,25 @@ struct ContactResult {
   Vec3 ft;           // tangential force on i [N]
 };
 
-// Rotate a history vector that lives in the tangent plane into the current
+// Rotate the history vectors that live in the tangent plane into the current
 // plane: drop the component along the new normal, keep the length (tilt), and
-// turn it with the frame about n (spin). Rigid rotations of a loaded pair then
-// rotate its forces with it (objectivity).
-inline void carry_into_plane(Vec3& h, const Vec3& n, double spin_angle) {
-  const double len2 = h.squaredNorm();
-  if (len2 == 0.0) return;
-  h -= n.dot(h) * n;
-  h += spin_angle * n.cross(h);
-  const double now2 = h.squaredNorm();
-  if (now2 > 0.0) h *= std::sqrt(len2 / now2);
+// turn them with the frame about n (spin). Rigid rotations of a loaded pair then
+// rotate its forces with it (objectivity). Both vectors are rescaled with one
+// shared division.
+inline void carry_into_plane(Vec3& h1, Vec3& h2, const Vec3& n, double spin_angle) {
+  double l1 = h1.squaredNorm(), l2 = h2.squaredNorm();
+  if (l1 == 0.0 && l2 == 0.0) return;
+  h1 -= n.dot(h1) * n;
+  h1 += spin_angle * n.cross(h1);
+  h2 -= n.dot(h2) * n;
+  h2 += spin_angle * n.cross(h2);
+  // A vector that was all along the new normal has no tangential part left.
+  double m1 = h1.squaredNorm(), m2 = h2.squaredNorm();
+  if (m1 == 0.0) m1 = l1 = 1.0;
+  if (m2 == 0.0) m2 = l2 = 1.0;
+  const double q = 1.0 / (m1 * m2);
+  h1 *= std::sqrt(l1 * m2 * q);
+  h2 *= std::sqrt(l2 * m1 * q);
 }
 
 // Always inlined: it is the body of the force loop.
@@ -73,15 +82,15 @@ inline void carry_into_plane(Vec3& h, const Vec3& n, double spin_angle) {
   const Vec3& n = g.n;
   double a, f_hertz, f_elastic;
   if (p.work_of_adhesion > 0.0) {
-    const double x = jkr_sqrt_contact_radius(g.overlap, g.r_eff, p.jkr_c, h.sqrt_a);
+    const double x = jkr_sqrt_contact_radius(g.overlap, g.r_eff, g.inv_r_eff, p.jkr_c, h.sqrt_a);
     h.sqrt_a = x;
     a = x * x;
     const double a3_2 = a * x;
-    f_hertz = 4.0 * p.e_star * a3_2 * a3_2 / (3.0 * g.r_eff);
+    f_hertz = (4.0 / 3.0) * p.e_star * a3_2 * a3_2 * g.inv_r_eff;
     f_elastic = f_hertz - p.jkr_pull * a3_2;  // sqrt(8 pi w E* a^3)
   } else {
     a = std::sqrt(g.r_eff * g.overlap);
-    f_hertz = 4.0 * p.e_star * a * a * a / (3.0 * g.r_eff);
+    f_hertz = (4.0 / 3.0) * p.e_star * a * a * a * g.inv_r_eff;
     f_elastic = f_hertz;
   }
 
@@ -98,7 +107,7 @@ inline void carry_into_plane(Vec3& h, const Vec3& n, double spin_angle) {
   // S_t / S_n = 4 G* / E*, so the damping coefficient needs no second square root.
   const double s_t = 8.0 * p.g_star * a;
   const double spin_angle = m.spin_n * dt;
-  carry_into_plane(h.xi, n, spin_angle);
+  carry_into_plane(h.xi, h.m_roll, n, spin_angle);
   h.xi += vt * dt;
   Vec3 ft = -s_t * h.xi + (damp_n * p.tangential_damping_scale) * vt;
   const double ft_cap = p.friction * std::max(f_hertz, 0.0);
@@ -120,7 +129,6 @@ inline void carry_into_plane(Vec3& h, const Vec3& n, double spin_angle) {
   if (p.rolling_friction > 0.0) {
     Vec3 w_r = m.w_i - m.w_j;
     w_r -= w_r.dot(n) * n;  // rolling only; twisting is left free
-    carry_into_plane(h.m_roll, n, spin_angle);
     const double k_r = p.rolling_stiffness_factor * s_n * p.rolling_friction * p.rolling_friction * g.r_eff * g.r_eff;
     h.m_roll -= k_r * dt * w_r;
     const double m_cap = p.rolling_friction * g.r_eff * std::abs(f_elastic);

@@ -30,6 +30,7 @@ void pair_forces(World& w, std::size_t& bad) {
     const Vec3 xi = p.x[i];
     const double ri = p.radius[i];
     const int si = p.species[i];
+    Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
     for (std::uint32_t k = nl.start[i]; k < nl.start[i + 1]; ++k) {
       const std::uint32_t j = nl.j[k];
       const Vec3 d = w.box.separation(xi, p.x[j]);
@@ -39,7 +40,12 @@ void pair_forces(World& w, std::size_t& bad) {
       const PairParams& pp = w.pairs(si, p.species[j]);
       const double dist = std::sqrt(d2);
       const double overlap = rsum - dist;
-      const double r_eff = reduced(ri, p.radius[j]);
+      // One division gives R*, m* and I_r: 1/R* = 1/r_i + 1/r_j and alike.
+      const double sr = p.inv_radius[i] + p.inv_radius[j];
+      const double sm = p.inv_mass[i] + p.inv_mass[j];
+      const double si_r = p.inv_roll_mass[i] + p.inv_roll_mass[j];
+      const double q = 1.0 / (sr * sm * si_r * dist);
+      const double r_eff = sm * si_r * dist * q;
       if (overlap < 0.0 && jkr_neck_broken(overlap, r_eff, pp.detach_k3)) {
         nl.active[k] = 0;  // the neck broke: the contact and its memory end
         nl.hist[k] = ContactHistory{};
@@ -48,19 +54,23 @@ void pair_forces(World& w, std::size_t& bad) {
       if (overlap > kMaxOverlapFraction * std::min(ri, p.radius[j])) first_bad = std::min(first_bad, i);
       nl.active[k] = 1;
       ContactGeometry g;
-      g.n = d / dist;
+      g.n = d * (sr * sm * si_r * q);  // d / dist
       g.overlap = overlap;
       g.r_eff = r_eff;
-      g.m_eff = reduced(p.mass[i], p.mass[j]);
+      g.inv_r_eff = sr;
+      g.m_eff = sr * si_r * dist * q;
       g.arm_i = ri - 0.5 * overlap;
       g.arm_j = p.radius[j] - 0.5 * overlap;
-      g.inertia_r = reduced(p.inertia[i] + p.mass[i] * ri * ri, p.inertia[j] + p.mass[j] * p.radius[j] * p.radius[j]);
+      g.inertia_r = sr * sm * dist * q;
       ContactMotion m{p.v[i], p.w[i], p.v[j], p.w[j], 0.5 * (p.w[i] + p.w[j]).dot(g.n)};
       const ContactResult r = evaluate_contact(pp, g, m, dt, nl.hist[k]);
+      fi += r.force_i;
+      ti += r.torque_i;
       nl.force[k] = r.force_i;
-      nl.torque_i[k] = r.torque_i;
       nl.torque_j[k] = r.torque_j;
     }
+    p.f[i] = fi;
+    p.t[i] = ti;
   }
   bad = first_bad;
 }
@@ -87,6 +97,7 @@ inline void wall_contact(const World& w, std::size_t i, const PairParams& pp, co
   g.n = n;
   g.overlap = overlap;
   g.r_eff = r_eff;
+  g.inv_r_eff = 1.0 / r_eff;
   g.m_eff = p.mass[i];
   g.arm_i = arm_j > 0.0 ? ri - 0.5 * overlap : ri - overlap;
   g.arm_j = arm_j;
@@ -119,14 +130,8 @@ void compute_forces(World& w) {
     Vec3* wall_force = block_force.data() + b * nw;
     const std::size_t end = std::min(n, (b + 1) * kBlock);
     for (std::size_t i = b * kBlock; i < end; ++i) {
-      WallAccumulator acc;
-      acc.f = p.mass[i] * w.gravity;
-      // Fixed order: entries where i is the row, then where it is the partner.
-      for (std::uint32_t k = nl.start[i]; k < nl.start[i + 1]; ++k)
-        if (nl.active[k]) {
-          acc.f += nl.force[k];
-          acc.t += nl.torque_i[k];
-        }
+      // Fixed order: the row side (summed in pair_forces), the partner side, gravity, walls.
+      WallAccumulator acc{p.f[i], p.t[i]};
       for (std::uint32_t q = nl.rev_start[i]; q < nl.rev_start[i + 1]; ++q) {
         const std::uint32_t k = nl.rev_entry[q];
         if (nl.active[k]) {
@@ -134,6 +139,7 @@ void compute_forces(World& w) {
           acc.t += nl.torque_j[k];
         }
       }
+      acc.f += p.mass[i] * w.gravity;
       const double ri = p.radius[i];
       for (std::size_t wi = 0; wi < nw; ++wi) {
         const Wall& wall = w.walls[wi];

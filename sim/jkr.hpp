@@ -59,13 +59,12 @@ inline bool jkr_neck_broken(double delta, double r, double k3) { return delta * 
 // previous step's x (warm start: usually one iteration); pass 0 when unknown.
 // Convergence is quadratic, so once a step is below 1e-7 x the result is
 // exact to ~1e-14 and no confirming iteration is spent.
-inline double jkr_sqrt_contact_radius(double delta, double r, double c, double guess) {
+inline double jkr_sqrt_contact_radius(double delta, double r, double inv_r, double c, double guess) {
   const auto upper_bound = [&] {
     // x^4/R = delta + c x <= 2 max(delta, c x)
     return std::max(std::sqrt(std::sqrt(2.0 * r * std::abs(delta))), std::cbrt(2.0 * r * c));
   };
   double x = guess > 0.0 ? guess : upper_bound();
-  const double inv_r = 1.0 / r;
   bool restarted = false;
   for (int it = 0; it < 60; ++it) {
     const double x2 = x * x;
@@ -90,7 +89,7 @@ inline double jkr_sqrt_contact_radius(double delta, double r, double c, double g
 // Contact radius a for an overlap delta (JKR for w > 0, Hertz a = sqrt(R delta) for w = 0).
 inline double jkr_contact_radius(double delta, double r, double e, double w, double guess_a) {
   if (w <= 0.0) return delta > 0.0 ? std::sqrt(r * delta) : 0.0;
-  const double x = jkr_sqrt_contact_radius(delta, r, std::sqrt(2.0 * std::numbers::pi * w / e),
+  const double x = jkr_sqrt_contact_radius(delta, r, 1.0 / r, std::sqrt(2.0 * std::numbers::pi * w / e),
                                            guess_a > 0.0 ? std::sqrt(guess_a) : 0.0);
   return x * x;
 }

@@ -73,27 +73,49 @@ void build_pair_list(const Particles& p, const Box& box, const CellGrid& g, doub
   // scans only as many cells as its own reach (r_i + r_max + skin) needs: small
   // particles, the majority in a polydisperse bed, look at far fewer candidates
   // than with one cell per largest range.
+  // Grid constants as locals: the compiler cannot keep struct fields in
+  // registers across the stores into the candidate buffer.
+  const int nx = g.nx, ny = g.ny, nz = g.nz;
+  const double inv_cx = 1.0 / g.cell_x, inv_cy = 1.0 / g.cell_y, inv_cz = 1.0 / g.cell_z;
+  const double width = box.width_y(), half_width = 0.5 * width;
+  const Vec3* x = p.x.data();
+  const double* rad = p.radius.data();
+  const std::uint32_t* cs = cell_start.data();
+  const std::uint32_t* items = cell_items.data();
+  bool sorted = true;
+  for (std::size_t k = 0; k < n && sorted; ++k) sorted = cell_items[k] == k;
   const auto for_each_candidate = [&](std::size_t i, auto&& visit) {
     const int c = cell[i];
-    const int iz = c % g.nz, iy = (c / g.nz) % g.ny, ix = c / (g.nz * g.ny);
-    const double reach = p.radius[i] + r_max + skin;
-    const int kx = static_cast<int>(std::ceil(reach / g.cell_x));
-    const int ky = static_cast<int>(std::ceil(reach / g.cell_y));
-    const int kz = static_cast<int>(std::ceil(reach / g.cell_z));
+    const int iz = c % nz, iy = (c / nz) % ny, ix = c / (nz * ny);
+    const double reach = rad[i] + r_max + skin;
+    const int kx = static_cast<int>(std::ceil(reach * inv_cx));
+    const int ky = static_cast<int>(std::ceil(reach * inv_cy));
+    const int kz = static_cast<int>(std::ceil(reach * inv_cz));
     // Every periodic cell once, also when the reach spans the whole width.
-    const bool all_y = 2 * ky + 1 >= g.ny;
-    const int ylo = all_y ? 0 : iy - ky, yhi = all_y ? g.ny - 1 : iy + ky;
-    const int x0 = std::max(0, ix - kx), x1 = std::min(g.nx - 1, ix + kx);
-    const int z0 = std::max(0, iz - kz), z1 = std::min(g.nz - 1, iz + kz);
+    const bool all_y = 2 * ky + 1 >= ny;
+    const int ylo = all_y ? 0 : iy - ky, yhi = all_y ? ny - 1 : iy + ky;
+    const int x0 = std::max(0, ix - kx), x1 = std::min(nx - 1, ix + kx);
+    const int z0 = std::max(0, iz - kz), z1 = std::min(nz - 1, iz + kz);
+    const Vec3 xi = x[i];
+    const double ri_skin = rad[i] + skin;
     for (int cx = x0; cx <= x1; ++cx)
       for (int yy = ylo; yy <= yhi; ++yy) {
-        const int cy = ((yy % g.ny) + g.ny) % g.ny;
-        const std::size_t col = (static_cast<std::size_t>(cx) * g.ny + cy) * g.nz;
-        for (std::uint32_t k = cell_start[col + z0]; k < cell_start[col + z1 + 1]; ++k) {
-          const std::uint32_t jj = cell_items[k];
+        const int cy = yy < 0 ? yy + ny : (yy >= ny ? yy - ny : yy);
+        const std::size_t col = (static_cast<std::size_t>(cx) * ny + cy) * nz;
+        std::uint32_t k = cs[col + z0];
+        const std::uint32_t end = cs[col + z1 + 1];
+        // Particles sorted by cell (as rebuild_neighbors leaves them): slot k
+        // holds particle k, so the half list can start right after i.
+        if (sorted) k = std::max(k, static_cast<std::uint32_t>(i + 1));
+        for (; k < end; ++k) {
+          const std::uint32_t jj = items[k];
           if (jj <= i) continue;
-          const double cut = p.radius[i] + p.radius[jj] + skin;
-          if (box.separation(p.x[i], p.x[jj]).squaredNorm() < cut * cut) visit(jj);
+          double dy = xi.y() - x[jj].y();
+          if (dy > half_width) dy -= width;
+          else if (dy < -half_width) dy += width;
+          const double dx = xi.x() - x[jj].x(), dz = xi.z() - x[jj].z();
+          const double cut = ri_skin + rad[jj];
+          if (dx * dx + dy * dy + dz * dz < cut * cut) visit(jj);
         }
       }
   };
@@ -137,7 +159,6 @@ void build_pair_list(const Particles& p, const Box& box, const CellGrid& g, doub
   out.hist.assign(m, ContactHistory{});
   out.active.assign(m, 0);
   out.force.resize(m);
-  out.torque_i.resize(m);
   out.torque_j.resize(m);
 }
 

@@ -23,8 +23,9 @@ struct PairList {
   // Contact memory and this step's results, one per entry.
   std::vector<ContactHistory> hist;
   std::vector<std::uint8_t> active;
-  std::vector<Vec3> force;     // on the row particle
-  std::vector<Vec3> torque_i;  // on the row particle
+  // The row particle's side is summed in the pair loop itself; these carry the
+  // partner's side to the per-particle gather.
+  std::vector<Vec3> force;     // on the row particle (the partner gets -force)
   std::vector<Vec3> torque_j;  // on the partner
 
   std::size_t entries() const { return j.size(); }

@@ -15,6 +15,8 @@ void Particles::resize(std::size_t n) {
   inv_mass.resize(n, 0.0);
   inertia.resize(n, 0.0);
   inv_inertia.resize(n, 0.0);
+  inv_radius.resize(n, 0.0);
+  inv_roll_mass.resize(n, 0.0);
   species.resize(n, 0);
   id.resize(n, -1);
 }
@@ -40,6 +42,8 @@ void Particles::permute(const std::vector<std::size_t>& order) {
   permute_one(inv_mass, order);
   permute_one(inertia, order);
   permute_one(inv_inertia, order);
+  permute_one(inv_radius, order);
+  permute_one(inv_roll_mass, order);
   permute_one(species, order);
   permute_one(id, order);
 }
@@ -58,6 +62,8 @@ void add_sphere(Particles& p, std::int64_t id, const Vec3& x, const Vec3& v, con
   p.inv_mass.push_back(1.0 / m);
   p.inertia.push_back(inertia);
   p.inv_inertia.push_back(1.0 / inertia);
+  p.inv_radius.push_back(1.0 / radius);
+  p.inv_roll_mass.push_back(1.0 / (inertia + m * radius * radius));
   p.species.push_back(species);
   p.id.push_back(id);
 }

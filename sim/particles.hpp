@@ -22,6 +22,10 @@ struct Particles {
   std::vector<double> inv_mass;     // [kg-1]; 0 freezes translation
   std::vector<double> inertia;      // [kg m2] (solid sphere 2/5 m r^2)
   std::vector<double> inv_inertia;  // [kg-1 m-2]; 0 freezes rotation
+  // Reciprocals the contact law combines pairwise (1/R* = 1/r_i + 1/r_j, ...),
+  // stored so that a contact needs one division for all its reduced quantities.
+  std::vector<double> inv_radius;     // [m-1]
+  std::vector<double> inv_roll_mass;  // 1 / (I + m r^2): rotation about a contact point [kg-1 m-2]
   std::vector<int> species;         // index into the material table
   std::vector<std::int64_t> id;
 

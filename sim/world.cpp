@@ -106,7 +106,7 @@ World make_world(const Scene& s) {
   const double r_far = std::max({w.max_radius, w.rough.cap_radius, 0.0});
   for (const auto& pp : w.pairs.table)
     w.detach_margin = std::max(w.detach_margin, -jkr_detach_overlap(r_far, pp.e_star, pp.work_of_adhesion));
-  const double auto_skin = std::isfinite(r_min) ? 0.25 * r_min : 0.0;
+  const double auto_skin = std::isfinite(r_min) ? 0.5 * r_min : 0.0;
   w.skin = s.run.skin > 0.0 ? s.run.skin : auto_skin;
   w.skin = std::max(w.skin, 4.0 * w.detach_margin);
 

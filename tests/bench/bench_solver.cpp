@@ -13,6 +13,7 @@
 
 #include "sim/integrate.hpp"
 #include "sim/lammps_data.hpp"
+#include "sim/neighbor_update.hpp"
 #include "sim/world.hpp"
 
 using namespace jam;
@@ -121,12 +122,21 @@ void BM_Bed5k(benchmark::State& state) { run(state, bed_scene(1, true, Law::full
 void BM_Bed20k(benchmark::State& state) { run(state, bed_scene(2, false, Law::full)); }
 void BM_Bed80k(benchmark::State& state) { run(state, bed_scene(8, false, Law::full)); }
 
+// One neighbour-list rebuild of the 10k bed (sort, list, history carry-over).
+void BM_Rebuild10k(benchmark::State& state) {
+  omp_set_num_threads(static_cast<int>(state.range(0)));
+  World w = make_world(bed_scene(1, false, Law::full));
+  for (auto _ : state) rebuild_neighbors(w);
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(w.p.size()));
+}
+
 }  // namespace
 
-BENCHMARK(BM_Settled10k)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(3.0);
-BENCHMARK(BM_Settled10k_NoCohesionNoRolling)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(3.0);
-BENCHMARK(BM_Bed5k)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(3.0);
-BENCHMARK(BM_Bed20k)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(3.0);
-BENCHMARK(BM_Bed80k)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_Rebuild10k)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Settled10k)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(6);
+BENCHMARK(BM_Settled10k_NoCohesionNoRolling)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(6);
+BENCHMARK(BM_Bed5k)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(6);
+BENCHMARK(BM_Bed20k)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(6);
+BENCHMARK(BM_Bed80k)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(6);
 
 BENCHMARK_MAIN();

@@ -30,7 +30,7 @@ PairParams params(double w, double mu = 0.65, double mu_r = 0.0, double e = 0.7)
 }
 
 ContactGeometry geometry(double overlap, const Vec3& n = Vec3(0, 0, 1)) {
-  return {n, overlap, kR, 1e-8, 100e-6, 100e-6, 1e-16};
+  return {n, overlap, kR, 1.0 / kR, 1e-8, 100e-6, 100e-6, 1e-16};
 }
 
 ContactMotion at_rest() { return {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0.0}; }
@@ -150,7 +150,7 @@ TEST(Objectivity, RigidlyRotatedLoadedPairRotatesItsForces) {
   const double dt = 1e-8;
   const auto geo = [&](const Vec3& a, const Vec3& b) {
     const Vec3 dd = a - b;
-    return ContactGeometry{dd.normalized(), ri + rj - dd.norm(), kR, 1e-8, ri - 0.5 * overlap, rj - 0.5 * overlap, 1e-16};
+    return ContactGeometry{dd.normalized(), ri + rj - dd.norm(), kR, 1.0 / kR, 1e-8, ri - 0.5 * overlap, rj - 0.5 * overlap, 1e-16};
   };
   ContactResult r0{};
   for (int k = 0; k < 50; ++k) r0 = evaluate_contact(p, geo(xi, xj), m, dt, h);

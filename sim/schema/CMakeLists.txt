@@ -1,0 +1,17 @@
+# The dump schema: names (schema.hpp), the HDF5 layer (h5_file) and the schema check.
+# The contract between the solver, which writes dumps, and the analysis, which reads them:
+# both link this, and neither needs the other. HDF5 stays private, so no target that links
+# this sees hdf5.h.
+# FindHDF5 probes hdf5.h with the C compiler; the project itself is C++ only.
+enable_language(C)
+find_package(HDF5 REQUIRED COMPONENTS C)
+
+add_library(jamscope_schema STATIC
+  h5_file.cpp
+  schema_check.cpp)
+add_library(jamscope::schema ALIAS jamscope_schema)
+target_link_libraries(jamscope_schema
+  PUBLIC jamscope_options
+  PRIVATE ${HDF5_C_LIBRARIES})
+target_include_directories(jamscope_schema SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(jamscope_schema PRIVATE ${HDF5_C_DEFINITIONS})
