@@ -25,7 +25,7 @@ void pair_forces(World& w, std::size_t& bad) {
   const std::size_t n = p.size();
   const double dt = w.dt;
   std::size_t first_bad = std::numeric_limits<std::size_t>::max();
-#pragma omp parallel for schedule(static, 64) if (n >= kParallelMin) reduction(min : first_bad)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(min : first_bad)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 xi = p.x[i];
     const double ri = p.radius[i];

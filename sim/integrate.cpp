@@ -31,6 +31,20 @@ void half_kick(Particles& p, double half_dt) {
   }
 }
 
+// The closing half kick, which also looks for a non-finite state in the same
+// pass (the first bad particle by index, whatever the thread count).
+std::size_t half_kick_and_check(Particles& p, double half_dt) {
+  const std::size_t n = p.size();
+  std::size_t first = std::numeric_limits<std::size_t>::max();
+#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(min : first)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.v[i] += (half_dt * p.inv_mass[i]) * p.f[i];
+    p.w[i] += (half_dt * p.inv_inertia[i]) * p.t[i];
+    if (!(p.x[i].allFinite() && p.v[i].allFinite() && p.w[i].allFinite())) first = std::min(first, i);
+  }
+  return first;
+}
+
 [[noreturn]] void throw_not_finite(const World& w, std::int64_t step, std::size_t i) {
   throw SimulationError(step, w.p.id[i], "position or velocity is not finite");
 }
@@ -60,16 +74,6 @@ bool drift(World& w) {
   return left != 0 || max_d2 > thr * thr;
 }
 
-void check_finite(const World& w) {
-  const Particles& p = w.p;
-  const std::size_t n = p.size();
-  std::size_t first = std::numeric_limits<std::size_t>::max();
-#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(min : first)
-  for (std::size_t i = 0; i < n; ++i)
-    if (!(p.x[i].allFinite() && p.v[i].allFinite() && p.w[i].allFinite())) first = std::min(first, i);
-  if (first != std::numeric_limits<std::size_t>::max()) throw_not_finite(w, w.step, first);
-}
-
 }  // namespace
 
 void advance(World& w) {
@@ -89,9 +93,9 @@ void advance(World& w) {
   compute_forces(w);
   const double t2 = omp_get_wtime();
   w.timers.force += t2 - t1;
-  half_kick(w.p, 0.5 * w.dt);
+  const std::size_t bad = half_kick_and_check(w.p, 0.5 * w.dt);
   ++w.step;
-  check_finite(w);
+  if (bad != std::numeric_limits<std::size_t>::max()) throw_not_finite(w, w.step, bad);
   w.timers.integrate += omp_get_wtime() - t2;
 }
 
