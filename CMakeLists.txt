@@ -36,6 +36,9 @@ find_package(benchmark REQUIRED)
 
 enable_testing()
 
+# The dump schema (HDF5 layer, names, units, checks): the only thing the solver
+# and the analysis share.
+add_subdirectory(sim/schema)
 add_subdirectory(sim)
 add_subdirectory(analysis)
 add_subdirectory(apps)

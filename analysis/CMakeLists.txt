@@ -4,5 +4,5 @@ file(GLOB_RECURSE JAMSCOPE_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SO
 if(JAMSCOPE_ANALYSIS_SOURCES)
   add_library(jamscope_analysis STATIC ${JAMSCOPE_ANALYSIS_SOURCES})
   add_library(jamscope::analysis ALIAS jamscope_analysis)
-  target_link_libraries(jamscope_analysis PUBLIC jamscope_options Eigen3::Eigen)
+  target_link_libraries(jamscope_analysis PUBLIC jamscope_options jamscope::schema Eigen3::Eigen)
 endif()

@@ -32,8 +32,9 @@ RoughBase build_rough_base(const WallSpec& spec, int wall_index, const Box& box)
   rb.wall = wall_index;
   rb.cap_radius = spec.cap_radius;
   rb.top_z = spec.top_z;
-  // y is periodic: an integer number of caps must tile the width exactly.
-  rb.ny = std::max(1, static_cast<int>(std::lround(box.width_y() / spec.cap_spacing)));
+  // y is periodic: an integer number of caps must tile the width exactly; round
+  // up so the pitch never exceeds the given spacing (a wider pitch could open holes).
+  rb.ny = std::max(1, static_cast<int>(std::ceil(box.width_y() / spec.cap_spacing - 1e-9)));
   rb.pitch_y = box.width_y() / rb.ny;
   rb.pitch_x = spec.cap_spacing;
   const double len = box.upper.x() - box.lower.x();

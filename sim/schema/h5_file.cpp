@@ -78,32 +78,41 @@ std::vector<hsize_t> to_hsize(const Shape& s) { return {s.begin(), s.end()}; }
 
 hid_t file_type(Type t) {
   switch (t) {
-    case Type::float64: return H5T_IEEE_F64LE;
-    case Type::float32: return H5T_IEEE_F32LE;
-    case Type::int64: return H5T_STD_I64LE;
-    case Type::int32: return H5T_STD_I32LE;
-    default: return -1;
+    case Type::float64:
+      return H5T_IEEE_F64LE;
+    case Type::float32:
+      return H5T_IEEE_F32LE;
+    case Type::int64:
+      return H5T_STD_I64LE;
+    case Type::int32:
+      return H5T_STD_I32LE;
+    default:
+      return -1;
   }
 }
 
 hid_t memory_type(Type t) {
   switch (t) {
-    case Type::float64: return H5T_NATIVE_DOUBLE;
-    case Type::float32: return H5T_NATIVE_FLOAT;
-    case Type::int64: return H5T_NATIVE_INT64;
-    case Type::int32: return H5T_NATIVE_INT32;
-    default: return -1;
+    case Type::float64:
+      return H5T_NATIVE_DOUBLE;
+    case Type::float32:
+      return H5T_NATIVE_FLOAT;
+    case Type::int64:
+      return H5T_NATIVE_INT64;
+    case Type::int32:
+      return H5T_NATIVE_INT32;
+    default:
+      return -1;
   }
 }
 
-std::size_t element_size(Type t) {
-  return (t == Type::float64 || t == Type::int64) ? 8 : 4;
-}
+std::size_t element_size(Type t) { return (t == Type::float64 || t == Type::int64) ? 8 : 4; }
 
 Type classify(hid_t type) {
   const H5T_class_t cls = H5Tget_class(type);
   const std::size_t size = H5Tget_size(type);
-  if (cls == H5T_FLOAT) return size == 8 ? Type::float64 : size == 4 ? Type::float32 : Type::other_float;
+  if (cls == H5T_FLOAT)
+    return size == 8 ? Type::float64 : size == 4 ? Type::float32 : Type::other_float;
   if (cls == H5T_INTEGER) {
     const bool is_signed = H5Tget_sign(type) == H5T_SGN_2;
     if (is_signed && size == 8) return Type::int64;
@@ -147,7 +156,8 @@ Hid chunked_compressed_dcpl(const Shape& chunk, const std::string& file, const s
   const auto dims = to_hsize(chunk);
   if (!dcpl.valid() || H5Pset_chunk(dcpl.get(), static_cast<int>(dims.size()), dims.data()) < 0 ||
       H5Pset_shuffle(dcpl.get()) < 0 || H5Pset_deflate(dcpl.get(), 4) < 0) {
-    schema::throw_io_error(file, path, "a chunked, compressed dataset (chunk " + shape_text(chunk) + ")",
+    schema::throw_io_error(file, path,
+                           "a chunked, compressed dataset (chunk " + shape_text(chunk) + ")",
                            hdf5_detail());
   }
   return dcpl;
@@ -191,14 +201,22 @@ std::string attribute_label(const std::string& object, const std::string& name) 
 
 const char* type_name(Type type) {
   switch (type) {
-    case Type::float64: return "float64";
-    case Type::float32: return "float32";
-    case Type::int64: return "int64";
-    case Type::int32: return "int32";
-    case Type::other_integer: return "integer (not int32/int64)";
-    case Type::other_float: return "float (not float32/float64)";
-    case Type::string: return "string";
-    case Type::other: return "a non-numeric type";
+    case Type::float64:
+      return "float64";
+    case Type::float32:
+      return "float32";
+    case Type::int64:
+      return "int64";
+    case Type::int32:
+      return "int32";
+    case Type::other_integer:
+      return "integer (not int32/int64)";
+    case Type::other_float:
+      return "float (not float32/float64)";
+    case Type::string:
+      return "string";
+    case Type::other:
+      return "a non-numeric type";
   }
   return "?";
 }
@@ -246,7 +264,8 @@ struct File::Impl {
   }
 
   void require_absolute(const std::string& object) const {
-    if (object.empty() || object[0] != '/') fail(object, "an absolute object path", "'" + object + "'");
+    if (object.empty() || object[0] != '/')
+      fail(object, "an absolute object path", "'" + object + "'");
   }
 
   bool exists(const std::string& object) const {
@@ -270,14 +289,14 @@ struct File::Impl {
   H5I_type_t kind(const std::string& object) const {
     if (!exists(object)) return H5I_BADID;
     Hid o(H5Oopen(file, object.c_str(), H5P_DEFAULT), H5Oclose);
-    if (!o.valid()) fail_hdf5(object, "an openable object");
+    if (!o.valid()) fail_hdf5(object, "an intact object");
     return H5Iget_type(o.get());
   }
 
   Hid open_object(const std::string& object) const {
     if (!exists(object)) fail(object, "an existing group or dataset", "no such object");
     Hid o(H5Oopen(file, object.c_str(), H5P_DEFAULT), H5Oclose);
-    if (!o.valid()) fail_hdf5(object, "an openable group or dataset");
+    if (!o.valid()) fail_hdf5(object, "an intact group or dataset");
     return o;
   }
 
@@ -291,7 +310,7 @@ struct File::Impl {
     Hid dapl(H5Pcreate(H5P_DATASET_ACCESS), H5Pclose);
     H5Pset_chunk_cache(dapl.get(), 1021, 8 * 1024 * 1024, 0.75);
     const hid_t d = H5Dopen2(file, path_in.c_str(), dapl.get());
-    if (d < 0) fail_hdf5(path_in, "an openable dataset");
+    if (d < 0) fail_hdf5(path_in, "an intact dataset");
     datasets.emplace(path_in, d);
     return d;
   }
@@ -330,7 +349,8 @@ struct File::Impl {
     cnt[0] = count;
     const hsize_t n = n_expected;
     Hid mspace(H5Screate_simple(1, &n, nullptr), H5Sclose);
-    if (H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr, cnt.data(), nullptr) < 0 ||
+    if (H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr, cnt.data(),
+                            nullptr) < 0 ||
         H5Dread(d, memtype, mspace.get(), fspace.get(), H5P_DEFAULT, out) < 0) {
       fail_hdf5(path_in, "readable rows " + std::to_string(first) + ".." +
                              std::to_string(first + count - 1) + " of shape " + shape_text(dims));
@@ -350,7 +370,8 @@ struct File::Impl {
     if (!whole) {
       if (dims.empty()) fail(path_in, "a dataset with rows", "a scalar");
       if (first > dims[0] || count > dims[0] - first) {
-        fail(path_in, "rows within 0.." + std::to_string(dims[0]) + " (shape " + shape_text(dims) + ")",
+        fail(path_in,
+             "rows within 0.." + std::to_string(dims[0]) + " (shape " + shape_text(dims) + ")",
              "rows " + std::to_string(first) + ".." + std::to_string(first + count));
       }
       n = (dims[0] == 0 ? 0 : n / dims[0]) * count;
@@ -371,7 +392,8 @@ struct File::Impl {
     if (maxdims[0] != H5S_UNLIMITED) fail(path_in, "an extendible dataset", "a fixed-size dataset");
     const Type stored = type_of_dataset(d, path_in);
     if (is_integer(stored) && !is_integer(mem)) {
-      fail(path_in, std::string("integer data for a ") + type_name(stored) + " dataset", type_name(mem));
+      fail(path_in, std::string("integer data for a ") + type_name(stored) + " dataset",
+           type_name(mem));
     }
     std::size_t row = 1;
     for (std::size_t i = 1; i < dims.size(); ++i) row *= dims[i];
@@ -388,7 +410,8 @@ struct File::Impl {
     Hid fspace(H5Dget_space(d), H5Sclose);
     const hsize_t nn = n;
     Hid mspace(H5Screate_simple(1, &nn, nullptr), H5Sclose);
-    if (H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) < 0 ||
+    if (H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                            nullptr) < 0 ||
         H5Dwrite(d, memory_type(mem), mspace.get(), fspace.get(), H5P_DEFAULT, data) < 0) {
       fail_hdf5(path_in, "a writable dataset");
     }
@@ -400,7 +423,8 @@ struct File::Impl {
     require_writable(path_in);
     require_absolute(path_in);
     if (product(shape) != n) {
-      fail(path_in, "data of " + std::to_string(product(shape)) + " values for shape " + shape_text(shape),
+      fail(path_in,
+           "data of " + std::to_string(product(shape)) + " values for shape " + shape_text(shape),
            std::to_string(n) + " values");
     }
     if (exists(path_in)) fail(path_in, "a new dataset", "an existing object");
@@ -409,11 +433,14 @@ struct File::Impl {
                             : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
               H5Sclose);
     Hid dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-    const bool big = n >= 65536 && std::all_of(shape.begin(), shape.end(), [](std::size_t s) { return s > 0; });
-    if (big) dcpl = chunked_compressed_dcpl(chunk_for(Shape(shape.begin() + 1, shape.end()), element_size(type), 0),
-                                            path, path_in);
+    const bool big =
+        n >= 65536 && std::all_of(shape.begin(), shape.end(), [](std::size_t s) { return s > 0; });
+    if (big)
+      dcpl = chunked_compressed_dcpl(
+          chunk_for(Shape(shape.begin() + 1, shape.end()), element_size(type), 0), path, path_in);
     Hid lcpl = intermediate_lcpl();
-    Hid d(H5Dcreate2(file, path_in.c_str(), file_type(type), space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
+    Hid d(H5Dcreate2(file, path_in.c_str(), file_type(type), space.get(), lcpl.get(), dcpl.get(),
+                     H5P_DEFAULT),
           H5Dclose);
     if (!d.valid()) fail_hdf5(path_in, "a new dataset of shape " + shape_text(shape));
     if (n > 0 && H5Dwrite(d.get(), memory_type(type), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
@@ -429,7 +456,7 @@ struct File::Impl {
     if (has < 0) fail_hdf5(attribute_label(object, name), "an attribute");
     if (has == 0) fail(attribute_label(object, name), "an existing attribute", "no such attribute");
     Hid a(H5Aopen(obj.get(), name.c_str(), H5P_DEFAULT), H5Aclose);
-    if (!a.valid()) fail_hdf5(attribute_label(object, name), "an openable attribute");
+    if (!a.valid()) fail_hdf5(attribute_label(object, name), "an intact attribute");
     return a;
   }
 
@@ -443,7 +470,8 @@ struct File::Impl {
     Hid space(dims.empty() ? H5Screate(H5S_SCALAR)
                            : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
               H5Sclose);
-    Hid a(H5Acreate2(obj.get(), name.c_str(), ftype, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    Hid a(H5Acreate2(obj.get(), name.c_str(), ftype, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+          H5Aclose);
     if (!a.valid() || H5Awrite(a.get(), mtype, data) < 0) {
       fail_hdf5(attribute_label(object, name), "a writable attribute");
     }
@@ -461,7 +489,8 @@ struct File::Impl {
     for (std::size_t i = 0; i < values.size(); ++i) {
       std::memcpy(buf.data() + i * width, values[i].data(), values[i].size());
     }
-    const std::vector<hsize_t> dims = scalar ? std::vector<hsize_t>{} : std::vector<hsize_t>{values.size()};
+    const std::vector<hsize_t> dims =
+        scalar ? std::vector<hsize_t>{} : std::vector<hsize_t>{values.size()};
     write_attribute(object, name, t.get(), t.get(), dims, buf.data());
   }
 
@@ -471,7 +500,8 @@ struct File::Impl {
     const std::string label = attribute_label(object, name);
     Hid t(H5Aget_type(a.get()), H5Tclose);
     const Type kind_of = classify(t.get());
-    if (kind_of != Type::string) fail(label, "a string attribute", std::string("a ") + type_name(kind_of) + " attribute");
+    if (kind_of != Type::string)
+      fail(label, "a string attribute", std::string("a ") + type_name(kind_of) + " attribute");
     Hid space(H5Aget_space(a.get()), H5Sclose);
     const hssize_t np = H5Sget_simple_extent_npoints(space.get());
     if (np < 0) fail_hdf5(label, "a readable attribute");
@@ -483,7 +513,8 @@ struct File::Impl {
       H5Tset_size(mt.get(), H5T_VARIABLE);
       H5Tset_cset(mt.get(), H5Tget_cset(t.get()));
       std::vector<char*> ptrs(n, nullptr);
-      if (H5Aread(a.get(), mt.get(), ptrs.data()) < 0) fail_hdf5(label, "a readable string attribute");
+      if (H5Aread(a.get(), mt.get(), ptrs.data()) < 0)
+        fail_hdf5(label, "a readable string attribute");
       for (char* p : ptrs) out.emplace_back(p != nullptr ? p : "");
       H5Dvlen_reclaim(mt.get(), space.get(), H5P_DEFAULT, ptrs.data());
       return out;
@@ -513,13 +544,15 @@ struct File::Impl {
     Hid t(H5Aget_type(a.get()), H5Tclose);
     const Type kind_of = classify(t.get());
     if (ints ? !is_integer(kind_of) : !(is_integer(kind_of) || is_float(kind_of))) {
-      fail(label, ints ? "an integer attribute" : "a numeric attribute", std::string("a ") + type_name(kind_of) + " attribute");
+      fail(label, ints ? "an integer attribute" : "a numeric attribute",
+           std::string("a ") + type_name(kind_of) + " attribute");
     }
     Hid space(H5Aget_space(a.get()), H5Sclose);
     const hssize_t np = H5Sget_simple_extent_npoints(space.get());
     if (np < 0) fail_hdf5(label, "a readable attribute");
     std::vector<T> out(static_cast<std::size_t>(np));
-    if (np > 0 && H5Aread(a.get(), memtype, out.data()) < 0) fail_hdf5(label, "a readable attribute");
+    if (np > 0 && H5Aread(a.get(), memtype, out.data()) < 0)
+      fail_hdf5(label, "a readable attribute");
     return out;
   }
 
@@ -567,7 +600,8 @@ File File::open(const std::string& path, Mode mode) {
   impl->writable = mode == Mode::read_write;
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) impl->fail("/", "an existing HDF5 file", "no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) impl->fail("/", "an HDF5 file", "not a regular file");
+  if (!std::filesystem::is_regular_file(path, ec))
+    impl->fail("/", "an HDF5 file", "not a regular file");
   const auto bytes = std::filesystem::file_size(path, ec);
   const std::string size_text = std::to_string(ec ? 0 : bytes) + " bytes";
   if (!ec && bytes == 0) impl->fail("/", "an HDF5 file", "an empty file (0 bytes)");
@@ -581,13 +615,22 @@ File File::open(const std::string& path, Mode mode) {
   if (impl->file < 0) {
     const std::string detail = hdf5_detail();
     if (detail.find("truncated") != std::string::npos) {
-      impl->fail("/", "a complete HDF5 file", "a truncated file (" + size_text + "; " + detail + ")");
+      impl->fail("/", "a complete HDF5 file",
+                 "a truncated file (" + size_text + "; " + detail + ")");
+    }
+    if (detail.find("already open") != std::string::npos) {
+      impl->fail(
+          "/",
+          std::string("a file this process does not already hold open in another mode (opening ") +
+              (impl->writable ? "read-write" : "read-only") + ")",
+          "a file already open (" + detail + ")");
     }
     if (detail.find("lock") != std::string::npos) {
       impl->fail("/", "a file no other process holds open for writing",
                  "a locked file (a writer may still be running; " + detail + ")");
     }
-    impl->fail("/", "a readable HDF5 file", "a damaged or unreadable file (" + size_text + "; " + detail + ")");
+    impl->fail("/", "a readable HDF5 file",
+               "a damaged or unreadable file (" + size_text + "; " + detail + ")");
   }
   return File(std::move(impl));
 }
@@ -604,7 +647,8 @@ bool File::writable() const { return live(impl_).writable; }
 
 void File::flush() {
   auto& f = live(impl_);
-  if (H5Fflush(f.file, H5F_SCOPE_GLOBAL) < 0) f.fail_hdf5("/", "a file that can be flushed to disk");
+  if (H5Fflush(f.file, H5F_SCOPE_GLOBAL) < 0)
+    f.fail_hdf5("/", "a file that can be flushed to disk");
 }
 
 void File::close() {
@@ -617,12 +661,17 @@ void File::close() {
 }
 
 bool File::exists(const std::string& object) const { return live(impl_).exists(object); }
-bool File::is_group(const std::string& object) const { return live(impl_).kind(object) == H5I_GROUP; }
-bool File::is_dataset(const std::string& object) const { return live(impl_).kind(object) == H5I_DATASET; }
+bool File::is_group(const std::string& object) const {
+  return live(impl_).kind(object) == H5I_GROUP;
+}
+bool File::is_dataset(const std::string& object) const {
+  return live(impl_).kind(object) == H5I_DATASET;
+}
 
 std::vector<std::string> File::children(const std::string& group) const {
   auto& f = live(impl_);
-  if (f.kind(group) != H5I_GROUP) f.fail(group, "a group", f.exists(group) ? "a dataset" : "no such object");
+  if (f.kind(group) != H5I_GROUP)
+    f.fail(group, "a group", f.exists(group) ? "a dataset" : "no such object");
   Hid g(H5Gopen2(f.file, group.c_str(), H5P_DEFAULT), H5Gclose);
   if (!g.valid()) f.fail_hdf5(group, "an openable group");
   std::vector<std::string> names;
@@ -664,7 +713,7 @@ bool File::has_attribute(const std::string& object, const std::string& name) con
   if (!f.exists(object)) return false;
   Hid obj = f.open_object(object);
   const htri_t r = H5Aexists(obj.get(), name.c_str());
-  if (r < 0) f.fail_hdf5(attribute_label(object, name), "an attribute query");
+  if (r < 0) f.fail_hdf5(attribute_label(object, name), "an intact attribute");
   return r > 0;
 }
 
@@ -696,32 +745,39 @@ std::size_t File::attribute_size(const std::string& object, const std::string& n
   return static_cast<std::size_t>(np);
 }
 
-void File::write_string_attribute(const std::string& object, const std::string& name, const std::string& value) {
+void File::write_string_attribute(const std::string& object, const std::string& name,
+                                  const std::string& value) {
   live(impl_).write_strings(object, name, {value}, true);
 }
 void File::write_strings_attribute(const std::string& object, const std::string& name,
                                    const std::vector<std::string>& values) {
   live(impl_).write_strings(object, name, values, false);
 }
-void File::write_double_attribute(const std::string& object, const std::string& name, double value) {
+void File::write_double_attribute(const std::string& object, const std::string& name,
+                                  double value) {
   live(impl_).write_attribute(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, &value);
 }
 void File::write_doubles_attribute(const std::string& object, const std::string& name,
                                    std::span<const double> values) {
-  live(impl_).write_attribute(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {values.size()}, values.data());
+  live(impl_).write_attribute(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {values.size()},
+                              values.data());
 }
-void File::write_int_attribute(const std::string& object, const std::string& name, std::int64_t value) {
+void File::write_int_attribute(const std::string& object, const std::string& name,
+                               std::int64_t value) {
   live(impl_).write_attribute(object, name, H5T_STD_I64LE, H5T_NATIVE_INT64, {}, &value);
 }
 void File::write_ints_attribute(const std::string& object, const std::string& name,
                                 std::span<const std::int64_t> values) {
-  live(impl_).write_attribute(object, name, H5T_STD_I64LE, H5T_NATIVE_INT64, {values.size()}, values.data());
+  live(impl_).write_attribute(object, name, H5T_STD_I64LE, H5T_NATIVE_INT64, {values.size()},
+                              values.data());
 }
 
 namespace {
 template <class T>
-T only(const std::vector<T>& v, const File::Impl& f, const std::string& object, const std::string& name) {
-  if (v.size() != 1) f.fail(attribute_label(object, name), "a single value", std::to_string(v.size()) + " values");
+T only(const std::vector<T>& v, const File::Impl& f, const std::string& object,
+       const std::string& name) {
+  if (v.size() != 1)
+    f.fail(attribute_label(object, name), "a single value", std::to_string(v.size()) + " values");
   return v[0];
 }
 }  // namespace
@@ -730,44 +786,52 @@ std::string File::read_string_attribute(const std::string& object, const std::st
   auto& f = live(impl_);
   return only(f.read_strings(object, name), f, object, name);
 }
-std::vector<std::string> File::read_strings_attribute(const std::string& object, const std::string& name) const {
+std::vector<std::string> File::read_strings_attribute(const std::string& object,
+                                                      const std::string& name) const {
   return live(impl_).read_strings(object, name);
 }
 double File::read_double_attribute(const std::string& object, const std::string& name) const {
   auto& f = live(impl_);
   return only(f.read_numbers<double>(object, name, H5T_NATIVE_DOUBLE, false), f, object, name);
 }
-std::vector<double> File::read_doubles_attribute(const std::string& object, const std::string& name) const {
+std::vector<double> File::read_doubles_attribute(const std::string& object,
+                                                 const std::string& name) const {
   return live(impl_).read_numbers<double>(object, name, H5T_NATIVE_DOUBLE, false);
 }
 std::int64_t File::read_int_attribute(const std::string& object, const std::string& name) const {
   auto& f = live(impl_);
   return only(f.read_numbers<std::int64_t>(object, name, H5T_NATIVE_INT64, true), f, object, name);
 }
-std::vector<std::int64_t> File::read_ints_attribute(const std::string& object, const std::string& name) const {
+std::vector<std::int64_t> File::read_ints_attribute(const std::string& object,
+                                                    const std::string& name) const {
   return live(impl_).read_numbers<std::int64_t>(object, name, H5T_NATIVE_INT64, true);
 }
 
 // ---- datasets
 
-void File::write_dataset(const std::string& path, const Shape& shape, std::span<const double> data) {
+void File::write_dataset(const std::string& path, const Shape& shape,
+                         std::span<const double> data) {
   live(impl_).write_fixed(path, shape, data.data(), data.size(), Type::float64);
 }
 void File::write_dataset(const std::string& path, const Shape& shape, std::span<const float> data) {
   live(impl_).write_fixed(path, shape, data.data(), data.size(), Type::float32);
 }
-void File::write_dataset(const std::string& path, const Shape& shape, std::span<const std::int64_t> data) {
+void File::write_dataset(const std::string& path, const Shape& shape,
+                         std::span<const std::int64_t> data) {
   live(impl_).write_fixed(path, shape, data.data(), data.size(), Type::int64);
 }
-void File::write_dataset(const std::string& path, const Shape& shape, std::span<const std::int32_t> data) {
+void File::write_dataset(const std::string& path, const Shape& shape,
+                         std::span<const std::int32_t> data) {
   live(impl_).write_fixed(path, shape, data.data(), data.size(), Type::int32);
 }
 
-void File::create_extendible(const std::string& path, Type type, const Shape& row_shape, std::size_t chunk_rows) {
+void File::create_extendible(const std::string& path, Type type, const Shape& row_shape,
+                             std::size_t chunk_rows) {
   auto& f = live(impl_);
   f.require_writable(path);
   f.require_absolute(path);
-  if (file_type(type) < 0) f.fail(path, "a float64, float32, int64 or int32 dataset", type_name(type));
+  if (file_type(type) < 0)
+    f.fail(path, "a float64, float32, int64 or int32 dataset", type_name(type));
   if (std::any_of(row_shape.begin(), row_shape.end(), [](std::size_t s) { return s == 0; })) {
     f.fail(path, "row dimensions > 0", shape_text(row_shape));
   }
@@ -776,9 +840,11 @@ void File::create_extendible(const std::string& path, Type type, const Shape& ro
   maxdims[0] = H5S_UNLIMITED;
   for (std::size_t i = 0; i < row_shape.size(); ++i) dims[i + 1] = maxdims[i + 1] = row_shape[i];
   Hid space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxdims.data()), H5Sclose);
-  Hid dcpl = chunked_compressed_dcpl(chunk_for(row_shape, element_size(type), chunk_rows), f.path, path);
+  Hid dcpl =
+      chunked_compressed_dcpl(chunk_for(row_shape, element_size(type), chunk_rows), f.path, path);
   Hid lcpl = intermediate_lcpl();
-  Hid d(H5Dcreate2(f.file, path.c_str(), file_type(type), space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
+  Hid d(H5Dcreate2(f.file, path.c_str(), file_type(type), space.get(), lcpl.get(), dcpl.get(),
+                   H5P_DEFAULT),
         H5Dclose);
   if (!d.valid()) f.fail_hdf5(path, "a new extendible dataset with rows " + shape_text(row_shape));
 }
@@ -812,10 +878,12 @@ std::vector<double> File::read_doubles(const std::string& path) const {
 std::vector<std::int64_t> File::read_ints(const std::string& path) const {
   return live(impl_).read_rows<std::int64_t>(path, H5T_NATIVE_INT64, true, true, 0, 0);
 }
-std::vector<double> File::read_doubles(const std::string& path, std::size_t first, std::size_t count) const {
+std::vector<double> File::read_doubles(const std::string& path, std::size_t first,
+                                       std::size_t count) const {
   return live(impl_).read_rows<double>(path, H5T_NATIVE_DOUBLE, false, false, first, count);
 }
-std::vector<std::int64_t> File::read_ints(const std::string& path, std::size_t first, std::size_t count) const {
+std::vector<std::int64_t> File::read_ints(const std::string& path, std::size_t first,
+                                          std::size_t count) const {
   return live(impl_).read_rows<std::int64_t>(path, H5T_NATIVE_INT64, true, false, first, count);
 }
 

@@ -78,12 +78,10 @@ class File {
                               const std::string& value);
   void write_strings_attribute(const std::string& object, const std::string& name,
                                const std::vector<std::string>& values);
-  void write_double_attribute(const std::string& object, const std::string& name,
-                              double value);
+  void write_double_attribute(const std::string& object, const std::string& name, double value);
   void write_doubles_attribute(const std::string& object, const std::string& name,
                                std::span<const double> values);
-  void write_int_attribute(const std::string& object, const std::string& name,
-                           std::int64_t value);
+  void write_int_attribute(const std::string& object, const std::string& name, std::int64_t value);
   void write_ints_attribute(const std::string& object, const std::string& name,
                             std::span<const std::int64_t> values);
 

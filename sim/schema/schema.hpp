@@ -68,14 +68,14 @@ inline constexpr std::int64_t empty_slot_id = -1;
 
 // ------------------------------------------------------------------ /contacts (optional)
 inline constexpr const char* contacts = "/contacts";
-inline constexpr const char* contacts_step = "/contacts/step";      // int64 [C]
-inline constexpr const char* contacts_time = "/contacts/time";      // float64 [C] s
-inline constexpr const char* contacts_offset = "/contacts/offset";  // int64 [C+1]
-inline constexpr const char* contacts_pair = "/contacts/pair";      // int64 [M,2] ids
-inline constexpr const char* contacts_normal_force = "/contacts/normal_force";          // [M,3] N
+inline constexpr const char* contacts_step = "/contacts/step";                  // int64 [C]
+inline constexpr const char* contacts_time = "/contacts/time";                  // float64 [C] s
+inline constexpr const char* contacts_offset = "/contacts/offset";              // int64 [C+1]
+inline constexpr const char* contacts_pair = "/contacts/pair";                  // int64 [M,2] ids
+inline constexpr const char* contacts_normal_force = "/contacts/normal_force";  // [M,3] N
 inline constexpr const char* contacts_tangential_force = "/contacts/tangential_force";  // [M,3] N
-inline constexpr const char* contacts_point = "/contacts/point";      // [M,3] m
-inline constexpr const char* contacts_overlap = "/contacts/overlap";  // [M] m
+inline constexpr const char* contacts_point = "/contacts/point";                        // [M,3] m
+inline constexpr const char* contacts_overlap = "/contacts/overlap";                    // [M] m
 
 // Wall ids in the second column of /contacts/pair (other walls -3, -4, ... named in
 // /parameters/walls).
@@ -88,8 +88,8 @@ inline constexpr const char* blade_wall_name = "blade";
 // High-rate wall signals: one step/time pair for the group (hard-linked into each element,
 // as H5MD asks of elements sampled together).
 inline constexpr const char* timeseries = "/timeseries";
-inline constexpr const char* timeseries_step = "/timeseries/step";  // int64 [S]
-inline constexpr const char* timeseries_time = "/timeseries/time";  // float64 [S] s
+inline constexpr const char* timeseries_step = "/timeseries/step";     // int64 [S]
+inline constexpr const char* timeseries_time = "/timeseries/time";     // float64 [S] s
 inline constexpr const char* base_force = "/timeseries/base_force";    // element, [S,3] N
 inline constexpr const char* blade_force = "/timeseries/blade_force";  // element, [S,3] N
 inline constexpr const char* blade_position =
@@ -117,20 +117,27 @@ inline constexpr const char* layer_x_max = "layer_x_max";              // m
 inline constexpr const char* d90 = "d90";                              // m
 inline constexpr const char* surface_energy = "surface_energy";        // J m-2
 inline constexpr const char* surface_energy_convention = "surface_energy_convention";  // text
-inline constexpr const char* time_step = "time_step";                  // s
-inline constexpr const char* seed = "seed";                            // integer
-inline constexpr const char* config = "config";                        // full input text
+inline constexpr const char* time_step = "time_step";                                  // s
+inline constexpr const char* seed = "seed";                                            // integer
+inline constexpr const char* config = "config";  // full input text
 }  // namespace param
 inline constexpr const char* base_type_rough = "rough";
 inline constexpr const char* base_type_smooth = "smooth";
 
 // The numeric (float64) attributes of /parameters, in schema order.
-inline constexpr std::array<const char*, 13> numeric_parameters{
-    param::gap_height,      param::blade_speed,       param::blade_thickness,
-    param::lift_start_time, param::motion_start_time, param::blade_start_x,
-    param::base_top_z,      param::base_roughness_ra, param::layer_x_min,
-    param::layer_x_max,     param::d90,               param::surface_energy,
-    param::time_step};
+inline constexpr std::array<const char*, 13> numeric_parameters{param::gap_height,
+                                                                param::blade_speed,
+                                                                param::blade_thickness,
+                                                                param::lift_start_time,
+                                                                param::motion_start_time,
+                                                                param::blade_start_x,
+                                                                param::base_top_z,
+                                                                param::base_roughness_ra,
+                                                                param::layer_x_min,
+                                                                param::layer_x_max,
+                                                                param::d90,
+                                                                param::surface_energy,
+                                                                param::time_step};
 // The string attributes of /parameters.
 inline constexpr std::array<const char*, 3> text_parameters{
     param::base_type, param::surface_energy_convention, param::config};

@@ -22,17 +22,22 @@ enum class UnitRule { none, required, if_present };
 
 const char* want_text(Want w) {
   switch (w) {
-    case Want::float64: return "a float64";
-    case Want::floating: return "a float64 (or float32)";
-    case Want::integer: return "an integer";
+    case Want::float64:
+      return "a float64";
+    case Want::floating:
+      return "a float64 (or float32)";
+    case Want::integer:
+      return "an integer";
   }
   return "?";
 }
 
 bool type_ok(h5::Type t, Want w) {
   switch (w) {
-    case Want::float64: return t == h5::Type::float64;
-    case Want::floating: return t == h5::Type::float64 || t == h5::Type::float32;
+    case Want::float64:
+      return t == h5::Type::float64;
+    case Want::floating:
+      return t == h5::Type::float64 || t == h5::Type::float32;
     case Want::integer:
       return t == h5::Type::int64 || t == h5::Type::int32 || t == h5::Type::other_integer;
   }
@@ -142,7 +147,8 @@ class Checker {
 
   bool match(const std::string& path, const h5::Shape& shape,
              const std::vector<std::string>& pattern, Want want) {
-    const std::string expected = std::string(want_text(want)) + " dataset of shape " + pattern_text(pattern);
+    const std::string expected =
+        std::string(want_text(want)) + " dataset of shape " + pattern_text(pattern);
     if (shape.size() != pattern.size()) {
       problem(path, expected, "shape " + h5::shape_text(shape));
       return false;
@@ -190,11 +196,13 @@ class Checker {
     }
     if (f_.attribute_type(path, unit_attr) != h5::Type::string) {
       problem(path, std::string("unit ") + quoted(want_unit),
-              std::string("a ") + h5::type_name(f_.attribute_type(path, unit_attr)) + " unit attribute");
+              std::string("a ") + h5::type_name(f_.attribute_type(path, unit_attr)) +
+                  " unit attribute");
       return;
     }
     const std::string got = f_.read_string_attribute(path, unit_attr);
-    if (got != want_unit) problem(path, std::string("unit ") + quoted(want_unit), "unit " + quoted(got));
+    if (got != want_unit)
+      problem(path, std::string("unit ") + quoted(want_unit), "unit " + quoted(got));
   }
 
   // A dataset of the right type and shape (and unit); its shape when usable.
@@ -202,7 +210,8 @@ class Checker {
                                    const std::vector<std::string>& pattern,
                                    const char* want_unit = nullptr,
                                    UnitRule rule = UnitRule::none) {
-    const std::string expected = std::string(want_text(want)) + " dataset of shape " + pattern_text(pattern);
+    const std::string expected =
+        std::string(want_text(want)) + " dataset of shape " + pattern_text(pattern);
     if (!f_.exists(path)) {
       problem(path, expected, "nothing (missing required dataset)");
       return std::nullopt;
@@ -249,7 +258,8 @@ class Checker {
     for (std::size_t k = 0; k < std::min(t.size(), reference.size()); ++k) {
       if (t[k] != reference[k]) {
         problem(path, "the same times as " + reference_path + " (elements sampled together)",
-                "time[" + std::to_string(k) + "] = " + number_text(t[k]) + " vs " + number_text(reference[k]));
+                "time[" + std::to_string(k) + "] = " + number_text(t[k]) + " vs " +
+                    number_text(reference[k]));
         return;
       }
     }
@@ -261,17 +271,21 @@ class Checker {
     if (!group(group_path, true)) return false;
     const std::string& t = pattern.front();
     bool ok = dataset(group_path + "/" + step, Want::integer, {t}).has_value();
-    ok = dataset(group_path + "/" + time, Want::float64, {t}, unit_s, UnitRule::required).has_value() && ok;
+    ok = dataset(group_path + "/" + time, Want::float64, {t}, unit_s, UnitRule::required)
+             .has_value() &&
+         ok;
     ok = dataset(group_path + "/" + value, want, pattern, want_unit,
-                 want_unit != nullptr ? UnitRule::required : UnitRule::none).has_value() && ok;
+                 want_unit != nullptr ? UnitRule::required : UnitRule::none)
+             .has_value() &&
+         ok;
     return ok;
   }
 
   void h5md() {
     if (!group(schema::h5md, true)) return;
     const std::string label = std::string(schema::h5md) + " attr " + version_attr;
-    const std::string expected = "int[2] {" + std::to_string(h5md_version[0]) + ", " +
-                                 std::to_string(h5md_version[1]) + "}";
+    const std::string expected =
+        "int[2] {" + std::to_string(h5md_version[0]) + ", " + std::to_string(h5md_version[1]) + "}";
     if (!f_.has_attribute(schema::h5md, version_attr)) {
       problem(label, expected, "no such attribute");
     } else if (f_.attribute_type(schema::h5md, version_attr) == h5::Type::string) {
@@ -337,7 +351,8 @@ class Checker {
       const bool ok = b.size() == 3 && std::all_of(b.begin(), b.end(), [](const std::string& s) {
                         return s == boundary_none || s == boundary_periodic;
                       });
-      if (!ok) problem(b_label, "3 strings, each \"none\" or \"periodic\"", "[" + join(b, ", ") + "]");
+      if (!ok)
+        problem(b_label, "3 strings, each \"none\" or \"periodic\"", "[" + join(b, ", ") + "]");
     }
     // The schema's edges are time-dependent; H5MD also allows a fixed [3] dataset for a box
     // that never changes, which converters may write.
@@ -357,7 +372,8 @@ class Checker {
     r_.has_contacts = group(contacts, false);
     if (!r_.has_contacts) return;
     const bool st = dataset(contacts_step, Want::integer, {"C"}).has_value();
-    const bool ti = dataset(contacts_time, Want::float64, {"C"}, unit_s, UnitRule::required).has_value();
+    const bool ti =
+        dataset(contacts_time, Want::float64, {"C"}, unit_s, UnitRule::required).has_value();
     const bool of = dataset(contacts_offset, Want::integer, {"C+1"}).has_value();
     dataset(contacts_pair, Want::integer, {"M", "2"});
     dataset(contacts_normal_force, Want::floating, {"M", "3"}, unit_N, UnitRule::if_present);
@@ -381,7 +397,8 @@ class Checker {
     for (std::size_t k = 1; k < o.size(); ++k) {
       if (o[k] < o[k - 1]) {
         problem(contacts_offset, "non-decreasing offsets",
-                "offset[" + std::to_string(k) + "] = " + std::to_string(o[k]) + " after " + std::to_string(o[k - 1]));
+                "offset[" + std::to_string(k) + "] = " + std::to_string(o[k]) + " after " +
+                    std::to_string(o[k - 1]));
         return;
       }
     }
@@ -398,28 +415,36 @@ class Checker {
       const char* path;
       const char* unit;
     };
-    const Signal signals[] = {{base_force, unit_N}, {blade_force, unit_N}, {blade_position, unit_m}};
+    const Signal signals[] = {
+        {base_force, unit_N}, {blade_force, unit_N}, {blade_position, unit_m}};
+    // The group's clock when it has one (the schema's layout), else the first element's.
     std::vector<double> reference;
     std::string reference_path;
+    if (f_.exists(timeseries_time) &&
+        dataset(timeseries_time, Want::float64, {"S"}, unit_s, UnitRule::required)) {
+      reference_path = timeseries_time;
+      reference = times(timeseries_time);
+    }
     for (const auto& s : signals) {
       if (!group(s.path, true)) continue;
-      // The element's own step/time (H5MD), else the group's.
+      // The element's own step/time (H5MD; hard links to the group's), else the group's.
       const std::string own_time = std::string(s.path) + "/" + time;
       const std::string own_step = std::string(s.path) + "/" + step;
       const std::string t_path = f_.exists(own_time) ? own_time : std::string(timeseries_time);
       const std::string s_path = f_.exists(own_step) ? own_step : std::string(timeseries_step);
       const bool st = dataset(s_path, Want::integer, {"S"}).has_value();
       const bool ti = dataset(t_path, Want::float64, {"S"}, unit_s, UnitRule::required).has_value();
-      dataset(std::string(s.path) + "/" + value, Want::float64, {"S", "3"}, s.unit, UnitRule::required);
+      dataset(std::string(s.path) + "/" + value, Want::float64, {"S", "3"}, s.unit,
+              UnitRule::required);
       if (!(st && ti)) continue;
       if (reference_path.empty()) {
-        reference = times(t_path);
         reference_path = t_path;
-        r_.timeseries_time = t_path;
+        reference = times(t_path);
       } else if (!reference.empty()) {
         same_times(t_path, reference, reference_path);
       }
     }
+    r_.timeseries_time = reference_path;
     r_.samples = size_of("S");
   }
 
@@ -445,7 +470,8 @@ class Checker {
     } else {
       const h5::Type t = f_.attribute_type(parameters, param::seed);
       if (t != h5::Type::int64 && t != h5::Type::int32 && t != h5::Type::other_integer) {
-        problem(label(param::seed), "an integer", std::string("a ") + h5::type_name(t) + " attribute");
+        problem(label(param::seed), "an integer",
+                std::string("a ") + h5::type_name(t) + " attribute");
       }
     }
     for (const char* name : text_parameters) {
@@ -454,7 +480,8 @@ class Checker {
         continue;
       }
       const auto v = string_attr(parameters, name, true);
-      if (v && std::string(name) == param::base_type && *v != base_type_rough && *v != base_type_smooth) {
+      if (v && std::string(name) == param::base_type && *v != base_type_rough &&
+          *v != base_type_smooth) {
         problem(label(name), "\"rough\" or \"smooth\"", quoted(*v));
       }
     }
