@@ -3,31 +3,59 @@
 
 #include <iostream>
 
+#include <cstdio>
+
+#include "apps/case_options.hpp"
 #include "apps/commands.hpp"
 #include "apps/run_report.hpp"
 #include "apps/run_scene.hpp"
 #include "sim/scene_toml.hpp"
+#include "sim/spreading_case.hpp"
 
 namespace jam::app {
 
 void add_simulate_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("simulate", "Run a scene file (TOML, see docs/scene-format.md)");
+  auto* cmd = app.add_subcommand(
+      "simulate", "Run the spreading case (a preset plus overrides) or any scene file (TOML, docs/scene-format.md)");
   cmd->footer(
       "Examples:\n"
+      "  jamscope simulate --preset quick --gap 400e-6 --base rough --out run1\n"
+      "  jamscope simulate --preset smoke --set spread_length=3e-3 --set seed=7 --out smoke\n"
       "  jamscope simulate --config docs/examples/two_particle_collision.toml --out collision\n"
-      "  jamscope simulate --config scene.toml --threads 2 --out run1\n"
-      "Writes OUT/summary.json (run facts, wall forces per frame) and OUT/particles.csv (final state, SI).");
+      "Presets: smoke (300 particles, seconds), quick (4000, minutes), paper (30000, the full case).\n"
+      "All values SI (m, s, N). Writes OUT/summary.json (run facts, wall forces per frame) and\n"
+      "OUT/particles.csv (final state).");
   auto config = std::make_shared<std::string>();
+  auto preset = std::make_shared<std::string>();
+  auto gap = std::make_shared<double>(0.0);
+  auto base = std::make_shared<std::string>();
+  auto sets = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>("jamscope-run");
   auto threads = std::make_shared<int>(0);
   auto quiet = std::make_shared<bool>(false);
-  cmd->add_option("--config", *config, "scene file (TOML)")->required()->check(CLI::ExistingFile);
+  auto* config_opt = cmd->add_option("--config", *config, "scene file (TOML)")->check(CLI::ExistingFile);
+  auto* preset_opt = cmd->add_option("--preset", *preset, "spreading case preset: smoke, quick or paper");
+  preset_opt->excludes(config_opt);
+  cmd->add_option("--gap", *gap, "gap height of the blade above the base [m]")->needs(preset_opt);
+  cmd->add_option("--base", *base, "base type: rough or smooth")->needs(preset_opt);
+  cmd->add_option("--set", *sets, "override a case value, key=value (SI); repeatable")->needs(preset_opt);
   cmd->add_option("--out", *out, "output directory")->capture_default_str();
   cmd->add_option("--threads", *threads, "OpenMP threads (0: the scene's run.threads, else the default)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", *quiet, "no progress bar");
   cmd->callback([=] {
-    Scene scene = load_scene_file(*config);
+    if (config->empty() && preset->empty()) throw CLI::RequiredError("--config or --preset");
+    Scene scene;
+    if (!preset->empty()) {
+      SpreadingCase c = spreading_preset(*preset);
+      if (*gap != 0.0) c.gap_height = *gap;
+      if (!base->empty()) c.base = parse_base_type(*base);
+      for (const auto& s : *sets) apply_case_setting(c, s);
+      for (const auto& w : check_spreading_case(c)) std::fprintf(stderr, "jamscope: warning: %s\n", w.c_str());
+      scene = build_spreading_scene(c);
+    } else {
+      scene = load_scene_file(*config);
+    }
     if (*threads > 0) scene.run.threads = *threads;
     run_scene(scene, *out, !*quiet);
   });
