@@ -435,9 +435,12 @@ struct File::Impl {
     Hid dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
     const bool big =
         n >= 65536 && std::all_of(shape.begin(), shape.end(), [](std::size_t s) { return s > 0; });
-    if (big)
-      dcpl = chunked_compressed_dcpl(
-          chunk_for(Shape(shape.begin() + 1, shape.end()), element_size(type), 0), path, path_in);
+    if (big) {
+      // A fixed dimension may not be smaller than its chunk.
+      Shape chunk = chunk_for(Shape(shape.begin() + 1, shape.end()), element_size(type), 0);
+      chunk[0] = std::min(chunk[0], shape[0]);
+      dcpl = chunked_compressed_dcpl(chunk, path, path_in);
+    }
     Hid lcpl = intermediate_lcpl();
     Hid d(H5Dcreate2(file, path_in.c_str(), file_type(type), space.get(), lcpl.get(), dcpl.get(),
                      H5P_DEFAULT),

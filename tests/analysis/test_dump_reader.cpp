@@ -614,7 +614,11 @@ TEST_F(DumpTest, H5LayerWritesAndReadsEveryTypeAndSaysWhatWentWrong) {
     EXPECT_TRUE(contains(
         io_error_of([&] { f.write_dataset("/b", {6}, std::span<const std::int64_t>(fixed)); }),
         "/b: expected a new dataset, got an existing object"));
+    std::vector<double> big(3 * 30000);  // large enough to be chunked and compressed
+    for (std::size_t i = 0; i < big.size(); ++i) big[i] = std::sqrt(static_cast<double>(i));
+    f.write_dataset("/big", {3, 30000}, std::span<const double>(big));
     f.close();
+    EXPECT_EQ(jam::h5::File::open(path).read_doubles("/big"), big);
   }
   const auto f = jam::h5::File::open(path);
   EXPECT_TRUE(f.exists("/a/f32"));
