@@ -83,7 +83,7 @@ struct WallAccumulator {
 
 inline void wall_contact(const World& w, std::size_t i, const PairParams& pp, const Vec3& n, double overlap,
                          double r_eff, double arm_j, const Vec3& wall_velocity, ContactHistory& h,
-                         std::uint8_t& active, WallAccumulator& acc, Vec3& wall_force) {
+                         std::uint8_t& active, Vec3& contact_force, WallAccumulator& acc, Vec3& wall_force) {
   const Particles& p = w.p;
   if (!active && overlap <= 0.0) return;
   if (overlap < 0.0 && jkr_neck_broken(overlap, r_eff, pp.detach_k3)) {
@@ -107,6 +107,7 @@ inline void wall_contact(const World& w, std::size_t i, const PairParams& pp, co
   acc.f += r.force_i;
   acc.t += r.torque_i;
   wall_force -= r.force_i;
+  contact_force = r.force_i;
 }
 
 }  // namespace
@@ -149,7 +150,7 @@ void compute_forces(World& w) {
         const PairParams& pp = w.pairs(p.species[i], wall.material);
         const Vec3 vel = wall.kind == WallKind::block ? wall.velocity : Vec3::Zero();
         wall_contact(w, i, pp, hit.n, ri - hit.dist, ri, 0.0, vel, w.wall_contacts.hist[slot],
-                     w.wall_contacts.active[slot], acc, wall_force[wi]);
+                     w.wall_contacts.active[slot], w.wall_contacts.force[slot], acc, wall_force[wi]);
       }
       if (rough_wall >= 0) {
         const RoughBase& rb = w.rough;
@@ -161,7 +162,7 @@ void compute_forces(World& w) {
           const double overlap = ri + rb.cap_radius - dist;
           if (!w.caps.active[k] && overlap <= 0.0) continue;
           wall_contact(w, i, pp, d / dist, overlap, r_eff, rb.cap_radius - 0.5 * overlap, Vec3::Zero(),
-                       w.caps.hist[k], w.caps.active[k], acc, wall_force[rough_wall]);
+                       w.caps.hist[k], w.caps.active[k], w.caps.force[k], acc, wall_force[rough_wall]);
         }
       }
       p.f[i] = acc.f;

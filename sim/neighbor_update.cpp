@@ -39,6 +39,7 @@ void build_cap_list(const World& w, const CapList* old, const std::vector<std::s
   out.cap.clear();
   out.hist.clear();
   out.active.clear();
+  out.force.clear();
   if (w.rough.empty()) return;
   const RoughBase& rb = w.rough;
   for (std::size_t i = 0; i < n; ++i) {
@@ -67,6 +68,7 @@ void build_cap_list(const World& w, const CapList* old, const std::vector<std::s
   }
   out.hist.assign(out.cap.size(), ContactHistory{});
   out.active.assign(out.cap.size(), 0);
+  out.force.assign(out.cap.size(), Vec3::Zero());
   if (!old || old->start.empty()) return;
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t oi = order[i];
@@ -116,11 +118,13 @@ void rebuild_neighbors(World& w) {
   const std::size_t nw = w.walls.size();
   w.wall_contacts.hist.assign(nw * n, ContactHistory{});
   w.wall_contacts.active.assign(nw * n, 0);
+  w.wall_contacts.force.assign(nw * n, Vec3::Zero());
   if (had_lists && !old_walls.hist.empty())
     for (std::size_t k = 0; k < nw; ++k)
       for (std::size_t i = 0; i < n; ++i) {
         w.wall_contacts.hist[k * n + i] = old_walls.hist[k * n_old + order[i]];
         w.wall_contacts.active[k * n + i] = old_walls.active[k * n_old + order[i]];
+        w.wall_contacts.force[k * n + i] = old_walls.force[k * n_old + order[i]];
       }
   w.needs_rebuild = false;
   ++w.timers.rebuilds;

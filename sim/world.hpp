@@ -21,6 +21,7 @@ struct CapList {
   std::vector<std::uint32_t> cap;    // index into RoughBase::centres
   std::vector<ContactHistory> hist;
   std::vector<std::uint8_t> active;
+  std::vector<Vec3> force;  // on the particle, last step (for contact output)
 };
 
 // Contacts with planes and blocks: one slot per (wall, particle), checked every
@@ -28,6 +29,7 @@ struct CapList {
 struct WallContacts {
   std::vector<ContactHistory> hist;  // wall-major: w * n + i
   std::vector<std::uint8_t> active;
+  std::vector<Vec3> force;  // on the particle, last step (for contact output)
 };
 
 struct Timers {
