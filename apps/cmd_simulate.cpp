@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include <cstdio>
+#include <cstdlib>
 
 #include "apps/case_options.hpp"
 #include "apps/commands.hpp"
@@ -14,17 +15,47 @@
 
 namespace jam::app {
 
+namespace {
+
+// A word the shell passes through unchanged: quoted unless it is plainly safe.
+std::string shell_word(const std::string& s) {
+  const bool safe = !s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                      "0123456789_-+=.,/:@%") == std::string::npos;
+  if (safe) return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// The shortest text that reads back as the same double (a resume must rebuild the same case).
+std::string number_text(double v) {
+  char buf[32];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+}  // namespace
+
 void add_simulate_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "simulate", "Run the spreading case (a preset plus overrides) or any scene file (TOML, docs/scene-format.md)");
   cmd->footer(
       "Examples:\n"
-      "  jamscope simulate --preset quick --gap 400e-6 --base rough --out run1\n"
-      "  jamscope simulate --preset smoke --set spread_length=3e-3 --set seed=7 --out smoke\n"
+      "  jamscope simulate --preset quick --gap 400e-6 --base rough --out run1.h5\n"
+      "  jamscope simulate --preset smoke --set spread_length=3e-3 --set seed=7 --out smoke.h5 --overwrite\n"
+      "  jamscope simulate --preset quick --out run1.h5 --resume      (after Ctrl-C: continue the run)\n"
       "  jamscope simulate --config docs/examples/two_particle_collision.toml --out collision\n"
       "Presets: smoke (300 particles, seconds), quick (4000, minutes), paper (30000, the full case).\n"
-      "All values SI (m, s, N). Writes OUT/summary.json (run facts, wall forces per frame) and\n"
-      "OUT/particles.csv (final state).");
+      "All values SI (m, s, N).\n"
+      "--out RUN.h5 writes the HDF5 dump (docs/dump-format.md: particle frames, contacts, wall signals,\n"
+      "case parameters), RUN.xdmf beside it (open that in ParaView) and RUN.h5.checkpoint, saved at\n"
+      "every particle frame. Ctrl-C stops after the current step with a final frame and checkpoint;\n"
+      "--resume continues from there to the same result as an uninterrupted run.\n"
+      "--out DIR (no .h5) writes DIR/summary.json (run facts, wall forces per frame) and\n"
+      "DIR/particles.csv (final state) instead.");
   auto config = std::make_shared<std::string>();
   auto preset = std::make_shared<std::string>();
   auto gap = std::make_shared<double>(0.0);
@@ -33,21 +64,29 @@ void add_simulate_command(CLI::App& app) {
   auto out = std::make_shared<std::string>("jamscope-run");
   auto threads = std::make_shared<int>(0);
   auto quiet = std::make_shared<bool>(false);
+  auto overwrite = std::make_shared<bool>(false);
+  auto resume = std::make_shared<bool>(false);
   auto* config_opt = cmd->add_option("--config", *config, "scene file (TOML)")->check(CLI::ExistingFile);
   auto* preset_opt = cmd->add_option("--preset", *preset, "spreading case preset: smoke, quick or paper");
   preset_opt->excludes(config_opt);
   cmd->add_option("--gap", *gap, "gap height of the blade above the base [m]")->needs(preset_opt);
   cmd->add_option("--base", *base, "base type: rough or smooth")->needs(preset_opt);
   cmd->add_option("--set", *sets, "override a case value, key=value (SI); repeatable")->needs(preset_opt);
-  cmd->add_option("--out", *out, "output directory")->capture_default_str();
+  cmd->add_option("--out", *out, "output: a dump RUN.h5 (with RUN.xdmf, RUN.h5.checkpoint) or a directory")
+      ->capture_default_str();
+  auto* overwrite_opt = cmd->add_flag("--overwrite", *overwrite, "replace an existing dump (RUN.h5, .xdmf, .checkpoint)");
+  cmd->add_flag("--resume", *resume, "continue an interrupted dump from its checkpoint (same options as that run)")
+      ->excludes(overwrite_opt);
   cmd->add_option("--threads", *threads, "OpenMP threads (0: the scene's run.threads, else the default)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", *quiet, "no progress bar");
   cmd->callback([=] {
     if (config->empty() && preset->empty()) throw CLI::RequiredError("--config or --preset");
     Scene scene;
+    SpreadingCase spreading_case;
     if (!preset->empty()) {
-      SpreadingCase c = spreading_preset(*preset);
+      SpreadingCase& c = spreading_case;
+      c = spreading_preset(*preset);
       if (*gap != 0.0) c.gap_height = *gap;
       if (!base->empty()) c.base = parse_base_type(*base);
       for (const auto& s : *sets) apply_case_setting(c, s);
@@ -57,7 +96,30 @@ void add_simulate_command(CLI::App& app) {
       scene = load_scene_file(*config);
     }
     if (*threads > 0) scene.run.threads = *threads;
-    run_scene(scene, *out, !*quiet);
+    if (!is_dump_path(*out)) {
+      if (*resume) throw CLI::ValidationError("--resume", "needs a dump to continue: --out RUN.h5");
+      run_scene(scene, *out, !*quiet);
+      return;
+    }
+    DumpRunRequest rq;
+    rq.out = *out;
+    rq.progress = !*quiet;
+    rq.overwrite = *overwrite;
+    rq.resume = *resume;
+    if (!preset->empty()) rq.spreading = spreading_case;
+    // The options that chose the inputs, for the resume hint (threads and quiet do not matter).
+    std::string inputs;
+    if (!preset->empty()) {
+      inputs = "--preset " + shell_word(*preset);
+      if (*gap != 0.0) inputs += " --gap " + shell_word(number_text(*gap));
+      if (!base->empty()) inputs += " --base " + shell_word(*base);
+      for (const auto& s : *sets) inputs += " --set " + shell_word(s);
+    } else {
+      inputs = "--config " + shell_word(*config);
+    }
+    rq.inputs = inputs;
+    // Interrupted: exit 130 (128 + SIGINT) without a further message; the run said how to resume.
+    if (!run_scene_to_dump(scene, rq)) throw CLI::RuntimeError(130);
   });
 }
 

@@ -6,5 +6,6 @@ namespace jam::app {
 
 void add_simulate_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
+void add_analyse_command(CLI::App& app);
 
 }  // namespace jam::app

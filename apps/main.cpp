@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   jam::app::add_simulate_command(app);
   jam::app::add_demo_command(app);
+  jam::app::add_analyse_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

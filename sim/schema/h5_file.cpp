@@ -865,6 +865,25 @@ std::size_t File::append(const std::string& path, std::span<const std::int32_t> 
   return live(impl_).append(path, rows.data(), rows.size(), Type::int32);
 }
 
+void File::truncate(const std::string& path, std::size_t rows) {
+  auto& f = live(impl_);
+  f.require_writable(path);
+  const hid_t d = f.dataset(path);
+  Hid space(H5Dget_space(d), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 1) f.fail(path, "an extendible dataset", "a scalar dataset");
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank)), maxdims(dims.size());
+  H5Sget_simple_extent_dims(space.get(), dims.data(), maxdims.data());
+  if (maxdims[0] != H5S_UNLIMITED) f.fail(path, "an extendible dataset", "a fixed-size dataset");
+  if (rows > dims[0]) {
+    f.fail(path, "at most " + std::to_string(dims[0]) + " rows to keep (truncate never grows)",
+           std::to_string(rows) + " rows");
+  }
+  if (rows == dims[0]) return;
+  dims[0] = rows;
+  if (H5Dset_extent(d, dims.data()) < 0) f.fail_hdf5(path, "a dataset that can shrink");
+}
+
 Type File::dataset_type(const std::string& path) const {
   auto& f = live(impl_);
   return f.type_of_dataset(f.dataset(path), path);

@@ -121,6 +121,11 @@ class File {
   std::size_t append(const std::string& path, std::span<const float> rows);
   std::size_t append(const std::string& path, std::span<const std::int64_t> rows);
   std::size_t append(const std::string& path, std::span<const std::int32_t> rows);
+  // Shrinks an extendible dataset to its first `rows` rows (H5Dset_extent); the rows
+  // beyond are gone. Used to roll a dump back to the frames a checkpoint knows, so a
+  // resumed run appends where the checkpointed one stood. rows above the current count
+  // is an IoError (this never grows a dataset).
+  void truncate(const std::string& path, std::size_t rows);
 
   // ------------------------------------------------------------ reading
   Type dataset_type(const std::string& path) const;

@@ -14,6 +14,7 @@ endfunction()
 jamscope_cli_test(help ARGS --help PASS "Examples:.*jamscope demo")
 jamscope_cli_test(simulate_help ARGS simulate --help PASS "Examples:.*jamscope simulate --config")
 jamscope_cli_test(demo_help ARGS demo --help PASS "Examples:.*jamscope demo --out")
+jamscope_cli_test(analyse_help ARGS analyse --help PASS "Examples:")
 jamscope_cli_test(simulate_example
   ARGS simulate --quiet --config docs/examples/two_particle_collision.toml --out ${CMAKE_CURRENT_BINARY_DIR}/collision
   PASS "run summary")
@@ -29,3 +30,72 @@ set_tests_properties(cli_bad_radius_message PROPERTIES PASS_REGULAR_EXPRESSION "
 add_test(NAME cli_bad_radius_exit
   COMMAND jamscope simulate --quiet --config ${CMAKE_CURRENT_BINARY_DIR}/bad_radius.toml --out ${CMAKE_CURRENT_BINARY_DIR}/bad)
 set_tests_properties(cli_bad_radius_exit PROPERTIES WILL_FAIL ON)
+
+# Dump mode (--out RUN.h5): a shortened smoke run writes the dump, its sidecar and checkpoint.
+set(JAMSCOPE_SHORT_SMOKE --preset smoke --set spread_length=0.5e-3 --set settle_time=0.002
+    --set lift_time=0.002 --set accel_time=0.003)
+set(JAMSCOPE_CLI_DUMP ${CMAKE_CURRENT_BINARY_DIR}/smoke.h5)
+add_test(NAME cli_simulate_dump
+  COMMAND jamscope simulate --quiet ${JAMSCOPE_SHORT_SMOKE} --out ${JAMSCOPE_CLI_DUMP} --overwrite)
+set_tests_properties(cli_simulate_dump PROPERTIES
+  PASS_REGULAR_EXPRESSION "run summary.*smoke\\.h5, [0-9.]+ MB: 7 particle frames, 29 contact frames.*smoke\\.xdmf"
+  FIXTURES_SETUP jamscope_smoke_dump)
+# An existing dump without --overwrite: an error before any work, naming the file.
+add_test(NAME cli_simulate_dump_exists_message
+  COMMAND jamscope simulate --quiet ${JAMSCOPE_SHORT_SMOKE} --out ${JAMSCOPE_CLI_DUMP})
+set_tests_properties(cli_simulate_dump_exists_message PROPERTIES
+  PASS_REGULAR_EXPRESSION "error: .*smoke\\.h5: already exists \\(pass --overwrite"
+  FIXTURES_REQUIRED jamscope_smoke_dump)
+add_test(NAME cli_simulate_dump_exists_exit
+  COMMAND jamscope simulate --quiet ${JAMSCOPE_SHORT_SMOKE} --out ${JAMSCOPE_CLI_DUMP})
+set_tests_properties(cli_simulate_dump_exists_exit PROPERTIES WILL_FAIL ON FIXTURES_REQUIRED jamscope_smoke_dump)
+# A path that cannot be written: an error before any work.
+add_test(NAME cli_simulate_dump_unwritable
+  COMMAND jamscope simulate --quiet ${JAMSCOPE_SHORT_SMOKE} --out /nonexistent-jamscope-dir/run.h5)
+set_tests_properties(cli_simulate_dump_unwritable PROPERTIES
+  PASS_REGULAR_EXPRESSION "error: /nonexistent-jamscope-dir/run\\.h5: cannot write the dump: directory")
+add_test(NAME cli_simulate_dump_unwritable_exit
+  COMMAND jamscope simulate --quiet ${JAMSCOPE_SHORT_SMOKE} --out /nonexistent-jamscope-dir/run.h5)
+set_tests_properties(cli_simulate_dump_unwritable_exit PROPERTIES WILL_FAIL ON)
+# Resuming a finished dump does nothing, and says so.
+add_test(NAME cli_simulate_resume_finished
+  COMMAND jamscope simulate --quiet ${JAMSCOPE_SHORT_SMOKE} --out ${JAMSCOPE_CLI_DUMP} --resume)
+set_tests_properties(cli_simulate_resume_finished PROPERTIES
+  PASS_REGULAR_EXPRESSION "already complete" FIXTURES_REQUIRED jamscope_smoke_dump)
+# Other inputs than the checkpoint's are refused.
+add_test(NAME cli_simulate_resume_other_inputs
+  COMMAND jamscope simulate --quiet ${JAMSCOPE_SHORT_SMOKE} --set seed=2 --out ${JAMSCOPE_CLI_DUMP} --resume)
+set_tests_properties(cli_simulate_resume_other_inputs PROPERTIES
+  PASS_REGULAR_EXPRESSION "smoke\\.h5\\.checkpoint: expected a checkpoint of these inputs"
+  FIXTURES_REQUIRED jamscope_smoke_dump)
+
+# SIGTERM (what Ctrl-C does, sent by a script) mid-run, then --resume: the final state has the
+# same digest (every bit of every particle) and the dump the same counts as a run never stopped.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/interrupt_resume.sh
+[=[set -u
+jamscope=$1; dir=$2; shift 2
+rm -rf "$dir" && mkdir -p "$dir" || exit 1
+"$jamscope" simulate --quiet "$@" --out "$dir/ref.h5" > "$dir/ref.txt" || { cat "$dir/ref.txt"; exit 1; }
+"$jamscope" simulate --quiet "$@" --out "$dir/run.h5" > "$dir/first.txt" 2>&1 &
+pid=$!
+sleep 1.5
+kill -TERM $pid
+wait $pid
+status=$?
+cat "$dir/first.txt"
+if [ $status -eq 0 ]; then echo "SKIP: the run ended before the signal"; exit 0; fi
+[ $status -eq 130 ] || { echo "FAIL: exit status $status after SIGTERM, expected 130"; exit 1; }
+grep -q -- "--out $dir/run.h5 --resume" "$dir/first.txt" || { echo "FAIL: no resume hint"; exit 1; }
+"$jamscope" simulate --quiet "$@" --out "$dir/run.h5" --resume > "$dir/second.txt" || { cat "$dir/second.txt"; exit 1; }
+cat "$dir/second.txt"
+ref=$(grep -o 'digest [0-9a-f]*' "$dir/ref.txt"); got=$(grep -o 'digest [0-9a-f]*' "$dir/second.txt")
+refc=$(grep -o '[0-9]* particle frames.*wall samples' "$dir/ref.txt"); gotc=$(grep -o '[0-9]* particle frames.*wall samples' "$dir/second.txt")
+[ -n "$ref" ] && [ "$ref" = "$got" ] || { echo "FAIL: final state $got, uninterrupted $ref"; exit 1; }
+[ "$refc" = "$gotc" ] || { echo "FAIL: dump $gotc, uninterrupted $refc"; exit 1; }
+echo "PASS: resumed run matches ($got; $gotc)"
+]=])
+add_test(NAME cli_simulate_interrupt_resume
+  COMMAND bash ${CMAKE_CURRENT_BINARY_DIR}/interrupt_resume.sh $<TARGET_FILE:jamscope>
+          ${CMAKE_CURRENT_BINARY_DIR}/interrupt --preset smoke --set spread_length=0.5e-3 --set settle_time=0.002)
+set_tests_properties(cli_simulate_interrupt_resume PROPERTIES PASS_REGULAR_EXPRESSION "PASS: resumed run matches"
+  TIMEOUT 120)

@@ -1,0 +1,604 @@
+#include "analysis/jamming/analysis_outputs.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <system_error>
+#include <thread>
+#include <type_traits>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "sim/errors.hpp"
+#include "sim/schema/io_message.hpp"
+
+namespace jam::jamming {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// ------------------------------------------------------------------ parameter table
+
+// Every tunable parameter by its dotted key, bound to its field of one
+// AnalysisParams: the single list the echo, the config reader and the key
+// check all walk, so they cannot drift apart.
+using Target = std::variant<double*, std::optional<double>*, bool*, std::size_t*, std::int64_t*,
+                            signal::NoiseEstimate*, Signal*>;
+struct Field {
+  const char* key;
+  Target target;
+};
+
+std::vector<Field> fields(AnalysisParams& p) {
+  signal::JamEventParams& e = p.events;
+  network::JamClusterParams& c = p.clusters;
+  return {
+      {"signal", &p.signal},
+      {"events.baseline_span", &e.baseline_span},
+      {"events.refine_baseline", &e.refine_baseline},
+      {"events.noise_estimate", &e.noise_estimate},
+      {"events.noise", &e.noise},
+      {"events.height_sigmas", &e.height_sigmas},
+      {"events.min_height", &e.min_height},
+      {"events.prominence_sigmas", &e.prominence_sigmas},
+      {"events.min_prominence", &e.min_prominence},
+      {"events.edge_sigmas", &e.edge_sigmas},
+      {"events.edge_threshold", &e.edge_threshold},
+      {"events.merge_gap", &e.merge_gap},
+      {"events.short_long_boundary", &e.long_min_duration},
+      {"clusters.strong_factor", &c.strong_factor},
+      {"clusters.strong_force", &c.strong_force},
+      {"clusters.length_scale", &c.length_scale},
+      {"clusters.x_margin", &c.x_margin},
+      {"clusters.z_margin", &c.z_margin},
+      {"clusters.blade_id", &c.blade_id},
+      {"clusters.base_id", &c.base_id},
+      {"clusters.min_jaccard", &c.min_jaccard},
+      {"clusters.persistent_fraction", &c.persistent_fraction},
+      {"clusters.min_persistent_frames", &c.min_persistent_frames},
+  };
+}
+
+const char* noise_name(signal::NoiseEstimate n) {
+  return n == signal::NoiseEstimate::difference_mad ? "difference_mad" : "residual_mad";
+}
+
+// j at a dotted path, creating objects on the way.
+json& at_path(json& j, const std::string& key) {
+  json* cur = &j;
+  std::size_t from = 0;
+  while (true) {
+    const std::size_t dot = key.find('.', from);
+    const std::string part = key.substr(from, dot == std::string::npos ? std::string::npos : dot - from);
+    cur = &(*cur)[part];
+    if (dot == std::string::npos) return *cur;
+    from = dot + 1;
+  }
+}
+
+json value_of(const Target& t) {
+  return std::visit(
+      [](auto* v) -> json {
+        using T = std::remove_pointer_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, std::optional<double>>) {
+          return *v ? json(**v) : json(nullptr);
+        } else if constexpr (std::is_same_v<T, signal::NoiseEstimate>) {
+          return noise_name(*v);
+        } else if constexpr (std::is_same_v<T, Signal>) {
+          return std::string(to_string(*v));
+        } else {
+          return json(*v);
+        }
+      },
+      t);
+}
+
+std::string json_type(const json& v) {
+  if (v.is_null()) return "null";
+  if (v.is_boolean()) return "a boolean";
+  if (v.is_number_integer()) return "an integer";
+  if (v.is_number()) return "a number";
+  if (v.is_string()) return "a string";
+  if (v.is_array()) return "an array";
+  return "a table";
+}
+
+// Sets one field from v, or returns what was expected.
+std::optional<std::string> assign(const Target& t, const json& v) {
+  return std::visit(
+      [&](auto* f) -> std::optional<std::string> {
+        using T = std::remove_pointer_t<decltype(f)>;
+        if constexpr (std::is_same_v<T, double>) {
+          if (!v.is_number()) return "a number";
+          *f = v.get<double>();
+        } else if constexpr (std::is_same_v<T, std::optional<double>>) {
+          if (v.is_null()) {
+            f->reset();
+          } else {
+            if (!v.is_number()) return "a number (or null for the data-derived default)";
+            *f = v.get<double>();
+          }
+        } else if constexpr (std::is_same_v<T, bool>) {
+          if (!v.is_boolean()) return "a boolean";
+          *f = v.get<bool>();
+        } else if constexpr (std::is_same_v<T, std::size_t>) {
+          if (!v.is_number_integer() || v.get<std::int64_t>() < 0) return "an integer >= 0";
+          *f = static_cast<std::size_t>(v.get<std::int64_t>());
+        } else if constexpr (std::is_same_v<T, std::int64_t>) {
+          if (!v.is_number_integer()) return "an integer";
+          *f = v.get<std::int64_t>();
+        } else if constexpr (std::is_same_v<T, signal::NoiseEstimate>) {
+          const std::string s = v.is_string() ? v.get<std::string>() : "";
+          if (s == "residual_mad") {
+            *f = signal::NoiseEstimate::residual_mad;
+          } else if (s == "difference_mad") {
+            *f = signal::NoiseEstimate::difference_mad;
+          } else {
+            return "\"residual_mad\" or \"difference_mad\"";
+          }
+        } else {
+          const std::string s = v.is_string() ? v.get<std::string>() : "";
+          if (s != "base_force_z" && s != "blade_force_x")
+            return "\"base_force_z\" or \"blade_force_x\"";
+          *f = parse_signal(s);
+        }
+        return std::nullopt;
+      },
+      t);
+}
+
+void apply_object(std::vector<Field>& table, const json& j, const std::string& prefix,
+                  const std::string& source) {
+  for (const auto& [name, v] : j.items()) {
+    const std::string key = prefix.empty() ? name : prefix + "." + name;
+    if (v.is_object()) {
+      bool section = false;
+      for (const Field& f : table) section = section || std::string(f.key).rfind(key + ".", 0) == 0;
+      if (!section) throw ConfigError(source, key, "unknown table; expected [events] or [clusters]");
+      apply_object(table, v, key, source);
+      continue;
+    }
+    const auto it = std::find_if(table.begin(), table.end(),
+                                 [&](const Field& f) { return key == f.key; });
+    if (it == table.end()) {
+      std::string known;
+      for (const Field& f : table) {
+        const std::string k = f.key;
+        if (k.rfind(prefix.empty() ? "" : prefix + ".", 0) == 0) known += (known.empty() ? "" : ", ") + k;
+      }
+      throw ConfigError(source, key, "unknown key; expected one of " + known);
+    }
+    if (const auto expected = assign(it->target, v)) {
+      throw ConfigError(source, key, "expected " + *expected + ", got " + json_type(v) +
+                                         (v.is_primitive() ? " (" + v.dump() + ")" : ""));
+    }
+  }
+}
+
+// ------------------------------------------------------------------ formatting
+
+std::string num(double v) { return schema::number_text(v); }
+
+json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json vec3(const network::Vec3& v) { return json::array({v[0], v[1], v[2]}); }
+
+json cluster_json(const network::JammedCluster& c, double threshold) {
+  return {
+      {"particle_ids", c.particle_ids},
+      {"diameters", c.diameters},
+      {"size_ratio", c.size_ratio},
+      {"largest_to_gap", c.largest_to_gap},
+      {"angle_from_vertical_deg", c.angle_from_vertical_deg},
+      {"max_contact_force", c.max_contact_force},
+      {"persistent", c.persistent},
+      // Beyond the required keys:
+      {"min_contact_force", c.min_contact_force},
+      {"cluster_ids", c.cluster_ids},
+      {"frames_jammed", c.frames_jammed},
+      {"event_frames", c.event_frames},
+      {"time", c.time},
+      {"blade_point", vec3(c.blade_point)},
+      {"base_point", vec3(c.base_point)},
+      {"strong_threshold", threshold},
+  };
+}
+
+json event_json(const EventAnalysis& ev) {
+  const signal::JamEvent& e = ev.event;
+  json clusters = nullptr;
+  if (ev.clusters) {
+    clusters = json::array();
+    for (std::size_t k = 0; k < ev.clusters->size(); ++k)
+      clusters.push_back(cluster_json((*ev.clusters)[k], ev.cluster_thresholds.at(k)));
+  }
+  return {
+      {"t_start", e.t_start},
+      {"t_peak", e.t_peak},
+      {"t_end", e.t_end},
+      {"duration", e.duration},
+      {"peak_force", e.peak_force},
+      {"prominence", e.prominence},
+      {"class", std::string(signal::to_string(e.jam_class))},
+      {"x_layer", optional_number(ev.x_layer)},
+      {"clusters", clusters},
+      // Beyond the required keys:
+      {"excess_force", e.excess_force},
+      {"impulse", e.impulse},
+      {"peak_count", e.peak_count},
+      {"contact_frames", ev.contact_frames},
+  };
+}
+
+json resolved_json(const JammingAnalysis& a) {
+  if (!a.signal_available) return nullptr;
+  const signal::JamEventSettings& s = a.settings;
+  return {
+      {"dt", s.dt},
+      {"baseline_window", s.baseline_window},
+      {"baseline_span", static_cast<double>(s.baseline_window) * s.dt},
+      {"baseline_refined", s.baseline_refined},
+      {"noise", s.noise},
+      {"min_height", s.min_height},
+      {"min_prominence", s.min_prominence},
+      {"edge_threshold", s.edge_threshold},
+      {"merge_gap", s.merge_gap},
+      {"short_long_boundary", s.long_min_duration},
+  };
+}
+
+// ------------------------------------------------------------------ staged files
+
+// Files written to temporaries in one folder and renamed into place together.
+class Staging {
+ public:
+  explicit Staging(fs::path dir) : dir_(std::move(dir)) {}
+  Staging(const Staging&) = delete;
+  Staging& operator=(const Staging&) = delete;
+  ~Staging() {
+    std::error_code ec;
+    for (const auto& f : files_) fs::remove(f.tmp, ec);
+  }
+
+  fs::path add(const std::string& name, const void* data, std::size_t size) {
+    const fs::path target = dir_ / name;
+    const fs::path tmp =
+        dir_ / ("." + name + ".tmp" + std::to_string(::getpid()) + "-" +
+                std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id())));
+    files_.push_back({tmp, target});
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
+    out.close();
+    if (!out) throw IoError(target.string() + ": cannot write (" + tmp.string() + " failed)");
+    return target;
+  }
+  fs::path add(const std::string& name, const std::string& text) {
+    return add(name, text.data(), text.size());
+  }
+
+  // Renames in the order added; the caller adds summary.json last.
+  void commit() {
+    for (auto& f : files_) {
+      std::error_code ec;
+      fs::rename(f.tmp, f.target, ec);
+      if (ec) throw IoError(f.target.string() + ": cannot move into place (" + ec.message() + ")");
+      f.tmp.clear();
+    }
+  }
+
+ private:
+  struct Staged {
+    fs::path tmp, target;
+  };
+  fs::path dir_;
+  std::vector<Staged> files_;
+};
+
+// ------------------------------------------------------------------ figure helpers
+
+std::string fixed(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+const EventAnalysis* longest(const JammingAnalysis& a, signal::JamClass c) {
+  const EventAnalysis* best = nullptr;
+  for (const auto& ev : a.events) {
+    if (ev.event.jam_class != c) continue;
+    const bool better = !best || (c == signal::JamClass::long_jam
+                                      ? ev.event.duration > best->event.duration
+                                      : ev.event.excess_force > best->event.excess_force);
+    if (better) best = &ev;
+  }
+  return best;
+}
+
+std::string cluster_text(const EventAnalysis& ev) {
+  if (!ev.clusters) return "clusters not computed";
+  if (ev.clusters->empty()) return "no jammed cluster";
+  const auto& c = ev.clusters->front();
+  std::string ids;
+  for (auto id : c.particle_ids) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+  const std::string more =
+      ev.clusters->size() > 1 ? " (+" + std::to_string(ev.clusters->size() - 1) + " more)" : "";
+  return "jammed " + ids + more + ": d_max/d_min " + fixed(c.size_ratio, 2) + ", d_max/gap " +
+         fixed(c.largest_to_gap, 2) + (c.persistent ? ", persistent" : "");
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ parameters
+
+json parameters_json(const AnalysisParams& params) {
+  AnalysisParams copy = params;
+  json j = json::object();
+  for (const Field& f : fields(copy)) at_path(j, f.key) = value_of(f.target);
+  return j;
+}
+
+void apply_parameters(AnalysisParams& params, const json& j, const std::string& source) {
+  if (j.is_null()) return;
+  if (!j.is_object()) throw ConfigError(source, "(top level)", "expected a table of parameters");
+  AnalysisParams next = params;
+  std::vector<Field> table = fields(next);
+  apply_object(table, j, "", source);
+  if (const auto problems = check_params(next); !problems.empty()) {
+    const std::string& p = problems.front();
+    const std::size_t colon = p.find(": ");
+    throw ConfigError(source, p.substr(0, colon), p.substr(colon + 2));
+  }
+  const bool required = params.require_signal;
+  params = next;
+  params.require_signal = required;
+}
+
+// ------------------------------------------------------------------ summary and tables
+
+json summary_json(const JammingAnalysis& a, const OutputOptions& options) {
+  const dump::Parameters& p = a.case_parameters;
+  json notes = a.notes;
+  notes.push_back("layer analysis not implemented yet: layer.* are null (a later issue adds it)");
+  notes.push_back(
+      "force-layer correlation not implemented yet (it needs the layer analysis): "
+      "correlation.* are null");
+
+  json jamming = {
+      {"signal", std::string(to_string(a.params.signal))},
+      {"signal_dataset", signal_dataset(a.params.signal)},
+      {"signal_definition", a.params.signal == Signal::blade_force_x
+                                ? "-F_x of the force of the particles on the blade: the push of "
+                                  "the heap against the blade's motion, positive under load [N]"
+                                : "-F_z of the force of the particles on the base: their push "
+                                  "down on the base, positive under load [N]"},
+      {"short_count", nullptr},
+      {"long_count", nullptr},
+      {"events", nullptr},
+      {"x_layer_source",
+       a.blade_source ? json(std::string(to_string(*a.blade_source))) : json(nullptr)},
+      {"clusters_computed", a.clusters_computed},
+  };
+  if (a.signal_available) {
+    jamming["short_count"] = a.count(signal::JamClass::short_jam);
+    jamming["long_count"] = a.count(signal::JamClass::long_jam);
+    json events = json::array();
+    for (const auto& ev : a.events) events.push_back(event_json(ev));
+    jamming["events"] = std::move(events);
+    jamming["samples"] = a.time.size();
+    jamming["t_first"] = a.time.empty() ? json(nullptr) : json(a.time.front());
+    jamming["t_last"] = a.time.empty() ? json(nullptr) : json(a.time.back());
+  }
+
+  json layer = json::object();
+  for (const char* k : {"x_min", "x_max", "width", "empty_area_fraction",
+                        "empty_area_fraction_exact", "patch_count", "particle_count", "phi", "d10",
+                        "d50", "d90", "d_max", "heap_d50", "heap_d90"})
+    layer[k] = nullptr;
+
+  json parameters = parameters_json(a.params);
+  parameters["resolved"] = resolved_json(a);
+  if (!options.invocation.is_null()) parameters["invocation"] = options.invocation;
+
+  return {
+      {"schema", "jamscope.summary/1"},
+      {"input", a.input},
+      {"notes", std::move(notes)},
+      {"case",
+       {{"gap_height", optional_number(p.gap_height)},
+        {"blade_speed", optional_number(p.blade_speed)},
+        {"blade_thickness", optional_number(p.blade_thickness)},
+        {"base_type", p.base_type ? json(*p.base_type) : json(nullptr)},
+        {"d90", optional_number(p.d90)}}},
+      {"jamming", std::move(jamming)},
+      {"layer", std::move(layer)},
+      {"correlation", {{"method", nullptr}, {"statistic", nullptr}, {"p_value", nullptr}}},
+      {"parameters", std::move(parameters)},
+  };
+}
+
+std::string events_csv(const JammingAnalysis& a) {
+  std::string out =
+      "event,class,t_start,t_peak,t_end,duration,peak_force,excess_force,prominence,impulse,"
+      "x_layer,peak_count,contact_frames,cluster_count\n";
+  for (std::size_t i = 0; i < a.events.size(); ++i) {
+    const EventAnalysis& ev = a.events[i];
+    const signal::JamEvent& e = ev.event;
+    out += std::to_string(i) + "," + std::string(signal::to_string(e.jam_class)) + "," +
+           num(e.t_start) + "," + num(e.t_peak) + "," + num(e.t_end) + "," + num(e.duration) +
+           "," + num(e.peak_force) + "," + num(e.excess_force) + "," + num(e.prominence) + "," +
+           num(e.impulse) + "," + (ev.x_layer ? num(*ev.x_layer) : "") + "," +
+           std::to_string(e.peak_count) + "," + std::to_string(ev.contact_frames) + "," +
+           (ev.clusters ? std::to_string(ev.clusters->size()) : "") + "\n";
+  }
+  return out;
+}
+
+std::string clusters_csv(const JammingAnalysis& a) {
+  std::string out =
+      "event,cluster,class,t_peak,position,particle_id,diameter,size_ratio,largest_to_gap,"
+      "angle_from_vertical_deg,max_contact_force,min_contact_force,persistent,frames_jammed,"
+      "event_frames,time\n";
+  for (std::size_t i = 0; i < a.events.size(); ++i) {
+    const EventAnalysis& ev = a.events[i];
+    if (!ev.clusters) continue;
+    for (std::size_t k = 0; k < ev.clusters->size(); ++k) {
+      const network::JammedCluster& c = (*ev.clusters)[k];
+      for (std::size_t j = 0; j < c.particle_ids.size(); ++j) {
+        out += std::to_string(i) + "," + std::to_string(k) + "," +
+               std::string(signal::to_string(ev.event.jam_class)) + "," + num(ev.event.t_peak) +
+               "," + std::to_string(j) + "," + std::to_string(c.particle_ids[j]) + "," +
+               num(c.diameters[j]) + "," + num(c.size_ratio) + "," + num(c.largest_to_gap) + "," +
+               num(c.angle_from_vertical_deg) + "," + num(c.max_contact_force) + "," +
+               num(c.min_contact_force) + "," + (c.persistent ? "true" : "false") + "," +
+               std::to_string(c.frames_jammed) + "," + std::to_string(c.event_frames) + "," +
+               num(c.time) + "\n";
+      }
+    }
+  }
+  return out;
+}
+
+// ------------------------------------------------------------------ figure
+
+plot::Figure signal_figure(const JammingAnalysis& a, int width, int height) {
+  using namespace plot;
+  if (!a.signal_available) throw std::invalid_argument("signal_figure: the analysis has no signal");
+  const bool blade = a.params.signal == Signal::blade_force_x;
+  const std::string force_label = blade ? "-F_x on blade [mN]" : "-F_z on base [mN]";
+  const double mN = 1e3, ms = 1e3;
+  const double boundary_ms = a.settings.long_min_duration * ms;
+  const std::string short_label = "short jam (< " + fixed(boundary_ms, 1) + " ms)";
+  const std::string long_label = "long jam (>= " + fixed(boundary_ms, 1) + " ms)";
+  const FillStyle short_fill{palette::sky_blue, 0.45, std::nullopt};
+  const FillStyle long_fill{palette::vermillion, 0.30, std::nullopt};
+  const LineStyle force_line{palette::blue, 1, Dash::solid};
+  const LineStyle baseline_line{palette::orange, 2, Dash::dashed};
+  const LineStyle threshold_line{palette::grey, 1, Dash::dotted};
+  const MarkerStyle peak_marker{MarkerShape::triangle_down, palette::black, 9, true};
+
+  const EventAnalysis* long_ev = longest(a, signal::JamClass::long_jam);
+  const EventAnalysis* short_ev = longest(a, signal::JamClass::short_jam);
+  Figure fig(width, height);
+  const std::string file = fs::path(a.input).filename().string();
+  fig.title(file + ": " + std::to_string(a.count(signal::JamClass::short_jam)) + " short, " +
+            std::to_string(a.count(signal::JamClass::long_jam)) + " long jams on " +
+            std::string(to_string(a.params.signal)));
+
+  // Signal, baseline and detection height over [t0, t1], in the given time unit.
+  auto draw = [&](Axes& ax, double t0, double t1, double unit, bool legend) {
+    const auto lo = static_cast<std::size_t>(
+        std::lower_bound(a.time.begin(), a.time.end(), t0) - a.time.begin());
+    const auto hi = static_cast<std::size_t>(
+        std::upper_bound(a.time.begin(), a.time.end(), t1) - a.time.begin());
+    std::vector<double> t, f, b, h;
+    for (std::size_t i = lo > 0 ? lo - 1 : 0; i < std::min(a.time.size(), hi + 1); ++i) {
+      t.push_back(a.time[i] * unit);
+      f.push_back(a.force[i] * mN);
+      b.push_back(a.baseline[i] * mN);
+      h.push_back((a.baseline[i] + a.settings.min_height) * mN);
+    }
+    bool short_labelled = false, long_labelled = false;
+    std::vector<double> px, py;
+    for (const auto& ev : a.events) {
+      const signal::JamEvent& e = ev.event;
+      if (e.t_end < t0 || e.t_start > t1) continue;
+      const bool is_long = e.jam_class == signal::JamClass::long_jam;
+      bool& labelled = is_long ? long_labelled : short_labelled;
+      ax.xspan(e.t_start * unit, e.t_end * unit, is_long ? long_fill : short_fill,
+               labelled || !legend ? "" : (is_long ? long_label : short_label));
+      labelled = true;
+      px.push_back(e.t_peak * unit);
+      py.push_back(e.peak_force * mN);
+    }
+    ax.plot(t, f, force_line, legend ? "force" : "");
+    ax.plot(t, b, baseline_line, legend ? "baseline (rolling median)" : "");
+    if (a.settings.min_height > 0.0) {
+      ax.plot(t, h, threshold_line,
+              legend ? "baseline + min height (" + fixed(a.settings.min_height * mN, 2) + " mN)"
+                     : "");
+    }
+    ax.scatter(px, py, peak_marker, legend && !px.empty() ? "peak" : "");
+    ax.xlim(t0 * unit, t1 * unit);
+    ax.ylabel(force_label);
+  };
+
+  const std::size_t zooms = (long_ev ? 1u : 0u) + (short_ev ? 1u : 0u);
+  Axes& whole = fig.add_axes(zooms > 0 ? 1.4 : 1.0);
+  draw(whole, a.time.empty() ? 0.0 : a.time.front(), a.time.empty() ? 1.0 : a.time.back(), 1.0,
+       true);
+  // Above the panel: inside, a legend this long would hide some event.
+  whole.xlabel("t [s]").legend(Corner::above, 3);
+  whole.title("noise sigma " + fixed(a.settings.noise * mN, 3) + " mN, baseline window " +
+              fixed(static_cast<double>(a.settings.baseline_window) * a.settings.dt * ms, 0) +
+              " ms");
+
+  for (const EventAnalysis* ev : {long_ev, short_ev}) {
+    if (!ev) continue;
+    const signal::JamEvent& e = ev->event;
+    const double pad = std::max(2e-3, 0.5 * e.duration);
+    Axes& ax = fig.add_axes(1.0);
+    draw(ax, e.t_start - pad, e.t_end + pad, ms, false);
+    ax.xlabel("t [ms]");
+    std::string where = ev->x_layer ? ", x_layer " + fixed(*ev->x_layer * 1e3, 3) + " mm" : "";
+    ax.title(std::string(signal::to_string(e.jam_class)) + " jam at " + fixed(e.t_peak * ms, 2) +
+             " ms (" + fixed(e.duration * ms, 2) + " ms), peak " +
+             fixed(e.peak_force * mN, 1) + " mN" + where + "; " + cluster_text(*ev));
+  }
+  return fig;
+}
+
+// ------------------------------------------------------------------ writing
+
+OutputFiles write_outputs(const JammingAnalysis& a, const fs::path& dir,
+                          const OutputOptions& options) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    throw IoError(dir.string() + ": cannot create the output folder" +
+                  (ec ? " (" + ec.message() + ")" : " (a file of that name exists)"));
+  }
+  // Everything is rendered before the first byte is written, so a failure in
+  // rendering leaves DIR as it was.
+  const std::string events = events_csv(a);
+  const std::string clusters = clusters_csv(a);
+  std::vector<std::uint8_t> png;
+  if (options.plot && a.signal_available) {
+    png = signal_figure(a, options.plot_width, options.plot_height).encode_png();
+  }
+  const std::string summary = summary_json(a, options).dump(2) + "\n";
+
+  OutputFiles files;
+  Staging staging(dir);
+  files.events = staging.add("events.csv", events);
+  files.clusters = staging.add("clusters.csv", clusters);
+  if (!png.empty()) files.signal_plot = staging.add("signal.png", png.data(), png.size());
+  files.summary = staging.add("summary.json", summary);
+  staging.commit();
+  return files;
+}
+
+AnalyseRun analyse_to_directory(const std::string& dump_path, const fs::path& dir,
+                                const AnalysisParams& params, const OutputOptions& options) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const dump::Dump d = dump::open_dump(dump_path);
+  AnalyseRun run{analyse_jamming(d, params), {}, 0.0, 0.0};
+  const auto t1 = clock::now();
+  run.files = write_outputs(run.analysis, dir, options);
+  const auto t2 = clock::now();
+  run.read_and_analyse_seconds = std::chrono::duration<double>(t1 - t0).count();
+  run.write_seconds = std::chrono::duration<double>(t2 - t1).count();
+  return run;
+}
+
+}  // namespace jam::jamming

@@ -1,0 +1,78 @@
+#pragma once
+// What `jamscope analyse DUMP --out DIR` writes (../shared/docs/analysis-outputs.md):
+//   DIR/summary.json  schema "jamscope.summary/1": every key of the document,
+//                     null where the dump lacks the data (the reason in
+//                     "notes"), the parameters used under "parameters";
+//   DIR/events.csv    one row per jamming event;
+//   DIR/clusters.csv  one row per particle of each jammed cluster;
+//   DIR/signal.png    the force signal with its baseline, the events shaded
+//                     by class and the peaks marked (mN, s and ms).
+// SI units in every file; only the figure's labels use mN and ms.
+//
+// All files are first written to temporaries in DIR and then renamed into
+// place, summary.json last: a run that fails leaves no new summary.json (and
+// no partial file of any name), and one that succeeds replaces the whole set.
+//
+// The "parameters" section is also the layout of the analyse config (TOML:
+// top-level `signal`, tables [events] and [clusters]); apply_parameters reads
+// it, so the config, the echo and the command line share one set of keys.
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
+
+#include "analysis/jamming/jamming_analysis.hpp"
+#include "analysis/plot/figure.hpp"
+
+namespace jam::jamming {
+
+// The parameters as summary.json echoes them: {"signal", "events": {...},
+// "clusters": {...}}; optional values that the data decides are null.
+nlohmann::json parameters_json(const AnalysisParams& params);
+
+// Sets the keys present in `j` (the layout of parameters_json; null resets an
+// optional value to its data-derived default). Throws jam::ConfigError
+// "<source>: <key>: <problem>" for an unknown key, a value of the wrong type,
+// or one that check_params rejects. Does not touch require_signal.
+void apply_parameters(AnalysisParams& params, const nlohmann::json& j, const std::string& source);
+
+struct OutputOptions {
+  // Echoed as parameters.invocation (the CLI puts the config file and the
+  // command-line options there); null leaves the key out.
+  nlohmann::json invocation = nullptr;
+  bool plot = true;
+  int plot_width = 1200;  // [px]
+  int plot_height = 900;  // [px]
+};
+
+struct OutputFiles {
+  std::filesystem::path summary, events, clusters;
+  std::filesystem::path signal_plot;  // empty when no plot was drawn (no signal)
+};
+
+nlohmann::json summary_json(const JammingAnalysis& a, const OutputOptions& options = {});
+std::string events_csv(const JammingAnalysis& a);
+std::string clusters_csv(const JammingAnalysis& a);
+// Needs a.signal_available. Panels: the whole signal (s), then zooms on the
+// longest event and on the strongest short one (ms).
+plot::Figure signal_figure(const JammingAnalysis& a, int width = 1200, int height = 900);
+
+// Creates DIR when needed. Throws jam::IoError naming the file that could not
+// be written; nothing of this run is left in DIR then.
+OutputFiles write_outputs(const JammingAnalysis& a, const std::filesystem::path& dir,
+                          const OutputOptions& options = {});
+
+struct AnalyseRun {
+  JammingAnalysis analysis;
+  OutputFiles files;
+  double read_and_analyse_seconds = 0.0;  // open_dump + analyse_jamming
+  double write_seconds = 0.0;             // write_outputs
+};
+
+// open_dump, analyse_jamming, write_outputs: the whole command. Every problem
+// with the input is a jam::IoError naming the file and the dataset, raised
+// before anything is written.
+AnalyseRun analyse_to_directory(const std::string& dump_path, const std::filesystem::path& dir,
+                                const AnalysisParams& params, const OutputOptions& options = {});
+
+}  // namespace jam::jamming
