@@ -517,6 +517,7 @@ plot::Figure signal_figure(const JammingAnalysis& a, int width, int height) {
       ax.xspan(e.t_start * unit, e.t_end * unit, is_long ? long_fill : short_fill,
                labelled || !legend ? "" : (is_long ? long_label : short_label));
       labelled = true;
+      if (e.t_peak < t0 || e.t_peak > t1) continue;  // its marker would stretch the y axis
       px.push_back(e.t_peak * unit);
       py.push_back(e.peak_force * mN);
     }
@@ -547,7 +548,8 @@ plot::Figure signal_figure(const JammingAnalysis& a, int width, int height) {
     const signal::JamEvent& e = ev->event;
     const double pad = std::max(2e-3, 0.5 * e.duration);
     Axes& ax = fig.add_axes(1.0);
-    draw(ax, e.t_start - pad, e.t_end + pad, ms, false);
+    draw(ax, std::max(e.t_start - pad, a.time.front()), std::min(e.t_end + pad, a.time.back()), ms,
+         false);
     ax.xlabel("t [ms]");
     std::string where = ev->x_layer ? ", x_layer " + fixed(*ev->x_layer * 1e3, 3) + " mm" : "";
     ax.title(std::string(signal::to_string(e.jam_class)) + " jam at " + fixed(e.t_peak * ms, 2) +

@@ -326,6 +326,14 @@ JammingAnalysis analyse_jamming(const dump::Dump& dump, const AnalysisParams& pa
   }
   out.baseline = std::move(found.baseline);
   out.settings = found.settings;
+  if (out.time.size() >= 3 && out.time.back() - out.time.front() < params.events.baseline_span) {
+    out.notes.push_back(
+        "jamming: the signal (" + sc::number_text(out.time.back() - out.time.front()) +
+        " s) is shorter than the baseline window (events.baseline_span = " +
+        sc::number_text(params.events.baseline_span) +
+        " s), so the baseline is close to one median of the whole signal and a load that "
+        "builds up over the run can count as a jam");
+  }
 
   const std::optional<BladePath> path = blade_path(&ts, out.case_parameters, out.notes);
   if (path) out.blade_source = path->source;

@@ -368,7 +368,7 @@ TEST_F(Jamming, FindsThePlantedEventsClassesLayerPositionsAndClusters) {
   EXPECT_EQ(a.count(JamClass::long_jam), 1u);
   // The noise estimate is the planted sigma: the analysed signal is -F_z.
   EXPECT_NEAR(a.settings.noise, sigma, 0.1 * sigma);
-  EXPECT_NEAR(a.force[0], -(-level), 5 * sigma);
+  EXPECT_NEAR(a.force[0], level, 5 * sigma);  // the push: positive, though F_z < 0
   ASSERT_TRUE(a.blade_source.has_value());
   EXPECT_EQ(*a.blade_source, jam::jamming::BladePath::Source::blade_position);
   EXPECT_TRUE(a.clusters_computed);
