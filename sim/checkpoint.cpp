@@ -1,5 +1,7 @@
 #include "sim/checkpoint.hpp"
 
+#include "sim/neighbor_update.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <span>
@@ -334,6 +336,8 @@ CheckpointTags load_checkpoint(const std::string& path, World& w) {
   w.timers.neighbor = f.read_double_attribute("/", "timer_neighbor");
   w.timers.force = f.read_double_attribute("/", "timer_force");
   w.timers.integrate = f.read_double_attribute("/", "timer_integrate");
+  // Derived from the state at the last rebuild; any conservative mask gives the same bits.
+  mark_walls_near(w);
   return read_tags(f);
 }
 

@@ -142,9 +142,10 @@ void compute_forces(World& w) {
       }
       acc.f += p.mass[i] * w.gravity;
       const double ri = p.radius[i];
+      const std::uint64_t near = w.wall_near[i];
       for (std::size_t wi = 0; wi < nw; ++wi) {
         const Wall& wall = w.walls[wi];
-        if (wall.kind == WallKind::rough_plane) continue;
+        if (wall.kind == WallKind::rough_plane || (wi < 64 && !((near >> wi) & 1u))) continue;
         const WallHit hit = wall.kind == WallKind::plane ? plane_hit(wall, p.x[i]) : block_hit(wall, p.x[i]);
         const std::size_t slot = wi * n + i;
         const PairParams& pp = w.pairs(p.species[i], wall.material);

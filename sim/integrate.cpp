@@ -22,15 +22,6 @@ void update_walls(World& w) {
 
 namespace {
 
-void half_kick(Particles& p, double half_dt) {
-  const std::size_t n = p.size();
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.v[i] += (half_dt * p.inv_mass[i]) * p.f[i];
-    p.w[i] += (half_dt * p.inv_inertia[i]) * p.t[i];
-  }
-}
-
 // The closing half kick, which also looks for a non-finite state in the same
 // pass (the first bad particle by index, whatever the thread count).
 std::size_t half_kick_and_check(Particles& p, double half_dt) {
@@ -49,19 +40,22 @@ std::size_t half_kick_and_check(Particles& p, double half_dt) {
   throw SimulationError(step, w.p.id[i], "position or velocity is not finite");
 }
 
-// Drift and, in the same pass, the largest squared displacement since the last
-// neighbour build and whether anyone left the box. A non-finite particle is
-// reported here, before the rebuild could mistake it for one that left.
-bool drift(World& w) {
+// The opening half kick and the drift in one pass, which also finds the
+// largest squared displacement since the last neighbour build and whether
+// anyone left the box. A non-finite particle is reported here, before the
+// rebuild could mistake it for one that left.
+bool kick_drift(World& w) {
   Particles& p = w.p;
   const std::size_t n = p.size();
-  const double dt = w.dt;
+  const double dt = w.dt, half_dt = 0.5 * w.dt;
   double max_d2 = 0.0;
   int left = 0;
   std::size_t bad = std::numeric_limits<std::size_t>::max();
 #pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(max : max_d2) reduction(| : left) \
     reduction(min : bad)
   for (std::size_t i = 0; i < n; ++i) {
+    p.v[i] += (half_dt * p.inv_mass[i]) * p.f[i];
+    p.w[i] += (half_dt * p.inv_inertia[i]) * p.t[i];
     if (!p.v[i].allFinite()) bad = std::min(bad, i);
     Vec3 x = p.x[i] + dt * p.v[i];
     x.y() = w.box.wrap_y(x.y());
@@ -78,8 +72,7 @@ bool drift(World& w) {
 
 void advance(World& w) {
   double t0 = omp_get_wtime();
-  half_kick(w.p, 0.5 * w.dt);
-  const bool stale = drift(w);
+  const bool stale = kick_drift(w);
   w.time = static_cast<double>(w.step + 1) * w.dt;
   update_walls(w);
   double t1 = omp_get_wtime();

@@ -86,6 +86,22 @@ void build_cap_list(const World& w, const CapList* old, const std::vector<std::s
 
 }  // namespace
 
+// A static plane farther than the skin cannot be reached before the next
+// rebuild (particles move at most (skin - |delta_c|) / 2 until then).
+void mark_walls_near(World& w) {
+  const std::size_t n = w.p.size(), nw = w.walls.size();
+  w.wall_near.assign(n, 0);
+  for (std::size_t k = 0; k < nw; ++k) {
+    const std::uint64_t bit = k < 64 ? std::uint64_t{1} << k : 0;
+    const Wall& wall = w.walls[k];
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool near = k >= 64 || wall.kind != WallKind::plane || w.wall_contacts.active[k * n + i] ||
+                        plane_hit(wall, w.x_at_build[i]).dist - w.p.radius[i] < w.skin;
+      if (near) w.wall_near[i] |= bit;
+    }
+  }
+}
+
 void rebuild_neighbors(World& w) {
   const std::size_t n_old = w.p.size();
   // Particles that left the box (x or z; y is periodic) are removed here, at
@@ -126,6 +142,7 @@ void rebuild_neighbors(World& w) {
         w.wall_contacts.active[k * n + i] = old_walls.active[k * n_old + order[i]];
         w.wall_contacts.force[k * n + i] = old_walls.force[k * n_old + order[i]];
       }
+  mark_walls_near(w);
   w.needs_rebuild = false;
   ++w.timers.rebuilds;
 }

@@ -56,6 +56,9 @@ struct World {
   double detach_margin = 0.0;  // largest |delta_c| of any pair type [m]
   double max_radius = 0.0;
   std::vector<Vec3> x_at_build;  // positions at the last neighbour build
+  // Bit k set: particle i may touch wall k before the next rebuild (static
+  // planes far away are skipped; moving blocks and the rough base always count).
+  std::vector<std::uint64_t> wall_near;
   bool needs_rebuild = true;
 
   std::int64_t removed = 0;  // particles that left the box, since the start
