@@ -264,11 +264,8 @@ DumpWriter::~DumpWriter() {
   }
 }
 
-DumpWriter DumpWriter::create(const std::string& path, const Scene& scene, const World& w, const DumpMeta& meta) {
-  auto st = std::make_unique<State>(h5::File::create(path));
-  Timed timed{st->write_seconds};
-  State& s = *st;
-  h5::File& f = s.file;
+// What create and resume both take from the scene: paths, slots, box, walls.
+void describe_scene(DumpWriter::State& s, const std::string& path, const Scene& scene) {
   s.path = path;
   s.xdmf_path = xdmf_path_for(path);
   s.slots = scene.particles.size();
@@ -277,6 +274,14 @@ DumpWriter DumpWriter::create(const std::string& path, const Scene& scene, const
   s.box_upper = scene.domain.upper;
   s.base_wall = wall_named(scene.walls, sc::base_wall_name);
   s.blade_wall = wall_named(scene.walls, sc::blade_wall_name);
+}
+
+DumpWriter DumpWriter::create(const std::string& path, const Scene& scene, const World& w, const DumpMeta& meta) {
+  auto st = std::make_unique<State>(h5::File::create(path));
+  Timed timed{st->write_seconds};
+  State& s = *st;
+  h5::File& f = s.file;
+  describe_scene(s, path, scene);
   s.signals = s.base_wall >= 0 && s.blade_wall >= 0;
 
   // /h5md
@@ -364,14 +369,7 @@ DumpWriter DumpWriter::resume(const std::string& path, const Scene& scene, const
   Timed timed{st->write_seconds};
   State& s = *st;
   h5::File& f = s.file;
-  s.path = path;
-  s.xdmf_path = xdmf_path_for(path);
-  s.slots = scene.particles.size();
-  s.slot_of = slots_of(scene, path);
-  s.box_lower = scene.domain.lower;
-  s.box_upper = scene.domain.upper;
-  s.base_wall = wall_named(scene.walls, sc::base_wall_name);
-  s.blade_wall = wall_named(scene.walls, sc::blade_wall_name);
+  describe_scene(s, path, scene);
   s.signals = s.base_wall >= 0 && s.blade_wall >= 0 && f.exists(sc::timeseries);
 
   const auto slots = f.shape(sc::radius);
