@@ -3,6 +3,8 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -81,6 +83,22 @@ void print_summary(const World& w, const RunStats& st, const WallTrace& trace, d
     std::printf("  time split          neighbour search %.0f%%, forces %.0f%%, integration %.0f%% (%lld list builds)\n",
                 100 * w.timers.neighbor / tt, 100 * w.timers.force / tt, 100 * w.timers.integrate / tt,
                 static_cast<long long>(w.timers.rebuilds));
+}
+
+void print_spread_layer(const World& w, const SpreadingCase& c) {
+  const SpreadingLayout l = spreading_layout(c);
+  std::size_t n = 0;
+  double volume = 0.0;
+  for (std::size_t i = 0; i < w.p.size(); ++i) {
+    const Vec3& x = w.p.x[i];
+    if (x.x() < l.layer_x_min || x.x() > l.layer_x_max || x.z() >= c.gap_height) continue;
+    ++n;
+    volume += 4.0 / 3.0 * std::numbers::pi * std::pow(w.p.radius[i], 3);
+  }
+  const double area = (l.layer_x_max - l.layer_x_min) * c.width;
+  std::printf("  spread layer        %zu particles on the base in x = [%.2f, %.2f] mm below the gap;"
+              " V_p/(L W) = %.1f um (whole spheres)\n",
+              n, l.layer_x_min * 1e3, l.layer_x_max * 1e3, area > 0 ? volume / area * 1e6 : 0.0);
 }
 
 namespace {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "sim/run_loop.hpp"
+#include "sim/spreading_case.hpp"
 #include "sim/world.hpp"
 
 namespace jam::app {
@@ -17,6 +18,9 @@ struct WallTrace {
 
 void print_progress(const World& w, double end_time, double elapsed_s);
 void print_summary(const World& w, const RunStats& st, const WallTrace& trace, double t_rayleigh);
+// Particles left on the base behind the blade: those in the case's layer region
+// [layer_x_min, layer_x_max] below the gap height, and their volume per base area.
+void print_spread_layer(const World& w, const SpreadingCase& c);
 // Writes OUT/summary.json and OUT/particles.csv (final state, SI units) via
 // temporary files renamed into place, so no half-written file is left behind.
 void write_outputs(const std::string& out_dir, const World& w, const RunStats& st, const WallTrace& trace,

@@ -304,6 +304,7 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
 
   if (rq.progress) print_progress(w, end_time, res.stats.wall_seconds);
   print_summary(w, res.stats, trace, t_r);
+  if (rq.spreading) print_spread_layer(w, *rq.spreading);
   std::printf("  dump                %s, %.3g MB: %lld particle frames, %lld contact frames (%lld contacts), "
               "%lld wall samples\n",
               out.c_str(), file_megabytes(out), static_cast<long long>(counts.particle_frames),
