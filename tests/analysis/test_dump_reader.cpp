@@ -21,6 +21,7 @@
 #include "sim/schema/schema.hpp"
 #include "sim/schema/schema_check.hpp"
 #include "tests/analysis/synthetic_dump.hpp"
+#include "tests/analysis/test_helpers.hpp"
 
 namespace {
 
@@ -49,20 +50,7 @@ class DumpTest : public ::testing::Test {
   fs::path dir_;
 };
 
-// The IoError text of f(), or a test failure when it does not throw one.
-template <class Fn>
-std::string io_error_of(Fn&& f) {
-  try {
-    f();
-  } catch (const jam::IoError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected jam::IoError, got another exception: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "expected jam::IoError, nothing was thrown";
-  return {};
-}
+using jam::testing::io_error_of;
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;

@@ -19,6 +19,8 @@
 #include "analysis/network/contact_frame.hpp"
 #include "analysis/network/jammed_clusters.hpp"
 
+#include "tests/analysis/test_helpers.hpp"
+
 namespace {
 
 using namespace jam::network;
@@ -28,22 +30,9 @@ constexpr double f_weak = 1e-4;   // [N] typical force of the weak background
 constexpr double f_jam = 5e-3;    // [N] a jam: ~50x the background
 constexpr double y_width = 3e-3;  // [m] periodic width, as in the paper
 
-// mt19937's output is fixed by the standard, the distributions are not.
-class Rng {
- public:
-  explicit Rng(std::uint32_t seed) : gen_(seed) {}
-  double uniform() { return (static_cast<double>(gen_()) + 0.5) / 4294967296.0; }
-  double uniform(double a, double b) { return a + (b - a) * uniform(); }
-  // Exponential with the given mean: the tail of contact-force distributions
-  // in granular packings (Radjai et al. 1996).
-  double exponential(double mean) { return -mean * std::log(uniform()); }
-
- private:
-  std::mt19937 gen_;
-};
-
-Vec3 scale(const Vec3& v, double s) { return {v[0] * s, v[1] * s, v[2] * s}; }
-Vec3 unit(const Vec3& v) { return scale(v, 1.0 / norm(v)); }
+using jam::testing::Rng;
+using jam::testing::scale;
+using jam::testing::unit;
 
 double angle_deg(const Vec3& from, const Vec3& to) {
   const Vec3 v = sub(to, from);

@@ -34,6 +34,7 @@
 #include "analysis/plot/ticks.hpp"
 #include "sim/errors.hpp"
 #include "tests/analysis/synthetic_dump.hpp"
+#include "tests/analysis/test_helpers.hpp"
 
 namespace {
 
@@ -303,20 +304,7 @@ bool any_note(const std::vector<std::string>& notes, const std::string& part) {
   return std::any_of(notes.begin(), notes.end(), [&](const std::string& n) { return contains(n, part); });
 }
 
-// The IoError text of f(), or a test failure when it does not throw one.
-template <class Fn>
-std::string io_error_of(Fn&& f) {
-  try {
-    f();
-  } catch (const jam::IoError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected jam::IoError, got: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "expected jam::IoError, nothing was thrown";
-  return {};
-}
+using jam::testing::io_error_of;
 
 // One dump of the full case for the whole suite: writing it is most of the cost.
 class Jamming : public ::testing::Test {

@@ -18,6 +18,8 @@
 #include "analysis/network/contact_frame.hpp"
 #include "analysis/network/stress_chains.hpp"
 
+#include "tests/analysis/test_helpers.hpp"
+
 namespace {
 
 using namespace jam::network;
@@ -26,19 +28,9 @@ constexpr double r0 = 100e-6;  // [m]
 constexpr double F = 1e-3;     // [N]
 constexpr double pi = std::numbers::pi;
 
-class Rng {
- public:
-  explicit Rng(std::uint32_t seed) : gen_(seed) {}
-  double uniform() { return (static_cast<double>(gen_()) + 0.5) / 4294967296.0; }
-  double uniform(double a, double b) { return a + (b - a) * uniform(); }
-  double exponential(double mean) { return -mean * std::log(uniform()); }
-
- private:
-  std::mt19937 gen_;
-};
-
-Vec3 scale(const Vec3& v, double s) { return {v[0] * s, v[1] * s, v[2] * s}; }
-Vec3 unit(const Vec3& v) { return scale(v, 1.0 / norm(v)); }
+using jam::testing::Rng;
+using jam::testing::scale;
+using jam::testing::unit;
 double volume(double r) { return 4.0 / 3.0 * pi * r * r * r; }
 
 class FrameBuilder {
