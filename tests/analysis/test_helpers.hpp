@@ -2,10 +2,14 @@
 // Small helpers shared by the analysis tests.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <random>
 #include <string>
+#include <system_error>
 
 #include "analysis/network/contact_frame.hpp"
 #include "sim/errors.hpp"
@@ -44,5 +48,26 @@ std::string io_error_of(Fn&& f) {
   ADD_FAILURE() << "expected jam::IoError, nothing was thrown";
   return {};
 }
+
+// A fresh folder under the system's temp folder, removed with what it holds when the object
+// goes, so a test run leaves nothing behind (the pid keeps parallel ctest processes apart).
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() / ("jamscope_" + std::to_string(::getpid()) + "_" + name)) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ignored;  // a destructor must not throw; a leftover folder is harmless
+    std::filesystem::remove_all(path_, ignored);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 }  // namespace jam::testing

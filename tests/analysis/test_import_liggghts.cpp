@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -381,13 +382,6 @@ bool any_note(const std::vector<std::string>& notes, const std::string& part) {
   return std::any_of(notes.begin(), notes.end(), [&](const std::string& n) { return contains(n, part); });
 }
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("jamscope_import_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
 // The options the Writer's /parameters mirror.
 io::ImportOptions case_options(const fs::path& dir) {
   io::ImportOptions o;
@@ -451,7 +445,8 @@ std::vector<double> flat(const std::vector<std::vector<double>>& v) {
 class ImportLiggghts : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(fresh_dir("suite"));
+    scratch_ = new jam::testing::ScratchDir("import_suite");
+    dir_ = &scratch_->path();
     case_ = new Case(make_case());
     write_case_files(*case_, *dir_);
     const auto t0 = std::chrono::steady_clock::now();
@@ -459,17 +454,18 @@ class ImportLiggghts : public ::testing::Test {
     import_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   static void TearDownTestSuite() {
-    fs::remove_all(*dir_);
-    delete dir_;
+    delete scratch_;
     delete case_;
     delete report_;
   }
-  static fs::path* dir_;
+  static jam::testing::ScratchDir* scratch_;
+  static const fs::path* dir_;
   static Case* case_;
   static io::ImportReport* report_;
   static double import_seconds_;
 };
-fs::path* ImportLiggghts::dir_ = nullptr;
+jam::testing::ScratchDir* ImportLiggghts::scratch_ = nullptr;
+const fs::path* ImportLiggghts::dir_ = nullptr;
 Case* ImportLiggghts::case_ = nullptr;
 io::ImportReport* ImportLiggghts::report_ = nullptr;
 double ImportLiggghts::import_seconds_ = 0.0;
@@ -602,7 +598,8 @@ TEST_F(ImportLiggghts, AnalysisOfTheImportEqualsAnalysisOfTheNativeDump) {
 // ---------------------------------------------------------------- fallbacks
 
 TEST(ImportFallbacks, WithoutOmegaColumnsTheAngularVelocityIsZeroAndSaysSo) {
-  const fs::path dir = fresh_dir("no_omega");
+  const jam::testing::ScratchDir scratch("import_no_omega");
+  const fs::path& dir = scratch.path();
   const Case cs = make_case();
   write_file(dir / "p.dump", particles_text(cs.truth, false));
   io::ImportOptions o;
@@ -619,11 +616,11 @@ TEST(ImportFallbacks, WithoutOmegaColumnsTheAngularVelocityIsZeroAndSaysSo) {
   const jam::h5::File f = jam::h5::File::open(o.output);
   EXPECT_TRUE(contains(f.read_string_attribute(std::string(sc::angular_velocity) + "/value", "note"), "zero-filled"));
   EXPECT_TRUE(contains(f.read_string_attribute(sc::parameters, "import_notes"), "zero-filled"));
-  fs::remove_all(dir);
 }
 
 TEST(ImportFallbacks, WithoutBladeColumnsTheBladeIsPlacedFromTheParameters) {
-  const fs::path dir = fresh_dir("no_blade");
+  const jam::testing::ScratchDir scratch("import_no_blade");
+  const fs::path& dir = scratch.path();
   const Case cs = make_case();
   write_file(dir / "p.dump", particles_text(cs.truth));
   write_file(dir / "s.txt", signals_text(cs.truth, false));
@@ -652,13 +649,13 @@ TEST(ImportFallbacks, WithoutBladeColumnsTheBladeIsPlacedFromTheParameters) {
     EXPECT_EQ(ts.blade_position[i][0], blade_front(ts.time[i]));
     EXPECT_EQ(ts.blade_position[i][2], gap);
   }
-  fs::remove_all(dir);
 }
 
 // A pair file with only ids and the total force, a wall file with the contact point: the
 // split, the overlap and the contact point come from the particle snapshot of the step.
 TEST(ImportFallbacks, ContactGeometryFromTheSnapshotOfTheSameStep) {
-  const fs::path dir = fresh_dir("geometry");
+  const jam::testing::ScratchDir scratch("import_geometry");
+  const fs::path& dir = scratch.path();
   const std::string particles = R"(ITEM: TIMESTEP
 100
 ITEM: NUMBER OF ATOMS
@@ -746,7 +743,6 @@ ITEM: ENTRIES c_wl[1] c_wl[2] c_wl[3] c_wl[4] c_wl[5] c_wl[6] c_wl[7]
   EXPECT_TRUE(contains(msg, o.pair_contacts + ": line 10: expected a particle snapshot at step 200")) << msg;
   EXPECT_TRUE(fs::exists(o.output));  // the earlier import is left as it was
   EXPECT_FALSE(fs::exists(o.output + ".import-tmp"));
-  fs::remove_all(dir);
 }
 
 // ---------------------------------------------------------------- (c) bad input
@@ -765,12 +761,14 @@ std::string two_snapshots(const std::string& columns = "id type x y z vx vy vz r
 class ImportBadInput : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fresh_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    scratch_ = std::make_unique<jam::testing::ScratchDir>(std::string("import_") +
+                                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = scratch_->path();
     o_.particles = (dir_ / "p.dump").string();
     o_.time_step = 1e-6;
     o_.output = (dir_ / "out.h5").string();
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  void TearDown() override { scratch_.reset(); }
   // The message of a failing import, which must leave no output behind.
   std::string fails() {
     const std::string msg = io_error_of([&] { io::import_liggghts(o_); });
@@ -778,6 +776,7 @@ class ImportBadInput : public ::testing::Test {
     EXPECT_FALSE(fs::exists(o_.output + ".import-tmp")) << msg;
     return msg;
   }
+  std::unique_ptr<jam::testing::ScratchDir> scratch_;
   fs::path dir_;
   io::ImportOptions o_;
 };

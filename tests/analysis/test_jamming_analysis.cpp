@@ -277,13 +277,6 @@ jam::testdump::Truth make_case(const Case& c) {
   return t;
 }
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("jamscope_analyse_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
 std::string read_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;
@@ -310,7 +303,8 @@ using jam::testing::io_error_of;
 class Jamming : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(fresh_dir("suite"));
+    scratch_ = new jam::testing::ScratchDir("analyse_suite");
+    dir_ = &scratch_->path();
     dump_ = new std::string((*dir_ / "case.h5").string());
     const auto t0 = std::chrono::steady_clock::now();
     jam::testdump::Truth truth = make_case({});
@@ -319,16 +313,17 @@ class Jamming : public ::testing::Test {
     write_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   static void TearDownTestSuite() {
-    fs::remove_all(*dir_);
-    delete dir_;
+    delete scratch_;
     delete dump_;
   }
 
-  static fs::path* dir_;
+  static jam::testing::ScratchDir* scratch_;
+  static const fs::path* dir_;
   static std::string* dump_;
   static double write_seconds_;
 };
-fs::path* Jamming::dir_ = nullptr;
+jam::testing::ScratchDir* Jamming::scratch_ = nullptr;
+const fs::path* Jamming::dir_ = nullptr;
 std::string* Jamming::dump_ = nullptr;
 double Jamming::write_seconds_ = 0.0;
 
@@ -575,7 +570,8 @@ TEST_F(Jamming, RerunReplacesTheOutputs) {
 // ---------------------------------------------------------------- missing groups
 
 TEST(JammingMissing, NoContactsGivesNullClustersAndANote) {
-  const fs::path dir = fresh_dir("no_contacts");
+  const jam::testing::ScratchDir scratch("analyse_no_contacts");
+  const fs::path& dir = scratch.path();
   const std::string path = (dir / "nc.h5").string();
   jam::testdump::Truth t = make_case({.contacts = false});
   jam::testdump::Writer(path, t).write_all();
@@ -591,11 +587,11 @@ TEST(JammingMissing, NoContactsGivesNullClustersAndANote) {
   const json s = json::parse(read_text(dir / "out" / "summary.json"));
   for (const json& e : s["jamming"]["events"]) EXPECT_TRUE(e["clusters"].is_null());
   EXPECT_EQ(lines_of(read_text(dir / "out" / "clusters.csv")).size(), 1u);  // the header
-  fs::remove_all(dir);
 }
 
 TEST(JammingMissing, NoTimeseriesGivesNullJammingOrAnErrorWhenAskedFor) {
-  const fs::path dir = fresh_dir("no_timeseries");
+  const jam::testing::ScratchDir scratch("analyse_no_timeseries");
+  const fs::path& dir = scratch.path();
   const std::string path = (dir / "nt.h5").string();
   jam::testdump::Truth t = make_case({.contacts = false, .timeseries = false});
   jam::testdump::Writer(path, t).write_all();
@@ -615,24 +611,24 @@ TEST(JammingMissing, NoTimeseriesGivesNullJammingOrAnErrorWhenAskedFor) {
   EXPECT_TRUE(contains(msg, path)) << msg;
   EXPECT_TRUE(contains(msg, "/timeseries/base_force/value")) << msg;
   EXPECT_FALSE(fs::exists(dir / "asked" / "summary.json"));
-  fs::remove_all(dir);
 }
 
 // ---------------------------------------------------------------- bad input
 
 TEST(JammingBadInput, NotHdf5NamesTheFileAndWritesNothing) {
-  const fs::path dir = fresh_dir("not_hdf5");
+  const jam::testing::ScratchDir scratch("analyse_not_hdf5");
+  const fs::path& dir = scratch.path();
   const std::string path = (dir / "notes.txt").string();
   std::ofstream(path) << "this is not a dump\n";
   const std::string msg = io_error_of([&] { jam::jamming::analyse_to_directory(path, dir / "out", AnalysisParams{}); });
   EXPECT_TRUE(contains(msg, path)) << msg;
   EXPECT_TRUE(contains(msg, "HDF5")) << msg;
   EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
-  fs::remove_all(dir);
 }
 
 TEST(JammingBadInput, NanInTheSignalNamesTheFileAndDatasetAndWritesNothing) {
-  const fs::path dir = fresh_dir("nan");
+  const jam::testing::ScratchDir scratch("analyse_nan");
+  const fs::path& dir = scratch.path();
   const std::string path = (dir / "nan.h5").string();
   jam::testdump::Truth t = make_case({.contacts = false, .nan_in_base_force = true});
   jam::testdump::Writer(path, t).write_all();
@@ -641,16 +637,15 @@ TEST(JammingBadInput, NanInTheSignalNamesTheFileAndDatasetAndWritesNothing) {
   EXPECT_TRUE(contains(msg, "/timeseries/base_force/value")) << msg;
   EXPECT_TRUE(contains(msg, "row 1234")) << msg;
   EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
-  fs::remove_all(dir);
 }
 
 TEST(JammingBadInput, UnwritableOutputFolderIsAnIoError) {
-  const fs::path dir = fresh_dir("unwritable");
+  const jam::testing::ScratchDir scratch("analyse_unwritable");
+  const fs::path& dir = scratch.path();
   std::ofstream(dir / "taken") << "a file, not a folder\n";
   JammingAnalysis a;  // an empty analysis is enough to write
   const std::string msg = io_error_of([&] { jam::jamming::write_outputs(a, {}, dir / "taken"); });
   EXPECT_TRUE(contains(msg, (dir / "taken").string())) << msg;
-  fs::remove_all(dir);
 }
 
 // ---------------------------------------------------------------- parameters
@@ -745,7 +740,8 @@ TEST(Plot, NiceTicks) {
 
 TEST(Plot, WritesAPngAtomically) {
   using namespace jam::plot;
-  const fs::path dir = fresh_dir("plot");
+  const jam::testing::ScratchDir scratch("analyse_plot");
+  const fs::path& dir = scratch.path();
   Figure fig(400, 300);
   fig.title("test");
   Axes& ax = fig.add_axes();
@@ -763,7 +759,6 @@ TEST(Plot, WritesAPngAtomically) {
   EXPECT_EQ(files, 1u);  // no temporary left
   EXPECT_THROW(fig.save_png((dir / "missing" / "f.png").string()), jam::IoError);
   EXPECT_THROW(ax.plot(std::vector<double>{1, 2}, std::vector<double>{1}, {}), std::invalid_argument);
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -93,13 +93,6 @@ jam::testdump::Truth make(const Layer& final_layer, jam::testdump::Options o = {
   return t;
 }
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("jamscope_layer_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
 std::string write(const jam::testdump::Truth& t, const fs::path& dir) {
   const std::string path = (dir / "layer.h5").string();
   jam::testdump::Writer w(path, t);
@@ -123,7 +116,8 @@ bool any_note(const std::vector<std::string>& notes, const std::string& part) {
 double sphere(double r) { return 4.0 / 3.0 * pi * r * r * r; }
 
 TEST(LayerAnalysis, PlantedLayerHasItsFormulaValues) {
-  const fs::path dir = fresh_dir("planted");
+  const jam::testing::ScratchDir scratch_planted("layer_planted");
+  const fs::path& dir = scratch_planted.path();
   const std::string path = write(make(planted()), dir);
   const jam::dump::Dump d = jam::dump::open_dump(path);
   std::vector<std::string> notes;
@@ -174,7 +168,8 @@ TEST(LayerAnalysis, PlantedLayerHasItsFormulaValues) {
 }
 
 TEST(LayerAnalysis, AnalyseWritesTheLayerFilesAndKeys) {
-  const fs::path dir = fresh_dir("files");
+  const jam::testing::ScratchDir scratch_files("layer_files");
+  const fs::path& dir = scratch_files.path();
   const std::string path = write(make(planted()), dir);
   const auto run = jam::jamming::analyse_to_directory(path, dir / "out", jam::jamming::AnalysisParams{});
   for (const char* f : {"summary.json", "patches.csv", "layer_profile.csv", "size_classes.csv", "layer.png",
@@ -199,7 +194,8 @@ TEST(LayerAnalysis, AnalyseWritesTheLayerFilesAndKeys) {
 TEST(LayerAnalysis, NothingOnTheLayerIsAllEmpty) {
   Layer l = planted();
   for (double& z : l.z) z += 1e-3;  // everything above the cut
-  const fs::path dir = fresh_dir("empty");
+  const jam::testing::ScratchDir scratch_empty("layer_empty");
+  const fs::path& dir = scratch_empty.path();
   const std::string path = write(make(l), dir);
   const jam::dump::Dump d = jam::dump::open_dump(path);
   std::vector<std::string> notes;
@@ -220,7 +216,8 @@ TEST(LayerAnalysis, NothingOnTheLayerIsAllEmpty) {
 }
 
 TEST(LayerAnalysis, HeightCutAndRegionCanBeAsked) {
-  const fs::path dir = fresh_dir("asked");
+  const jam::testing::ScratchDir scratch_asked("layer_asked");
+  const fs::path& dir = scratch_asked.path();
   const std::string path = write(make(planted()), dir);
   const jam::dump::Dump d = jam::dump::open_dump(path);
   std::vector<std::string> notes;
@@ -237,7 +234,8 @@ TEST(LayerAnalysis, HeightCutAndRegionCanBeAsked) {
 }
 
 TEST(LayerAnalysis, BadRegionsAndMissingFrames) {
-  const fs::path dir = fresh_dir("bad");
+  const jam::testing::ScratchDir scratch_bad("layer_bad");
+  const fs::path& dir = scratch_bad.path();
   // From the dump: a region past the box is a note and a null layer.
   jam::testdump::Options o;
   o.layer_x_max = 5e-3;
@@ -265,7 +263,8 @@ TEST(LayerAnalysis, BadRegionsAndMissingFrames) {
     t.options.particle_frames = 0;
     t.particle_steps.clear();
     t.particle_times.clear();
-    const fs::path d2 = fresh_dir("noframes");
+    const jam::testing::ScratchDir scratch_noframes("layer_noframes");
+    const fs::path& d2 = scratch_noframes.path();
     const std::string path = write(t, d2);
     const jam::dump::Dump d = jam::dump::open_dump(path);
     std::vector<std::string> notes;
