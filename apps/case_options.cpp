@@ -76,6 +76,11 @@ const std::map<std::string, Setter>& setters() {
       if (!f) throw ConfigError("--set", k, "expected hertz, net or net_on_walls, got '" + v + "'");
       c.friction_limit = *f;
     };
+    s["rolling_limit"] = [](SpreadingCase& c, const std::string& k, const std::string& v) {
+      const auto r = parse_rolling_limit(v);
+      if (!r) throw ConfigError("--set", k, "expected net or hertz, got '" + v + "'");
+      c.rolling_limit = *r;
+    };
     return s;
   }();
   return m;

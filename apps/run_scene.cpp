@@ -153,6 +153,7 @@ std::string run_fingerprint(const Scene& s, const std::optional<SpreadingCase>& 
   f.add(static_cast<int>(s.contact.adhesion_convention));
   f.add(s.contact.rolling_stiffness_factor);
   f.add(static_cast<int>(s.contact.friction_limit));
+  f.add(static_cast<int>(s.contact.rolling_limit));
   for (const auto& m : s.materials) {
     f.add(m.name);
     f.add(m.density);

@@ -146,7 +146,7 @@ inline void carry_into_plane(Vec3& h1, Vec3& h2, const Vec3& n, double spin_angl
     w_r -= w_r.dot(n) * n;  // rolling only; twisting is left free
     const double k_r = p.rolling_stiffness_factor * s_n * p.rolling_friction * p.rolling_friction * g.r_eff * g.r_eff;
     h.m_roll -= k_r * dt * w_r;
-    const double m_cap = p.rolling_friction * g.r_eff * std::abs(f_elastic);
+    const double m_cap = p.rolling_friction * g.r_eff * (p.hertz_rolling_limit ? f_hertz : std::abs(f_elastic));
     const double m2 = h.m_roll.squaredNorm();
     Vec3 m_total;
     if (m2 > m_cap * m_cap) {

@@ -60,6 +60,7 @@ PairTable build_pair_table(const Scene& scene) {
       p.rolling_stiffness_factor = scene.contact.rolling_stiffness_factor;
       p.net_friction_pairs = scene.contact.friction_limit == FrictionLimit::net;
       p.net_friction_walls = scene.contact.friction_limit != FrictionLimit::hertz;
+      p.hertz_rolling_limit = scene.contact.rolling_limit == RollingLimit::hertz;
       finish_pair_params(p);
     }
   }

@@ -25,6 +25,8 @@ struct PairParams {
   // Friction capped on the net JKR force instead of its Hertz part, between
   // particles and on walls (contact.friction_limit).
   bool net_friction_pairs = false, net_friction_walls = false;
+  // Rolling moment capped on the Hertz part instead of the net force (contact.rolling_limit).
+  bool hertz_rolling_limit = false;
 };
 
 // Species are materials: index i of Scene::materials. Walls carry a material

@@ -55,9 +55,25 @@ inline const char* friction_limit_name(FrictionLimit f) {
   return f == FrictionLimit::hertz ? "hertz" : f == FrictionLimit::net ? "net" : "net_on_walls";
 }
 
+// Which normal force caps the rolling moment |M_r| <= mu_r R_r F under adhesion.
+enum class RollingLimit {
+  net,    // the net JKR elastic force (model-notes.md "|F_n|"): no rolling resistance at zero net load
+  hertz,  // the repulsive Hertz part: an adhesive contact at zero net load keeps its contact
+          // area and resists rolling (Dominik and Tielens 1995), as the friction cap assumes
+};
+
+// "net", "hertz"; nullopt for another word.
+inline std::optional<RollingLimit> parse_rolling_limit(const std::string& word) {
+  if (word == "net") return RollingLimit::net;
+  if (word == "hertz") return RollingLimit::hertz;
+  return std::nullopt;
+}
+inline const char* rolling_limit_name(RollingLimit r) { return r == RollingLimit::net ? "net" : "hertz"; }
+
 struct ContactModelSpec {
   AdhesionConvention adhesion_convention = AdhesionConvention::edem;
   FrictionLimit friction_limit = FrictionLimit::hertz;
+  RollingLimit rolling_limit = RollingLimit::net;
   double rolling_stiffness_factor = 3.0;  // k_r = factor * k_n * mu_r^2 * R_r^2 (paper Eq. 6; LIGGGHTS 2.25)
 };
 

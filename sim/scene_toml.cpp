@@ -231,7 +231,7 @@ DomainSpec parse_domain(const Section& s) {
 }
 
 ContactModelSpec parse_contact(const Section& s) {
-  s.allow_only({"adhesion_convention", "rolling_stiffness_factor", "friction_limit"});
+  s.allow_only({"adhesion_convention", "rolling_stiffness_factor", "friction_limit", "rolling_limit"});
   ContactModelSpec c;
   const std::string convention = s.string("adhesion_convention", "edem");
   if (convention == "edem")
@@ -246,6 +246,11 @@ ContactModelSpec parse_contact(const Section& s) {
     c.friction_limit = *f;
   else
     s.fail("friction_limit", "expected \"hertz\", \"net\" or \"net_on_walls\", got \"" + limit + "\"");
+  const std::string rolling = s.string("rolling_limit", "net");
+  if (const auto r = parse_rolling_limit(rolling))
+    c.rolling_limit = *r;
+  else
+    s.fail("rolling_limit", "expected \"net\" or \"hertz\", got \"" + rolling + "\"");
   return c;
 }
 

@@ -201,6 +201,7 @@ Scene build_spreading_scene(const SpreadingCase& c) {
   s.default_interaction =
       InteractionSpec{"", "", c.friction, c.restitution, c.rolling_friction, c.rolling_damping, c.surface_energy};
   s.contact.friction_limit = c.friction_limit;
+  s.contact.rolling_limit = c.rolling_limit;
   InteractionSpec blade = s.default_interaction;
   blade.material_a = "sand";
   blade.material_b = "steel";
@@ -252,7 +253,8 @@ Scene build_spreading_scene(const SpreadingCase& c) {
        << "\nspread_length = " << c.spread_length << "\nheap_particles = " << c.heap_particles
        << "\nheap_length = " << l.heap_length << "\nsettle_time = " << c.settle_time
        << "\nlift_time = " << c.lift_time << "\naccel_time = " << c.accel_time << "\nseed = " << c.seed
-       << "\nfriction_limit = \"" << friction_limit_name(c.friction_limit) << "\"\n";
+       << "\nfriction_limit = \"" << friction_limit_name(c.friction_limit) << "\"\nrolling_limit = \""
+       << rolling_limit_name(c.rolling_limit) << "\"\n";
   s.source_text = text.str();
   return s;
 }

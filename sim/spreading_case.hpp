@@ -48,6 +48,8 @@ struct SpreadingCase {
   std::uint64_t seed = 1;
   // Which normal force caps friction under adhesion (scene.hpp FrictionLimit).
   FrictionLimit friction_limit = FrictionLimit::hertz;
+  // Which normal force caps the rolling moment (scene.hpp RollingLimit).
+  RollingLimit rolling_limit = RollingLimit::net;
 };
 
 // The preset's values ("smoke", "quick", "paper"); throws ConfigError for another name.
