@@ -6,7 +6,7 @@
 //               F_n^d = 2 sqrt(5/6) beta sqrt(S_n m*) v_n,  S_n = 2 E* a
 //   tangential  Mindlin no-slip spring with history, S_t = 8 G* a,
 //               F_t = -S_t xi + 2 sqrt(5/6) beta sqrt(S_t m*) v_t,
-//               Coulomb limit mu * F_Hertz (the repulsive part, as EDEM's JKR friction)
+//               Coulomb limit mu * max(F_JKR, 0) or mu * F_Hertz (contact.friction_limit)
 //   rolling     EPSD2 / Ai et al. (2011) type C (paper Eqs. 2-6):
 //               M^k += -k_r omega_r dt, |M^k| <= mu_r R_r |F_n|, k_r = f k_n mu_r^2 R_r^2,
 //               M^d = -2 eta sqrt(I_r k_r) omega_r only while |M^k| is below its cap.
@@ -115,16 +115,16 @@ inline void carry_into_plane(Vec3& h1, Vec3& h2, const Vec3& n, double spin_angl
   const double damp_n = kDamp * p.beta * std::sqrt(s_n * g.m_eff);
   const double fn = f_elastic + damp_n * vn;
 
-  // Tangential: spring with history, viscous part, Coulomb cap on the Hertz part.
+  // Tangential: spring with history, viscous part, Coulomb cap.
   // S_t / S_n = 4 G* / E*, so the damping coefficient needs no second square root.
   const double s_t = 8.0 * p.g_star * a;
   const double spin_angle = m.spin_n * dt;
   carry_into_plane(h.xi, h.m_roll, n, spin_angle);
   h.xi += vt * dt;
   Vec3 ft = -s_t * h.xi + (damp_n * p.tangential_damping_scale) * vt;
-  // On the Hertz part, a contact held by adhesion resists shear as if pressed by
-  // it (EDEM's JKR friction as model-notes.md reads it); on the net force, only
-  // the load beyond the adhesion does (contact.friction_limit).
+  // On the net force only the load beyond the adhesion resists sliding (the
+  // scene default); on the Hertz term a contact held by adhesion resists shear as
+  // if pressed by it, up to 4 mu pull-off forces at rest (contact.friction_limit).
   const double ft_cap = p.friction * std::max(cap_on_net ? f_elastic : f_hertz, 0.0);
   const double ft2 = ft.squaredNorm();
   if (ft2 > ft_cap * ft_cap) {

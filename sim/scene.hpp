@@ -38,10 +38,14 @@ enum class AdhesionConvention {
 };
 
 // Which normal force caps the Coulomb friction |F_t| <= mu F under adhesion.
+// The default is the positive part of the net JKR force: EDEM's help has its JKR
+// friction depend on "the positive repulsive part of JKR normal force", LIGGGHTS
+// caps on |F_n| with the cohesion included, and only this cap lets the paper's
+// heap slip on the smooth plate (docs/solver.md, "Friction limit").
 enum class FrictionLimit {
-  hertz,         // the repulsive Hertz part (model-notes.md; a cohesive contact at rest can hold a large shear)
-  net,           // the net JKR force (adhesion subtracted), every contact
-  net_on_walls,  // the net JKR force on wall contacts (base, blade), the Hertz part between particles
+  hertz,         // the repulsive Hertz term alone (model-notes.md's reading; a contact at rest holds a large shear)
+  net,           // max(net JKR force, 0) on every contact (default)
+  net_on_walls,  // the net JKR force on wall contacts (base, blade), the Hertz term between particles
 };
 
 // "hertz", "net", "net_on_walls"; nullopt for another word.
@@ -72,7 +76,7 @@ inline const char* rolling_limit_name(RollingLimit r) { return r == RollingLimit
 
 struct ContactModelSpec {
   AdhesionConvention adhesion_convention = AdhesionConvention::edem;
-  FrictionLimit friction_limit = FrictionLimit::hertz;
+  FrictionLimit friction_limit = FrictionLimit::net;
   RollingLimit rolling_limit = RollingLimit::net;
   double rolling_stiffness_factor = 3.0;  // k_r = factor * k_n * mu_r^2 * R_r^2 (paper Eq. 6; LIGGGHTS 2.25)
 };

@@ -241,7 +241,7 @@ ContactModelSpec parse_contact(const Section& s) {
   else
     s.fail("adhesion_convention", "expected \"edem\" or \"work_of_adhesion\", got \"" + convention + "\"");
   c.rolling_stiffness_factor = s.number("rolling_stiffness_factor", c.rolling_stiffness_factor);
-  const std::string limit = s.string("friction_limit", "hertz");
+  const std::string limit = s.string("friction_limit", "net");
   if (const auto f = parse_friction_limit(limit))
     c.friction_limit = *f;
   else

@@ -21,8 +21,12 @@ struct SpreadingCase {
   double width = 3e-3;             // periodic y
   double gap_height = 400e-6;      // blade bottom above the base top after the lift
   BaseType base = BaseType::rough;
-  double cap_radius = 50e-6;       // rough base: caps of this radius ...
-  double cap_spacing = 56e-6;      // ... on this pitch give Ra ~ 3.1 um (paper: about 3.2 um)
+  // Rough base: caps of this radius on this pitch give Ra ~ 3.1 um (paper: about 3.2 um).
+  // Caps larger than the particles keep each contact close to the flat facet of an
+  // EDEM geometry (R* = 0.78 r for a 140 um particle; 50 um caps gave 0.42 r and half
+  // the adhesion per contact, and a rough base that held fewer particles than a plane).
+  double cap_radius = 250e-6;
+  double cap_spacing = 133.6e-6;
   double blade_thickness = 1e-3;   // along x
   double spread_length = 8e-3;     // distance the blade travels at constant speed
   double base_length = 0.0;        // 0: long enough for the spread; else checked against it
@@ -47,7 +51,7 @@ struct SpreadingCase {
   double signal_interval = 1e-4;          // wall forces and blade position
   std::uint64_t seed = 1;
   // Which normal force caps friction under adhesion (scene.hpp FrictionLimit).
-  FrictionLimit friction_limit = FrictionLimit::hertz;
+  FrictionLimit friction_limit = FrictionLimit::net;
   // Which normal force caps the rolling moment (scene.hpp RollingLimit).
   RollingLimit rolling_limit = RollingLimit::net;
 };

@@ -65,7 +65,7 @@ TEST(FrictionLimit, SceneKeyChoosesItForPairsAndWalls) {
       "[[materials]]\nname = \"sand\"\ndensity = 2650\nyoungs_modulus = 50e6\npoisson_ratio = 0.3\n"
       "[interaction]\nsurface_energy = 8e-3\n";
   const Scene def = load_scene_string(base + rest, "f.toml");
-  EXPECT_EQ(def.contact.friction_limit, FrictionLimit::hertz);
+  EXPECT_EQ(def.contact.friction_limit, FrictionLimit::net);
   struct Case {
     const char* word;
     FrictionLimit limit;
