@@ -248,7 +248,8 @@ Scene build_spreading_scene(const SpreadingCase& c) {
   std::ostringstream text;
   text << "# spreading case (jamscope simulate), SI units\n"
        << "preset = \"" << c.preset << "\"\ngap_height = " << c.gap_height << "\nbase = \""
-       << (c.base == BaseType::rough ? "rough" : "smooth") << "\"\nwidth = " << c.width
+       << (c.base == BaseType::rough ? "rough" : "smooth") << "\"\ncap_radius = " << c.cap_radius
+       << "\ncap_spacing = " << c.cap_spacing << "\nwidth = " << c.width
        << "\nblade_thickness = " << c.blade_thickness << "\nblade_speed = " << c.blade_speed
        << "\nspread_length = " << c.spread_length << "\nheap_particles = " << c.heap_particles
        << "\nheap_length = " << l.heap_length << "\nsettle_time = " << c.settle_time

@@ -123,6 +123,10 @@ Figure versus_gap(const std::vector<Group>& groups, const char* key, double scal
     ax.scatter(sx, sy, {MarkerShape::square, palette::blue, 11, false}, "paper, smooth base");
     ax.scatter(ux, uy, {MarkerShape::triangle_down, palette::blue, 11, false}, "paper, smooth: below this");
   }
+  // Room on both sides: the gaps' markers sit on the panel's edges otherwise, half cut.
+  const auto [x_lo, x_hi] = ax.x_range();
+  const double room = 0.05 * (x_hi > x_lo ? x_hi - x_lo : std::max(std::abs(x_lo), 1.0));
+  ax.xlim(x_lo - room, x_hi + room);
   ax.xlabel(in_d90 ? "gap height / D90" : "gap height [um]").ylabel(ylabel).legend(Corner::best);
   return fig;
 }
