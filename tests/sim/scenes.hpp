@@ -2,6 +2,7 @@
 // Small scenes for the physics tests, built in code. The material is the
 // paper's sand unless a test changes it.
 #include <cmath>
+#include <string>
 
 #include "sim/scene.hpp"
 #include "sim/world.hpp"
@@ -52,7 +53,6 @@ inline void add_plane(Scene& s, const std::string& name, const Vec3& point, cons
 inline double e_star_sand() { return 1.0 / (2.0 * (1.0 - 0.09) / 50e6); }
 
 inline double sphere_mass(double r, double rho = 2650.0) { return rho * 4.0 / 3.0 * M_PI * r * r * r; }
-
 }  // namespace jam::test
 
 namespace jam::test {
@@ -60,5 +60,14 @@ inline std::size_t index_of(const World& w, std::int64_t id) {
   for (std::size_t i = 0; i < w.p.size(); ++i)
     if (w.p.id[i] == id) return i;
   return w.p.size();
+}
+
+// The smallest scene file with one cohesive sand: its [contact] section holds
+// contact_lines ("key = value\n" each), for tests of the [contact] keys.
+inline std::string sand_scene_toml(const std::string& contact_lines) {
+  return "[run]\nduration = 1e-3\n[domain]\nlower = [0, 0, 0]\nupper = [1e-3, 1e-3, 1e-3]\n[contact]\n" +
+         contact_lines +
+         "[[materials]]\nname = \"sand\"\ndensity = 2650\nyoungs_modulus = 50e6\npoisson_ratio = 0.3\n"
+         "[interaction]\nsurface_energy = 8e-3\n";
 }
 }  // namespace jam::test

@@ -59,12 +59,7 @@ TEST(FrictionLimit, CapsOnTheHertzPartOrOnTheNetJkrForce) {
 }
 
 TEST(FrictionLimit, SceneKeyChoosesItForPairsAndWalls) {
-  const std::string base =
-      "[run]\nduration = 1e-3\n[domain]\nlower = [0, 0, 0]\nupper = [1e-3, 1e-3, 1e-3]\n[contact]\n";
-  const std::string rest =
-      "[[materials]]\nname = \"sand\"\ndensity = 2650\nyoungs_modulus = 50e6\npoisson_ratio = 0.3\n"
-      "[interaction]\nsurface_energy = 8e-3\n";
-  const Scene def = load_scene_string(base + rest, "f.toml");
+  const Scene def = load_scene_string(sand_scene_toml(""), "f.toml");
   EXPECT_EQ(def.contact.friction_limit, FrictionLimit::net);
   struct Case {
     const char* word;
@@ -73,14 +68,14 @@ TEST(FrictionLimit, SceneKeyChoosesItForPairsAndWalls) {
   };
   for (const Case c : {Case{"hertz", FrictionLimit::hertz, false, false}, Case{"net", FrictionLimit::net, true, true},
                        Case{"net_on_walls", FrictionLimit::net_on_walls, false, true}}) {
-    const Scene s = load_scene_string(base + "friction_limit = \"" + c.word + "\"\n" + rest, "f.toml");
+    const Scene s = load_scene_string(sand_scene_toml("friction_limit = \"" + std::string(c.word) + "\"\n"), "f.toml");
     EXPECT_EQ(s.contact.friction_limit, c.limit) << c.word;
     const PairParams& p = build_pair_table(s)(0, 0);
     EXPECT_EQ(p.net_friction_pairs, c.pairs) << c.word;
     EXPECT_EQ(p.net_friction_walls, c.walls) << c.word;
   }
   try {
-    load_scene_string(base + "friction_limit = \"net-walls\"\n" + rest, "f.toml");
+    load_scene_string(sand_scene_toml("friction_limit = \"net-walls\"\n"), "f.toml");
     FAIL() << "expected an error";
   } catch (const ConfigError& e) {
     const std::string m = e.what();

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include "scenes.hpp"
 #include "sim/contact_law.hpp"
@@ -65,19 +66,14 @@ TEST(RollingLimit, CapsOnTheNetJkrForceOrOnItsHertzPart) {
 }
 
 TEST(RollingLimit, SceneKeyChoosesItAndNamesABadWord) {
-  const std::string base =
-      "[run]\nduration = 1e-3\n[domain]\nlower = [0, 0, 0]\nupper = [1e-3, 1e-3, 1e-3]\n[contact]\n";
-  const std::string rest =
-      "[[materials]]\nname = \"sand\"\ndensity = 2650\nyoungs_modulus = 50e6\npoisson_ratio = 0.3\n"
-      "[interaction]\nsurface_energy = 8e-3\n";
-  EXPECT_EQ(load_scene_string(base + rest, "r.toml").contact.rolling_limit, RollingLimit::net);
+  EXPECT_EQ(load_scene_string(sand_scene_toml(""), "r.toml").contact.rolling_limit, RollingLimit::net);
   for (const auto& [word, limit] : {std::pair{"net", RollingLimit::net}, std::pair{"hertz", RollingLimit::hertz}}) {
-    const Scene s = load_scene_string(base + "rolling_limit = \"" + word + "\"\n" + rest, "r.toml");
+    const Scene s = load_scene_string(sand_scene_toml("rolling_limit = \"" + std::string(word) + "\"\n"), "r.toml");
     EXPECT_EQ(s.contact.rolling_limit, limit) << word;
     EXPECT_EQ(build_pair_table(s)(0, 0).hertz_rolling_limit, limit == RollingLimit::hertz) << word;
   }
   try {
-    load_scene_string(base + "rolling_limit = \"Hertz\"\n" + rest, "r.toml");
+    load_scene_string(sand_scene_toml("rolling_limit = \"Hertz\"\n"), "r.toml");
     FAIL() << "expected an error";
   } catch (const ConfigError& e) {
     const std::string m = e.what();
