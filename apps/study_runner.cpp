@@ -250,6 +250,7 @@ StudyOutcome run_study(const StudyPlan& plan, const fs::path& dir, const std::st
                     ", " + std::to_string(rec->spec.sets.size()) +
                     " --set values) than this study asks for; choose another --out or remove the folder");
     }
+    entries[i].done = rec && rec->state == "done";  // the same case (checked above), finished before
   }
 
   StudyOutcome out;
@@ -271,12 +272,7 @@ StudyOutcome run_study(const StudyPlan& plan, const fs::path& dir, const std::st
       std::printf("jamscope study: %s: %s\n", report::case_name(e.spec).c_str(), r.error->c_str());
       continue;
     }
-    const auto rec = report::read_case_record(e.dir);
-    if (rec && rec->state == "done" && rec->spec == e.spec) {
-      e.done = true;
-      continue;
-    }
-    queue.push_back(i);
+    if (!e.done) queue.push_back(i);
   }
   const std::size_t already = static_cast<std::size_t>(std::count_if(entries.begin(), entries.end(), [](const Entry& e) { return e.done; }));
   std::printf("jamscope study: %zu cases (%zu done before, %zu to run, %d at a time, %d thread%s each) in %s\n",

@@ -17,9 +17,6 @@ namespace {
 
 namespace sc = jam::schema;
 
-// The names in the XML are attribute values and text: escape what XML reserves.
-std::string escaped(const std::string& s) { return schema::markup_escape(s); }
-
 // Times with all 17 digits: a viewer's time must select the frame the dump holds.
 std::string time_text(double t) {
   char buf[40];
@@ -32,7 +29,7 @@ std::string time_text(double t) {
 void hyperslab(std::ostringstream& x, const XdmfFrames& f, std::size_t k, const std::string& dataset,
                std::size_t components, const char* number_type, const char* indent) {
   const std::size_t T = f.times.size(), N = f.slots;
-  const std::string ref = escaped(f.h5_file) + ":" + dataset;
+  const std::string ref = sc::markup_escape(f.h5_file) + ":" + dataset;
   if (components > 0) {
     x << indent << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << N << ' ' << components
       << "\" Type=\"HyperSlab\">\n"
@@ -61,7 +58,7 @@ std::string xdmf_text(const XdmfFrames& f) {
   std::ostringstream x;
   const std::size_t N = f.slots;
   x << "<?xml version=\"1.0\" ?>\n"
-    << "<!-- Written by jamscope next to its dump; references " << escaped(f.h5_file)
+    << "<!-- Written by jamscope next to its dump; references " << sc::markup_escape(f.h5_file)
     << " (docs/dump-format.md). Empty slots: id -1, NaN position. -->\n"
     << "<Xdmf Version=\"3.0\">\n"
     << "  <Domain>\n"
@@ -78,7 +75,7 @@ std::string xdmf_text(const XdmfFrames& f) {
     x << "        </Geometry>\n"
       << "        <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
       << "          <DataItem Dimensions=\"" << N << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">"
-      << escaped(f.h5_file) << ":" << sc::radius << "</DataItem>\n"
+      << sc::markup_escape(f.h5_file) << ":" << sc::radius << "</DataItem>\n"
       << "        </Attribute>\n"
       << "        <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n";
     hyperslab(x, f, k, velocity, 3, "Float", "          ");

@@ -19,19 +19,18 @@ with open("particles.dump", "w") as f:
         f.write("ITEM: ATOMS id type x y z vx vy vz omegax omegay omegaz radius\n")
         for i, t, x, y, r in reversed(P):  # LIGGGHTS does not sort by id
             f.write(f"{i} {t} {x:.6g} {y:.6g} {r:.6g} 0 0 0 0 0 0 {r:.6g}\n")
+def local_header(compute):
+    # The 19 columns of a LIGGGHTS pair/gran/local or wall/gran/local compute.
+    return "ITEM: ENTRIES " + " ".join(f"c_{compute}[{k}]" for k in range(1, 20)) + "\n"
 with open("pairs.dump", "w") as f:
     for s in STEPS:
         f.write(f"ITEM: TIMESTEP\n{s}\nITEM: NUMBER OF ENTRIES\n1\n{BOX}")
-        f.write("ITEM: ENTRIES c_pl[1] c_pl[2] c_pl[3] c_pl[4] c_pl[5] c_pl[6] c_pl[7] c_pl[8] "
-                "c_pl[9] c_pl[10] c_pl[11] c_pl[12] c_pl[13] c_pl[14] c_pl[15] c_pl[16] c_pl[17] "
-                "c_pl[18] c_pl[19]\n")
+        f.write(local_header("pl"))
         f.write(f"0.00101234 0.00021357 5e-05 0.00111234 0.00021357 5e-05 1 2 0 {-F_PAIR} 0 0 {-F_PAIR} 0 0 0 0 0 0\n")
 with open("walls.dump", "w") as f:
     for s in STEPS:
         f.write(f"ITEM: TIMESTEP\n{s}\nITEM: NUMBER OF ENTRIES\n{len(P)}\n{BOX}")
-        f.write("ITEM: ENTRIES c_wl[1] c_wl[2] c_wl[3] c_wl[4] c_wl[5] c_wl[6] c_wl[7] c_wl[8] "
-                "c_wl[9] c_wl[10] c_wl[11] c_wl[12] c_wl[13] c_wl[14] c_wl[15] c_wl[16] c_wl[17] "
-                "c_wl[18] c_wl[19]\n")
+        f.write(local_header("wl"))
         for i, t, x, y, r in P:
             w = 2650 * 4 / 3 * math.pi * r**3 * 9.81  # the weight, carried by the base
             f.write(f"{x:.6g} {y:.6g} 0 {x:.6g} {y:.6g} {r:.6g} 0 {i} {i} 0 0 {w:.6g} 0 0 {w:.6g} 0 0 0 1e-07\n")
