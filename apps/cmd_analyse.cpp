@@ -105,8 +105,11 @@ constexpr Flag k_flags[] = {
     {"--profile-bin", "layer.profile_bin", Kind::number, "x bins of layer_profile.csv [m]",
      "D90 of the heap"},
     {"--layer-frame", "layer.frame", Kind::integer, "particle frame judged as the layer (-1: the last)"},
+    {"--window-mode", "correlation.window_mode", Kind::text,
+     "layer held responsible for a jam: footprint ([x_front(t_start) - th, x_front(t_end)]) or "
+     "after_peak ([x_layer, x_layer + --jam-window])"},
     {"--jam-window", "correlation.window", Kind::number,
-     "least layer length after each jam's x_layer tested for emptiness [m]", "2 D90 of the heap"},
+     "after_peak: least layer length after each jam's x_layer tested for emptiness [m]", "2 D90 of the heap"},
     {"--permutations", "correlation.permutations", Kind::integer,
      "random placements of the jam windows for the p-value"},
     {"--correlation-seed", "correlation.seed", Kind::integer, "seed of those placements"},

@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  jamscope run                       (simulate -> analyse -> report, the default case)\n"
       "  jamscope study --preset smoke --gaps 300e-6,600e-6 --bases rough,smooth --out study1\n"
+      "  jamscope pool study1 --out study1-pooled       (the paper's claims tested over the cases)\n"
       "  jamscope demo --out demo-output\n"
       "  jamscope simulate --config docs/examples/two_particle_collision.toml --out run1\n"
       "Run 'jamscope COMMAND --help' for the options of each command.");
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   jam::app::add_run_command(app);
   jam::app::add_study_command(app);
   jam::app::add_import_command(app);
+  jam::app::add_pool_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

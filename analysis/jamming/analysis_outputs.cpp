@@ -35,7 +35,7 @@ namespace {
 // AnalysisParams: the single list the echo, the config reader and the key
 // check all walk, so they cannot drift apart.
 using Target = std::variant<double*, std::optional<double>*, bool*, std::size_t*, std::int64_t*,
-                            signal::NoiseEstimate*, Signal*>;
+                            signal::NoiseEstimate*, Signal*, layer::WindowMode*>;
 struct Field {
   const char* key;
   Target target;
@@ -74,6 +74,7 @@ std::vector<Field> fields(AnalysisParams& p) {
       {"layer.pixel_size", &p.layer.pixel_size},
       {"layer.profile_bin", &p.layer.profile_bin},
       {"layer.frame", &p.layer.frame},
+      {"correlation.window_mode", &p.correlation.mode},
       {"correlation.window", &p.correlation.window},
       {"correlation.permutations", &p.correlation.permutations},
       {"correlation.seed", &p.correlation.seed},
@@ -107,6 +108,8 @@ json value_of(const Target& t) {
           return noise_name(*v);
         } else if constexpr (std::is_same_v<T, Signal>) {
           return std::string(to_string(*v));
+        } else if constexpr (std::is_same_v<T, layer::WindowMode>) {
+          return std::string(layer::to_string(*v));
         } else {
           return json(*v);
         }
@@ -157,6 +160,10 @@ std::optional<std::string> assign(const Target& t, const json& v) {
           } else {
             return "\"residual_mad\" or \"difference_mad\"";
           }
+        } else if constexpr (std::is_same_v<T, layer::WindowMode>) {
+          const std::string s = v.is_string() ? v.get<std::string>() : "";
+          if (s != "footprint" && s != "after_peak") return "\"footprint\" or \"after_peak\"";
+          *f = layer::parse_window_mode(s);
         } else {
           const std::string s = v.is_string() ? v.get<std::string>() : "";
           if (s != "base_force_z" && s != "blade_force_x")
@@ -217,6 +224,8 @@ json cluster_json(const network::JammedCluster& c, double threshold) {
       {"max_contact_force", c.max_contact_force},
       {"persistent", c.persistent},
       // Beyond the required keys:
+      // The weakest link of the chain: what ranks the primary chain first.
+      {"bottleneck_force", c.min_contact_force},
       {"min_contact_force", c.min_contact_force},
       {"cluster_ids", c.cluster_ids},
       {"frames_jammed", c.frames_jammed},
@@ -228,8 +237,10 @@ json cluster_json(const network::JammedCluster& c, double threshold) {
   };
 }
 
-json event_json(const EventAnalysis& ev) {
+json event_json(const JammingAnalysis& a, std::size_t i) {
+  const EventAnalysis& ev = a.events[i];
   const signal::JamEvent& e = ev.event;
+  const std::optional<layer::JamWindow> fp = layer::jam_footprint(a, i);
   json clusters = nullptr;
   if (ev.clusters) {
     clusters = json::array();
@@ -251,6 +262,8 @@ json event_json(const EventAnalysis& ev) {
       {"impulse", e.impulse},
       {"peak_count", e.peak_count},
       {"contact_frames", ev.contact_frames},
+      // [x_front(t_start) - th, x_front(t_end)]: the layer the blade's bottom face passed over during the jam.
+      {"footprint", fp ? json{{"x_start", fp->x_start}, {"x_end", fp->x_start + fp->width}} : json(nullptr)},
   };
 }
 
@@ -397,7 +410,7 @@ LayerResults analyse_layer_results(const dump::Dump& dump, const JammingAnalysis
   const std::optional<double> d90 = l.heap_d90 ? l.heap_d90 : l.d90;
   const double window = params.correlation.window ? *params.correlation.window
                                                   : (d90 ? 2.0 * *d90 : l.region.length() / 20.0);
-  r.jams = layer::place_jams(a, l.region.x_min, l.region.x_max, window, r.notes);
+  r.jams = layer::place_jams(a, l.region.x_min, l.region.x_max, params.correlation.mode, window, r.notes);
   r.correlation = layer::correlate_jams_with_layer(
       l.column_empty, l.region.x_min, l.raster.dx, [&] {
         std::vector<layer::JamWindow> w;
@@ -439,7 +452,7 @@ json summary_json(const JammingAnalysis& a, const LayerResults& lr, const Output
     jamming["short_count"] = a.count(signal::JamClass::short_jam);
     jamming["long_count"] = a.count(signal::JamClass::long_jam);
     json events = json::array();
-    for (const auto& ev : a.events) events.push_back(event_json(ev));
+    for (std::size_t i = 0; i < a.events.size(); ++i) events.push_back(event_json(a, i));
     jamming["events"] = std::move(events);
     jamming["samples"] = a.time.size();
     jamming["t_first"] = a.time.empty() ? json(nullptr) : json(a.time.front());
@@ -448,6 +461,7 @@ json summary_json(const JammingAnalysis& a, const LayerResults& lr, const Output
 
   json layer = layer::layer_json(lr.layer);
   json correlation = layer::correlation_json(lr.correlation);
+  correlation["window_mode"] = std::string(layer::to_string(a.params.correlation.mode));
   if (!lr.jams.empty()) {
     json placed = json::array();
     for (const auto& j : lr.jams)
@@ -489,6 +503,16 @@ std::string events_csv(const JammingAnalysis& a) {
            num(e.impulse) + "," + (ev.x_layer ? num(*ev.x_layer) : "") + "," +
            std::to_string(e.peak_count) + "," + std::to_string(ev.contact_frames) + "," +
            (ev.clusters ? std::to_string(ev.clusters->size()) : "") + "\n";
+  }
+  return out;
+}
+
+std::string signal_csv(const JammingAnalysis& a) {
+  std::string out = "time,force,baseline,blade_front_x\n";
+  out.reserve(64 * a.time.size());
+  for (std::size_t i = 0; i < a.time.size(); ++i) {
+    out += num(a.time[i]) + "," + num(a.force[i]) + "," + num(a.baseline[i]) + "," +
+           (a.blade ? num(a.blade->front_x(a.time[i])) : "") + "\n";
   }
   return out;
 }
@@ -644,10 +668,12 @@ OutputFiles write_outputs(const JammingAnalysis& a, const LayerResults& lr, cons
   Staging staging(dir);
   files.events = staging.add("events.csv", events);
   files.clusters = staging.add("clusters.csv", clusters);
+  if (a.signal_available) files.signal_table = staging.add("signal.csv", signal_csv(a));
   if (!png.empty()) files.signal_plot = staging.add("signal.png", png.data(), png.size());
   if (lr.layer) {
     files.patches = staging.add("patches.csv", layer::patches_csv(*lr.layer));
     files.layer_profile = staging.add("layer_profile.csv", layer::layer_profile_csv(*lr.layer));
+    files.layer_columns = staging.add("layer_columns.csv", layer::layer_columns_csv(*lr.layer));
     files.size_classes = staging.add("size_classes.csv", layer::size_classes_csv(*lr.layer));
   }
   if (!layer_png.empty()) files.layer_plot = staging.add("layer.png", layer_png.data(), layer_png.size());

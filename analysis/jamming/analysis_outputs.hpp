@@ -4,12 +4,18 @@
 //                     null where the dump lacks the data (the reason in
 //                     "notes"), the parameters used under "parameters";
 //   DIR/events.csv    one row per jamming event;
-//   DIR/clusters.csv  one row per particle of each jammed cluster;
+//   DIR/clusters.csv  one row per particle of each jammed cluster (the
+//                     primary chain of each event is cluster 0);
+//   DIR/signal.csv    the analysed signal, its baseline and the blade's
+//                     front face at each sample (what `jamscope pool` lays
+//                     over the layer);
 //   DIR/signal.png    the force signal with its baseline, the events shaded
 //                     by class and the peaks marked (mN, s and ms);
-//   DIR/patches.csv, DIR/layer_profile.csv, DIR/size_classes.csv
-//                     the layer's empty patches, its profile along x and
-//                     its sizes against the heap's (analysis/layer);
+//   DIR/patches.csv, DIR/layer_profile.csv, DIR/layer_columns.csv,
+//   DIR/size_classes.csv
+//                     the layer's empty patches, its profile along x (bins
+//                     and image columns) and its sizes against the heap's
+//                     (analysis/layer);
 //   DIR/layer.png     the top view coloured by diameter (paper Fig. 2),
 //   DIR/patches.png   the empty-patch map and the empty-fraction profile,
 //   DIR/layer_strip.png  the force over the layer with the jams boxed
@@ -60,9 +66,10 @@ struct OutputOptions {
 
 struct OutputFiles {
   std::filesystem::path summary, events, clusters;
+  std::filesystem::path signal_table;  // empty without a signal
   std::filesystem::path signal_plot;  // empty when no plot was drawn (no signal)
   // Empty without a layer analysis (no particle frame, no region).
-  std::filesystem::path patches, layer_profile, size_classes, layer_plot, patches_plot;
+  std::filesystem::path patches, layer_profile, layer_columns, size_classes, layer_plot, patches_plot;
   std::filesystem::path strip_plot;  // also empty without a signal or blade path
   std::filesystem::path cluster_plot;  // empty without jammed clusters to draw
 };
@@ -87,6 +94,8 @@ nlohmann::json summary_json(const JammingAnalysis& a, const LayerResults& layer,
                             const OutputOptions& options = {});
 std::string events_csv(const JammingAnalysis& a);
 std::string clusters_csv(const JammingAnalysis& a);
+// time, force, baseline, blade_front_x (empty without a blade path), SI.
+std::string signal_csv(const JammingAnalysis& a);
 // Needs a.signal_available. Panels: the whole signal (s), then zooms on the
 // longest event and on the strongest short one (ms).
 plot::Figure signal_figure(const JammingAnalysis& a, int width = 1200, int height = 900);

@@ -36,9 +36,7 @@ std::vector<ClusterView> cluster_views(const dump::Dump& dump, const JammingAnal
 
   for (const std::size_t e : order) {
     const auto& clusters = *a.events[e].clusters;
-    std::size_t best = 0;
-    for (std::size_t k = 1; k < clusters.size(); ++k)
-      if (clusters[k].max_contact_force > clusters[best].max_contact_force) best = k;
+    const std::size_t best = 0;  // the primary chain (network::primary_first)
     const network::JammedCluster& c = clusters[best];
     const dump::ParticleFrame f = dump.read_particle_frame(dump.nearest_particle_frame(c.time));
     ClusterView v;

@@ -23,7 +23,7 @@ struct ClusterView {
 };
 
 // Up to `max_views` events with jammed clusters, the strongest peaks first;
-// for each its strongest chain, drawn from the particle frame nearest the
+// for each its primary chain, drawn from the particle frame nearest the
 // chain's time. Empty when the analysis has no clusters or no blade path.
 std::vector<ClusterView> cluster_views(const dump::Dump& dump, const JammingAnalysis& a,
                                        std::size_t max_views = 3);

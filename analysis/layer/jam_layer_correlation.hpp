@@ -13,16 +13,33 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <random>
 #include <span>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 namespace jam::layer {
 
+// Which stretch of layer a jam is held responsible for.
+//  after_peak: [x_layer, x_layer + max(window, x_rear(t_end) - x_layer)],
+//              the layer laid from the peak on (x_layer = x_rear(t_peak));
+//  footprint:  [x_front(t_start) - th, x_front(t_end)], every point the
+//              blade's bottom face passed over while the jam lasted: the
+//              stretch whose powder had to come through the blocked gap.
+enum class WindowMode { after_peak, footprint };
+std::string_view to_string(WindowMode m);
+// Throws std::invalid_argument naming the accepted spellings.
+WindowMode parse_window_mode(std::string_view s);
+
 struct CorrelationParams {
-  // [m] least window after x_layer; default 2 D90 of the heap (an arch of
-  // the largest particles). The window also covers the layer the blade lays
-  // during the rest of the event, x_rear(t_end) - x_rear(t_peak).
+  // The default is chosen from the lag scan of the 24-case quick study
+  // (docs/pipeline.md, "The jam window").
+  WindowMode mode = WindowMode::footprint;
+  // [m] after_peak only: least window after x_layer; default 2 D90 of the
+  // heap (an arch of the largest particles). The window also covers the
+  // layer the blade lays during the rest of the event.
   std::optional<double> window;
   std::size_t permutations = 9999;
   std::int64_t seed = 1;
@@ -42,6 +59,22 @@ struct JamLayerCorrelation {
   std::size_t permutations = 0;
   std::uint64_t seed = 0;
 };
+
+// The building blocks, shared with the pooled test of `jamscope pool`.
+struct ColumnSpan {
+  std::size_t i0 = 0, len = 0;  // columns [i0, i0 + len)
+};
+// The column spans of the windows over n columns from x_min, dx wide: a
+// window starting outside the columns is left out, one running past the end
+// is cut there; each spans at least one column.
+std::vector<ColumnSpan> column_spans(std::size_t n, double x_min, double dx, std::span<const JamWindow> windows);
+// prefix[i] = sum of the first i column values (size n + 1). The means inside
+// the union of the spans and outside it; nullopt when the spans cover every
+// column.
+std::optional<std::pair<double, double>> inside_outside_means(std::span<const double> prefix,
+                                                              std::vector<ColumnSpan> spans);
+// Each span moved to a uniformly random start where it fits whole.
+void place_at_random(std::vector<ColumnSpan>& spans, std::size_t n, std::mt19937_64& rng);
 
 // column_empty[i]: empty fraction of mask column i, whose centre is at
 // x_min + (i + 1/2) dx. Windows starting outside [x_min, x_max) are left out

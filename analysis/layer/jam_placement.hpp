@@ -15,8 +15,15 @@ struct PlacedJam {
   JamWindow window;
 };
 
-// The events with an x_layer inside [x_min, x_max); the others are noted.
+// WindowMode::after_peak: the events with an x_layer inside [x_min, x_max),
+// each window at least min_window wide. WindowMode::footprint: the events
+// whose footprint [x_front(t_start) - th, x_front(t_end)] overlaps the
+// region, cut to it (it needs the blade path and its thickness; without
+// them no event is placed, with a note). The others are noted.
 std::vector<PlacedJam> place_jams(const jamming::JammingAnalysis& a, double x_min, double x_max,
-                                  double min_window, std::vector<std::string>& notes);
+                                  WindowMode mode, double min_window, std::vector<std::string>& notes);
+
+// The footprint of event i, or nullopt without a blade path or thickness.
+std::optional<JamWindow> jam_footprint(const jamming::JammingAnalysis& a, std::size_t i);
 
 }  // namespace jam::layer

@@ -120,6 +120,13 @@ std::string layer_profile_csv(const LayerAnalysis& a) {
   return out;
 }
 
+std::string layer_columns_csv(const LayerAnalysis& a) {
+  std::string out = "x,empty_fraction\n";
+  for (std::size_t i = 0; i < a.column_empty.size(); ++i)
+    out += num(a.region.x_min + (static_cast<double>(i) + 0.5) * a.raster.dx) + "," + num(a.column_empty[i]) + "\n";
+  return out;
+}
+
 std::string size_classes_csv(const LayerAnalysis& a) {
   std::string out = "diameter,heap_count,layer_count\n";
   for (const auto& c : a.class_counts)

@@ -21,6 +21,9 @@ nlohmann::json correlation_json(const std::optional<JamLayerCorrelation>& c);
 std::string patches_csv(const LayerAnalysis& a);
 // One row per x bin: centre, empty fraction, particle volume per area.
 std::string layer_profile_csv(const LayerAnalysis& a);
+// One row per image column: centre x, empty fraction over the width (the
+// finest profile; what the jam windows are compared on).
+std::string layer_columns_csv(const LayerAnalysis& a);
 // One row per size class: heap and layer counts (Figs. 4 and 5).
 std::string size_classes_csv(const LayerAnalysis& a);
 

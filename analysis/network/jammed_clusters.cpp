@@ -270,6 +270,12 @@ std::vector<std::int64_t> sorted_set(std::vector<std::int64_t> v) {
 
 }  // namespace
 
+bool primary_first(const JammedCluster& a, const JammedCluster& b) {
+  if (a.min_contact_force != b.min_contact_force) return a.min_contact_force > b.min_contact_force;
+  if (a.particle_ids.size() != b.particle_ids.size()) return a.particle_ids.size() < b.particle_ids.size();
+  return a.particle_ids < b.particle_ids;
+}
+
 double jaccard(std::vector<std::int64_t> a, std::vector<std::int64_t> b) {
   a = sorted_set(std::move(a));
   b = sorted_set(std::move(b));
@@ -317,12 +323,7 @@ FrameJams find_jammed_clusters(const ContactFrame& frame, const GapGeometry& geo
     c.cluster_ids = std::move(members[root]);
     out.clusters.push_back(std::move(c));
   }
-  std::stable_sort(out.clusters.begin(), out.clusters.end(),
-                   [](const JammedCluster& a, const JammedCluster& b) {
-                     if (a.min_contact_force != b.min_contact_force)
-                       return a.min_contact_force > b.min_contact_force;
-                     return a.particle_ids < b.particle_ids;
-                   });
+  std::stable_sort(out.clusters.begin(), out.clusters.end(), primary_first);
   return out;
 }
 
@@ -365,8 +366,10 @@ EventJams find_event_clusters(std::span<const ContactFrame> frames,
       if (best == groups.size()) groups.push_back({ids, {}, f, k});
       Group& grp = groups[best];
       if (grp.frames.empty() || grp.frames.back() != f) grp.frames.push_back(f);
+      // The sighting reported is the one whose weakest link bore the most:
+      // the jam at its tightest, by the same measure that ranks the chains.
       const JammedCluster& current = out.frames[grp.best_frame].clusters[grp.best_cluster];
-      if (clusters[k].max_contact_force > current.max_contact_force) {
+      if (clusters[k].min_contact_force > current.min_contact_force) {
         grp.best_frame = f;
         grp.best_cluster = k;
       }
@@ -383,6 +386,7 @@ EventJams find_event_clusters(std::span<const ContactFrame> frames,
                        params.persistent_fraction * static_cast<double>(total) - tolerance;
     out.clusters.push_back(std::move(c));
   }
+  std::stable_sort(out.clusters.begin(), out.clusters.end(), primary_first);
   return out;
 }
 

@@ -120,11 +120,14 @@ struct JamClusterSettings {
 struct FrameJams {
   double time = 0.0;  // [s]
   JamClusterSettings settings;
-  std::vector<JammedCluster> clusters;  // strongest bottleneck first
+  std::vector<JammedCluster> clusters;  // primary_first order
 };
 
 struct EventJams {
-  std::vector<JammedCluster> clusters;  // one per jam, in order of first sighting
+  // One per jam, the primary chain first (primary_first): the jam that held
+  // the blade up is the one whose weakest link carried the most, and the
+  // chains after it are secondary paths of the same moment.
+  std::vector<JammedCluster> clusters;
   std::vector<FrameJams> frames;        // per input frame
 };
 
@@ -134,10 +137,16 @@ struct EventJams {
 FrameJams find_jammed_clusters(const ContactFrame& frame, const GapGeometry& geometry,
                                const JamClusterParams& params = {});
 
+// Ranks chains: the larger bottleneck (min_contact_force) first, then the
+// fewer particles, then the smaller id sequence - a strict order, so the
+// primary chain never depends on the order of the input.
+bool primary_first(const JammedCluster& a, const JammedCluster& b);
+
 // All frames of one event with the blade geometry of each (same size; the
-// blade moves between frames). Each returned cluster is the strongest
-// sighting (largest max_contact_force, earliest on ties) of one jam, with
-// persistent, frames_jammed and event_frames filled.
+// blade moves between frames). Each returned cluster is the tightest
+// sighting (largest bottleneck min_contact_force, earliest on ties) of one
+// jam, with persistent, frames_jammed and event_frames filled; sorted by
+// primary_first.
 EventJams find_event_clusters(std::span<const ContactFrame> frames,
                               std::span<const GapGeometry> geometry,
                               const JamClusterParams& params = {});

@@ -1,0 +1,96 @@
+#include "analysis/pool/jam_stability.hpp"
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "analysis/pool/statistics.hpp"
+
+namespace jam::pool {
+
+namespace {
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+// Size ratios of long and short events.
+std::pair<std::vector<double>, std::vector<double>> by_class(const std::vector<double>& ratio,
+                                                             const std::vector<bool>& is_long) {
+  std::pair<std::vector<double>, std::vector<double>> out;
+  for (std::size_t i = 0; i < ratio.size(); ++i) (is_long[i] ? out.first : out.second).push_back(ratio[i]);
+  return out;
+}
+}  // namespace
+
+Stability jam_stability(const std::vector<const PoolCase*>& cases, std::size_t permutations, std::uint64_t seed) {
+  Stability s;
+  s.permutations = permutations;
+  std::vector<double> ratio, duration;
+  std::vector<bool> is_long;
+  std::vector<std::vector<std::size_t>> strata;  // event indices per case
+  for (const PoolCase* c : cases) {
+    std::vector<std::size_t> members;
+    for (const PoolEvent& e : c->events) {
+      if (!e.primary || !std::isfinite(e.primary->size_ratio)) continue;
+      members.push_back(ratio.size());
+      ratio.push_back(e.primary->size_ratio);
+      duration.push_back(e.duration);
+      is_long.push_back(e.jam_class == "long");
+      s.points.push_back({c->name, c->base, e.jam_class, e.primary->size_ratio, e.duration, e.primary->largest_to_gap,
+                          e.primary->ids.size()});
+    }
+    if (!members.empty()) {
+      strata.push_back(std::move(members));
+      ++s.cases;
+    }
+  }
+  const auto [longs, shorts] = by_class(ratio, is_long);
+  s.n_long = longs.size();
+  s.n_short = shorts.size();
+  s.median_long = longs.empty() ? nan : median(longs);
+  s.median_short = shorts.empty() ? nan : median(shorts);
+  s.rho = ratio.size() >= 3 ? spearman(ratio, duration) : nan;
+  s.u = (!longs.empty() && !shorts.empty()) ? mann_whitney_u(longs, shorts) : nan;
+
+  std::mt19937_64 rng(seed);
+  std::vector<double> null_rho, null_u;
+  std::vector<double> d = duration;
+  std::vector<bool> l = is_long;
+  for (std::size_t k = 0; k < permutations && ratio.size() >= 3; ++k) {
+    for (const auto& members : strata) {
+      // Fisher-Yates within the case's own events.
+      for (std::size_t i = members.size(); i > 1; --i) {
+        const std::size_t j = index_below(rng, i);
+        std::swap(d[members[i - 1]], d[members[j]]);
+        const bool t = l[members[i - 1]];
+        l[members[i - 1]] = l[members[j]];
+        l[members[j]] = t;
+      }
+    }
+    if (std::isfinite(s.rho)) null_rho.push_back(spearman(ratio, d));
+    if (std::isfinite(s.u)) {
+      const auto [pl, ps] = by_class(ratio, l);
+      null_u.push_back(mann_whitney_u(pl, ps));
+    }
+  }
+  auto negate = [](std::vector<double> v) {
+    for (double& x : v) x = -x;
+    return v;
+  };
+  // A constant series (one event per case) has NaN null values: they count as no evidence.
+  for (double& v : null_rho)
+    if (!std::isfinite(v)) v = 0.0;
+  if (std::isfinite(s.rho) && !null_rho.empty()) {
+    s.p_rho = permutation_p(null_rho, s.rho);
+    s.p_rho_negative = permutation_p(negate(null_rho), -s.rho);
+  } else {
+    s.p_rho = s.p_rho_negative = nan;
+  }
+  if (std::isfinite(s.u) && !null_u.empty()) {
+    s.p_long_larger = permutation_p(null_u, s.u);
+    s.p_long_smaller = permutation_p(negate(null_u), -s.u);
+  } else {
+    s.p_long_larger = s.p_long_smaller = nan;
+  }
+  return s;
+}
+
+}  // namespace jam::pool

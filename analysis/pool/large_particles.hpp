@@ -1,0 +1,47 @@
+#pragma once
+// "Large particles are more difficult to be spread onto the base due to
+// jamming" (paper section 3.1, Fig. 4): are the size classes that are missing
+// from the layer the ones that jam?
+//
+// Per size class, summed over the cases: the particles in the heap, on the
+// layer and in the primary chains of the jams (each particle of each event's
+// clusters[0] once). Shares are fractions of each column's total; a class's
+// layer ratio is its layer share over its heap share (< 1: depleted), its
+// chain ratio the same for the chains (> 1: over-represented in jams).
+// Two tests:
+//  - the chain particles are larger than the heap's: Mann-Whitney U of the
+//    chain diameters against the heap diameters (normal approximation with
+//    tie correction; both samples are large);
+//  - the classes depleted in the layer are those over-represented in jams:
+//    Spearman's rho across the classes between layer ratio and chain ratio
+//    (expected < 0), its p from permuting the chain ratios over the classes.
+// A chain diameter is put in the class of the nearest class diameter within
+// 1 %; others are counted as unclassed (a dump whose sizes are continuous).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "analysis/pool/pool_inputs.hpp"
+
+namespace jam::pool {
+
+struct ClassRow {
+  double diameter = 0.0;  // [m]
+  std::size_t heap = 0, layer = 0, chains = 0;
+  double heap_share = 0.0, layer_share = 0.0, chain_share = 0.0;
+  double layer_ratio = 0.0, chain_ratio = 0.0;  // NaN where the heap has none
+};
+
+struct LargeParticles {
+  std::vector<ClassRow> rows;  // increasing diameter
+  std::size_t cases = 0, chain_particles = 0, unclassed = 0;
+  double p_chains_larger = 1.0;  // one-sided Mann-Whitney, chains vs heap
+  double rho = 0.0;              // Spearman across classes, layer ratio vs chain ratio
+  double p_rho_negative = 1.0;   // one-sided permutation p of rho < 0
+  std::size_t classes_tested = 0;
+};
+
+LargeParticles large_particles(const std::vector<const PoolCase*>& cases, std::size_t permutations,
+                               std::uint64_t seed);
+
+}  // namespace jam::pool

@@ -1,0 +1,158 @@
+#include "analysis/pool/pool_figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "analysis/pool/statistics.hpp"
+
+namespace jam::pool {
+
+using namespace plot;
+
+namespace {
+
+std::string f(double v, int decimals) {
+  if (!std::isfinite(v)) return "-";
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  return b;
+}
+
+std::string p_short(double p) {
+  if (!std::isfinite(p)) return "p -";
+  char b[48];
+  std::snprintf(b, sizeof b, p < 0.001 ? "p %.1e" : "p %.3f", p);
+  return b;
+}
+
+Color base_colour(const std::string& base) {
+  if (base == "rough") return palette::vermillion;
+  if (base == "smooth") return palette::blue;
+  return palette::grey;
+}
+
+}  // namespace
+
+Figure effect_figure(const PooledResult& r, int width) {
+  const JamLayerPool& j = r.correlation;
+  std::size_t rows = 0;
+  for (const auto& [base, c] : j.by_base) rows += c.per_case.size() + 2;
+  Figure fig(width, std::max(360, 170 + 22 * static_cast<int>(rows)));
+  fig.title("Empty fraction inside the jam windows (" + std::string(layer::to_string(j.mode)) +
+            ") minus elsewhere, per case and pooled");
+  Axes& ax = fig.add_axes();
+  double y = 0.0, lo = 0.0, hi = 0.0;
+  for (const auto& [base, c] : j.by_base) {
+    const Color col = base_colour(base);
+    std::vector<double> xs, ys;
+    for (const CaseContrast& k : c.per_case) {
+      y -= 1.0;
+      xs.push_back(100.0 * k.statistic);
+      ys.push_back(y);
+      lo = std::min(lo, xs.back());
+      hi = std::max(hi, xs.back());
+      ax.text(100.0 * k.statistic, y + 0.15, " " + k.name + " (" + p_short(k.p_value) + ")", palette::grey);
+    }
+    ax.scatter(xs, ys, {MarkerShape::circle, col, 8, true}, base + " base, per case");
+    y -= 1.3;
+    const double m = 100.0 * c.mean_effect;
+    if (c.interval) {
+      const std::vector<double> bx{100.0 * c.interval->first, 100.0 * c.interval->second}, by{y, y};
+      ax.plot(bx, by, {col, 3, Dash::solid});
+      lo = std::min(lo, bx[0]);
+      hi = std::max(hi, bx[1]);
+    }
+    const std::vector<double> mx{m}, my{y};
+    ax.scatter(mx, my, {MarkerShape::square, col, 13, true}, base + " base, mean with 95 % interval");
+    ax.text(m, y + 0.3, " pooled " + base + ": " + f(m, 1) + " points, " + p_short(c.p_value) + ", " +
+                            std::to_string(c.cases) + " cases", col);
+    y -= 0.7;
+  }
+  const double pad = 0.08 * std::max(hi - lo, 1.0);
+  const std::vector<double> zx{0.0, 0.0}, zy{y - 0.5, 0.5};
+  ax.plot(zx, zy, {palette::black, 1, Dash::dashed}, "no effect");
+  ax.xlim(lo - pad, hi + 4.0 * pad).ylim(y - 0.5, 0.5);
+  ax.yticks(false).xlabel("empty inside the windows - elsewhere [percentage points]").legend(Corner::lower_right);
+  if (!r.correlation.overall) ax.title("no case with jam windows on its layer");
+  return fig;
+}
+
+Figure lag_figure(const PooledResult& r, int width) {
+  Figure fig(width, 560);
+  fig.title("Force laid over the layer (x = U t - th) against the empty fraction, pooled lag scan");
+  Axes& ax = fig.add_axes();
+  if (!r.lag.overall) {
+    ax.title("no case with a signal, a blade path and a layer");
+    return fig;
+  }
+  const LagCurve& c = *r.lag.overall;
+  if (r.lag.blade_thickness > 0.0)
+    ax.xspan(0.0, r.lag.blade_thickness * 1e3, {palette::yellow, 0.25, std::nullopt}, "under the blade's bottom face");
+  std::vector<double> lag_mm;
+  for (double l : c.lag) lag_mm.push_back(l * 1e3);
+  ax.plot(lag_mm, c.band_lo, {palette::grey, 1, Dash::dashed}, "null 2.5-97.5 % (circular shifts)");
+  ax.plot(lag_mm, c.band_hi, {palette::grey, 1, Dash::dashed});
+  for (const auto& [base, b] : r.lag.by_base) {
+    if (r.lag.by_base.size() < 2) break;
+    std::vector<double> l;
+    for (double v : b.lag) l.push_back(v * 1e3);
+    ax.plot(l, b.r, {base_colour(base), 1, Dash::solid}, base + " base (" + std::to_string(b.cases) + " cases)");
+  }
+  ax.plot(lag_mm, c.r, {palette::black, 2, Dash::solid}, "all cases (" + std::to_string(c.cases) + ")");
+  const std::vector<double> mx{c.lag_of_max * 1e3}, my{c.r_max};
+  ax.scatter(mx, my, {MarkerShape::triangle_down, palette::black, 11, true},
+             "maximum: " + f(c.r_max, 3) + " at " + f(c.lag_of_max * 1e3, 2) + " mm, " + p_short(c.p_max));
+  ax.hline(0.0, {palette::light_grey, 1, Dash::solid});
+  ax.xlabel("lag: empty fraction at x + lag [mm]").ylabel("pooled Pearson r").legend(Corner::above, 2);
+  return fig;
+}
+
+Figure stability_figure(const PooledResult& r, int width) {
+  const Stability& s = r.stability;
+  Figure fig(width, 600);
+  fig.title("Primary jammed chain: size ratio against the jam's duration (paper Fig. 7)");
+  Axes& ax = fig.add_axes();
+  std::vector<double> sx, sy, lx, ly;
+  for (const StabilityPoint& p : s.points) {
+    (p.jam_class == "long" ? lx : sx).push_back(p.size_ratio);
+    (p.jam_class == "long" ? ly : sy).push_back(p.duration * 1e3);
+  }
+  ax.scatter(sx, sy, {MarkerShape::circle, palette::sky_blue, 8, true},
+             "short jams (" + std::to_string(s.n_short) + ", median ratio " + f(s.median_short, 2) + ")");
+  ax.scatter(lx, ly, {MarkerShape::triangle_up, palette::vermillion, 10, true},
+             "long jams (" + std::to_string(s.n_long) + ", median ratio " + f(s.median_long, 2) + ")");
+  ax.title("Spearman rho " + f(s.rho, 3) + " (" + p_short(s.p_rho) + "), long vs short Mann-Whitney " +
+           p_short(s.p_long_larger) + "; the paper: about 1.3 short, 2 long");
+  ax.xlabel("size ratio d_max / d_min of the primary chain").ylabel("duration [ms]").legend(Corner::best);
+  return fig;
+}
+
+Figure sizes_figure(const PooledResult& r, int width) {
+  const LargeParticles& l = r.large;
+  Figure fig(width, 560);
+  fig.title("Size classes: heap, layer and primary jammed chains (paper Fig. 4)");
+  Axes& ax = fig.add_axes();
+  std::vector<double> d, heap, layer, chains;
+  for (const ClassRow& c : l.rows) {
+    d.push_back(c.diameter * 1e6);
+    heap.push_back(100.0 * c.heap_share);
+    layer.push_back(100.0 * c.layer_share);
+    chains.push_back(100.0 * c.chain_share);
+  }
+  ax.plot(d, heap, {palette::black, 2, Dash::dashed}, "heap");
+  ax.scatter(d, heap, {MarkerShape::circle, palette::black, 6, true});
+  ax.plot(d, layer, {palette::green, 2, Dash::solid}, "layer");
+  ax.scatter(d, layer, {MarkerShape::square, palette::green, 7, true});
+  ax.plot(d, chains, {palette::vermillion, 2, Dash::solid},
+          "primary jammed chains (" + std::to_string(l.chain_particles) + " particles)");
+  ax.scatter(d, chains, {MarkerShape::triangle_up, palette::vermillion, 9, true});
+  ax.title("chains larger than the heap: Mann-Whitney " + p_short(l.p_chains_larger) +
+           "; depletion in the layer vs over-representation in chains: rho " + f(l.rho, 2) + ", " +
+           p_short(l.p_rho_negative));
+  ax.xlabel("particle diameter [um]").ylabel("number share [%]").legend(Corner::upper_left);
+  return fig;
+}
+
+}  // namespace jam::pool

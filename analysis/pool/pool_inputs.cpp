@@ -1,0 +1,337 @@
+#include "analysis/pool/pool_inputs.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "analysis/report/case_record.hpp"
+#include "sim/errors.hpp"
+
+namespace jam::pool {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+constexpr const char* summary_schema = "jamscope.summary/1";
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw IoError(p.string() + ": cannot read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Typed access to summary.json, every miss named "<file>: <key>: expected ...".
+struct Reader {
+  std::string file;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& expected, const json& got) const {
+    throw IoError(file + ": " + key + ": expected " + expected + ", got " +
+                  (got.is_null() ? std::string("null") : got.dump().substr(0, 60)));
+  }
+  const json& at(const json& j, const std::string& key, const std::string& path) const {
+    if (!j.is_object() || !j.contains(key)) throw IoError(file + ": " + path + ": missing");
+    return j[key];
+  }
+  const json& object(const json& j, const std::string& key, const std::string& path) const {
+    const json& v = at(j, key, path);
+    if (!v.is_object()) fail(path, "a table", v);
+    return v;
+  }
+  double number(const json& j, const std::string& key, const std::string& path) const {
+    const json& v = at(j, key, path);
+    if (!v.is_number() || !std::isfinite(v.get<double>())) fail(path, "a finite number", v);
+    return v.get<double>();
+  }
+  std::optional<double> number_or_null(const json& j, const std::string& key, const std::string& path) const {
+    if (!j.is_object() || !j.contains(key) || j[key].is_null()) return std::nullopt;
+    return number(j, key, path);
+  }
+  std::size_t count(const json& j, const std::string& key, const std::string& path) const {
+    const json& v = at(j, key, path);
+    if (!v.is_number_integer() || v.get<std::int64_t>() < 0) fail(path, "an integer >= 0", v);
+    return static_cast<std::size_t>(v.get<std::int64_t>());
+  }
+};
+
+// A CSV of numbers with a header; empty cells read as NaN.
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+
+  std::size_t column(const std::string& file, const std::string& name) const {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw IoError(file + ": expected a column '" + name + "'");
+    return static_cast<std::size_t>(it - header.begin());
+  }
+};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t from = 0;
+  while (true) {
+    const std::size_t c = line.find(',', from);
+    out.push_back(line.substr(from, c == std::string::npos ? std::string::npos : c - from));
+    if (c == std::string::npos) return out;
+    from = c + 1;
+  }
+}
+
+Table read_csv(const fs::path& p) {
+  const std::string text = read_text(p);
+  std::istringstream in(text);
+  Table t;
+  std::string line;
+  if (!std::getline(in, line)) throw IoError(p.string() + ": empty, expected a header line");
+  t.header = split(line);
+  std::size_t number = 1;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty()) continue;
+    const std::vector<std::string> cells = split(line);
+    if (cells.size() != t.header.size()) {
+      throw IoError(p.string() + ": line " + std::to_string(number) + ": expected " +
+                    std::to_string(t.header.size()) + " cells, got " + std::to_string(cells.size()));
+    }
+    std::vector<double> row(cells.size(), nan);
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const std::string& c = cells[i];
+      if (c.empty()) continue;
+      double v = 0.0;
+      const auto r = std::from_chars(c.data(), c.data() + c.size(), v);
+      if (r.ec != std::errc() || r.ptr != c.data() + c.size()) {
+        throw IoError(p.string() + ": line " + std::to_string(number) + ", column '" + t.header[i] +
+                      "': expected a number, got '" + c + "'");
+      }
+      row[i] = v;
+    }
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+void read_columns(PoolCase& c) {
+  const fs::path p = c.dir / "layer_columns.csv";
+  const Table t = read_csv(p);
+  const std::size_t ix = t.column(p.string(), "x"), ie = t.column(p.string(), "empty_fraction");
+  if (t.rows.size() < 2) throw IoError(p.string() + ": expected at least 2 columns of the layer image");
+  c.column_first_x = t.rows[0][ix];
+  c.column_dx = t.rows[1][ix] - t.rows[0][ix];
+  if (!(c.column_dx > 0.0)) throw IoError(p.string() + ": x: expected increasing column centres");
+  for (const auto& r : t.rows) {
+    if (!(r[ie] >= 0.0 && r[ie] <= 1.0)) throw IoError(p.string() + ": empty_fraction: expected values in [0, 1]");
+    c.column_empty.push_back(r[ie]);
+  }
+}
+
+void read_profile(PoolCase& c) {
+  const fs::path p = c.dir / "layer_profile.csv";
+  const Table t = read_csv(p);
+  const std::size_t lo = t.column(p.string(), "x_lo"), hi = t.column(p.string(), "x_hi"),
+                    v = t.column(p.string(), "volume_per_area");
+  for (const auto& r : t.rows) {
+    c.bin_lo.push_back(r[lo]);
+    c.bin_hi.push_back(r[hi]);
+    c.bin_volume.push_back(r[v]);
+  }
+}
+
+void read_signal(PoolCase& c) {
+  const fs::path p = c.dir / "signal.csv";
+  const Table t = read_csv(p);
+  const std::size_t it = t.column(p.string(), "time"), f = t.column(p.string(), "force"),
+                    b = t.column(p.string(), "baseline"), x = t.column(p.string(), "blade_front_x");
+  for (const auto& r : t.rows) {
+    if (!std::isfinite(r[it]) || !std::isfinite(r[f]) || !std::isfinite(r[b]))
+      throw IoError(p.string() + ": expected finite time, force and baseline in every row");
+    c.time.push_back(r[it]);
+    c.force.push_back(r[f]);
+    c.baseline.push_back(r[b]);
+    c.front_x.push_back(r[x]);
+  }
+}
+
+PoolEvent read_event(const Reader& rd, const json& e, const std::string& path) {
+  if (!e.is_object()) rd.fail(path, "a table", e);
+  PoolEvent ev;
+  const json& cls = rd.at(e, "class", path + ".class");
+  if (!cls.is_string() || (cls.get<std::string>() != "short" && cls.get<std::string>() != "long"))
+    rd.fail(path + ".class", "\"short\" or \"long\"", cls);
+  ev.jam_class = cls.get<std::string>();
+  ev.t_start = rd.number(e, "t_start", path + ".t_start");
+  ev.t_peak = rd.number(e, "t_peak", path + ".t_peak");
+  ev.t_end = rd.number(e, "t_end", path + ".t_end");
+  ev.duration = rd.number(e, "duration", path + ".duration");
+  ev.peak_force = rd.number(e, "peak_force", path + ".peak_force");
+  ev.x_layer = rd.number_or_null(e, "x_layer", path + ".x_layer");
+  if (e.contains("footprint") && !e["footprint"].is_null()) {
+    const json& f = rd.object(e, "footprint", path + ".footprint");
+    ev.footprint = std::make_pair(rd.number(f, "x_start", path + ".footprint.x_start"),
+                                  rd.number(f, "x_end", path + ".footprint.x_end"));
+  }
+  const json& clusters = rd.at(e, "clusters", path + ".clusters");
+  if (clusters.is_null()) return ev;
+  if (!clusters.is_array()) rd.fail(path + ".clusters", "an array or null", clusters);
+  ev.clusters_known = true;
+  ev.chains = clusters.size();
+  if (clusters.empty()) return ev;
+  const json& c = clusters[0];
+  const std::string cp = path + ".clusters[0]";
+  if (!c.is_object()) rd.fail(cp, "a table", c);
+  PrimaryChain pc;
+  const json& ids = rd.at(c, "particle_ids", cp + ".particle_ids");
+  const json& d = rd.at(c, "diameters", cp + ".diameters");
+  if (!ids.is_array() || !d.is_array() || ids.size() != d.size() || d.empty())
+    rd.fail(cp + ".diameters", "as many diameters as particle_ids (at least one)", d);
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    if (!ids[k].is_number_integer()) rd.fail(cp + ".particle_ids", "integers", ids);
+    if (!d[k].is_number() || !(d[k].get<double>() > 0.0)) rd.fail(cp + ".diameters", "numbers > 0", d);
+    pc.ids.push_back(ids[k].get<std::int64_t>());
+    pc.diameters.push_back(d[k].get<double>());
+  }
+  pc.size_ratio = rd.number(c, "size_ratio", cp + ".size_ratio");
+  pc.largest_to_gap = rd.number(c, "largest_to_gap", cp + ".largest_to_gap");
+  // Summaries written before the primary-chain ordering name it min_contact_force.
+  pc.bottleneck_force = c.contains("bottleneck_force") ? rd.number(c, "bottleneck_force", cp + ".bottleneck_force")
+                                                       : rd.number(c, "min_contact_force", cp + ".min_contact_force");
+  const json& persistent = rd.at(c, "persistent", cp + ".persistent");
+  pc.persistent = persistent.is_boolean() && persistent.get<bool>();
+  ev.primary = std::move(pc);
+  return ev;
+}
+
+// The case folder's name, from its case.json when it has one.
+std::string name_of(const fs::path& analysis_dir, std::optional<std::int64_t>& seed) {
+  const fs::path parent = analysis_dir.filename() == "analysis" ? analysis_dir.parent_path() : fs::path();
+  if (!parent.empty()) {
+    try {
+      if (const auto r = report::read_case_record(parent)) {
+        seed = r->spec.seed;
+        return report::case_name(r->spec);
+      }
+    } catch (const std::exception&) {
+      // A damaged case.json costs the name only; the folder's name serves.
+    }
+    return parent.filename().string();
+  }
+  const fs::path abs = fs::absolute(analysis_dir).lexically_normal();
+  return (abs.has_filename() ? abs.filename() : abs.parent_path().filename()).string();
+}
+
+}  // namespace
+
+PoolCase read_pool_case(const fs::path& dir, const std::string& name) {
+  PoolCase c;
+  c.name = name;
+  c.dir = dir;
+  const fs::path sp = dir / "summary.json";
+  if (!fs::is_regular_file(sp)) throw IoError(dir.string() + ": no summary.json (not an analysis folder of jamscope analyse)");
+  json s;
+  try {
+    s = json::parse(read_text(sp));
+  } catch (const json::exception& e) {
+    throw IoError(sp.string() + ": not JSON (" + e.what() + ")");
+  }
+  const Reader rd{sp.string()};
+  const json& schema = rd.at(s, "schema", "schema");
+  if (!schema.is_string() || schema.get<std::string>() != summary_schema)
+    rd.fail("schema", std::string("\"") + summary_schema + "\"", schema);
+
+  const json& cs = rd.object(s, "case", "case");
+  if (cs.contains("base_type") && cs["base_type"].is_string()) c.base = cs["base_type"].get<std::string>();
+  c.gap = rd.number_or_null(cs, "gap_height", "case.gap_height");
+  c.d90 = rd.number_or_null(cs, "d90", "case.d90");
+  c.blade_thickness = rd.number_or_null(cs, "blade_thickness", "case.blade_thickness");
+  c.blade_speed = rd.number_or_null(cs, "blade_speed", "case.blade_speed");
+
+  const json& l = rd.object(s, "layer", "layer");
+  if (!l.contains("empty_area_fraction") || l["empty_area_fraction"].is_null())
+    throw IoError(sp.string() + ": layer.empty_area_fraction: null, the case has no layer (no particle frame or region)");
+  c.empty_fraction = rd.number(l, "empty_area_fraction", "layer.empty_area_fraction");
+  c.x_min = rd.number(l, "x_min", "layer.x_min");
+  c.x_max = rd.number(l, "x_max", "layer.x_max");
+  c.width = rd.number(l, "width", "layer.width");
+  if (!(c.x_max > c.x_min)) throw IoError(sp.string() + ": layer.x_max: expected > layer.x_min");
+  c.particle_count = rd.count(l, "particle_count", "layer.particle_count");
+  c.heap_d50 = rd.number_or_null(l, "heap_d50", "layer.heap_d50");
+  c.heap_d90 = rd.number_or_null(l, "heap_d90", "layer.heap_d90");
+  if (!c.d90) c.d90 = c.heap_d90;
+  if (l.contains("size_classes") && l["size_classes"].is_array()) {
+    std::size_t k = 0;
+    for (const json& sc : l["size_classes"]) {
+      const std::string p = "layer.size_classes[" + std::to_string(k++) + "]";
+      c.classes.push_back({rd.number(sc, "diameter", p + ".diameter"), rd.count(sc, "heap_count", p + ".heap_count"),
+                           rd.count(sc, "layer_count", p + ".layer_count")});
+    }
+  }
+
+  const json& jm = rd.object(s, "jamming", "jamming");
+  const json& events = rd.at(jm, "events", "jamming.events");
+  if (!events.is_null()) {
+    if (!events.is_array()) rd.fail("jamming.events", "an array or null", events);
+    c.signal_available = true;
+    for (std::size_t i = 0; i < events.size(); ++i)
+      c.events.push_back(read_event(rd, events[i], "jamming.events[" + std::to_string(i) + "]"));
+  }
+
+  read_profile(c);
+  if (fs::is_regular_file(dir / "layer_columns.csv")) read_columns(c);
+  if (fs::is_regular_file(dir / "signal.csv")) read_signal(c);
+  return c;
+}
+
+PoolInputs read_pool_inputs(const std::vector<fs::path>& dirs) {
+  PoolInputs in;
+  std::vector<fs::path> analysis_dirs;
+  for (const fs::path& d : dirs) {
+    if (!fs::is_directory(d)) throw IoError(d.string() + ": not a folder (expected an analysis, case or study folder)");
+    if (fs::is_regular_file(d / "summary.json")) {
+      analysis_dirs.push_back(d);
+    } else if (fs::is_directory(d / "analysis") || fs::is_regular_file(d / "case.json")) {
+      analysis_dirs.push_back(d / "analysis");
+    } else if (fs::is_directory(d / "cases")) {
+      std::vector<fs::path> cases;
+      for (const auto& e : fs::directory_iterator(d / "cases"))
+        if (e.is_directory()) cases.push_back(e.path());
+      std::sort(cases.begin(), cases.end());
+      for (const fs::path& c : cases) analysis_dirs.push_back(c / "analysis");
+    } else {
+      in.notes.push_back(d.string() + ": left out: no summary.json, analysis/ or cases/ (not an analysis, case or "
+                                      "study folder)");
+    }
+  }
+  for (const fs::path& a : analysis_dirs) {
+    std::optional<std::int64_t> seed;
+    const std::string name = name_of(a, seed);
+    try {
+      PoolCase c = read_pool_case(a, name);
+      c.seed = seed;
+      const std::string who = name + " (" + a.string() + ")";
+      if (!c.signal_available) {
+        in.notes.push_back(who + ": no force signal: left out of the correlation, the lag scan and the stability test");
+      } else if (c.events.empty()) {
+        in.notes.push_back(who + ": no jams: left out of the correlation, the lag scan and the stability test");
+      }
+      if (c.column_empty.empty())
+        in.notes.push_back(who + ": no layer_columns.csv (analysed by an older jamscope; rerun jamscope analyse): "
+                                 "left out of the correlation and the lag scan");
+      if (c.signal_available && c.time.empty())
+        in.notes.push_back(who + ": no signal.csv (analysed by an older jamscope; rerun jamscope analyse): left out "
+                                 "of the lag scan");
+      in.cases.push_back(std::move(c));
+    } catch (const std::exception& e) {
+      in.notes.push_back(name + ": left out: " + e.what());
+    }
+  }
+  return in;
+}
+
+}  // namespace jam::pool

@@ -1,0 +1,90 @@
+#pragma once
+// What `jamscope pool` reads: the analysis folders of many cases, each as
+// `jamscope analyse` wrote it (summary.json, signal.csv, layer_columns.csv,
+// layer_profile.csv), flattened into plain per-case data. The pool never
+// opens a dump: a study can be pooled from its analysis folders alone, and
+// analyses of other codes' dumps pool the same way.
+//
+// A DIR given to the pool may be
+//   - an analysis folder (it holds summary.json),
+//   - a case folder of `jamscope run` (DIR/analysis/summary.json),
+//   - a study folder (DIR/cases/*/analysis/summary.json, every case).
+// A case that cannot be used is left out with a note naming its folder and
+// why: no summary.json, a summary of another schema, no layer. A case with no
+// jams, or analysed before signal.csv/layer_columns.csv existed, is kept for
+// what it can answer (regime, sizes) and the note says what it is left out of.
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace jam::pool {
+
+struct PrimaryChain {
+  std::vector<std::int64_t> ids;
+  std::vector<double> diameters;  // [m]
+  double size_ratio = 1.0;        // d_max / d_min
+  double largest_to_gap = 0.0;
+  double bottleneck_force = 0.0;  // [N]
+  bool persistent = false;
+};
+
+struct PoolEvent {
+  std::string jam_class;  // "short" | "long"
+  double t_start = 0.0, t_peak = 0.0, t_end = 0.0, duration = 0.0;  // [s]
+  double peak_force = 0.0;                                          // [N]
+  std::optional<double> x_layer;                                    // [m]
+  std::optional<std::pair<double, double>> footprint;               // [m] x_start, x_end
+  bool clusters_known = false;                                      // clusters computed
+  std::size_t chains = 0;
+  std::optional<PrimaryChain> primary;  // clusters[0], when there is one
+};
+
+struct SizeClassCount {
+  double diameter = 0.0;  // [m]
+  std::size_t heap = 0, layer = 0;
+};
+
+struct PoolCase {
+  std::string name;                // the case's name (case.json), else the folder's
+  std::filesystem::path dir;       // the analysis folder
+  std::string base = "unknown";    // case.base_type
+  std::optional<double> gap, d90, blade_thickness, blade_speed;  // [m], [m s-1]
+  std::optional<std::int64_t> seed;
+
+  double x_min = 0.0, x_max = 0.0, width = 0.0;  // [m] the layer region
+  double empty_fraction = 0.0;                   // layer.empty_area_fraction
+  std::size_t particle_count = 0;
+  std::optional<double> heap_d50, heap_d90;  // [m]
+
+  // layer_columns.csv: column centres first_x + i dx; empty when absent.
+  double column_first_x = 0.0, column_dx = 0.0;  // [m]
+  std::vector<double> column_empty;
+  // layer_profile.csv: bins [lo, hi) and particle volume per area [m].
+  std::vector<double> bin_lo, bin_hi, bin_volume;
+  std::vector<SizeClassCount> classes;
+
+  bool signal_available = false;  // jamming.events not null
+  std::vector<PoolEvent> events;
+  // signal.csv; front_x NaN where the blade path was unknown. Empty when absent.
+  std::vector<double> time, force, baseline, front_x;
+};
+
+struct PoolInputs {
+  std::vector<PoolCase> cases;
+  std::vector<std::string> notes;  // one per case left out, or partly left out
+};
+
+// Resolves every DIR (see above) and reads each case. Never throws for a bad
+// case: it is noted and left out. Throws jam::IoError only for a DIR that
+// does not exist.
+PoolInputs read_pool_inputs(const std::vector<std::filesystem::path>& dirs);
+
+// One analysis folder. Throws jam::IoError naming the file, the key and what
+// was expected.
+PoolCase read_pool_case(const std::filesystem::path& analysis_dir, const std::string& name);
+
+}  // namespace jam::pool

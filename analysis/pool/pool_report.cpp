@@ -1,0 +1,121 @@
+#include "analysis/pool/pool_report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <system_error>
+
+#include "analysis/pool/pool_figures.hpp"
+#include "sim/errors.hpp"
+
+namespace jam::pool {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string f(double v, int decimals) {
+  if (!std::isfinite(v)) return "-";
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  return b;
+}
+std::string p_text(const std::optional<double>& p) {
+  if (!p || !std::isfinite(*p)) return "-";
+  char b[48];
+  std::snprintf(b, sizeof b, *p < 0.001 ? "%.1e" : "%.3f", *p);
+  return b;
+}
+
+}  // namespace
+
+void add_pool_sections(report::Html& h, const PooledResult& r) {
+  h.h2("The paper's claims, pooled over the cases", "pooled");
+  std::vector<std::vector<std::string>> rows;
+  for (const Verdict& v : r.verdicts)
+    rows.push_back({v.claim, v.verdict, p_text(v.p_value), std::to_string(v.cases), v.detail});
+  h.table({"claim", "verdict", "p (one-sided)", "cases", "numbers"}, rows, {false, false, true, true, false});
+  h.p("Verdicts: supported when the one-sided p-value in the paper's direction is below " + f(r.params.alpha, 2) +
+      ", contradicted when the one in the opposite direction is, not shown otherwise. The methods are in "
+      "docs/pipeline.md (\"Pooling cases\").");
+
+  h.h3("Jams and empty patches");
+  h.figure(effect_figure(r).encode_png(),
+           "Empty fraction inside each case's jam windows minus elsewhere (dots), and per base the mean over cases "
+           "with its 95 % bootstrap interval (squares and bars); the p-values are the stratified permutation test's");
+  if (r.correlation.overall) {
+    const PooledContrast& c = *r.correlation.overall;
+    const PooledContrast* o = r.correlation_other_window.overall ? &*r.correlation_other_window.overall : nullptr;
+    h.p("Window " + std::string(layer::to_string(r.correlation.mode)) + ": " + std::to_string(c.windows) +
+        " windows in " + std::to_string(c.cases) + " cases, pooled p = " + p_text(c.p_value) + " (Fisher " +
+        p_text(c.fisher_p) + ")" +
+        (o ? "; with the " + std::string(layer::to_string(r.correlation_other_window.mode)) + " window p = " +
+                 p_text(o->p_value) + " (mean " + f(100 * o->mean_effect, 1) + " points)"
+           : std::string()) +
+        ".");
+  }
+  h.figure(lag_figure(r).encode_png(),
+           "Pooled correlation of the force laid over the layer at x = U t - th with the empty fraction at x + lag, "
+           "with the band of circularly shifted profiles");
+
+  h.h3("Stability of the jammed chains");
+  h.figure(stability_figure(r).encode_png(),
+           "Size ratio of each event's primary chain against its duration, short and long jams");
+
+  h.h3("Which sizes jam");
+  h.figure(sizes_figure(r).encode_png(), "Number share per size class in the heaps, the layers and the primary chains");
+  std::vector<std::vector<std::string>> sizes;
+  for (const ClassRow& c : r.large.rows)
+    sizes.push_back({f(c.diameter * 1e6, 1), std::to_string(c.heap), std::to_string(c.layer), std::to_string(c.chains),
+                     f(c.layer_ratio, 2), f(c.chain_ratio, 2)});
+  h.table({"diameter [um]", "heap", "layer", "primary chains", "layer / heap share", "chains / heap share"}, sizes,
+          {true, true, true, true, true, true});
+
+  h.h3("Regime of each case");
+  std::vector<std::vector<std::string>> reg;
+  for (const CaseRegime& g : r.regimes)
+    reg.push_back({g.name, g.base, f(g.gap_over_d90, 2), g.regime, f(100 * g.coverage, 1), f(100 * g.front_share, 1),
+                   std::to_string(g.jams_on_layer), f(g.jam_rate * 1e-3, 2), g.reason});
+  h.table({"case", "base", "gap / D90", "regime", "coverage [%]", "volume on first 2 mm [%]", "jams on layer",
+           "jams per mm", "why"},
+          reg, {false, false, true, false, true, true, true, true, false});
+
+  if (r.correlation.overall) {
+    h.h3("Per-case jam-layer contrasts");
+    std::vector<std::vector<std::string>> per;
+    for (const CaseContrast& k : r.correlation.overall->per_case)
+      per.push_back({k.name, k.base, std::to_string(k.windows), f(100 * k.empty_inside, 1), f(100 * k.empty_outside, 1),
+                     f(100 * k.statistic, 1), p_text(k.p_value)});
+    h.table({"case", "base", "windows", "empty inside [%]", "empty elsewhere [%]", "difference [points]", "p (this case)"},
+            per, {false, false, true, true, true, true, true});
+  }
+  if (!r.notes.empty()) {
+    h.h3("Notes");
+    h.list(r.notes);
+  }
+}
+
+std::string pooled_html(const PooledResult& r, const std::string& title) {
+  report::Html h(title);
+  h.h1(title);
+  std::string names;
+  for (const CaseEntry& c : r.cases) names += (names.empty() ? "" : ", ") + c.name;
+  h.p(std::to_string(r.cases.size()) + " cases: " + names + ".");
+  add_pool_sections(h, r);
+  return h.str();
+}
+
+PoolFiles write_pool_outputs(const fs::path& out, const PooledResult& r, const std::string& title) {
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out))
+    throw IoError(out.string() + ": cannot create the output folder" + (ec ? " (" + ec.message() + ")" : ""));
+  // Everything is rendered before the first byte is written.
+  const std::string html = pooled_html(r, title);
+  const std::string json = pooled_json(r).dump(2) + "\n";
+  PoolFiles files{out / "pooled.json", out / "pooled.html"};
+  report::write_file_atomically(files.html, html);
+  report::write_file_atomically(files.json, json);
+  return files;
+}
+
+}  // namespace jam::pool

@@ -1,0 +1,404 @@
+#include "analysis/pool/pooled.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <random>
+
+#include "analysis/pool/statistics.hpp"
+#include "sim/errors.hpp"
+
+namespace jam::pool {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+std::string f(double v, int decimals) {
+  if (!std::isfinite(v)) return "-";
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  return b;
+}
+std::string p_text(double p) {
+  if (!std::isfinite(p)) return "p -";
+  char b[48];
+  std::snprintf(b, sizeof b, p < 0.001 ? "p = %.1e" : "p = %.3f", p);
+  return b;
+}
+
+std::string judge(double p_claim, double p_opposite, double alpha) {
+  if (!std::isfinite(p_claim)) return "not testable";
+  if (p_claim < alpha) return "supported";
+  if (std::isfinite(p_opposite) && p_opposite < alpha) return "contradicted";
+  return "not shown";
+}
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json opt(const std::optional<double>& v) { return v ? num(*v) : json(nullptr); }
+
+JamRateByBase jam_rate_by_base(const std::vector<const PoolCase*>& cases, const std::vector<CaseRegime>& regimes,
+                               std::size_t permutations, std::uint64_t seed) {
+  JamRateByBase out;
+  // Strata: one per gap (to the nanometre); only gaps run on both bases count.
+  std::map<long long, std::vector<std::size_t>> strata;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    if (!cases[i]->signal_available) continue;
+    if (cases[i]->base != "rough" && cases[i]->base != "smooth") continue;
+    strata[cases[i]->gap ? std::llround(*cases[i]->gap * 1e9) : -1].push_back(i);
+  }
+  std::vector<std::vector<std::size_t>> kept;
+  std::vector<double> rate;
+  std::vector<bool> rough;
+  for (auto& [gap, members] : strata) {
+    bool r = false, s = false;
+    for (std::size_t i : members) (cases[i]->base == "rough" ? r : s) = true;
+    if (!(r && s)) continue;
+    std::vector<std::size_t> idx;
+    for (std::size_t i : members) {
+      idx.push_back(rate.size());
+      rate.push_back(regimes[i].jam_rate);
+      rough.push_back(cases[i]->base == "rough");
+    }
+    kept.push_back(std::move(idx));
+  }
+  out.strata = kept.size();
+  auto split = [&](const std::vector<bool>& labels) {
+    std::pair<std::vector<double>, std::vector<double>> rs;
+    for (std::size_t i = 0; i < rate.size(); ++i) (labels[i] ? rs.first : rs.second).push_back(rate[i]);
+    return rs;
+  };
+  const auto [r, s] = split(rough);
+  out.rough_cases = r.size();
+  out.smooth_cases = s.size();
+  if (r.empty() || s.empty()) {
+    out.rough_median = r.empty() ? nan : median(r);
+    out.smooth_median = s.empty() ? nan : median(s);
+    out.u = out.p_rough_more = out.p_smooth_more = nan;
+    return out;
+  }
+  out.rough_median = median(r);
+  out.smooth_median = median(s);
+  out.u = mann_whitney_u(r, s);
+  std::mt19937_64 rng(seed);
+  std::vector<bool> labels = rough;
+  std::vector<double> null, neg;
+  for (std::size_t k = 0; k < permutations; ++k) {
+    for (const auto& idx : kept) {
+      for (std::size_t i = idx.size(); i > 1; --i) {
+        const std::size_t j = index_below(rng, i);
+        const bool t = labels[idx[i - 1]];
+        labels[idx[i - 1]] = labels[idx[j]];
+        labels[idx[j]] = t;
+      }
+    }
+    const auto [pr, ps] = split(labels);
+    null.push_back(mann_whitney_u(pr, ps));
+    neg.push_back(-null.back());
+  }
+  out.p_rough_more = permutation_p(null, out.u);
+  out.p_smooth_more = permutation_p(neg, -out.u);
+  return out;
+}
+
+Verdict contrast_verdict(const std::string& claim, const std::optional<PooledContrast>& c, double alpha) {
+  Verdict v;
+  v.claim = claim;
+  if (!c) {
+    v.verdict = "not testable";
+    v.detail = "no case with jam windows on a layer";
+    return v;
+  }
+  v.verdict = judge(c->p_value, c->p_opposite, alpha);
+  v.p_value = c->p_value;
+  v.cases = c->cases;
+  v.detail = "empty fraction inside the jam windows minus elsewhere, mean over cases " + f(100 * c->mean_effect, 1) +
+             " points" +
+             (c->interval ? " (95 % interval " + f(100 * c->interval->first, 1) + " .. " + f(100 * c->interval->second, 1) + ")"
+                          : "") +
+             ", " + std::to_string(c->windows) + " windows; opposite direction " + p_text(c->p_opposite) +
+             "; Fisher combination " + p_text(c->fisher_p);
+  return v;
+}
+
+std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const PoolCase*>& cases) {
+  const double alpha = r.params.alpha;
+  std::vector<Verdict> out;
+  out.push_back(contrast_verdict("The layer is emptier where the blade was jammed (all cases)", r.correlation.overall, alpha));
+  for (const auto& [base, c] : r.correlation.by_base)
+    out.push_back(contrast_verdict("The layer is emptier where the blade was jammed (" + base + " base)", c, alpha));
+
+  {
+    Verdict v;
+    v.claim = "A jam leaves its mark where x = U t - th places it (lag scan)";
+    if (!r.lag.overall) {
+      v.verdict = "not testable";
+      v.detail = "no case with a signal, a blade path and a layer";
+    } else {
+      const LagCurve& c = *r.lag.overall;
+      std::vector<double> th, d90;
+      for (const PoolCase* k : cases) {
+        if (k->blade_thickness) th.push_back(*k->blade_thickness);
+        if (k->d90) d90.push_back(*k->d90);
+      }
+      const double t = th.empty() ? 0.0 : median(th), d = d90.empty() ? 0.0 : median(d90);
+      // Under the blade's bottom face (lags 0 .. th) give or take a large particle.
+      const bool under_blade = c.lag_of_max >= -d - 1e-12 && c.lag_of_max <= t + d + 1e-12;
+      v.p_value = c.p_max;
+      v.cases = c.cases;
+      v.verdict = !(c.p_max < alpha) ? "not shown" : (under_blade ? "supported" : "not shown");
+      v.detail = "pooled r peaks at " + f(c.r_max, 3) + " at a lag of " + f(c.lag_of_max * 1e3, 2) +
+                 " mm (the blade's bottom face spans 0 .. " + f(t * 1e3, 2) + " mm, D90 " + f(d * 1e6, 0) + " um)" +
+                 (c.p_max < alpha && !under_blade ? "; significant, but not under the blade" : "");
+    }
+    out.push_back(v);
+  }
+  {
+    const Stability& s = r.stability;
+    Verdict v;
+    v.claim = "Jammed chains with a larger size ratio last longer (Spearman, size ratio vs duration)";
+    v.verdict = judge(s.p_rho, s.p_rho_negative, alpha);
+    v.p_value = std::isfinite(s.p_rho) ? std::optional<double>(s.p_rho) : std::nullopt;
+    v.cases = s.cases;
+    v.detail = "rho = " + f(s.rho, 3) + " over " + std::to_string(s.points.size()) + " events; opposite " + p_text(s.p_rho_negative);
+    out.push_back(v);
+    Verdict w;
+    w.claim = "Long jams have larger size ratios than short ones (paper Fig. 7: about 2 against 1.3)";
+    w.verdict = judge(s.p_long_larger, s.p_long_smaller, alpha);
+    w.p_value = std::isfinite(s.p_long_larger) ? std::optional<double>(s.p_long_larger) : std::nullopt;
+    w.cases = s.cases;
+    w.detail = "median size ratio long " + f(s.median_long, 2) + " (" + std::to_string(s.n_long) + " events), short " +
+               f(s.median_short, 2) + " (" + std::to_string(s.n_short) + "); opposite " + p_text(s.p_long_smaller);
+    out.push_back(w);
+  }
+  {
+    const LargeParticles& l = r.large;
+    Verdict v;
+    v.claim = "The particles that jam are larger than the heap's";
+    v.verdict = l.chain_particles == 0 ? "not testable" : judge(l.p_chains_larger, 1.0 - l.p_chains_larger, alpha);
+    v.p_value = l.chain_particles ? std::optional<double>(l.p_chains_larger) : std::nullopt;
+    v.cases = l.cases;
+    v.detail = std::to_string(l.chain_particles) + " particles in primary chains against the heaps (Mann-Whitney)";
+    out.push_back(v);
+    Verdict w;
+    w.claim = "The size classes missing from the layer are the ones that jam (paper Fig. 4)";
+    w.verdict = l.classes_tested < 3 ? "not testable" : judge(l.p_rho_negative, 1.0 - l.p_rho_negative, alpha);
+    w.p_value = std::isfinite(l.p_rho_negative) ? std::optional<double>(l.p_rho_negative) : std::nullopt;
+    w.cases = l.cases;
+    w.detail = "Spearman rho " + f(l.rho, 3) + " across " + std::to_string(l.classes_tested) +
+               " classes between layer share / heap share and chain share / heap share (expected < 0)";
+    out.push_back(w);
+  }
+  {
+    Verdict v;
+    v.claim = "Full slip on the smooth base at small gaps (<= " + f(r.params.small_gap_d90, 1) + " D90), not on the rough";
+    std::size_t ks = 0, ns = 0, kr = 0, nr = 0;
+    for (const CaseRegime& g : r.regimes) {
+      if (!(g.gap_over_d90 <= r.params.small_gap_d90 + 0.05)) continue;
+      const bool slip = g.regime == "full slip";
+      if (g.base == "smooth") {
+        ++ns;
+        ks += slip;
+      } else if (g.base == "rough") {
+        ++nr;
+        kr += slip;
+      }
+    }
+    v.cases = ns + nr;
+    if (ns == 0) {
+      v.verdict = "not testable";
+      v.detail = "no smooth-base case at a small gap";
+    } else if (nr == 0) {
+      v.verdict = ks == ns ? "supported" : "not shown";
+      v.detail = std::to_string(ks) + " of " + std::to_string(ns) + " smooth small-gap cases in full slip (no rough case to compare)";
+    } else {
+      const double p = fisher_exact_greater(ks, ns - ks, kr, nr - kr);
+      const double q = fisher_exact_greater(kr, nr - kr, ks, ns - ks);
+      v.p_value = p;
+      v.verdict = judge(p, q, r.params.alpha);
+      v.detail = std::to_string(ks) + " of " + std::to_string(ns) + " smooth and " + std::to_string(kr) + " of " +
+                 std::to_string(nr) + " rough small-gap cases in full slip (Fisher's exact test)";
+    }
+    out.push_back(v);
+  }
+  {
+    const JamRateByBase& j = r.jam_rate;
+    Verdict v;
+    v.claim = "A rough base jams more often than a smooth one at the same gap";
+    v.verdict = judge(j.p_rough_more, j.p_smooth_more, alpha);
+    v.p_value = std::isfinite(j.p_rough_more) ? std::optional<double>(j.p_rough_more) : std::nullopt;
+    v.cases = j.rough_cases + j.smooth_cases;
+    v.detail = "median jams per mm of layer rough " + f(j.rough_median * 1e-3, 2) + ", smooth " + f(j.smooth_median * 1e-3, 2) +
+               " over " + std::to_string(j.strata) + " gaps; opposite " + p_text(j.p_smooth_more);
+    out.push_back(v);
+  }
+  return out;
+}
+
+json contrast_json(const PooledContrast& c) {
+  json per = json::array();
+  for (const CaseContrast& k : c.per_case)
+    per.push_back({{"case", k.name}, {"base", k.base}, {"windows", k.windows}, {"empty_inside", k.empty_inside},
+                   {"empty_outside", k.empty_outside}, {"statistic", k.statistic}, {"p_value", k.p_value},
+                   {"null_mean", k.null_mean}, {"null_sd", k.null_sd}});
+  return {{"p_value", c.p_value},
+          {"statistic", c.statistic},
+          {"method", c.method},
+          {"cases", c.cases},
+          {"windows", c.windows},
+          {"p_value_opposite", c.p_opposite},
+          {"fisher_p_value", c.fisher_p},
+          {"mean_effect", c.mean_effect},
+          {"interval_95", c.interval ? json::array({c.interval->first, c.interval->second}) : json(nullptr)},
+          {"per_case", std::move(per)}};
+}
+
+json jam_layer_json(const JamLayerPool& j) {
+  json out = j.overall ? contrast_json(*j.overall) : json{{"p_value", nullptr}, {"statistic", nullptr}, {"method", nullptr},
+                                                          {"cases", 0}, {"windows", 0}};
+  out["window_mode"] = std::string(layer::to_string(j.mode));
+  json by = json::object();
+  for (const auto& [base, c] : j.by_base) by[base] = contrast_json(c);
+  out["by_base"] = std::move(by);
+  return out;
+}
+
+json lag_json(const LagCurve& c) {
+  json r = json::array(), lo = json::array(), hi = json::array();
+  for (std::size_t i = 0; i < c.r.size(); ++i) {
+    r.push_back(num(c.r[i]));
+    lo.push_back(num(c.band_lo[i]));
+    hi.push_back(num(c.band_hi[i]));
+  }
+  return {{"cases", c.cases}, {"lag", c.lag}, {"r", r}, {"band_lo", lo}, {"band_hi", hi},
+          {"lag_of_max", c.lag_of_max}, {"r_max", c.r_max}, {"p_max", c.p_max}};
+}
+
+}  // namespace
+
+PooledResult pool_cases(const PoolInputs& inputs, const PoolParams& params) {
+  if (inputs.cases.size() < 2) {
+    std::string why;
+    for (const std::string& n : inputs.notes) why += "\n  " + n;
+    throw IoError("pool: expected at least 2 usable cases, got " + std::to_string(inputs.cases.size()) +
+                  (why.empty() ? std::string() : ":" + why));
+  }
+  PooledResult r;
+  r.params = params;
+  r.notes = inputs.notes;
+  std::vector<const PoolCase*> cases;
+  for (const PoolCase& c : inputs.cases) {
+    cases.push_back(&c);
+    r.cases.push_back({c.name, c.base, c.dir.string(), c.gap, c.d90, c.seed, c.events.size(), c.empty_fraction});
+  }
+  r.correlation = pool_jam_layer(cases, params.correlation, r.notes);
+  CorrelationParams other = params.correlation;
+  other.mode = other.mode == layer::WindowMode::footprint ? layer::WindowMode::after_peak : layer::WindowMode::footprint;
+  std::vector<std::string> ignored;  // the chosen window's notes say it already
+  r.correlation_other_window = pool_jam_layer(cases, other, ignored);
+  r.lag = lag_scan(cases, params.lag, r.notes);
+  r.stability = jam_stability(cases, params.permutations, params.seed);
+  r.large = large_particles(cases, params.permutations, params.seed);
+  for (const PoolCase* c : cases) r.regimes.push_back(case_regime(*c, params.regime));
+  r.jam_rate = jam_rate_by_base(cases, r.regimes, params.permutations, params.seed);
+  r.verdicts = verdicts(r, cases);
+  return r;
+}
+
+json pooled_json(const PooledResult& r) {
+  json cases = json::array();
+  for (const CaseEntry& c : r.cases)
+    cases.push_back({{"name", c.name}, {"base", c.base}, {"folder", c.folder}, {"gap_height", opt(c.gap)},
+                     {"d90", opt(c.d90)}, {"seed", c.seed ? json(*c.seed) : json(nullptr)}, {"events", c.events},
+                     {"empty_area_fraction", c.empty_fraction}});
+  json lag = {{"bin", r.lag.bin}, {"max_lag", r.lag.max_lag}, {"permutations", r.lag.permutations},
+              {"method",
+               "pooled Pearson r (pair-weighted mean over cases) of F(x) = excess force over its baseline laid at "
+               "x = x_front(t) - th and the empty fraction e(x + lag); null: each case's profile shifted circularly "
+               "at random; band: pointwise 2.5-97.5 %; p_max: observed maximum against the null's maxima over all lags"}};
+  if (r.lag.overall) {
+    lag.update(lag_json(*r.lag.overall));
+  } else {
+    lag["r"] = nullptr;
+  }
+  json lag_by = json::object();
+  for (const auto& [base, c] : r.lag.by_base) lag_by[base] = lag_json(c);
+  lag["by_base"] = std::move(lag_by);
+
+  const Stability& s = r.stability;
+  json points = json::array();
+  for (const StabilityPoint& p : s.points)
+    points.push_back({{"case", p.case_name}, {"base", p.base}, {"class", p.jam_class}, {"size_ratio", p.size_ratio},
+                      {"duration", p.duration}, {"largest_to_gap", p.largest_to_gap}, {"chain_size", p.chain_size}});
+  json stability = {{"events", s.points.size()}, {"cases", s.cases}, {"spearman_rho", num(s.rho)},
+                    {"p_value", num(s.p_rho)}, {"p_value_opposite", num(s.p_rho_negative)},
+                    {"short", {{"count", s.n_short}, {"median_size_ratio", num(s.median_short)}}},
+                    {"long", {{"count", s.n_long}, {"median_size_ratio", num(s.median_long)}}},
+                    {"mann_whitney_u", num(s.u)}, {"mann_whitney_p", num(s.p_long_larger)},
+                    {"mann_whitney_p_opposite", num(s.p_long_smaller)}, {"permutations", s.permutations},
+                    {"method", "primary chain (clusters[0]) of each event; Spearman rho of size ratio and duration, "
+                               "Mann-Whitney U of long against short size ratios; p-values from permutations within "
+                               "each case, one-sided in the paper's direction"},
+                    {"points", std::move(points)}};
+
+  const LargeParticles& l = r.large;
+  json rows = json::array();
+  for (const ClassRow& c : l.rows)
+    rows.push_back({{"diameter", c.diameter}, {"heap", c.heap}, {"layer", c.layer}, {"chains", c.chains},
+                    {"heap_share", num(c.heap_share)}, {"layer_share", num(c.layer_share)},
+                    {"chain_share", num(c.chain_share)}, {"layer_over_heap", num(c.layer_ratio)},
+                    {"chains_over_heap", num(c.chain_ratio)}});
+  json large = {{"classes", std::move(rows)}, {"cases", l.cases}, {"chain_particles", l.chain_particles},
+                {"unclassed_chain_particles", l.unclassed}, {"chains_larger_p_value", num(l.p_chains_larger)},
+                {"depletion_spearman_rho", num(l.rho)}, {"depletion_p_value", num(l.p_rho_negative)},
+                {"classes_tested", l.classes_tested}};
+
+  json regimes = json::array();
+  for (const CaseRegime& g : r.regimes)
+    regimes.push_back({{"case", g.name}, {"base", g.base}, {"gap_over_d90", num(g.gap_over_d90)}, {"regime", g.regime},
+                       {"coverage", g.coverage}, {"front_share", g.front_share}, {"front_share_threshold", g.front_threshold},
+                       {"jams_on_layer", g.jams_on_layer}, {"long_jams_on_layer", g.long_jams_on_layer},
+                       {"jam_rate", g.jam_rate}, {"reason", g.reason}});
+
+  const JamRateByBase& j = r.jam_rate;
+  json verdicts = json::array();
+  for (const Verdict& v : r.verdicts)
+    verdicts.push_back({{"claim", v.claim}, {"verdict", v.verdict}, {"p_value", opt(v.p_value)}, {"cases", v.cases},
+                        {"detail", v.detail}});
+
+  const PoolParams& p = r.params;
+  return {{"schema", "jamscope.pooled/1"},
+          {"notes", r.notes},
+          {"cases", std::move(cases)},
+          {"correlation", jam_layer_json(r.correlation)},
+          {"correlation_other_window", jam_layer_json(r.correlation_other_window)},
+          {"lag_scan", std::move(lag)},
+          {"stability", std::move(stability)},
+          {"large_particles", std::move(large)},
+          {"regime", std::move(regimes)},
+          {"jam_rate",
+           {{"rough_cases", j.rough_cases}, {"smooth_cases", j.smooth_cases}, {"gaps", j.strata},
+            {"rough_median", num(j.rough_median)}, {"smooth_median", num(j.smooth_median)},
+            {"mann_whitney_u", num(j.u)}, {"p_value", num(j.p_rough_more)}, {"p_value_opposite", num(j.p_smooth_more)},
+            {"unit", "jams per metre of layer"}}},
+          {"verdicts", std::move(verdicts)},
+          {"parameters",
+           {{"window_mode", std::string(layer::to_string(p.correlation.mode))},
+            {"after_peak_window", opt(p.correlation.after_peak_window)},
+            {"correlation_permutations", p.correlation.permutations},
+            {"lag_bin", r.lag.bin},
+            {"max_lag", p.lag.max_lag},
+            {"lag_permutations", p.lag.permutations},
+            {"permutations", p.permutations},
+            {"seed", p.seed},
+            {"alpha", p.alpha},
+            {"small_gap_d90", p.small_gap_d90},
+            {"regime", {{"front_length", p.regime.front_length}, {"slip_max_coverage", p.regime.slip_max_coverage},
+                        {"free_min_coverage", p.regime.free_min_coverage}}}}}};
+}
+
+}  // namespace jam::pool

@@ -1,0 +1,311 @@
+#include "analysis/pool/pooled_correlation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "analysis/pool/statistics.hpp"
+
+namespace jam::pool {
+
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+constexpr std::size_t bootstrap_resamples = 9999;
+
+std::mt19937_64 case_rng(std::uint64_t seed, std::size_t index) {
+  // A stream per case, so a case's null does not depend on which others are pooled.
+  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                    static_cast<std::uint32_t>(index)};
+  return std::mt19937_64(seq);
+}
+
+struct CaseNull {
+  CaseContrast contrast;
+  std::vector<double> null;  // S* per permutation
+};
+
+std::optional<CaseNull> case_null(const PoolCase& c, const CorrelationParams& p, std::size_t index,
+                                  std::vector<std::string>& notes) {
+  if (c.column_empty.empty() || c.events.empty()) return std::nullopt;
+  const std::vector<layer::JamWindow> windows = case_windows(c, p.mode, p.after_peak_window);
+  const std::size_t n = c.column_empty.size();
+  const double x0 = c.column_first_x - 0.5 * c.column_dx;
+  const std::vector<layer::ColumnSpan> spans = layer::column_spans(n, x0, c.column_dx, windows);
+  if (spans.empty()) {
+    notes.push_back(c.name + ": no jam window lies on the layer: left out of the correlation");
+    return std::nullopt;
+  }
+  std::vector<double> prefix(n + 1, 0.0);
+  for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + c.column_empty[i];
+  const auto observed = layer::inside_outside_means(prefix, spans);
+  if (!observed) {
+    notes.push_back(c.name + ": the jam windows cover the whole layer: left out of the correlation");
+    return std::nullopt;
+  }
+  CaseNull out;
+  CaseContrast& k = out.contrast;
+  k.name = c.name;
+  k.base = c.base;
+  k.windows = spans.size();
+  k.empty_inside = observed->first;
+  k.empty_outside = observed->second;
+  k.statistic = observed->first - observed->second;
+  std::mt19937_64 rng = case_rng(p.seed, index);
+  std::vector<layer::ColumnSpan> moved = spans;
+  out.null.resize(p.permutations);
+  for (std::size_t i = 0; i < p.permutations; ++i) {
+    layer::place_at_random(moved, n, rng);
+    const auto io = layer::inside_outside_means(prefix, moved);
+    out.null[i] = io ? io->first - io->second : 0.0;
+  }
+  k.p_value = permutation_p(out.null, k.statistic);
+  k.null_mean = mean(out.null);
+  double q = 0.0;
+  for (double v : out.null) q += (v - k.null_mean) * (v - k.null_mean);
+  k.null_sd = out.null.size() > 1 ? std::sqrt(q / static_cast<double>(out.null.size() - 1)) : 0.0;
+  if (!(k.null_sd > 0.0)) {
+    notes.push_back(c.name + ": the layer's empty fraction does not vary where the windows can go: left out of "
+                             "the correlation");
+    return std::nullopt;
+  }
+  return out;
+}
+
+std::optional<PooledContrast> combine(const std::vector<const CaseNull*>& cases, const CorrelationParams& p) {
+  if (cases.empty()) return std::nullopt;
+  PooledContrast r;
+  r.method =
+      "stratified permutation test: per case the mean empty fraction inside the jam windows (" +
+      std::string(layer::to_string(p.mode)) +
+      ") minus outside, standardised by the mean and sd of its own null (the same windows placed at random in "
+      "the same layer, " +
+      std::to_string(p.permutations) +
+      " placements), summed over the cases; one-sided p against the sum of one placement per case per "
+      "permutation";
+  r.cases = cases.size();
+  std::vector<double> total(p.permutations, 0.0), effects, ps;
+  for (const CaseNull* c : cases) {
+    const CaseContrast& k = c->contrast;
+    r.windows += k.windows;
+    r.statistic += (k.statistic - k.null_mean) / k.null_sd;
+    for (std::size_t i = 0; i < p.permutations; ++i) total[i] += (c->null[i] - k.null_mean) / k.null_sd;
+    effects.push_back(k.statistic);
+    ps.push_back(k.p_value);
+    r.per_case.push_back(k);
+  }
+  r.p_value = permutation_p(total, r.statistic);
+  std::vector<double> negated(total.size());
+  std::transform(total.begin(), total.end(), negated.begin(), [](double v) { return -v; });
+  r.p_opposite = permutation_p(negated, -r.statistic);
+  r.fisher_p = fisher_combined_p(ps);
+  r.mean_effect = mean(effects);
+  r.interval = bootstrap_mean_interval(effects, 0.95, bootstrap_resamples, p.seed);
+  return r;
+}
+
+// ------------------------------------------------------------------ lag scan
+
+struct LagSeries {
+  std::string base;
+  std::vector<double> force, empty;  // per bin; force NaN where no sample fell
+};
+
+std::optional<LagSeries> lag_series(const PoolCase& c, double bin, std::vector<std::string>& notes) {
+  if (c.column_empty.empty() || c.time.empty() || c.events.empty()) return std::nullopt;
+  if (!c.blade_thickness) {
+    notes.push_back(c.name + ": no blade_thickness: left out of the lag scan");
+    return std::nullopt;
+  }
+  const auto nb = static_cast<std::size_t>(std::floor((c.x_max - c.x_min) / bin));
+  if (nb < 4) {
+    notes.push_back(c.name + ": layer shorter than 4 lag bins: left out of the lag scan");
+    return std::nullopt;
+  }
+  LagSeries s;
+  s.base = c.base;
+  std::vector<double> sum(nb, 0.0), cnt(nb, 0.0);
+  for (std::size_t i = 0; i < c.column_empty.size(); ++i) {
+    const double x = c.column_first_x + c.column_dx * static_cast<double>(i);
+    const double b = std::floor((x - c.x_min) / bin);
+    if (b < 0.0 || b >= static_cast<double>(nb)) continue;
+    sum[static_cast<std::size_t>(b)] += c.column_empty[i];
+    cnt[static_cast<std::size_t>(b)] += 1.0;
+  }
+  s.empty.resize(nb);
+  for (std::size_t b = 0; b < nb; ++b) s.empty[b] = cnt[b] > 0.0 ? sum[b] / cnt[b] : nan;
+  std::fill(sum.begin(), sum.end(), 0.0);
+  std::fill(cnt.begin(), cnt.end(), 0.0);
+  std::size_t placed = 0;
+  for (std::size_t i = 0; i < c.time.size(); ++i) {
+    if (!std::isfinite(c.front_x[i])) continue;
+    const double x = c.front_x[i] - *c.blade_thickness;  // x = U t - th
+    const double b = std::floor((x - c.x_min) / bin);
+    if (b < 0.0 || b >= static_cast<double>(nb)) continue;
+    sum[static_cast<std::size_t>(b)] += c.force[i] - c.baseline[i];
+    cnt[static_cast<std::size_t>(b)] += 1.0;
+    ++placed;
+  }
+  if (placed == 0) {
+    notes.push_back(c.name + ": no force sample with a known blade position over the layer: left out of the lag scan");
+    return std::nullopt;
+  }
+  s.force.resize(nb);
+  for (std::size_t b = 0; b < nb; ++b) s.force[b] = cnt[b] > 0.0 ? sum[b] / cnt[b] : nan;
+  return s;
+}
+
+// Pooled r at each lag k (bins), the profiles shifted circularly by shift[c].
+std::vector<double> pooled_r(const std::vector<const LagSeries*>& series, const std::vector<std::size_t>& shift,
+                             long max_k) {
+  std::vector<double> out;
+  out.reserve(static_cast<std::size_t>(2 * max_k + 1));
+  for (long k = -max_k; k <= max_k; ++k) {
+    double num = 0.0, weight = 0.0;
+    for (std::size_t c = 0; c < series.size(); ++c) {
+      const LagSeries& s = *series[c];
+      const auto nb = static_cast<long>(s.empty.size());
+      double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+      for (long i = std::max(0L, -k); i < std::min(nb, nb - k); ++i) {
+        const double f = s.force[static_cast<std::size_t>(i)];
+        const double e = s.empty[static_cast<std::size_t>((i + k + static_cast<long>(shift[c])) % nb)];
+        if (!std::isfinite(f) || !std::isfinite(e)) continue;
+        n += 1;
+        sx += f;
+        sy += e;
+        sxx += f * f;
+        syy += e * e;
+        sxy += f * e;
+      }
+      if (n < 3) continue;
+      const double vx = sxx - sx * sx / n, vy = syy - sy * sy / n;
+      if (!(vx > 0.0) || !(vy > 0.0)) continue;
+      num += n * (sxy - sx * sy / n) / std::sqrt(vx * vy);
+      weight += n;
+    }
+    out.push_back(weight > 0 ? num / weight : nan);
+  }
+  return out;
+}
+
+std::optional<LagCurve> lag_curve(const std::vector<const LagSeries*>& series, long max_k, double bin,
+                                  const LagParams& p) {
+  if (series.empty()) return std::nullopt;
+  LagCurve c;
+  c.cases = series.size();
+  const std::vector<std::size_t> none(series.size(), 0);
+  c.r = pooled_r(series, none, max_k);
+  for (long k = -max_k; k <= max_k; ++k) c.lag.push_back(static_cast<double>(k) * bin);
+  std::size_t best = c.r.size();
+  for (std::size_t i = 0; i < c.r.size(); ++i)
+    if (std::isfinite(c.r[i]) && (best == c.r.size() || c.r[i] > c.r[best])) best = i;
+  if (best == c.r.size()) return std::nullopt;
+  c.lag_of_max = c.lag[best];
+  c.r_max = c.r[best];
+
+  std::mt19937_64 rng(p.seed);
+  std::vector<std::vector<double>> null_at(c.r.size());
+  std::vector<double> null_max;
+  std::vector<std::size_t> shift(series.size());
+  for (std::size_t k = 0; k < p.permutations; ++k) {
+    for (std::size_t s = 0; s < series.size(); ++s) shift[s] = 1 + index_below(rng, series[s]->empty.size() - 1);
+    const std::vector<double> r = pooled_r(series, shift, max_k);
+    double m = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      if (!std::isfinite(r[i])) continue;
+      null_at[i].push_back(r[i]);
+      m = std::max(m, r[i]);
+    }
+    null_max.push_back(m);
+  }
+  for (const auto& v : null_at) {
+    c.band_lo.push_back(quantile(v, 0.025));
+    c.band_hi.push_back(quantile(v, 0.975));
+  }
+  c.p_max = permutation_p(null_max, c.r_max);
+  return c;
+}
+
+}  // namespace
+
+std::vector<layer::JamWindow> case_windows(const PoolCase& c, layer::WindowMode mode,
+                                           std::optional<double> after_peak_window) {
+  std::vector<layer::JamWindow> out;
+  const std::optional<double> d90 = c.heap_d90 ? c.heap_d90 : c.d90;
+  const double w = after_peak_window ? *after_peak_window : (d90 ? 2.0 * *d90 : (c.x_max - c.x_min) / 20.0);
+  for (const PoolEvent& e : c.events) {
+    if (mode == layer::WindowMode::footprint) {
+      if (!e.footprint) continue;
+      const double lo = std::max(e.footprint->first, c.x_min), hi = std::min(e.footprint->second, c.x_max);
+      if (hi > lo) out.push_back({lo, hi - lo});
+      continue;
+    }
+    if (!e.x_layer || *e.x_layer < c.x_min || *e.x_layer >= c.x_max) continue;
+    double rest = 0.0;
+    if (e.footprint && c.blade_thickness) rest = e.footprint->second - *c.blade_thickness - *e.x_layer;
+    out.push_back({*e.x_layer, std::max(w, rest)});
+  }
+  return out;
+}
+
+JamLayerPool pool_jam_layer(const std::vector<const PoolCase*>& cases, const CorrelationParams& p,
+                            std::vector<std::string>& notes) {
+  JamLayerPool out;
+  out.mode = p.mode;
+  std::vector<CaseNull> nulls;
+  for (std::size_t i = 0; i < cases.size(); ++i)
+    if (auto n = case_null(*cases[i], p, i, notes)) nulls.push_back(std::move(*n));
+  std::vector<const CaseNull*> all;
+  std::map<std::string, std::vector<const CaseNull*>> by_base;
+  for (const CaseNull& n : nulls) {
+    all.push_back(&n);
+    by_base[n.contrast.base].push_back(&n);
+  }
+  out.overall = combine(all, p);
+  for (const auto& [base, list] : by_base)
+    if (auto c = combine(list, p)) out.by_base.emplace(base, std::move(*c));
+  return out;
+}
+
+LagScan lag_scan(const std::vector<const PoolCase*>& cases, const LagParams& p, std::vector<std::string>& notes) {
+  LagScan out;
+  out.max_lag = p.max_lag;
+  out.permutations = p.permutations;
+  if (p.bin) {
+    out.bin = *p.bin;
+  } else {
+    std::vector<double> d50;
+    for (const PoolCase* c : cases)
+      if (c->heap_d50) d50.push_back(*c->heap_d50);
+    // A quarter of the median particle: fine enough to place a mark within
+    // 0.2 mm, coarse enough that a bin holds several force samples and columns.
+    out.bin = d50.empty() ? 0.0 : median(d50) / 4.0;
+    if (!(out.bin > 0.0)) {
+      double len = 0.0;
+      for (const PoolCase* c : cases) len = std::max(len, c->x_max - c->x_min);
+      out.bin = len / 200.0;
+    }
+  }
+  if (!(out.bin > 0.0)) return out;
+  const long max_k = std::max(1L, std::lround(p.max_lag / out.bin));
+  std::vector<LagSeries> series;
+  for (const PoolCase* c : cases)
+    if (auto s = lag_series(*c, out.bin, notes)) series.push_back(std::move(*s));
+  std::vector<double> th;
+  for (const PoolCase* c : cases)
+    if (c->blade_thickness) th.push_back(*c->blade_thickness);
+  out.blade_thickness = th.empty() ? 0.0 : median(th);
+  std::vector<const LagSeries*> all;
+  std::map<std::string, std::vector<const LagSeries*>> by_base;
+  for (const LagSeries& s : series) {
+    all.push_back(&s);
+    by_base[s.base].push_back(&s);
+  }
+  out.overall = lag_curve(all, max_k, out.bin, p);
+  for (const auto& [base, list] : by_base)
+    if (auto c = lag_curve(list, max_k, out.bin, p)) out.by_base.emplace(base, std::move(*c));
+  return out;
+}
+
+}  // namespace jam::pool

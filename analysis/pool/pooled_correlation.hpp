@@ -1,0 +1,109 @@
+#pragma once
+// Is the layer emptier where the blade was jammed (paper Fig. 8), over many
+// cases at once? One 8 mm layer holds a handful of jams, too few for a
+// per-case test to see a modest effect; pooling the cases gives the power.
+//
+// The pooled test is a stratified permutation test. Per case c the statistic
+// is the one of `jamscope analyse`: S_c = mean empty fraction of the layer's
+// columns inside the union of the jam windows minus that outside. Its null
+// distribution comes from placing the same windows at random inside the same
+// case's own layer (so every case keeps its own coverage, patchiness and
+// number of jams). The cases are combined as T = sum_c (S_c - m_c) / s_c,
+// with m_c, s_c the mean and sd of case c's null: each case weighs the same,
+// whatever its layer's variance, and a case whose layer is all empty or all
+// full (s_c = 0) carries no information and is left out. The null of T draws
+// one placement per case per permutation. Fisher's combination of the
+// per-case p-values is given beside it, as a second opinion.
+//
+// The lag scan lays the force over the layer, F(x) with x = x_front(t) - th
+// (the excess force over its baseline, averaged in bins of x), and correlates
+// it with the empty-fraction profile e(x + lag) for lags -max_lag .. +max_lag.
+// The pooled curve is the pair-weighted mean of the per-case Pearson r. Its
+// null: each case's profile shifted circularly by a random offset, which
+// keeps both series' own autocorrelation (patches and jams are both a few
+// bins long, so independent shuffles would make the band far too narrow).
+// The band is the pointwise 2.5-97.5 % of that null; p_max compares the
+// observed maximum with the null's maxima over all lags (a test that has
+// already paid for looking at every lag).
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "analysis/layer/jam_layer_correlation.hpp"
+#include "analysis/pool/pool_inputs.hpp"
+
+namespace jam::pool {
+
+struct CaseContrast {
+  std::string name, base;
+  std::size_t windows = 0;
+  double empty_inside = 0.0, empty_outside = 0.0;
+  double statistic = 0.0;  // empty_inside - empty_outside
+  double p_value = 1.0;    // one-sided, this case alone
+  double null_mean = 0.0, null_sd = 0.0;
+};
+
+struct PooledContrast {
+  std::string method;
+  std::size_t cases = 0, windows = 0;
+  double statistic = 0.0;   // T, sum of standardised contrasts
+  double p_value = 1.0;     // one-sided: emptier inside the windows
+  double p_opposite = 1.0;  // one-sided: fuller inside the windows
+  double fisher_p = 1.0;    // Fisher's combination of the per-case p
+  double mean_effect = 0.0; // mean S_c over the cases (empty fraction difference)
+  std::optional<std::pair<double, double>> interval;  // 95 % bootstrap over cases
+  std::vector<CaseContrast> per_case;
+};
+
+struct JamLayerPool {
+  layer::WindowMode mode = layer::WindowMode::footprint;
+  std::optional<PooledContrast> overall;
+  std::map<std::string, PooledContrast> by_base;
+};
+
+struct CorrelationParams {
+  layer::WindowMode mode = layer::CorrelationParams{}.mode;
+  std::optional<double> after_peak_window;  // [m] default 2 heap D90, as analyse
+  std::size_t permutations = 9999;
+  std::uint64_t seed = 1;
+};
+
+// The jam windows of one case in its layer, as `jamscope analyse` places them.
+std::vector<layer::JamWindow> case_windows(const PoolCase& c, layer::WindowMode mode,
+                                           std::optional<double> after_peak_window);
+
+JamLayerPool pool_jam_layer(const std::vector<const PoolCase*>& cases, const CorrelationParams& p,
+                            std::vector<std::string>& notes);
+
+struct LagCurve {
+  std::size_t cases = 0;
+  std::vector<double> lag;              // [m]
+  std::vector<double> r;                // pooled r, NaN where no case has pairs
+  std::vector<double> band_lo, band_hi; // 2.5 / 97.5 % of the null
+  double lag_of_max = 0.0, r_max = 0.0; // [m]
+  double p_max = 1.0;
+};
+
+struct LagScan {
+  double bin = 0.0;      // [m]
+  double max_lag = 0.0;  // [m]
+  double blade_thickness = 0.0;  // [m] median over the cases scanned: lags 0 .. th lie under the blade
+  std::size_t permutations = 0;
+  std::optional<LagCurve> overall;
+  std::map<std::string, LagCurve> by_base;
+};
+
+struct LagParams {
+  double max_lag = 3e-3;         // [m]
+  std::optional<double> bin;     // [m] default heap D50 / 4 (median over the cases)
+  std::size_t permutations = 999;
+  std::uint64_t seed = 2;
+};
+
+LagScan lag_scan(const std::vector<const PoolCase*>& cases, const LagParams& p, std::vector<std::string>& notes);
+
+}  // namespace jam::pool

@@ -1,0 +1,108 @@
+// jamscope pool: the paper's claims tested over many analysed cases.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "analysis/layer/jam_layer_correlation.hpp"
+#include "analysis/pool/pool_report.hpp"
+#include "apps/commands.hpp"
+#include "sim/errors.hpp"
+
+namespace jam::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The output folder can be created and written, checked before any work.
+void require_writable_folder(const fs::path& out) {
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out))
+    throw IoError(out.string() + ": cannot create the output folder" + (ec ? " (" + ec.message() + ")" : ""));
+  if (::access(out.c_str(), W_OK) != 0) throw IoError(out.string() + ": the output folder is not writable");
+}
+
+struct PoolOptions {
+  std::vector<std::string> dirs;
+  std::string out;
+  std::string window_mode = std::string(layer::to_string(layer::CorrelationParams{}.mode));
+  std::string title = "jamscope pooled results";
+  pool::PoolParams params;
+  double after_peak_window = 0.0;
+  double lag_bin = 0.0;
+};
+
+}  // namespace
+
+void add_pool_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("pool", "Test the paper's claims over many analysed cases: jams and empty patches, "
+                                         "lag scan, chain stability, the sizes that jam, the regime of each case");
+  cmd->footer(
+      "Examples:\n"
+      "  jamscope pool matrix --out matrix-pooled             (a study folder: all its cases)\n"
+      "  jamscope pool run1/analysis run2 run3 --out pooled     (analysis or case folders)\n"
+      "  jamscope pool matrix --window-mode after_peak --permutations 99999 --out pooled-after-peak\n"
+      "Each DIR is an analysis folder of 'jamscope analyse' (summary.json, signal.csv, layer_columns.csv), a case\n"
+      "folder of 'jamscope run' or a study folder. Writes OUT/pooled.json (schema jamscope.pooled/1: correlation,\n"
+      "lag_scan, stability, large_particles, regime, jam_rate, verdicts) and OUT/pooled.html (figures embedded).\n"
+      "A case that cannot be used is left out with a note; fewer than 2 usable cases is an error. All values SI.");
+  auto o = std::make_shared<PoolOptions>();
+  cmd->add_option("dirs", o->dirs, "analysis, case or study folders")->required();
+  cmd->add_option("--out", o->out, "output folder")->required();
+  cmd->add_option("--window-mode", o->window_mode,
+                  "jam window: footprint ([x_front(t_start) - th, x_front(t_end)]) or after_peak ([x_layer, x_layer + w])")
+      ->check(CLI::IsMember({"footprint", "after_peak"}))
+      ->capture_default_str();
+  cmd->add_option("--jam-window", o->after_peak_window, "after_peak: least window w [m] (default 2 D90 of the heap)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--permutations", o->params.correlation.permutations,
+                  "random placements of the jam windows per case")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--lag-permutations", o->params.lag.permutations, "circular shifts for the lag scan's band")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--max-lag", o->params.lag.max_lag, "lag scan range, +- [m]")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--lag-bin", o->lag_bin, "bin of the lag scan [m] (default heap D50 / 4)")->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", o->params.seed, "seed of every permutation")->capture_default_str();
+  cmd->add_option("--alpha", o->params.alpha, "level of the verdicts")->check(CLI::Range(1e-6, 0.5))->capture_default_str();
+  cmd->add_option("--front-length", o->params.regime.front_length, "regime: length of the layer's start [m]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--slip-max-coverage", o->params.regime.slip_max_coverage, "regime: full slip below this coverage")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--free-min-coverage", o->params.regime.free_min_coverage, "regime: free flow from this coverage")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--title", o->title, "title of pooled.html")->capture_default_str();
+  cmd->callback([o] {
+    pool::PoolParams p = o->params;
+    p.correlation.mode = layer::parse_window_mode(o->window_mode);
+    if (o->after_peak_window > 0.0) p.correlation.after_peak_window = o->after_peak_window;
+    if (o->lag_bin > 0.0) p.lag.bin = o->lag_bin;
+    p.correlation.seed = p.seed;
+    p.lag.seed = p.seed + 1;
+    std::vector<fs::path> dirs(o->dirs.begin(), o->dirs.end());
+    require_writable_folder(o->out);
+    const pool::PoolInputs in = pool::read_pool_inputs(dirs);
+    for (const std::string& n : in.notes) std::fprintf(stderr, "jamscope pool: note: %s\n", n.c_str());
+    const pool::PooledResult r = pool::pool_cases(in, p);
+    const pool::PoolFiles f = pool::write_pool_outputs(o->out, r, o->title);
+    std::printf("jamscope pool: %zu cases\n", r.cases.size());
+    for (const pool::Verdict& v : r.verdicts) {
+      char p_text[32] = "-";
+      if (v.p_value) std::snprintf(p_text, sizeof p_text, "%.3g", *v.p_value);
+      std::printf("  %-14s p %-9s %2zu cases  %s\n", v.verdict.c_str(), p_text, v.cases, v.claim.c_str());
+    }
+    std::printf("wrote %s and %s\n", f.json.string().c_str(), f.html.string().c_str());
+  });
+}
+
+}  // namespace jam::app
