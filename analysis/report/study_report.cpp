@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "analysis/plot/figure.hpp"
+#include "analysis/pool/pool_report.hpp"
 #include "analysis/report/case_record.hpp"
 #include "analysis/report/case_report.hpp"
 #include "analysis/report/html.hpp"
@@ -276,6 +277,23 @@ StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& 
                .encode_png(),
            "phi = V_p/(L W) against the gap height (paper Fig. 5)");
 
+  // ---------------------------------------------------------------- pooled
+  // The paper's claims over every analysed case (jamscope pool), when at
+  // least two can be pooled; OUT/pooled.json beside study.json.
+  std::optional<pool::PooledResult> pooled;
+  {
+    std::vector<fs::path> analysed;
+    for (const Case& c : cases)
+      if (c.summary) analysed.push_back(c.dir / "analysis");
+    const pool::PoolInputs in = pool::read_pool_inputs(analysed);
+    if (in.cases.size() >= 2) {
+      pooled = pool::pool_cases(in, pool::PoolParams{});
+      pool::add_pool_sections(h, *pooled);
+    } else {
+      h.p("Pooled claims: fewer than 2 analysed cases with a layer, nothing to pool yet.");
+    }
+  }
+
   // ---------------------------------------------------------------- per case
   h.h2("Cases");
   std::vector<std::vector<std::string>> case_rows;
@@ -361,13 +379,17 @@ StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& 
   h.table({"case", "class", "t_peak [s]", "duration [ms]", "peak [mN]", "x_layer [mm]", "size ratios of the chains"},
           ev_rows, {false, false, true, true, true, true, false});
 
-  StudyFiles files{dir / "report.html", dir / "study.json", dir / "study.csv", dir / "study_events.csv"};
+  StudyFiles files{dir / "report.html", dir / "study.json", dir / "study.csv", dir / "study_events.csv", {}};
   write_file_atomically(files.csv, csv);
   write_file_atomically(files.events_csv, events_csv);
   write_file_atomically(files.json, json{{"schema", "jamscope.study/1"}, {"title", title}, {"groups", groups_json},
                                           {"cases", cases_json}}
                                             .dump(2) +
                                         "\n");
+  if (pooled) {
+    files.pooled_json = dir / "pooled.json";
+    write_file_atomically(files.pooled_json, pool::pooled_json(*pooled).dump(2) + "\n");
+  }
   write_file_atomically(files.html, h.str());
   return files;
 }

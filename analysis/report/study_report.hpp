@@ -11,6 +11,9 @@
 //   DIR/study.json     the same numbers, per case and per (gap, base) group
 //   DIR/study.csv      one row per case
 //   DIR/study_events.csv  one row per event of every case
+//   DIR/pooled.json    the paper's claims tested over the analysed cases
+//                      (analysis/pool, as `jamscope pool DIR`); the report
+//                      shows its verdicts and figures
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -19,6 +22,7 @@ namespace jam::report {
 
 struct StudyFiles {
   std::filesystem::path html, json, csv, events_csv;
+  std::filesystem::path pooled_json;  // empty when fewer than 2 cases could be pooled
 };
 
 // case_dirs: every case folder of the study (finished or not: unfinished

@@ -61,6 +61,10 @@ struct Options {
   // /parameters values the layer tests vary.
   double gap_height = 1.0e-4;
   double layer_x_min = 5.0e-4, layer_x_max = 1.5e-3;
+  // /parameters values the pooled tests vary.
+  double blade_speed = 5.0e-3, blade_thickness = 2.0e-4, blade_start_x = 1.0e-4;
+  double motion_start_time = 0.002, d90 = 6.5e-5;
+  std::string base_type = "rough";
 };
 
 // What the file holds, flat and row-major like the datasets.
@@ -305,18 +309,17 @@ class Writer {
       f_.create_group(p);
       namespace pm = sc::param;
       f_.write_double_attribute(p, pm::gap_height, o.gap_height);
-      f_.write_double_attribute(p, pm::blade_speed, 5.0e-3);
-      f_.write_double_attribute(p, pm::blade_thickness, 2.0e-4);
-      f_.write_double_attribute(p, pm::lift_start_time, 0.001);
-      f_.write_double_attribute(p, pm::motion_start_time, 0.002);
-      f_.write_double_attribute(p, pm::blade_start_x, 1.0e-4);
-      f_.write_string_attribute(p, pm::base_type,
-                                br == Break::base_type ? "bumpy" : sc::base_type_rough);
+      f_.write_double_attribute(p, pm::blade_speed, o.blade_speed);
+      f_.write_double_attribute(p, pm::blade_thickness, o.blade_thickness);
+      f_.write_double_attribute(p, pm::lift_start_time, std::min(0.001, o.motion_start_time));
+      f_.write_double_attribute(p, pm::motion_start_time, o.motion_start_time);
+      f_.write_double_attribute(p, pm::blade_start_x, o.blade_start_x);
+      f_.write_string_attribute(p, pm::base_type, br == Break::base_type ? "bumpy" : o.base_type.c_str());
       f_.write_double_attribute(p, pm::base_top_z, 0.0);
       f_.write_double_attribute(p, pm::base_roughness_ra, 3.0e-6);
       f_.write_double_attribute(p, pm::layer_x_min, o.layer_x_min);
       f_.write_double_attribute(p, pm::layer_x_max, o.layer_x_max);
-      if (o.all_parameters) f_.write_double_attribute(p, pm::d90, 6.5e-5);
+      if (o.all_parameters) f_.write_double_attribute(p, pm::d90, o.d90);
       f_.write_double_attribute(p, pm::surface_energy, 0.008);
       f_.write_string_attribute(p, pm::surface_energy_convention, "edem");
       f_.write_double_attribute(p, pm::time_step, t_.dt);

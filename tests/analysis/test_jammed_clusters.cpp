@@ -619,4 +619,63 @@ TEST(JammedEvents, SingleFrameEventIsNotPersistent) {
                std::invalid_argument);
 }
 
+// The primary chain of an event is the one whose weakest link carried the
+// most, not the first seen nor the one with the strongest single contact:
+// amid a dense background and the heap's decoys, a triple with one very
+// strong contact (8 f_jam) but a 1.5 f_jam bottleneck is seen from the first
+// frame, a four-particle column with a 1.7 f_jam bottleneck from the second,
+// and the planted pair (bottleneck 0.9 x 2 f_jam) only from the third.
+TEST(JammedEvents, PrimaryChainFirstAmidStrongDecoyChains) {
+  Event e;
+  for (int k = 0; k < 6; ++k) {
+    GapGeometry g;
+    FrameBuilder fb = event_frame(e, k, g);
+    plant_triple(fb, g, {20, 21, 22}, {200 * um, 150 * um, 100 * um}, 10.0, 1.5 * f_jam);
+    for (Contact& c : fb.frame().contacts)
+      if (c.id_a == 20 && c.id_b == blade_wall_id) c.normal_force = scale(c.normal_force, 8.0 / 1.5);
+    if (k >= 1) {
+      const double x = g.blade_front_x - 300 * um, y = 2.4e-3;
+      for (int i = 0; i < 4; ++i) fb.particle(30 + i, {x, y, g.blade_bottom_z - (50 + 100 * i) * um}, 50 * um);
+      fb.wall(30, blade_wall_id, {x, y, g.blade_bottom_z}, 3 * f_jam);
+      fb.pp(30, 31, 3 * f_jam);
+      fb.pp(31, 32, 1.7 * f_jam);
+      fb.pp(32, 33, 3 * f_jam);
+      fb.wall(33, base_wall_id, {x, y, g.base_z()}, 3 * f_jam);
+    }
+    if (k >= 2) plant_pair(fb, g, 7, 320 * um, 8, 160 * um, 5.0, 2 * f_jam);
+    attach_to_background(fb, 500 + static_cast<std::uint32_t>(k));
+    e.frames.push_back(std::move(fb.frame()));
+  }
+  const EventJams r = find_event_clusters(e.frames, e.geometry);
+  ASSERT_EQ(r.clusters.size(), 3u);
+  EXPECT_EQ(r.clusters[0].particle_ids, (std::vector<std::int64_t>{7, 8}));
+  EXPECT_NEAR(r.clusters[0].min_contact_force, 1.8 * f_jam, 1e-12);
+  EXPECT_DOUBLE_EQ(r.clusters[0].time, e.frames[2].time);  // equal sightings: the earliest
+  EXPECT_EQ(r.clusters[1].particle_ids, (std::vector<std::int64_t>{30, 31, 32, 33}));
+  EXPECT_NEAR(r.clusters[1].min_contact_force, 1.7 * f_jam, 1e-12);
+  EXPECT_EQ(r.clusters[2].particle_ids, (std::vector<std::int64_t>{20, 21, 22}));
+  EXPECT_NEAR(r.clusters[2].max_contact_force, 8 * f_jam, 1e-12);  // the strongest contact is not what ranks
+  for (std::size_t k = 1; k < r.clusters.size(); ++k)
+    EXPECT_TRUE(primary_first(r.clusters[k - 1], r.clusters[k]));
+  // Every frame ranks its own chains the same way.
+  for (std::size_t k = 2; k < r.frames.size(); ++k) {
+    ASSERT_FALSE(r.frames[k].clusters.empty());
+    EXPECT_EQ(r.frames[k].clusters[0].particle_ids, (std::vector<std::int64_t>{7, 8})) << "frame " << k;
+  }
+}
+
+// Ties in the bottleneck go to the chain of fewer particles, then the smaller ids.
+TEST(JammedEvents, PrimaryFirstOrdersTiesByLength) {
+  JammedCluster a, b, c;
+  a.min_contact_force = b.min_contact_force = c.min_contact_force = 1.0;
+  a.particle_ids = {5, 6, 7};
+  b.particle_ids = {9, 10};
+  c.particle_ids = {3, 4};
+  EXPECT_TRUE(primary_first(b, a));
+  EXPECT_TRUE(primary_first(c, b));
+  EXPECT_FALSE(primary_first(a, c));
+  c.min_contact_force = 0.5;
+  EXPECT_TRUE(primary_first(a, c));
+}
+
 }  // namespace

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -463,9 +464,19 @@ TEST_F(Jamming, WritesEveryKeyOfTheOutputsDocumentAndIsFast) {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(out)) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
-  EXPECT_EQ(names, (std::vector<std::string>{"clusters.csv", "clusters.png", "events.csv", "layer.png", "layer_profile.csv",
-                                             "layer_strip.png", "patches.csv", "patches.png", "signal.png",
-                                             "size_classes.csv", "summary.json"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"clusters.csv", "clusters.png", "events.csv", "layer.png",
+                                             "layer_columns.csv", "layer_profile.csv", "layer_strip.png", "patches.csv",
+                                             "patches.png", "signal.csv", "signal.png", "size_classes.csv",
+                                             "summary.json"}));
+  // signal.csv: one row per sample of the analysed signal, with the blade's front face.
+  {
+    const std::string sig = read_text(out / "signal.csv");
+    EXPECT_EQ(sig.substr(0, sig.find('\n')), "time,force,baseline,blade_front_x");
+    EXPECT_EQ(static_cast<std::size_t>(std::count(sig.begin(), sig.end(), '\n')), run.analysis.time.size() + 1);
+    const std::string cols = read_text(out / "layer_columns.csv");
+    EXPECT_EQ(static_cast<std::size_t>(std::count(cols.begin(), cols.end(), '\n')),
+              run.layer.layer->column_empty.size() + 1);
+  }
 
   const json s = json::parse(read_text(out / "summary.json"));
   EXPECT_EQ(s["schema"], "jamscope.summary/1");
@@ -486,11 +497,19 @@ TEST_F(Jamming, WritesEveryKeyOfTheOutputsDocumentAndIsFast) {
     for (const char* k : {"t_start", "t_peak", "t_end", "duration", "peak_force", "prominence", "class", "x_layer", "clusters"})
       EXPECT_TRUE(e.contains(k)) << k;
     EXPECT_TRUE(e["x_layer"].is_number());
+    // The footprint: the blade's bottom face from t_start to t_end, its rear at x_layer - U (t_peak - t_start).
+    ASSERT_TRUE(e["footprint"].is_object());
+    EXPECT_LE(e["footprint"]["x_start"].get<double>(), e["x_layer"].get<double>() + 1e-12);
+    EXPECT_GT(e["footprint"]["x_end"].get<double>(), e["x_layer"].get<double>());
     ASSERT_TRUE(e["clusters"].is_array());
+    double previous = std::numeric_limits<double>::infinity();
     for (const json& c : e["clusters"]) {
       for (const char* k : {"particle_ids", "diameters", "size_ratio", "largest_to_gap", "angle_from_vertical_deg",
-                            "max_contact_force", "persistent"})
+                            "max_contact_force", "persistent", "bottleneck_force"})
         EXPECT_TRUE(c.contains(k)) << k;
+      // The primary chain first: bottlenecks never increase down the list.
+      EXPECT_LE(c["bottleneck_force"].get<double>(), previous);
+      previous = c["bottleneck_force"].get<double>();
       cluster_particles += c["particle_ids"].size();
     }
   }
@@ -695,6 +714,12 @@ TEST(JammingParameters, ProblemsNameTheSourceAndTheKey) {
   EXPECT_TRUE(contains(message(R"({"bogus": {"x": 1}})"), "analyse.toml: bogus: unknown table"));
   EXPECT_TRUE(contains(message(R"({"layer": {"x": 1}})"), "analyse.toml: layer.x: unknown key"));
   EXPECT_TRUE(contains(message(R"({"layer": {"pixel_size": -1e-6}})"), "analyse.toml: layer.pixel_size: must be"));
+  EXPECT_TRUE(contains(message(R"({"correlation": {"window_mode": "before"}})"),
+                       "analyse.toml: correlation.window_mode: expected \"footprint\" or \"after_peak\""));
+  AnalysisParams w;
+  jam::jamming::apply_parameters(w, json::parse(R"({"correlation": {"window_mode": "after_peak"}})"), "x");
+  EXPECT_EQ(w.correlation.mode, jam::layer::WindowMode::after_peak);
+  EXPECT_EQ(jam::jamming::parameters_json(w)["correlation"]["window_mode"], "after_peak");
   EXPECT_TRUE(jam::jamming::check_params(AnalysisParams{}).empty());
 }
 

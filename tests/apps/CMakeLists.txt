@@ -158,3 +158,23 @@ if(JAMSCOPE_JUPYTER)
 else()
   message(WARNING "jupyter not found: the notebook test is left out (scripts/deps.sh installs it)")
 endif()
+
+# jamscope pool: help with examples; fewer than 2 usable cases is an error (exit 2) that names the
+# folder left out, and no pooled.json is written.
+jamscope_cli_test(pool_help ARGS pool --help PASS "Examples:.*jamscope pool")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/pool_too_few.sh
+[=[set -u
+jamscope=$1; dir=$2
+rm -rf "$dir" && mkdir -p "$dir/not-an-analysis" || exit 1
+"$jamscope" pool "$dir/not-an-analysis" --out "$dir/out" > "$dir/log.txt" 2>&1
+status=$?
+cat "$dir/log.txt"
+[ $status -eq 2 ] || { echo "FAIL: exit status $status, expected 2"; exit 1; }
+grep -q "not-an-analysis: left out: no summary.json" "$dir/log.txt" || { echo "FAIL: the folder is not named"; exit 1; }
+grep -q "expected at least 2 usable cases, got 0" "$dir/log.txt" || { echo "FAIL: no error"; exit 1; }
+[ ! -e "$dir/out/pooled.json" ] || { echo "FAIL: a pooled.json was written"; exit 1; }
+echo "PASS: too few cases refused"
+]=])
+add_test(NAME cli_pool_too_few_cases
+  COMMAND bash ${CMAKE_CURRENT_BINARY_DIR}/pool_too_few.sh $<TARGET_FILE:jamscope> ${CMAKE_CURRENT_BINARY_DIR}/pool_too_few)
+set_tests_properties(cli_pool_too_few_cases PROPERTIES PASS_REGULAR_EXPRESSION "PASS: too few cases refused")
