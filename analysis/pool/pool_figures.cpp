@@ -43,7 +43,21 @@ Figure effect_figure(const PooledResult& r, int width) {
   fig.title("Empty fraction inside the jam windows (" + std::string(layer::to_string(j.mode)) +
             ") minus elsewhere, per case and pooled");
   Axes& ax = fig.add_axes();
-  double y = 0.0, lo = 0.0, hi = 0.0;
+  double lo = 0.0, hi = 0.0;
+  for (const auto& [base, c] : j.by_base) {
+    for (const CaseContrast& k : c.per_case) {
+      lo = std::min(lo, 100.0 * k.statistic);
+      hi = std::max(hi, 100.0 * k.statistic);
+    }
+    if (c.interval) {
+      lo = std::min(lo, 100.0 * c.interval->first);
+      hi = std::max(hi, 100.0 * c.interval->second);
+    }
+  }
+  const double span = std::max(hi - lo, 1.0);
+  // The labels get the left part of the panel, the data the right.
+  const double x_left = lo - 0.8 * span, x_text = x_left + 0.01 * span;
+  double y = 0.0;
   for (const auto& [base, c] : j.by_base) {
     const Color col = base_colour(base);
     std::vector<double> xs, ys;
@@ -51,9 +65,7 @@ Figure effect_figure(const PooledResult& r, int width) {
       y -= 1.0;
       xs.push_back(100.0 * k.statistic);
       ys.push_back(y);
-      lo = std::min(lo, xs.back());
-      hi = std::max(hi, xs.back());
-      ax.text(100.0 * k.statistic, y + 0.15, " " + k.name + " (" + p_short(k.p_value) + ")", palette::grey);
+      ax.text(x_text, y - 0.2, k.name + " (" + p_short(k.p_value) + ")", palette::grey);
     }
     ax.scatter(xs, ys, {MarkerShape::circle, col, 8, true}, base + " base, per case");
     y -= 1.3;
@@ -61,20 +73,17 @@ Figure effect_figure(const PooledResult& r, int width) {
     if (c.interval) {
       const std::vector<double> bx{100.0 * c.interval->first, 100.0 * c.interval->second}, by{y, y};
       ax.plot(bx, by, {col, 3, Dash::solid});
-      lo = std::min(lo, bx[0]);
-      hi = std::max(hi, bx[1]);
     }
     const std::vector<double> mx{m}, my{y};
     ax.scatter(mx, my, {MarkerShape::square, col, 13, true}, base + " base, mean with 95 % interval");
-    ax.text(m, y + 0.3, " pooled " + base + ": " + f(m, 1) + " points, " + p_short(c.p_value) + ", " +
-                            std::to_string(c.cases) + " cases", col);
+    ax.text(x_text, y - 0.2, "pooled " + base + ": " + f(m, 1) + " points, " + p_short(c.p_value) + ", " +
+                                 std::to_string(c.cases) + " cases", col);
     y -= 0.7;
   }
-  const double pad = 0.08 * std::max(hi - lo, 1.0);
   const std::vector<double> zx{0.0, 0.0}, zy{y - 0.5, 0.5};
   ax.plot(zx, zy, {palette::black, 1, Dash::dashed}, "no effect");
-  ax.xlim(lo - pad, hi + 4.0 * pad).ylim(y - 0.5, 0.5);
-  ax.yticks(false).xlabel("empty inside the windows - elsewhere [percentage points]").legend(Corner::lower_right);
+  ax.xlim(x_left, hi + 0.1 * span).ylim(y - 0.5, 0.5);
+  ax.yticks(false).xlabel("empty inside the windows - elsewhere [percentage points]").legend(Corner::above, 3);
   if (!r.correlation.overall) ax.title("no case with jam windows on its layer");
   return fig;
 }

@@ -304,8 +304,19 @@ PoolInputs read_pool_inputs(const std::vector<fs::path>& dirs) {
       std::sort(cases.begin(), cases.end());
       for (const fs::path& c : cases) analysis_dirs.push_back(c / "analysis");
     } else {
-      in.notes.push_back(d.string() + ": left out: no summary.json, analysis/ or cases/ (not an analysis, case or "
-                                      "study folder)");
+      // A folder of case or analysis folders (what a user collects by hand).
+      std::vector<fs::path> inner;
+      for (const auto& e : fs::directory_iterator(d)) {
+        if (!e.is_directory()) continue;
+        if (fs::is_regular_file(e.path() / "summary.json")) inner.push_back(e.path());
+        if (fs::is_regular_file(e.path() / "analysis" / "summary.json")) inner.push_back(e.path() / "analysis");
+      }
+      std::sort(inner.begin(), inner.end());
+      if (inner.empty()) {
+        in.notes.push_back(d.string() + ": left out: no summary.json, analysis/ or cases/ (not an analysis, case or "
+                                        "study folder)");
+      }
+      analysis_dirs.insert(analysis_dirs.end(), inner.begin(), inner.end());
     }
   }
   for (const fs::path& a : analysis_dirs) {

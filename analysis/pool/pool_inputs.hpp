@@ -8,7 +8,9 @@
 // A DIR given to the pool may be
 //   - an analysis folder (it holds summary.json),
 //   - a case folder of `jamscope run` (DIR/analysis/summary.json),
-//   - a study folder (DIR/cases/*/analysis/summary.json, every case).
+//   - a study folder (DIR/cases/*/analysis/summary.json, every case),
+//   - a folder of such case or analysis folders (DIR/*/summary.json or
+//     DIR/*/analysis/summary.json).
 // A case that cannot be used is left out with a note naming its folder and
 // why: no summary.json, a summary of another schema, no layer. A case with no
 // jams, or analysed before signal.csv/layer_columns.csv existed, is kept for
