@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "analysis/pool/statistics.hpp"
+#include "analysis/pool/pool_text.hpp"
 
 namespace jam::pool {
 
@@ -13,19 +13,8 @@ using namespace plot;
 
 namespace {
 
-std::string f(double v, int decimals) {
-  if (!std::isfinite(v)) return "-";
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
-}
-
-std::string p_short(double p) {
-  if (!std::isfinite(p)) return "p -";
-  char b[48];
-  std::snprintf(b, sizeof b, p < 0.001 ? "p %.1e" : "p %.3f", p);
-  return b;
-}
+std::string f(double v, int decimals) { return fixed_or_dash(v, decimals); }
+std::string p_short(double p) { return "p " + p_number(p); }
 
 Color base_colour(const std::string& base) {
   if (base == "rough") return palette::vermillion;

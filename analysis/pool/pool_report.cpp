@@ -5,6 +5,7 @@
 #include <system_error>
 
 #include "analysis/pool/pool_figures.hpp"
+#include "analysis/pool/pool_text.hpp"
 #include "sim/errors.hpp"
 
 namespace jam::pool {
@@ -13,18 +14,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string f(double v, int decimals) {
-  if (!std::isfinite(v)) return "-";
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
-}
-std::string p_text(const std::optional<double>& p) {
-  if (!p || !std::isfinite(*p)) return "-";
-  char b[48];
-  std::snprintf(b, sizeof b, *p < 0.001 ? "%.1e" : "%.3f", *p);
-  return b;
-}
+std::string f(double v, int decimals) { return fixed_or_dash(v, decimals); }
+std::string p_text(const std::optional<double>& p) { return p ? p_number(*p) : "-"; }
 
 }  // namespace
 

@@ -7,6 +7,7 @@
 #include <map>
 #include <random>
 
+#include "analysis/pool/pool_text.hpp"
 #include "analysis/pool/statistics.hpp"
 #include "sim/errors.hpp"
 
@@ -18,18 +19,8 @@ namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-std::string f(double v, int decimals) {
-  if (!std::isfinite(v)) return "-";
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
-}
-std::string p_text(double p) {
-  if (!std::isfinite(p)) return "p -";
-  char b[48];
-  std::snprintf(b, sizeof b, p < 0.001 ? "p = %.1e" : "p = %.3f", p);
-  return b;
-}
+std::string f(double v, int decimals) { return fixed_or_dash(v, decimals); }
+std::string p_text(double p) { return "p = " + p_number(p); }
 
 std::string judge(double p_claim, double p_opposite, double alpha) {
   if (!std::isfinite(p_claim)) return "not testable";

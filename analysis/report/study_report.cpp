@@ -285,12 +285,17 @@ StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& 
     std::vector<fs::path> analysed;
     for (const Case& c : cases)
       if (c.summary) analysed.push_back(c.dir / "analysis");
-    const pool::PoolInputs in = pool::read_pool_inputs(analysed);
-    if (in.cases.size() >= 2) {
-      pooled = pool::pool_cases(in, pool::PoolParams{});
-      pool::add_pool_sections(h, *pooled);
-    } else {
-      h.p("Pooled claims: fewer than 2 analysed cases with a layer, nothing to pool yet.");
+    // The pool of the cases must not cost the report of each one.
+    try {
+      const pool::PoolInputs in = pool::read_pool_inputs(analysed);
+      if (in.cases.size() >= 2) {
+        pooled = pool::pool_cases(in, pool::PoolParams{});
+        pool::add_pool_sections(h, *pooled);
+      } else {
+        h.p("Pooled claims: fewer than 2 analysed cases with a layer, nothing to pool yet.");
+      }
+    } catch (const std::exception& e) {
+      h.p(std::string("Pooled claims: not computed: ") + e.what());
     }
   }
 
