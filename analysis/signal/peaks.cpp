@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -12,11 +13,17 @@ namespace {
 
 using Index = std::ptrdiff_t;  // signed, so that walking left past 0 is a plain comparison
 
+// A window or distance this long covers any signal that fits in memory.
+// Converting a larger double (or +inf) to an integer is undefined behaviour,
+// so such values are taken to mean "the whole signal" before any cast.
+constexpr double any_length = 1e15;
+
 // Window half-length for the prominence search, or -1 for the whole signal.
 // SciPy rounds wlen up to an integer and uses wlen // 2 on each side.
 Index half_window(std::optional<double> wlen) {
   if (!wlen) return -1;
   if (!(*wlen > 1.0)) throw std::invalid_argument("peaks: wlen must be larger than 1");
+  if (*wlen >= any_length) return -1;
   return static_cast<Index>(std::ceil(*wlen)) / 2;
 }
 
@@ -134,7 +141,8 @@ void keep_if(std::vector<Peak>& peaks, Keep keep) {
 // a stable ascending sort visited from the back (NumPy's default sort leaves
 // the order of ties unspecified).
 void keep_by_distance(std::vector<Peak>& peaks, double distance) {
-  const auto min_gap = static_cast<std::size_t>(std::ceil(distance));
+  const std::size_t min_gap = distance >= any_length ? std::numeric_limits<std::size_t>::max()
+                                                     : static_cast<std::size_t>(std::ceil(distance));
   const std::size_t n = peaks.size();
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});

@@ -3,6 +3,8 @@
 // derivation.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cstddef>
 #include <stdexcept>
 #include <utility>
@@ -318,6 +320,30 @@ TEST(FindPeaks, RejectsBadOptions) {
   opt = {};
   opt.rel_height = -1.0;
   EXPECT_THROW(find_peaks(k_hills, opt), std::invalid_argument);
+  opt = {};
+  opt.distance = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(find_peaks(k_hills, opt), std::invalid_argument);
+  opt = {};
+  opt.wlen = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(find_peaks(k_hills, opt), std::invalid_argument);
+}
+
+// A window or distance past any signal length (inf, 1e300, 2^64) is never cast to an
+// integer (undefined behaviour): it means the whole signal, as it does in SciPy.
+TEST(FindPeaks, HugeWindowAndDistanceMeanTheWholeSignal) {
+  for (const double huge : {std::numeric_limits<double>::infinity(), 1e300, 18446744073709551616.0}) {
+    EXPECT_EQ(peak_prominences(k_hills, {1, 3, 5, 7}, huge).prominences,
+              peak_prominences(k_hills, {1, 3, 5, 7}).prominences);
+    PeakOptions opt;
+    opt.distance = huge;  // only the highest peak survives
+    EXPECT_EQ(indices(find_peaks(k_hills, opt)), (Idx{7}));
+    opt = {};
+    opt.wlen = huge;
+    opt.prominence = Bound::at_least(0.0);
+    const auto peaks = find_peaks(k_hills, opt);
+    ASSERT_EQ(peaks.size(), 4u);
+    EXPECT_DOUBLE_EQ(peaks[1].prominence, 4.0);
+  }
 }
 
 }  // namespace
