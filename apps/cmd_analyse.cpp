@@ -47,6 +47,9 @@ constexpr Flag k_flags[] = {
     {"--signal", "signal", Kind::text,
      "force signal: base_force_z (-F_z, the push on the base) or blade_force_x (-F_x, the push "
      "on the blade)"},
+    {"--signal-sign", "signal_sign", Kind::integer,
+     "1: the dump stores the force of the particles on the wall (the schema); -1: the wall's force on the "
+     "particles"},
     {"--baseline-span", "events.baseline_span", Kind::number, "rolling-median baseline window [s]"},
     {"--refine-baseline", "events.refine_baseline", Kind::boolean,
      "second pass with the events left out of baseline and noise (true/false)"},

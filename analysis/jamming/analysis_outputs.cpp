@@ -46,6 +46,7 @@ std::vector<Field> fields(AnalysisParams& p) {
   network::JamClusterParams& c = p.clusters;
   return {
       {"signal", &p.signal},
+      {"signal_sign", &p.signal_sign},
       {"events.baseline_span", &e.baseline_span},
       {"events.refine_baseline", &e.refine_baseline},
       {"events.noise_estimate", &e.noise_estimate},

@@ -114,6 +114,7 @@ std::vector<std::string> check_params(const AnalysisParams& params) {
   auto positive = [&](double v, const char* key) {
     need(finite(v) && v > 0.0, key, "must be a finite number > 0");
   };
+  need(params.signal_sign == 1 || params.signal_sign == -1, "signal_sign", "must be 1 or -1");
   const signal::JamEventParams& e = params.events;
   positive(e.baseline_span, "events.baseline_span");
   if (e.noise) positive(*e.noise, "events.noise");
@@ -320,11 +321,30 @@ JammingAnalysis analyse_jamming(const dump::Dump& dump, const AnalysisParams& pa
   out.force.resize(raw.size());
   // The push of the particles on the wall: the schema's force on the base
   // points down (-z) and the one on the blade backwards (-x) under load.
-  for (std::size_t i = 0; i < raw.size(); ++i) out.force[i] = -raw[i][axis];
+  const double sign = static_cast<double>(params.signal_sign);
+  for (std::size_t i = 0; i < raw.size(); ++i) out.force[i] = -sign * raw[i][axis];
+  const std::string component = std::string(sign > 0 ? "-" : "+") + (blade ? "F_x" : "F_z");
   out.notes.push_back(
-      std::string("signal: ") + name + " = " + (blade ? "-F_x" : "-F_z") + " of " + dataset +
+      std::string("signal: ") + name + " = " + component + " of " + dataset +
       ", the push of the particles on the " + (blade ? "blade" : "base") +
       " (positive under load); peak_force and prominence are magnitudes");
+  // A dump that stores the wall's force on the particles (the other sign)
+  // would give a push below zero, and its jams would be dips that no peak
+  // search finds: say so rather than report 0 events as if nothing jammed.
+  if (!out.force.empty()) {
+    std::vector<double> sorted = out.force;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    const double median = sorted[sorted.size() / 2];
+    if (median < 0.0) {
+      out.notes.push_back("signal: " + name + " (" + component + " of " + dataset + ") is mostly negative (median " +
+                          sc::number_text(median) + " N), where the push on the " + (blade ? "blade" : "base") +
+                          " is positive under load: the dump may store the " + (blade ? "blade" : "base") +
+                          "'s force on the particles, the opposite of the schema's convention. Its jams would be "
+                          "dips, not peaks; if so, rerun with --signal-sign " +
+                          std::to_string(-params.signal_sign) + " (signal_sign = " +
+                          std::to_string(-params.signal_sign) + " in the config)");
+    }
+  }
   if (out.time.size() < 3) {
     out.notes.push_back("jamming: the signal has fewer than 3 samples, so no peak can be found");
   }

@@ -29,6 +29,7 @@
 // Whatever the dump lacks yields empty optionals and a note naming what is
 // missing and what it rules out; nothing is guessed.
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -53,6 +54,10 @@ std::string signal_dataset(Signal s);
 
 struct AnalysisParams {
   Signal signal = Signal::base_force_z;
+  // +1: the dump follows the schema (the force of the particles on the
+  // wall); -1: it stores the opposite (the wall's force on the particles, as
+  // some codes write it), so the push is +F instead of -F.
+  std::int64_t signal_sign = 1;
   // true: a dump without the signal is an error (the user asked for it by
   // name); false: the events are skipped with a note.
   bool require_signal = false;

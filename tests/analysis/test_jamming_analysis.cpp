@@ -134,6 +134,7 @@ struct Case {
   bool contacts = true;
   bool timeseries = true;
   bool nan_in_base_force = false;
+  bool flip_base_force = false;  // stored as the base's force on the particles (the other sign)
 };
 
 Vec3 unit(const Vec3& v) {
@@ -274,6 +275,8 @@ jam::testdump::Truth make_case(const Case& c) {
     }
     o.samples = t.sample_steps.size();
     if (c.nan_in_base_force) t.base_force[3 * 1234 + 2] = std::nan("");
+    if (c.flip_base_force)
+      for (double& v : t.base_force) v = -v;
   }
   return t;
 }
@@ -656,6 +659,33 @@ TEST(JammingBadInput, NanInTheSignalNamesTheFileAndDatasetAndWritesNothing) {
   EXPECT_TRUE(contains(msg, "/timeseries/base_force/value")) << msg;
   EXPECT_TRUE(contains(msg, "row 1234")) << msg;
   EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
+}
+
+// A dump that stores the base's force on the particles (+z under load) is
+// not silently read as "no jams": a note names the dataset, the sign the
+// analysis expects and the option that flips it; with it, the planted jams.
+TEST(JammingBadInput, SignalOfTheOtherSignIsNamedAndCanBeFlipped) {
+  const jam::testing::ScratchDir scratch("analyse_flipped");
+  const std::string path = (scratch.path() / "flipped.h5").string();
+  jam::testdump::Truth t = make_case({.contacts = false, .flip_base_force = true});
+  jam::testdump::Writer(path, t).write_all();
+  const jam::dump::Dump d = jam::dump::open_dump(path);
+  const JammingAnalysis a = jam::jamming::analyse_jamming(d, AnalysisParams{});
+  bool named = false;
+  for (const std::string& n : a.notes)
+    named = named || (contains(n, "/timeseries/base_force/value") && contains(n, "mostly negative") &&
+                      contains(n, "--signal-sign -1"));
+  EXPECT_TRUE(named) << "no note on the sign";
+  AnalysisParams flipped;
+  flipped.signal_sign = -1;
+  const JammingAnalysis b = jam::jamming::analyse_jamming(d, flipped);
+  EXPECT_EQ(b.events.size(), k_planted.size());
+  EXPECT_EQ(b.count(JamClass::long_jam), 1u);
+  for (const std::string& n : b.notes) EXPECT_FALSE(contains(n, "mostly negative")) << n;
+  // The option takes 1 or -1 only.
+  AnalysisParams bad;
+  bad.signal_sign = 2;
+  EXPECT_FALSE(jam::jamming::check_params(bad).empty());
 }
 
 TEST(JammingBadInput, UnwritableOutputFolderIsAnIoError) {
