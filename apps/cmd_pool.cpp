@@ -89,6 +89,11 @@ void add_pool_command(CLI::App& app) {
     if (o->lag_bin > 0.0) p.lag.bin = o->lag_bin;
     p.correlation.seed = p.seed;
     p.lag.seed = p.seed + 1;
+    if (const auto problems = pool::check_pool_params(p); !problems.empty()) {
+      const std::string& first = problems.front();
+      const std::size_t colon = first.find(": ");
+      throw ConfigError("command line", first.substr(0, colon), first.substr(colon + 2));
+    }
     std::vector<fs::path> dirs(o->dirs.begin(), o->dirs.end());
     require_writable_folder(o->out);
     const pool::PoolInputs in = pool::read_pool_inputs(dirs);

@@ -31,23 +31,39 @@ CaseRegime case_regime(const PoolCase& c, const RegimeParams& p) {
     total += v;
     front += v * std::clamp((front_end - c.bin_lo[b]) / w, 0.0, 1.0);
   }
-  r.front_share = total > 0.0 ? front / total : 0.0;
+  // Nothing deposited at all: no front share to speak of (and full slip below).
+  r.front_share = total > 0.0 ? front / total : std::numeric_limits<double>::quiet_NaN();
   const double u = std::min(1.0, p.front_length / length);
   r.front_threshold = std::min(2.0 * u, 0.5 * (1.0 + u));
+  std::size_t unplaced = 0;
   for (const PoolEvent& e : c.events) {
+    if (!e.footprint && !e.x_layer) {
+      ++unplaced;
+      continue;
+    }
     const bool on = e.footprint ? (e.footprint->second > c.x_min && e.footprint->first < c.x_max)
                                 : (e.x_layer && *e.x_layer >= c.x_min && *e.x_layer < c.x_max);
     if (!on) continue;
     ++r.jams_on_layer;
     if (e.jam_class == "long") ++r.long_jams_on_layer;
   }
-  r.jam_rate = static_cast<double>(r.jams_on_layer) / length;
+  // Jams that cannot be placed (no blade path or thickness) or no signal at all: the rate is unknown, not 0.
+  const bool jams_known = c.signal_available && unplaced == 0;
+  r.jam_rate = jams_known ? static_cast<double>(r.jams_on_layer) / length : std::numeric_limits<double>::quiet_NaN();
   const std::string measured = "coverage " + pct(r.coverage) + ", " + pct(r.front_share) + " of the layer's volume on its first " +
                                std::to_string(static_cast<int>(std::lround(p.front_length * 1e3))) + " mm (uniform " +
                                pct(u) + "), " + std::to_string(r.jams_on_layer) + " jams on the layer";
-  if (r.coverage < p.slip_max_coverage && r.front_share >= r.front_threshold) {
+  if (total <= 0.0) {
+    r.regime = "full slip";
+    r.reason = "nothing deposited on the layer";
+  } else if (r.coverage < p.slip_max_coverage && r.front_share >= r.front_threshold) {
     r.regime = "full slip";
     r.reason = measured + ": coverage < " + pct(p.slip_max_coverage) + " and front share >= " + pct(r.front_threshold);
+  } else if (r.coverage < p.free_min_coverage && !jams_known) {
+    r.regime = "unknown";
+    r.reason = measured + (c.signal_available ? ", but " + std::to_string(unplaced) +
+                                                    " jams without a place on the layer (no blade path or thickness)"
+                                              : ", but no force signal: the jams are unknown");
   } else if (r.coverage >= p.free_min_coverage || r.jams_on_layer == 0) {
     r.regime = "free flow";
     r.reason = measured + (r.coverage >= p.free_min_coverage ? ": coverage >= " + pct(p.free_min_coverage)

@@ -15,7 +15,10 @@
 //   full slip        c < slip_max_coverage (0.5) and f >= min(2u, (1+u)/2):
 //                    little is deposited, and what is lies at the start;
 //   free flow        otherwise, when c >= free_min_coverage (0.9) or n = 0;
-//   jamming-limited  otherwise: a layer with >= 10 % of it empty and jams.
+//   jamming-limited  otherwise: a layer with >= 10 % of it empty and jams;
+//   unknown          not full slip, < 90 % covered, and the jams cannot be
+//                    counted (no signal, or events without a place).
+// A layer with nothing deposited is full slip.
 // (1+u)/2 keeps the front test possible on short layers, where 2u >= 1.
 // The thresholds are parameters, echoed with every verdict.
 #include <cstddef>
@@ -34,10 +37,10 @@ struct RegimeParams {
 struct CaseRegime {
   std::string name, base;
   double gap_over_d90 = 0.0;  // NaN when unknown
-  std::string regime;         // "full slip" | "jamming-limited" | "free flow"
+  std::string regime;         // "full slip" | "jamming-limited" | "free flow" | "unknown"
   double coverage = 0.0, front_share = 0.0, front_threshold = 0.0;
   std::size_t jams_on_layer = 0, long_jams_on_layer = 0;
-  double jam_rate = 0.0;  // [m-1] jams per length of layer
+  double jam_rate = 0.0;  // [m-1] jams per length of layer; NaN when the jams cannot be counted
   std::string reason;     // the numbers that decided it
 };
 

@@ -77,6 +77,7 @@ LargeParticles large_particles(const std::vector<const PoolCase*>& cases, std::s
     heap_d.insert(heap_d.end(), r.heap, r.diameter);
   }
   out.p_chains_larger = mann_whitney_p_greater(chain_d, heap_d);
+  out.p_chains_smaller = mann_whitney_p_greater(heap_d, chain_d);
 
   std::vector<double> lr, cr;
   for (const ClassRow& r : out.rows)
@@ -88,15 +89,17 @@ LargeParticles large_particles(const std::vector<const PoolCase*>& cases, std::s
   out.rho = spearman(lr, cr);
   if (std::isfinite(out.rho)) {
     std::mt19937_64 rng(seed);
-    std::vector<double> null, shuffled = cr;
+    std::vector<double> negated, plain, shuffled = cr;
     for (std::size_t k = 0; k < permutations; ++k) {
       shuffle(shuffled, rng);
       const double r = spearman(lr, shuffled);
-      null.push_back(std::isfinite(r) ? -r : 0.0);
+      plain.push_back(std::isfinite(r) ? r : 0.0);
+      negated.push_back(-plain.back());
     }
-    out.p_rho_negative = permutation_p(null, -out.rho);
+    out.p_rho_negative = permutation_p(negated, -out.rho);
+    out.p_rho_positive = permutation_p(plain, out.rho);
   } else {
-    out.p_rho_negative = nan;
+    out.p_rho_negative = out.p_rho_positive = nan;
   }
   return out;
 }

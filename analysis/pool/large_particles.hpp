@@ -36,8 +36,10 @@ struct LargeParticles {
   std::vector<ClassRow> rows;  // increasing diameter
   std::size_t cases = 0, chain_particles = 0, unclassed = 0;
   double p_chains_larger = 1.0;  // one-sided Mann-Whitney, chains vs heap
+  double p_chains_smaller = 1.0; // the opposite direction
   double rho = 0.0;              // Spearman across classes, layer ratio vs chain ratio
   double p_rho_negative = 1.0;   // one-sided permutation p of rho < 0
+  double p_rho_positive = 1.0;   // the opposite direction
   std::size_t classes_tested = 0;
 };
 

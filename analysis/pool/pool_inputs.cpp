@@ -148,16 +148,20 @@ void read_signal(PoolCase& c) {
   const fs::path p = c.dir / "signal.csv";
   const Table t = read_csv(p);
   const std::size_t it = t.column(p.string(), "time"), f = t.column(p.string(), "force"),
-                    b = t.column(p.string(), "baseline"), x = t.column(p.string(), "blade_front_x");
+                    b = t.column(p.string(), "baseline");
+  const bool has_x = std::find(t.header.begin(), t.header.end(), "blade_front_x") != t.header.end();
+  const std::size_t x = has_x ? t.column(p.string(), "blade_front_x") : 0;
   for (const auto& r : t.rows) {
     if (!std::isfinite(r[it]) || !std::isfinite(r[f]) || !std::isfinite(r[b]))
       throw IoError(p.string() + ": expected finite time, force and baseline in every row");
     c.time.push_back(r[it]);
     c.force.push_back(r[f]);
     c.baseline.push_back(r[b]);
-    c.front_x.push_back(r[x]);
+    c.front_x.push_back(has_x ? r[x] : nan);
   }
 }
+
+PrimaryChain read_chain(const Reader& rd, const json& c, const std::string& cp);
 
 PoolEvent read_event(const Reader& rd, const json& e, const std::string& path) {
   if (!e.is_object()) rd.fail(path, "a table", e);
@@ -183,8 +187,22 @@ PoolEvent read_event(const Reader& rd, const json& e, const std::string& path) {
   ev.clusters_known = true;
   ev.chains = clusters.size();
   if (clusters.empty()) return ev;
-  const json& c = clusters[0];
-  const std::string cp = path + ".clusters[0]";
+  // The primary chain by its own keys (largest bottleneck, fewest particles,
+  // smaller ids), so a summary written before clusters[0] was the primary
+  // one (min_contact_force, first-sighting order) gives the same chain.
+  std::optional<PrimaryChain> best;
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    PrimaryChain pc = read_chain(rd, clusters[k], path + ".clusters[" + std::to_string(k) + "]");
+    if (!best || pc.bottleneck_force > best->bottleneck_force ||
+        (pc.bottleneck_force == best->bottleneck_force &&
+         (pc.ids.size() < best->ids.size() || (pc.ids.size() == best->ids.size() && pc.ids < best->ids))))
+      best = std::move(pc);
+  }
+  ev.primary = std::move(best);
+  return ev;
+}
+
+PrimaryChain read_chain(const Reader& rd, const json& c, const std::string& cp) {
   if (!c.is_object()) rd.fail(cp, "a table", c);
   PrimaryChain pc;
   const json& ids = rd.at(c, "particle_ids", cp + ".particle_ids");
@@ -204,8 +222,7 @@ PoolEvent read_event(const Reader& rd, const json& e, const std::string& path) {
                                                        : rd.number(c, "min_contact_force", cp + ".min_contact_force");
   const json& persistent = rd.at(c, "persistent", cp + ".persistent");
   pc.persistent = persistent.is_boolean() && persistent.get<bool>();
-  ev.primary = std::move(pc);
-  return ev;
+  return pc;
 }
 
 // The case folder's name, from its case.json when it has one.
@@ -283,15 +300,35 @@ PoolCase read_pool_case(const fs::path& dir, const std::string& name) {
   }
 
   read_profile(c);
-  if (fs::is_regular_file(dir / "layer_columns.csv")) read_columns(c);
-  if (fs::is_regular_file(dir / "signal.csv")) read_signal(c);
+  // A bad column or signal table costs only the tests that need it.
+  if (fs::is_regular_file(dir / "layer_columns.csv")) {
+    try {
+      read_columns(c);
+    } catch (const IoError& e) {
+      c.column_empty.clear();
+      c.table_notes.push_back(std::string(e.what()) + ": left out of the correlation and the lag scan");
+    }
+  }
+  if (fs::is_regular_file(dir / "signal.csv")) {
+    try {
+      read_signal(c);
+    } catch (const IoError& e) {
+      c.time.clear();
+      c.force.clear();
+      c.baseline.clear();
+      c.front_x.clear();
+      c.table_notes.push_back(std::string(e.what()) + ": left out of the lag scan");
+    }
+  }
   return c;
 }
 
 PoolInputs read_pool_inputs(const std::vector<fs::path>& dirs) {
   PoolInputs in;
   std::vector<fs::path> analysis_dirs;
-  for (const fs::path& d : dirs) {
+  for (fs::path d : dirs) {
+    d = d.lexically_normal();
+    if (!d.has_filename() && d.has_parent_path()) d = d.parent_path();  // "run2/analysis/"
     if (!fs::is_directory(d)) throw IoError(d.string() + ": not a folder (expected an analysis, case or study folder)");
     if (fs::is_regular_file(d / "summary.json")) {
       analysis_dirs.push_back(d);
@@ -308,8 +345,11 @@ PoolInputs read_pool_inputs(const std::vector<fs::path>& dirs) {
       std::vector<fs::path> inner;
       for (const auto& e : fs::directory_iterator(d)) {
         if (!e.is_directory()) continue;
-        if (fs::is_regular_file(e.path() / "summary.json")) inner.push_back(e.path());
-        if (fs::is_regular_file(e.path() / "analysis" / "summary.json")) inner.push_back(e.path() / "analysis");
+        if (fs::is_regular_file(e.path() / "summary.json")) {
+          inner.push_back(e.path());
+        } else if (fs::is_regular_file(e.path() / "analysis" / "summary.json")) {
+          inner.push_back(e.path() / "analysis");
+        }
       }
       std::sort(inner.begin(), inner.end());
       if (inner.empty()) {
@@ -319,7 +359,17 @@ PoolInputs read_pool_inputs(const std::vector<fs::path>& dirs) {
       analysis_dirs.insert(analysis_dirs.end(), inner.begin(), inner.end());
     }
   }
+  // A case reached twice (a study and one of its cases, a folder given twice) counts once.
+  std::vector<fs::path> seen;
   for (const fs::path& a : analysis_dirs) {
+    std::error_code ec;
+    const fs::path canonical = fs::weakly_canonical(a, ec);
+    const fs::path key = ec ? fs::absolute(a).lexically_normal() : canonical;
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+      in.notes.push_back(a.string() + ": given twice: counted once");
+      continue;
+    }
+    seen.push_back(key);
     std::optional<std::int64_t> seed;
     const std::string name = name_of(a, seed);
     try {
@@ -331,10 +381,11 @@ PoolInputs read_pool_inputs(const std::vector<fs::path>& dirs) {
       } else if (c.events.empty()) {
         in.notes.push_back(who + ": no jams: left out of the correlation, the lag scan and the stability test");
       }
-      if (c.column_empty.empty())
+      for (const std::string& n : c.table_notes) in.notes.push_back(who + ": " + n);
+      if (c.column_empty.empty() && !fs::is_regular_file(a / "layer_columns.csv"))
         in.notes.push_back(who + ": no layer_columns.csv (analysed by an older jamscope; rerun jamscope analyse): "
                                  "left out of the correlation and the lag scan");
-      if (c.signal_available && c.time.empty())
+      if (c.signal_available && c.time.empty() && !fs::is_regular_file(a / "signal.csv"))
         in.notes.push_back(who + ": no signal.csv (analysed by an older jamscope; rerun jamscope analyse): left out "
                                  "of the lag scan");
       in.cases.push_back(std::move(c));

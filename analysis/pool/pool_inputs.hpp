@@ -73,6 +73,8 @@ struct PoolCase {
   std::vector<PoolEvent> events;
   // signal.csv; front_x NaN where the blade path was unknown. Empty when absent.
   std::vector<double> time, force, baseline, front_x;
+  // Problems with layer_columns.csv or signal.csv: the case stays, without that table.
+  std::vector<std::string> table_notes;
 };
 
 struct PoolInputs {

@@ -40,7 +40,8 @@ JamRateByBase jam_rate_by_base(const std::vector<const PoolCase*>& cases, const 
   for (std::size_t i = 0; i < cases.size(); ++i) {
     if (!cases[i]->signal_available) continue;
     if (cases[i]->base != "rough" && cases[i]->base != "smooth") continue;
-    strata[cases[i]->gap ? std::llround(*cases[i]->gap * 1e9) : -1].push_back(i);
+    if (!cases[i]->gap || !std::isfinite(regimes[i].jam_rate)) continue;  // no stratum, or jams that cannot be placed
+    strata[std::llround(*cases[i]->gap * 1e9)].push_back(i);
   }
   std::vector<std::vector<std::size_t>> kept;
   std::vector<double> rate;
@@ -170,14 +171,14 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
     const LargeParticles& l = r.large;
     Verdict v;
     v.claim = "The particles that jam are larger than the heap's";
-    v.verdict = l.chain_particles == 0 ? "not testable" : judge(l.p_chains_larger, 1.0 - l.p_chains_larger, alpha);
+    v.verdict = l.chain_particles == 0 ? "not testable" : judge(l.p_chains_larger, l.p_chains_smaller, alpha);
     v.p_value = l.chain_particles ? std::optional<double>(l.p_chains_larger) : std::nullopt;
     v.cases = l.cases;
     v.detail = std::to_string(l.chain_particles) + " particles in primary chains against the heaps (Mann-Whitney)";
     out.push_back(v);
     Verdict w;
     w.claim = "The size classes missing from the layer are the ones that jam (paper Fig. 4)";
-    w.verdict = l.classes_tested < 3 ? "not testable" : judge(l.p_rho_negative, 1.0 - l.p_rho_negative, alpha);
+    w.verdict = l.classes_tested < 3 ? "not testable" : judge(l.p_rho_negative, l.p_rho_positive, alpha);
     w.p_value = std::isfinite(l.p_rho_negative) ? std::optional<double>(l.p_rho_negative) : std::nullopt;
     w.cases = l.cases;
     w.detail = "Spearman rho " + f(l.rho, 3) + " across " + std::to_string(l.classes_tested) +
@@ -204,8 +205,8 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
       v.verdict = "not testable";
       v.detail = "no smooth-base case at a small gap";
     } else if (nr == 0) {
-      v.verdict = ks == ns ? "supported" : "not shown";
-      v.detail = std::to_string(ks) + " of " + std::to_string(ns) + " smooth small-gap cases in full slip (no rough case to compare)";
+      v.verdict = "not testable";
+      v.detail = std::to_string(ks) + " of " + std::to_string(ns) + " smooth small-gap cases in full slip, no rough case to compare";
     } else {
       const double p = fisher_exact_greater(ks, ns - ks, kr, nr - kr);
       const double q = fisher_exact_greater(kr, nr - kr, ks, ns - ks);
@@ -249,8 +250,10 @@ json contrast_json(const PooledContrast& c) {
 }
 
 json jam_layer_json(const JamLayerPool& j) {
-  json out = j.overall ? contrast_json(*j.overall) : json{{"p_value", nullptr}, {"statistic", nullptr}, {"method", nullptr},
-                                                          {"cases", 0}, {"windows", 0}};
+  json out = j.overall ? contrast_json(*j.overall)
+                       : json{{"p_value", nullptr}, {"statistic", nullptr}, {"method", nullptr}, {"cases", 0},
+                              {"windows", 0}, {"p_value_opposite", nullptr}, {"fisher_p_value", nullptr},
+                              {"mean_effect", nullptr}, {"interval_95", nullptr}, {"per_case", json::array()}};
   out["window_mode"] = std::string(layer::to_string(j.mode));
   json by = json::object();
   for (const auto& [base, c] : j.by_base) by[base] = contrast_json(c);
@@ -271,7 +274,31 @@ json lag_json(const LagCurve& c) {
 
 }  // namespace
 
+std::vector<std::string> check_pool_params(const PoolParams& p) {
+  std::vector<std::string> out;
+  const auto finite_positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  const auto fraction = [](double v) { return std::isfinite(v) && v >= 0.0 && v <= 1.0; };
+  if (!(std::isfinite(p.alpha) && p.alpha > 0.0 && p.alpha <= 0.5)) out.push_back("--alpha: must be in (0, 0.5]");
+  if (p.correlation.permutations == 0) out.push_back("--permutations: must be >= 1");
+  if (p.lag.permutations == 0) out.push_back("--lag-permutations: must be >= 1");
+  if (p.permutations == 0) out.push_back("permutations: must be >= 1");
+  if (!finite_positive(p.lag.max_lag)) out.push_back("--max-lag: must be a finite number > 0 [m]");
+  if (p.lag.bin && !finite_positive(*p.lag.bin)) out.push_back("--lag-bin: must be a finite number > 0 [m]");
+  if (p.correlation.after_peak_window && !finite_positive(*p.correlation.after_peak_window))
+    out.push_back("--jam-window: must be a finite number > 0 [m]");
+  if (!finite_positive(p.regime.front_length)) out.push_back("--front-length: must be a finite number > 0 [m]");
+  if (!fraction(p.regime.slip_max_coverage)) out.push_back("--slip-max-coverage: must be in [0, 1]");
+  if (!fraction(p.regime.free_min_coverage)) out.push_back("--free-min-coverage: must be in [0, 1]");
+  if (!std::isfinite(p.small_gap_d90)) out.push_back("small_gap_d90: must be finite");
+  return out;
+}
+
 PooledResult pool_cases(const PoolInputs& inputs, const PoolParams& params) {
+  if (const auto problems = check_pool_params(params); !problems.empty()) {
+    const std::string& first = problems.front();
+    const std::size_t colon = first.find(": ");
+    throw ConfigError("pool parameters", first.substr(0, colon), first.substr(colon + 2));
+  }
   if (inputs.cases.size() < 2) {
     std::string why;
     for (const std::string& n : inputs.notes) why += "\n  " + n;
@@ -307,6 +334,7 @@ json pooled_json(const PooledResult& r) {
                      {"d90", opt(c.d90)}, {"seed", c.seed ? json(*c.seed) : json(nullptr)}, {"events", c.events},
                      {"empty_area_fraction", c.empty_fraction}});
   json lag = {{"bin", r.lag.bin}, {"max_lag", r.lag.max_lag}, {"permutations", r.lag.permutations},
+              {"blade_thickness", r.lag.blade_thickness},
               {"method",
                "pooled Pearson r (pair-weighted mean over cases) of F(x) = excess force over its baseline laid at "
                "x = x_front(t) - th and the empty fraction e(x + lag); null: each case's profile shifted circularly "
@@ -314,7 +342,8 @@ json pooled_json(const PooledResult& r) {
   if (r.lag.overall) {
     lag.update(lag_json(*r.lag.overall));
   } else {
-    lag["r"] = nullptr;
+    for (const char* k : {"cases", "lag_of_max", "r_max", "p_max"}) lag[k] = nullptr;
+    for (const char* k : {"lag", "r", "band_lo", "band_hi"}) lag[k] = json::array();
   }
   json lag_by = json::object();
   for (const auto& [base, c] : r.lag.by_base) lag_by[base] = lag_json(c);
@@ -345,15 +374,17 @@ json pooled_json(const PooledResult& r) {
                     {"chains_over_heap", num(c.chain_ratio)}});
   json large = {{"classes", std::move(rows)}, {"cases", l.cases}, {"chain_particles", l.chain_particles},
                 {"unclassed_chain_particles", l.unclassed}, {"chains_larger_p_value", num(l.p_chains_larger)},
+                {"chains_smaller_p_value", num(l.p_chains_smaller)},
                 {"depletion_spearman_rho", num(l.rho)}, {"depletion_p_value", num(l.p_rho_negative)},
+                {"depletion_p_value_opposite", num(l.p_rho_positive)},
                 {"classes_tested", l.classes_tested}};
 
   json regimes = json::array();
   for (const CaseRegime& g : r.regimes)
     regimes.push_back({{"case", g.name}, {"base", g.base}, {"gap_over_d90", num(g.gap_over_d90)}, {"regime", g.regime},
-                       {"coverage", g.coverage}, {"front_share", g.front_share}, {"front_share_threshold", g.front_threshold},
+                       {"coverage", g.coverage}, {"front_share", num(g.front_share)}, {"front_share_threshold", g.front_threshold},
                        {"jams_on_layer", g.jams_on_layer}, {"long_jams_on_layer", g.long_jams_on_layer},
-                       {"jam_rate", g.jam_rate}, {"reason", g.reason}});
+                       {"jam_rate", num(g.jam_rate)}, {"reason", g.reason}});
 
   const JamRateByBase& j = r.jam_rate;
   json verdicts = json::array();

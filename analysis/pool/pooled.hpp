@@ -80,8 +80,13 @@ struct PooledResult {
   std::vector<Verdict> verdicts;
 };
 
+// What is wrong with the parameters, as "<option>: <problem>" with the
+// options of `jamscope pool`; empty when they are usable.
+std::vector<std::string> check_pool_params(const PoolParams& params);
+
 // Throws jam::IoError when fewer than 2 cases are usable (the message lists
-// the notes of the ones left out).
+// the notes of the ones left out), jam::ConfigError for parameters that
+// check_pool_params rejects.
 PooledResult pool_cases(const PoolInputs& inputs, const PoolParams& params);
 
 nlohmann::json pooled_json(const PooledResult& r);

@@ -14,10 +14,13 @@ namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr std::size_t bootstrap_resamples = 9999;
 
-std::mt19937_64 case_rng(std::uint64_t seed, std::size_t index) {
-  // A stream per case, so a case's null does not depend on which others are pooled.
+std::mt19937_64 case_rng(std::uint64_t seed, const std::string& name) {
+  // A stream per case from its name (FNV-1a), so a case's null does not
+  // depend on which others are pooled or in which order.
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char ch : name) h = (h ^ ch) * 1099511628211ull;
   std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                    static_cast<std::uint32_t>(index)};
+                    static_cast<std::uint32_t>(h), static_cast<std::uint32_t>(h >> 32)};
   return std::mt19937_64(seq);
 }
 
@@ -26,8 +29,7 @@ struct CaseNull {
   std::vector<double> null;  // S* per permutation
 };
 
-std::optional<CaseNull> case_null(const PoolCase& c, const CorrelationParams& p, std::size_t index,
-                                  std::vector<std::string>& notes) {
+std::optional<CaseNull> case_null(const PoolCase& c, const CorrelationParams& p, std::vector<std::string>& notes) {
   if (c.column_empty.empty() || c.events.empty()) return std::nullopt;
   const std::vector<layer::JamWindow> windows = case_windows(c, p.mode, p.after_peak_window);
   const std::size_t n = c.column_empty.size();
@@ -52,7 +54,7 @@ std::optional<CaseNull> case_null(const PoolCase& c, const CorrelationParams& p,
   k.empty_inside = observed->first;
   k.empty_outside = observed->second;
   k.statistic = observed->first - observed->second;
-  std::mt19937_64 rng = case_rng(p.seed, index);
+  std::mt19937_64 rng = case_rng(p.seed, c.name + "|" + c.dir.string());
   std::vector<layer::ColumnSpan> moved = spans;
   out.null.resize(p.permutations);
   for (std::size_t i = 0; i < p.permutations; ++i) {
@@ -209,7 +211,12 @@ std::optional<LagCurve> lag_curve(const std::vector<const LagSeries*>& series, l
   std::vector<double> null_max;
   std::vector<std::size_t> shift(series.size());
   for (std::size_t k = 0; k < p.permutations; ++k) {
-    for (std::size_t s = 0; s < series.size(); ++s) shift[s] = 1 + index_below(rng, series[s]->empty.size() - 1);
+    for (std::size_t s = 0; s < series.size(); ++s) {
+      // Shifts farther than the scanned lags from 0, so no null curve holds
+      // the observed one at any lag; on a layer too short for that, any shift.
+      const std::size_t nb = series[s]->empty.size(), reach = static_cast<std::size_t>(max_k);
+      shift[s] = nb > 2 * reach + 2 ? reach + 1 + index_below(rng, nb - 2 * reach - 1) : 1 + index_below(rng, nb - 1);
+    }
     const std::vector<double> r = pooled_r(series, shift, max_k);
     double m = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < r.size(); ++i) {
@@ -254,8 +261,8 @@ JamLayerPool pool_jam_layer(const std::vector<const PoolCase*>& cases, const Cor
   JamLayerPool out;
   out.mode = p.mode;
   std::vector<CaseNull> nulls;
-  for (std::size_t i = 0; i < cases.size(); ++i)
-    if (auto n = case_null(*cases[i], p, i, notes)) nulls.push_back(std::move(*n));
+  for (const PoolCase* c : cases)
+    if (auto n = case_null(*c, p, notes)) nulls.push_back(std::move(*n));
   std::vector<const CaseNull*> all;
   std::map<std::string, std::vector<const CaseNull*>> by_base;
   for (const CaseNull& n : nulls) {
@@ -287,14 +294,24 @@ LagScan lag_scan(const std::vector<const PoolCase*>& cases, const LagParams& p, 
       out.bin = len / 200.0;
     }
   }
-  if (!(out.bin > 0.0)) return out;
-  const long max_k = std::max(1L, std::lround(p.max_lag / out.bin));
+  double longest = 0.0;
+  for (const PoolCase* c : cases) longest = std::max(longest, c->x_max - c->x_min);
+  // At most a million bins over the longest layer: a bin below that is a typo, not a choice.
+  if (!(out.bin > 0.0) || !std::isfinite(out.bin) || !(longest > 0.0) || longest / out.bin > 1e6) {
+    notes.push_back("lag scan: bin " + std::to_string(out.bin) + " m is not usable on layers of " +
+                    std::to_string(longest) + " m: no lag scan");
+    return out;
+  }
+  const double bins = std::floor(longest / out.bin);
+  const long max_k = static_cast<long>(std::clamp(std::round(p.max_lag / out.bin), 1.0, std::max(1.0, bins - 1.0)));
+  out.max_lag = static_cast<double>(max_k) * out.bin;
   std::vector<LagSeries> series;
-  for (const PoolCase* c : cases)
-    if (auto s = lag_series(*c, out.bin, notes)) series.push_back(std::move(*s));
   std::vector<double> th;
   for (const PoolCase* c : cases)
-    if (c->blade_thickness) th.push_back(*c->blade_thickness);
+    if (auto s = lag_series(*c, out.bin, notes)) {
+      series.push_back(std::move(*s));
+      th.push_back(*c->blade_thickness);
+    }
   out.blade_thickness = th.empty() ? 0.0 : median(th);
   std::vector<const LagSeries*> all;
   std::map<std::string, std::vector<const LagSeries*>> by_base;

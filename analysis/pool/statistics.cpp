@@ -113,14 +113,19 @@ double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
 double fisher_combined_p(std::span<const double> p) {
   if (p.empty()) return nan;
   double x = 0.0;
-  for (double v : p) x += -2.0 * std::log(std::clamp(v, 1e-300, 1.0));
-  const double half = x / 2.0;
-  double term = 1.0, sum = 1.0;
-  for (std::size_t i = 1; i < p.size(); ++i) {
-    term *= half / static_cast<double>(i);
-    sum += term;
+  for (double v : p) {
+    if (!std::isfinite(v)) return nan;
+    x += -2.0 * std::log(std::clamp(v, 1e-300, 1.0));
   }
-  return std::min(1.0, std::exp(-half) * sum);
+  // The terms in logs, summed from the largest: no overflow for many small p.
+  const double half = x / 2.0;
+  std::vector<double> logs(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    logs[i] = (i == 0 ? 0.0 : static_cast<double>(i) * std::log(half)) - std::lgamma(static_cast<double>(i) + 1.0);
+  const double top = *std::max_element(logs.begin(), logs.end());
+  double sum = 0.0;
+  for (double l : logs) sum += std::exp(l - top);
+  return std::min(1.0, std::exp(top + std::log(sum) - half));
 }
 
 std::optional<std::pair<double, double>> bootstrap_mean_interval(std::span<const double> v, double level,

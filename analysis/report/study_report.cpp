@@ -6,6 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <system_error>
 
 #include "analysis/plot/figure.hpp"
 #include "analysis/pool/pool_report.hpp"
@@ -394,6 +395,9 @@ StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& 
   if (pooled) {
     files.pooled_json = dir / "pooled.json";
     write_file_atomically(files.pooled_json, pool::pooled_json(*pooled).dump(2) + "\n");
+  } else {
+    std::error_code ignored;  // an earlier run's pooled results no longer describe these cases
+    fs::remove(dir / "pooled.json", ignored);
   }
   write_file_atomically(files.html, h.str());
   return files;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -129,7 +130,7 @@ TEST(Pool, LagScanPeaksAtThePlantedOffset) {
   EXPECT_LT(r.lag.overall->p_max, 0.05);
   EXPECT_GT(r.lag.overall->r_max, r.lag.overall->band_hi[static_cast<std::size_t>(
                                       std::lround((r.lag.overall->lag_of_max + r.lag.max_lag) / r.lag.bin))]);
-  EXPECT_NEAR(r.lag.max_lag, 3e-3, 1e-12);
+  EXPECT_NEAR(r.lag.max_lag, 3e-3, r.lag.bin);  // whole bins
   EXPECT_NEAR(r.lag.overall->lag.front(), -r.lag.overall->lag.back(), 1e-12);
 }
 
@@ -230,6 +231,81 @@ TEST(Pool, StudyFolderPoolsEveryCase) {
   const pool::PoolInputs in = pool::read_pool_inputs({scratch.path()});
   EXPECT_EQ(in.cases.size(), 3u);
   EXPECT_EQ(in.cases[0].name, "case0");  // no case.json: the folder's name
+  // A case reached twice (the study and one of its cases, with a trailing slash) counts once.
+  const pool::PoolInputs twice =
+      pool::read_pool_inputs({scratch.path(), fs::path(scratch.path() / "cases" / "case1" / "analysis").string() + "/"});
+  EXPECT_EQ(twice.cases.size(), 3u);
+  EXPECT_TRUE(any_note(twice.notes, "case1", "given twice"));
+}
+
+// Which chain is primary is read from the chains' own numbers, whatever their order in
+// the file (a summary written before clusters[0] was the primary chain).
+TEST(Pool, PrimaryChainReadByItsBottleneckWhateverTheOrder) {
+  const jam::testing::ScratchDir scratch("pool_order");
+  CaseOptions o;
+  o.seed = 1200;
+  o.chains = true;
+  o.jams = 3;
+  const fs::path a = analysed(scratch.path(), "ordered", o);
+  nlohmann::json s;
+  {
+    std::ifstream in(a / "summary.json");
+    s = nlohmann::json::parse(in);
+  }
+  nlohmann::json& e = s["jamming"]["events"][0];
+  ASSERT_FALSE(e["clusters"].empty());
+  nlohmann::json decoy = e["clusters"][0];
+  decoy["particle_ids"] = {1, 2};
+  decoy["bottleneck_force"] = 0.5 * decoy["bottleneck_force"].get<double>();
+  decoy["size_ratio"] = 9.0;
+  e["clusters"].insert(e["clusters"].begin(), decoy);  // a weaker chain listed first
+  std::ofstream(a / "summary.json") << s.dump();
+  const pool::PoolInputs in = pool::read_pool_inputs({a});
+  ASSERT_EQ(in.cases.size(), 1u);
+  ASSERT_TRUE(in.cases[0].events[0].primary);
+  EXPECT_NE(in.cases[0].events[0].primary->size_ratio, 9.0);
+  EXPECT_EQ(in.cases[0].events[0].chains, 2u);
+}
+
+// The regime rule on its edges: nothing deposited is full slip; jams that cannot be
+// placed leave the regime unknown rather than free flow.
+TEST(Pool, RegimeEdges) {
+  pool::PoolCase c;
+  c.name = "edge";
+  c.x_min = 0.0;
+  c.x_max = 8e-3;
+  c.empty_fraction = 1.0;
+  c.bin_lo = {0.0, 4e-3};
+  c.bin_hi = {4e-3, 8e-3};
+  c.bin_volume = {0.0, 0.0};
+  c.signal_available = true;
+  EXPECT_EQ(pool::case_regime(c, {}).regime, "full slip");
+  c.empty_fraction = 0.6;
+  c.bin_volume = {1e-5, 1e-5};  // uniform: not front-loaded
+  pool::PoolEvent unplaced;
+  c.events = {unplaced};
+  const pool::CaseRegime r = pool::case_regime(c, {});
+  EXPECT_EQ(r.regime, "unknown");
+  EXPECT_TRUE(std::isnan(r.jam_rate));
+  c.events[0].x_layer = 4e-3;
+  EXPECT_EQ(pool::case_regime(c, {}).regime, "jamming-limited");
+  c.events.clear();
+  EXPECT_EQ(pool::case_regime(c, {}).regime, "free flow");
+  c.bin_volume = {3e-5, 1e-6};  // most on the first 4 mm, and < 50 % covered
+  c.bin_hi = {2e-3, 8e-3};
+  c.bin_lo = {0.0, 2e-3};
+  EXPECT_EQ(pool::case_regime(c, {}).regime, "full slip");
+}
+
+TEST(Pool, BadParametersAreNamed) {
+  pool::PoolParams p;
+  p.alpha = std::numeric_limits<double>::quiet_NaN();
+  p.lag.max_lag = -1.0;
+  const auto problems = pool::check_pool_params(p);
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_EQ(problems[0].rfind("--alpha:", 0), 0u);
+  EXPECT_EQ(problems[1].rfind("--max-lag:", 0), 0u);
+  EXPECT_TRUE(pool::check_pool_params(pool::PoolParams{}).empty());
 }
 
 // ------------------------------------------------------------------ statistics
