@@ -109,6 +109,28 @@ std::optional<PooledContrast> combine(const std::vector<const CaseNull*>& cases,
 
 // ------------------------------------------------------------------ lag scan
 
+// Removes the least-squares line through the finite values (in place). A
+// layer that thins out along x and a load that builds up with the heap are
+// trends, not marks: left in, they correlate at every lag and under every
+// shift alike, and the scan would see them instead of the jams.
+void detrend(std::vector<double>& v) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i])) continue;
+    const double x = static_cast<double>(i);
+    n += 1;
+    sx += x;
+    sy += v[i];
+    sxx += x * x;
+    sxy += x * v[i];
+  }
+  if (n < 2) return;
+  const double d = n * sxx - sx * sx;
+  const double slope = d > 0 ? (n * sxy - sx * sy) / d : 0.0, icept = (sy - slope * sx) / n;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (std::isfinite(v[i])) v[i] -= icept + slope * static_cast<double>(i);
+}
+
 struct LagSeries {
   std::string base;
   std::vector<double> force, empty;  // per bin; force NaN where no sample fell
@@ -155,6 +177,8 @@ std::optional<LagSeries> lag_series(const PoolCase& c, double bin, std::vector<s
   }
   s.force.resize(nb);
   for (std::size_t b = 0; b < nb; ++b) s.force[b] = cnt[b] > 0.0 ? sum[b] / cnt[b] : nan;
+  detrend(s.force);
+  detrend(s.empty);
   return s;
 }
 

@@ -17,7 +17,9 @@
 //
 // The lag scan lays the force over the layer, F(x) with x = x_front(t) - th
 // (the excess force over its baseline, averaged in bins of x), and correlates
-// it with the empty-fraction profile e(x + lag) for lags -max_lag .. +max_lag.
+// it with the empty-fraction profile e(x + lag) for lags -max_lag .. +max_lag,
+// both with their linear trend along x removed (a layer that thins out and a
+// load that builds up would otherwise correlate at every lag).
 // The pooled curve is the pair-weighted mean of the per-case Pearson r. Its
 // null: each case's profile shifted circularly by a random offset, which
 // keeps both series' own autocorrelation (patches and jams are both a few
