@@ -11,6 +11,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(JAMSCOPE_WERROR "Treat warnings as errors in jamscope's own code" ON)
 option(JAMSCOPE_NATIVE "Tune for the build machine (-march=native)" OFF)
+option(JAMSCOPE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (any report is fatal)" OFF)
 
 # Warnings and floating-point policy live on one INTERFACE target that every
 # jamscope target links, so third-party headers (linked as SYSTEM) stay quiet.
@@ -25,6 +26,12 @@ target_compile_options(jamscope_options INTERFACE
   $<$<BOOL:${JAMSCOPE_WERROR}>:-Werror>
   $<$<BOOL:${JAMSCOPE_NATIVE}>:-march=native>)
 target_include_directories(jamscope_options INTERFACE ${PROJECT_SOURCE_DIR})
+if(JAMSCOPE_SANITIZE)
+  # -fno-sanitize-recover: the first report stops the program, so a test cannot pass past it.
+  set(JAMSCOPE_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(jamscope_options INTERFACE ${JAMSCOPE_SANITIZER_FLAGS})
+  target_link_options(jamscope_options INTERFACE ${JAMSCOPE_SANITIZER_FLAGS})
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)

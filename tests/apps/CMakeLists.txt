@@ -97,8 +97,14 @@ echo "PASS: resumed run matches ($got; $gotc)"
 add_test(NAME cli_simulate_interrupt_resume
   COMMAND bash ${CMAKE_CURRENT_BINARY_DIR}/interrupt_resume.sh $<TARGET_FILE:jamscope>
           ${CMAKE_CURRENT_BINARY_DIR}/interrupt --preset smoke --set spread_length=0.5e-3 --set settle_time=0.002)
+# A sanitizer build runs the solver several times slower.
+if(JAMSCOPE_SANITIZE)
+  set(JAMSCOPE_RESUME_TIMEOUT 900)
+else()
+  set(JAMSCOPE_RESUME_TIMEOUT 120)
+endif()
 set_tests_properties(cli_simulate_interrupt_resume PROPERTIES PASS_REGULAR_EXPRESSION "PASS: resumed run matches"
-  TIMEOUT 120)
+  TIMEOUT ${JAMSCOPE_RESUME_TIMEOUT})
 
 # jamscope run / study / import: help with examples; an impossible case is reported without
 # stopping the others; a 2 gaps x 2 bases smoke study is interrupted, resumed and reported.

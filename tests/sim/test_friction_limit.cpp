@@ -70,7 +70,7 @@ TEST(FrictionLimit, SceneKeyChoosesItForPairsAndWalls) {
                        Case{"net_on_walls", FrictionLimit::net_on_walls, false, true}}) {
     const Scene s = load_scene_string(sand_scene_toml("friction_limit = \"" + std::string(c.word) + "\"\n"), "f.toml");
     EXPECT_EQ(s.contact.friction_limit, c.limit) << c.word;
-    const PairParams& p = build_pair_table(s)(0, 0);
+    const PairParams p = build_pair_table(s)(0, 0);  // a copy: the table is a temporary
     EXPECT_EQ(p.net_friction_pairs, c.pairs) << c.word;
     EXPECT_EQ(p.net_friction_walls, c.walls) << c.word;
   }
