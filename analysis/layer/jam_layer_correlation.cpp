@@ -17,6 +17,25 @@ WindowMode parse_window_mode(std::string_view s) {
   throw std::invalid_argument("expected \"footprint\" or \"after_peak\", got \"" + std::string(s) + "\"");
 }
 
+WindowPlacement place_window(WindowMode mode, std::optional<double> x_layer, std::optional<JamWindow> footprint,
+                             std::optional<double> blade_thickness, double min_window, double x_min, double x_max) {
+  WindowPlacement p;
+  if (mode == WindowMode::footprint) {
+    if (!footprint) return p;
+    p.placeable = true;
+    const double lo = std::max(footprint->x_start, x_min), hi = std::min(footprint->x_start + footprint->width, x_max);
+    if (hi > lo) p.window = JamWindow{lo, hi - lo};
+    return p;
+  }
+  if (!x_layer) return p;
+  p.placeable = true;
+  if (*x_layer < x_min || *x_layer >= x_max) return p;
+  double rest = 0.0;
+  if (footprint && blade_thickness) rest = footprint->x_start + footprint->width - *blade_thickness - *x_layer;
+  p.window = JamWindow{*x_layer, std::max(min_window, rest)};
+  return p;
+}
+
 std::vector<ColumnSpan> column_spans(std::size_t n, double x_min, double dx, std::span<const JamWindow> windows) {
   if (!(dx > 0.0)) throw std::invalid_argument("column_spans: expected dx > 0");
   std::vector<ColumnSpan> spans;

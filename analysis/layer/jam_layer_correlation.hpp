@@ -60,6 +60,19 @@ struct JamLayerCorrelation {
   std::uint64_t seed = 0;
 };
 
+// The window of one jam in the region [x_min, x_max) under `mode`, the one
+// rule of `analyse` and `pool`. x_layer: the blade's rear face at the peak;
+// footprint: [x_front(t_start) - th, x_front(t_end)] (x_start, width), which
+// also gives after_peak the rest of the event, x_rear(t_end) - x_layer.
+// placeable false: the jam lacks what the mode needs (no footprint, no
+// x_layer); window nullopt with placeable true: it lies outside the region.
+struct WindowPlacement {
+  bool placeable = false;
+  std::optional<JamWindow> window;
+};
+WindowPlacement place_window(WindowMode mode, std::optional<double> x_layer, std::optional<JamWindow> footprint,
+                             std::optional<double> blade_thickness, double min_window, double x_min, double x_max);
+
 // The building blocks, shared with the pooled test of `jamscope pool`.
 struct ColumnSpan {
   std::size_t i0 = 0, len = 0;  // columns [i0, i0 + len)

@@ -16,35 +16,17 @@ std::optional<JamWindow> jam_footprint(const jamming::JammingAnalysis& a, std::s
 std::vector<PlacedJam> place_jams(const jamming::JammingAnalysis& a, double x_min, double x_max,
                                   WindowMode mode, double min_window, std::vector<std::string>& notes) {
   std::vector<PlacedJam> out;
-  const std::optional<double> th = a.case_parameters.blade_thickness;
   std::size_t outside = 0, unplaced = 0;
   for (std::size_t i = 0; i < a.events.size(); ++i) {
-    const auto& ev = a.events[i];
-    if (mode == WindowMode::footprint) {
-      const std::optional<JamWindow> f = jam_footprint(a, i);
-      if (!f) {
-        ++unplaced;
-        continue;
-      }
-      const double lo = std::max(f->x_start, x_min), hi = std::min(f->x_start + f->width, x_max);
-      if (!(hi > lo)) {
-        ++outside;
-        continue;
-      }
-      out.push_back({i, {lo, hi - lo}});
-      continue;
-    }
-    if (!ev.x_layer) {
+    const WindowPlacement p = place_window(mode, a.events[i].x_layer, jam_footprint(a, i),
+                                           a.case_parameters.blade_thickness, min_window, x_min, x_max);
+    if (!p.placeable) {
       ++unplaced;
-      continue;
-    }
-    if (*ev.x_layer < x_min || *ev.x_layer >= x_max) {
+    } else if (!p.window) {
       ++outside;
-      continue;
+    } else {
+      out.push_back({i, *p.window});
     }
-    double rest = 0.0;
-    if (a.blade && th) rest = (a.blade->front_x(ev.event.t_end) - *th) - *ev.x_layer;
-    out.push_back({i, {*ev.x_layer, std::max(min_window, rest)}});
   }
   if (unplaced) {
     notes.push_back(std::to_string(unplaced) +

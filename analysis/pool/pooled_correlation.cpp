@@ -266,16 +266,11 @@ std::vector<layer::JamWindow> case_windows(const PoolCase& c, layer::WindowMode 
   const std::optional<double> d90 = c.heap_d90 ? c.heap_d90 : c.d90;
   const double w = after_peak_window ? *after_peak_window : (d90 ? 2.0 * *d90 : (c.x_max - c.x_min) / 20.0);
   for (const PoolEvent& e : c.events) {
-    if (mode == layer::WindowMode::footprint) {
-      if (!e.footprint) continue;
-      const double lo = std::max(e.footprint->first, c.x_min), hi = std::min(e.footprint->second, c.x_max);
-      if (hi > lo) out.push_back({lo, hi - lo});
-      continue;
-    }
-    if (!e.x_layer || *e.x_layer < c.x_min || *e.x_layer >= c.x_max) continue;
-    double rest = 0.0;
-    if (e.footprint && c.blade_thickness) rest = e.footprint->second - *c.blade_thickness - *e.x_layer;
-    out.push_back({*e.x_layer, std::max(w, rest)});
+    std::optional<layer::JamWindow> footprint;
+    if (e.footprint) footprint = layer::JamWindow{e.footprint->first, e.footprint->second - e.footprint->first};
+    const layer::WindowPlacement p =
+        layer::place_window(mode, e.x_layer, footprint, c.blade_thickness, w, c.x_min, c.x_max);
+    if (p.window) out.push_back(*p.window);
   }
   return out;
 }
