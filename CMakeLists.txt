@@ -12,6 +12,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(JAMSCOPE_WERROR "Treat warnings as errors in jamscope's own code" ON)
 option(JAMSCOPE_NATIVE "Tune for the build machine (-march=native)" OFF)
 option(JAMSCOPE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (any report is fatal)" OFF)
+option(JAMSCOPE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; implies JAMSCOPE_SANITIZE)" OFF)
+# Which test binaries to build: "all", or a list of names (sim_test_psd;analysis_test_peaks),
+# for a build that only has time for some (scripts/test's sanitizer pass). "none" builds none.
+set(JAMSCOPE_TESTS "all" CACHE STRING "Test binaries to build: all, none, or a ;-list of names")
 
 # Warnings and floating-point policy live on one INTERFACE target that every
 # jamscope target links, so third-party headers (linked as SYSTEM) stay quiet.
@@ -26,6 +30,14 @@ target_compile_options(jamscope_options INTERFACE
   $<$<BOOL:${JAMSCOPE_WERROR}>:-Werror>
   $<$<BOOL:${JAMSCOPE_NATIVE}>:-march=native>)
 target_include_directories(jamscope_options INTERFACE ${PROJECT_SOURCE_DIR})
+if(JAMSCOPE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "JAMSCOPE_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(JAMSCOPE_SANITIZE ON)
+  # Coverage feedback everywhere; only the fuzz targets link the fuzzer's main().
+  target_compile_options(jamscope_options INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 if(JAMSCOPE_SANITIZE)
   # -fno-sanitize-recover: the first report stops the program, so a test cannot pass past it.
   set(JAMSCOPE_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)

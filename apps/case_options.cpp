@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <functional>
+#include <limits>
 #include <map>
 
 #include "sim/errors.hpp"
@@ -65,10 +66,16 @@ const std::map<std::string, Setter>& setters() {
     real("full_contact_interval", &SpreadingCase::full_contact_interval);
     real("signal_interval", &SpreadingCase::signal_interval);
     s["heap_particles"] = [](SpreadingCase& c, const std::string& k, const std::string& v) {
-      c.heap_particles = static_cast<int>(to_int(k, v));
+      const std::int64_t n = to_int(k, v);
+      if (n < 1 || n > std::numeric_limits<int>::max())
+        throw ConfigError("--set", k, "expected a particle count from 1 to " +
+                                          std::to_string(std::numeric_limits<int>::max()) + ", got '" + v + "'");
+      c.heap_particles = static_cast<int>(n);
     };
     s["seed"] = [](SpreadingCase& c, const std::string& k, const std::string& v) {
-      c.seed = static_cast<std::uint64_t>(to_int(k, v));
+      const std::int64_t seed = to_int(k, v);
+      if (seed < 0) throw ConfigError("--set", k, "expected a seed >= 0, got '" + v + "'");
+      c.seed = static_cast<std::uint64_t>(seed);
     };
     s["base"] = [](SpreadingCase& c, const std::string&, const std::string& v) { c.base = parse_base_type(v); };
     s["friction_limit"] = [](SpreadingCase& c, const std::string& k, const std::string& v) {

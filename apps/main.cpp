@@ -1,10 +1,14 @@
 // jamscope: simulate powder spreading and analyse jamming and layers.
+#include <csignal>
 #include <iostream>
 
 #include "apps/commands.hpp"
 #include "sim/errors.hpp"
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) would kill the process mid-write; ignored, the write
+  // fails with EFBIG like a full disk, and the writers report it and keep what was flushed.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"jamscope: DEM of powder spreading, jamming and spread-layer analysis"};
   app.footer(
       "Examples:\n"

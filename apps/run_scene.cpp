@@ -295,10 +295,26 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
   o.on_particle_frame = [&](const World& ww) { trace.record(ww); };
   if (rq.progress) o.on_progress = [&](const World& ww, double el) { print_progress(ww, end_time, el); };
   DumpRunResult res;
-  {
+  try {
     StopSignals signals;
     o.stop = [](const World&) { return StopSignals::requested() != 0; };
     res = run_with_dump(w, dump, schedule, o);
+  } catch (const IoError& e) {
+    // A full disk or a file-size limit: say what is kept and how to go on, once.
+    std::string kept = "no checkpoint was written yet: rerun with --overwrite";
+    try {
+      const CheckpointInfo c = read_checkpoint_info(ckpt);
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s holds the state at t = %.6g s (step %lld)", ckpt.c_str(), c.time,
+                    static_cast<long long>(c.step));
+      kept = buf;
+    } catch (const Error&) {
+    }
+    throw IoError(std::string(e.what()) + "\n  the run stopped at step " + std::to_string(w.step) + " of " +
+                  std::to_string(schedule.end_step) + "; " + out + " is readable up to its last flush and " + kept +
+                  ". Once there is room, continue with:\n    " +
+                  (rq.resume_command.empty() ? "jamscope simulate " + rq.inputs + " --out " + out + " --resume"
+                                             : rq.resume_command));
   }
   const DumpCounts counts = dump.counts();
   const double write_s = dump.write_seconds();

@@ -148,9 +148,17 @@ std::string fixed(double v, int d) { return report::fixed(v, d); }
 }  // namespace
 
 StudyPlan load_study_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path + ": cannot read the study file (" + std::strerror(errno) + ")");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_study_text(text.str(), path);
+}
+
+StudyPlan parse_study_text(const std::string& text, const std::string& path) {
   toml::table t;
   try {
-    t = toml::parse_file(path);
+    t = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     const auto& where = e.source().begin;
     throw ConfigError(path, "line " + std::to_string(where.line) + ", column " + std::to_string(where.column),
@@ -171,14 +179,14 @@ StudyPlan load_study_file(const std::string& path) {
       throw ConfigError(path, key, "expected an integer >= " + std::to_string(min));
     into = static_cast<int>(n->as_integer()->get());
   };
-  auto text = [&](const char* key, std::string& into) {
+  auto string_key = [&](const char* key, std::string& into) {
     const toml::node* n = t.get(key);
     if (!n) return;
     if (!n->is_string()) throw ConfigError(path, key, "expected a string");
     into = n->as_string()->get();
   };
   if (t.contains("set") && !t["set"].is_table()) throw ConfigError(path, "set", "expected a table ([set])");
-  text("preset", p.preset);
+  string_key("preset", p.preset);
   p.gaps = array_of<double>(t, "gaps", path);
   p.gaps_d90 = array_of<double>(t, "gaps_d90", path);
   if (t.contains("bases")) p.bases = array_of<std::string>(t, "bases", path);
@@ -186,7 +194,7 @@ StudyPlan load_study_file(const std::string& path) {
   integer("jobs", p.jobs, 1);
   integer("threads", p.threads, 0);
   integer("retries", p.retries, 0);
-  text("title", p.title);
+  string_key("title", p.title);
   if (const toml::table* s = t["set"].as_table()) {
     for (const auto& [k, v] : *s) {
       std::ostringstream val;

@@ -38,6 +38,8 @@ struct StudyPlan {
 // threads, retries, title, and a [set] table of case overrides). Throws
 // jam::ConfigError naming the file and key.
 StudyPlan load_study_file(const std::string& path);
+// The same from the file's text; `path` names it in messages.
+StudyPlan parse_study_text(const std::string& text, const std::string& path);
 
 struct StudyOutcome {
   std::size_t cases = 0, done = 0, failed = 0;

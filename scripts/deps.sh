@@ -28,3 +28,22 @@ jamscope_build() {
   cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build "$build_dir" -j "$(nproc)"
 }
+
+# The sanitizer and fuzz build (scripts/test's second pass, scripts/fuzz): clang 14 with
+# libFuzzer and the sanitizer runtimes, and LLVM's OpenMP for clang.
+JAMSCOPE_SANITIZER_PACKAGES=(clang libclang-rt-14-dev libomp-dev)
+
+jamscope_install_sanitizer_deps() {
+  local saved=("${JAMSCOPE_PACKAGES[@]}")
+  JAMSCOPE_PACKAGES=("${JAMSCOPE_SANITIZER_PACKAGES[@]}")
+  jamscope_install_deps
+  JAMSCOPE_PACKAGES=("${saved[@]}")
+}
+
+# A clang build with ASan + UBSan + libFuzzer coverage in DIR; extra arguments go to cmake
+# (e.g. -DJAMSCOPE_TESTS=...). Warnings are not errors there: -Werror is the g++ build's job.
+jamscope_configure_clang_sanitize() {
+  local build_dir="$1"; shift
+  cmake -S . -B "$build_dir" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DJAMSCOPE_FUZZ=ON -DJAMSCOPE_WERROR=OFF "$@" >/dev/null
+}

@@ -154,10 +154,7 @@ CheckpointTags read_tags(const h5::File& f) {
   return t;
 }
 
-}  // namespace
-
-void save_checkpoint(const std::string& path, const World& w, const CheckpointTags& tags) {
-  const std::string tmp = path + ".tmp";
+void write_checkpoint_file(const std::string& tmp, const World& w, const CheckpointTags& tags) {
   {
     h5::File f = h5::File::create(tmp);
     f.write_string_attribute("/", "format", kFormat);
@@ -233,6 +230,20 @@ void save_checkpoint(const std::string& path, const World& w, const CheckpointTa
     put(f, "/walls/offset", offset);
     put(f, "/walls/velocity", velocity);
     f.close();
+  }
+}
+
+}  // namespace
+
+void save_checkpoint(const std::string& path, const World& w, const CheckpointTags& tags) {
+  const std::string tmp = path + ".tmp";
+  try {
+    write_checkpoint_file(tmp, w, tags);
+  } catch (const IoError& e) {
+    // A full disk: the previous checkpoint stays, and no partial one is left beside it.
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw IoError(path + ": cannot write the checkpoint, the previous one is kept (" + e.what() + ")");
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);

@@ -171,10 +171,19 @@ struct DumpWriter::State {
     sig_blade_pos.clear();
   }
 
+  // Bytes the file grew by between two flushes, at most: what the next period needs.
+  std::uint64_t end_at_flush = 0, largest_growth = 0;
+
   void flush() {
     append_signals();
     file.flush();
     last_flush = Clock::now();
+    // Twice the largest growth seen, 1 MiB at least: a disk that cannot take the next
+    // frames refuses them here, with the file as just flushed, not halfway through a write.
+    const std::uint64_t need = std::max<std::uint64_t>(std::uint64_t{1} << 20, 2 * largest_growth);
+    const std::uint64_t end = file.reserve_after_end(need);
+    if (end_at_flush > 0 && end > end_at_flush) largest_growth = std::max(largest_growth, end - end_at_flush);
+    end_at_flush = end;
   }
 };
 

@@ -252,29 +252,36 @@ void event_clusters(const ClusterContext& ctx, EventAnalysis& ev, SkipCounts& sk
       std::lower_bound(times.begin(), times.end(), ev.event.t_start) - times.begin());
   const auto last = static_cast<std::size_t>(
       std::upper_bound(times.begin(), times.end(), ev.event.t_end) - times.begin());
-  std::vector<network::ContactFrame> frames;
-  if (last > first) frames = dump.read_contact_frames(first, last - first);
-
-  std::vector<network::ContactFrame> kept;
-  std::vector<network::GapGeometry> geometry;
-  kept.reserve(frames.size());
-  for (auto& f : frames) {
-    const network::GapGeometry g = geometry_at(ctx, f.time);
-    if (!(g.gap_height > 0.0)) {
-      ++skipped.no_gap;
-      continue;
+  // A few frames at a time, each searched and dropped: a long event of a big dump never
+  // sits in memory whole (each frame carries its particle table).
+  constexpr std::size_t batch = 8;
+  std::vector<network::FrameJams> found;
+  try {
+    for (std::size_t at = first; at < last; at += batch) {
+      std::vector<network::ContactFrame> frames = dump.read_contact_frames(at, std::min(batch, last - at));
+      for (const auto& f : frames) {
+        const network::GapGeometry g = geometry_at(ctx, f.time);
+        if (!(g.gap_height > 0.0)) {
+          ++skipped.no_gap;
+          continue;
+        }
+        if (!table_covers_contacts(f)) {
+          ++skipped.no_table;
+          continue;
+        }
+        found.push_back(network::find_jammed_clusters(f, g, ctx.params));
+      }
     }
-    if (!table_covers_contacts(f)) {
-      ++skipped.no_table;
-      continue;
-    }
-    geometry.push_back(g);
-    kept.push_back(std::move(f));
+  } catch (const IoError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw IoError(dump.path() + ": " + sc::contacts + ": jammed clusters of the event at t = " +
+                  sc::number_text(ev.event.t_peak) + " s: " + e.what());
   }
-  ev.contact_frames = kept.size();
+  ev.contact_frames = found.size();
   network::EventJams jams;
   try {
-    jams = network::find_event_clusters(kept, geometry, ctx.params);
+    jams = network::group_event_clusters(std::move(found), ctx.params);
   } catch (const std::exception& e) {
     throw IoError(dump.path() + ": " + sc::contacts + ": jammed clusters of the event at t = " +
                   sc::number_text(ev.event.t_peak) + " s: " + e.what());

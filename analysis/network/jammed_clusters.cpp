@@ -327,20 +327,33 @@ FrameJams find_jammed_clusters(const ContactFrame& frame, const GapGeometry& geo
   return out;
 }
 
+namespace {
+
+void check_grouping_params(const JamClusterParams& params) {
+  if (!(params.min_jaccard > 0.0 && params.min_jaccard <= 1.0))
+    throw std::invalid_argument("jammed clusters: min_jaccard must be in (0, 1]");
+  if (!(params.persistent_fraction >= 0.0 && params.persistent_fraction <= 1.0))
+    throw std::invalid_argument("jammed clusters: persistent_fraction must be in [0, 1]");
+}
+
+}  // namespace
+
 EventJams find_event_clusters(std::span<const ContactFrame> frames,
                               std::span<const GapGeometry> geometry,
                               const JamClusterParams& params) {
   if (frames.size() != geometry.size())
     throw std::invalid_argument("jammed clusters: one blade geometry per frame is needed");
-  if (!(params.min_jaccard > 0.0 && params.min_jaccard <= 1.0))
-    throw std::invalid_argument("jammed clusters: min_jaccard must be in (0, 1]");
-  if (!(params.persistent_fraction >= 0.0 && params.persistent_fraction <= 1.0))
-    throw std::invalid_argument("jammed clusters: persistent_fraction must be in [0, 1]");
+  check_grouping_params(params);
+  std::vector<FrameJams> found;
+  found.reserve(frames.size());
+  for (std::size_t f = 0; f < frames.size(); ++f) found.push_back(find_jammed_clusters(frames[f], geometry[f], params));
+  return group_event_clusters(std::move(found), params);
+}
 
+EventJams group_event_clusters(std::vector<FrameJams> frames, const JamClusterParams& params) {
+  check_grouping_params(params);
   EventJams out;
-  out.frames.reserve(frames.size());
-  for (std::size_t f = 0; f < frames.size(); ++f)
-    out.frames.push_back(find_jammed_clusters(frames[f], geometry[f], params));
+  out.frames = std::move(frames);
 
   struct Group {
     std::vector<std::int64_t> reference;  // sorted id set of the first chain
@@ -376,7 +389,7 @@ EventJams find_event_clusters(std::span<const ContactFrame> frames,
     }
   }
 
-  const std::size_t total = frames.size();
+  const std::size_t total = out.frames.size();
   for (const Group& grp : groups) {
     JammedCluster c = out.frames[grp.best_frame].clusters[grp.best_cluster];
     c.frames_jammed = grp.frames.size();

@@ -150,6 +150,10 @@ bool primary_first(const JammedCluster& a, const JammedCluster& b);
 EventJams find_event_clusters(std::span<const ContactFrame> frames,
                               std::span<const GapGeometry> geometry,
                               const JamClusterParams& params = {});
+// The second half of find_event_clusters, on frames already searched one by one with
+// find_jammed_clusters (in time order): a caller that streams a long event from a dump
+// holds one frame at a time, and gets the same result.
+EventJams group_event_clusters(std::vector<FrameJams> frames, const JamClusterParams& params = {});
 
 // |a ∩ b| / |a ∪ b| of two id sets (any order, duplicates ignored); 1 for two
 // empty sets.

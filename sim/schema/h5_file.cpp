@@ -3,9 +3,11 @@
 // innermost message of HDF5's error stack (its automatic printing is off).
 #include "sim/schema/h5_file.hpp"
 
+#include <fcntl.h>
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -239,6 +241,22 @@ bool is_hdf5(const std::string& path) {
   return r > 0;
 }
 
+// The room reserve_after_end() left past the end, given back: the end is what the closed
+// file's superblock says, read back by a fresh open (a missing or damaged file is left be).
+void trim_to_end(const std::string& path) {
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) {
+    H5Eclear2(H5E_DEFAULT);
+    return;
+  }
+  haddr_t eoa = 0;
+  const bool known = H5Fget_eoa(file, &eoa) >= 0;
+  H5Fclose(file);
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (known && !ec && size > eoa) std::filesystem::resize_file(path, eoa, ec);
+}
+
 // ------------------------------------------------------------------ File::Impl
 
 struct File::Impl {
@@ -248,6 +266,7 @@ struct File::Impl {
   // Datasets stay open between calls so their chunk caches survive: appending frame after
   // frame, or reading contact frame after frame, then touches each chunk once.
   std::map<std::string, hid_t> datasets;
+  bool reserved = false;  // reserve_after_end() ran: close() gives back what was not used
 
   ~Impl() { close_all(false); }
 
@@ -654,6 +673,25 @@ void File::flush() {
     f.fail_hdf5("/", "a file that can be flushed to disk");
 }
 
+std::uint64_t File::reserve_after_end(std::uint64_t bytes) {
+  auto& f = live(impl_);
+  f.require_writable("/");
+  haddr_t eoa = 0;
+  void* handle = nullptr;
+  if (H5Fget_eoa(f.file, &eoa) < 0 || H5Fget_vfd_handle(f.file, H5P_DEFAULT, &handle) < 0 || handle == nullptr)
+    f.fail_hdf5("/", "a file whose end can be found");
+  const int fd = *static_cast<int*>(handle);
+  f.reserved = true;
+  // posix_fallocate returns the error; EFBIG under ulimit -f, ENOSPC on a full disk.
+  const int err = ::posix_fallocate(fd, static_cast<off_t>(eoa), static_cast<off_t>(bytes));
+  if (err != 0 && err != EOPNOTSUPP && err != EINVAL) {
+    f.fail("/", "room for " + std::to_string(bytes / 1024) + " KiB after its end (" + std::to_string(eoa) +
+                    " bytes)",
+           std::strerror(err));
+  }
+  return eoa;
+}
+
 void File::close() {
   if (!impl_) return;
   auto impl = std::move(impl_);
@@ -661,6 +699,7 @@ void File::close() {
     impl->fail_hdf5("/", "a file that can be flushed to disk");
   }
   impl->close_all(true);
+  if (impl->reserved) trim_to_end(impl->path);
 }
 
 bool File::exists(const std::string& object) const { return live(impl_).exists(object); }

@@ -52,6 +52,12 @@ class File {
   // Writes every cached change to disk (H5Fflush): after it returns, a copy of the file,
   // or the file left by a writer killed later, holds everything written so far.
   void flush();
+  // Allocates `bytes` of disk after the file's end (posix_fallocate), so the writes up to
+  // the next flush cannot meet a full disk or a file-size limit halfway, where they would
+  // leave metadata pointing past the end; throws IoError naming the cause when the room is
+  // not there. Returns the end (bytes in use). Call right after flush(): nothing is then
+  // pending, and a refusal leaves the file exactly as flushed.
+  std::uint64_t reserve_after_end(std::uint64_t bytes);
   // Flushes and closes; the File is unusable afterwards.
   void close();
 
