@@ -26,7 +26,7 @@ target_compile_options(jamscope_options INTERFACE
   # which the determinism tests and --resume rely on.
   -ffp-contract=off
   # GCC 12 reports false -Wrestrict positives inside std::string at -O3 (GCC bug 105329).
-  -Wno-restrict
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   $<$<BOOL:${JAMSCOPE_WERROR}>:-Werror>
   $<$<BOOL:${JAMSCOPE_NATIVE}>:-march=native>)
 target_include_directories(jamscope_options INTERFACE ${PROJECT_SOURCE_DIR})

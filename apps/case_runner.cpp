@@ -10,6 +10,7 @@
 #include "apps/run_scene.hpp"
 #include "apps/shell_text.hpp"
 #include "sim/errors.hpp"
+#include "sim/schema/output_folder.hpp"
 #include "sim/psd.hpp"
 #include "sim/schema/io_message.hpp"
 
@@ -59,9 +60,7 @@ CaseOutcome run_case(const report::CaseSpec& spec, const fs::path& dir, const Ca
   Scene scene = build_spreading_scene(c);
   if (o.threads > 0) scene.run.threads = o.threads;
 
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw IoError(dir.string() + ": cannot create the case folder");
+  schema::require_output_folder(dir, "write the case");
   if (o.overwrite) remove_case_files(dir);
 
   report::CaseRecord rec;

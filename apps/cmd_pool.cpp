@@ -1,5 +1,4 @@
 // jamscope pool: the paper's claims tested over many analysed cases.
-#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -12,21 +11,13 @@
 #include "analysis/pool/pool_report.hpp"
 #include "apps/commands.hpp"
 #include "sim/errors.hpp"
+#include "sim/schema/output_folder.hpp"
 
 namespace jam::app {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-// The output folder can be created and written, checked before any work.
-void require_writable_folder(const fs::path& out) {
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec || !fs::is_directory(out))
-    throw IoError(out.string() + ": cannot create the output folder" + (ec ? " (" + ec.message() + ")" : ""));
-  if (::access(out.c_str(), W_OK) != 0) throw IoError(out.string() + ": the output folder is not writable");
-}
 
 struct PoolOptions {
   std::vector<std::string> dirs;
@@ -95,7 +86,7 @@ void add_pool_command(CLI::App& app) {
       throw ConfigError("command line", first.substr(0, colon), first.substr(colon + 2));
     }
     std::vector<fs::path> dirs(o->dirs.begin(), o->dirs.end());
-    require_writable_folder(o->out);
+    schema::require_output_folder(o->out, "write the pooled results");
     const pool::PoolInputs in = pool::read_pool_inputs(dirs);
     for (const std::string& n : in.notes) std::fprintf(stderr, "jamscope pool: note: %s\n", n.c_str());
     const pool::PooledResult r = pool::pool_cases(in, p);

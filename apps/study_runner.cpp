@@ -24,6 +24,7 @@
 #include "analysis/report/study_report.hpp"
 #include "apps/case_runner.hpp"
 #include "sim/errors.hpp"
+#include "sim/schema/output_folder.hpp"
 #include "sim/schema/io_message.hpp"
 
 extern char** environ;
@@ -218,9 +219,9 @@ StudyOutcome run_study(const StudyPlan& plan, const fs::path& dir, const std::st
     throw ConfigError("study", "gaps", "give the gap heights either in metres (gaps) or in D90 (gaps_d90)");
   if (plan.bases.empty() || plan.seeds.empty()) throw ConfigError("study", "bases", "expected at least one base and one seed");
   if (plan.jobs < 1) throw ConfigError("study", "jobs", "expected >= 1");
+  schema::require_output_folder(dir, "write the study");
+  schema::require_output_folder(dir / "cases", "write the study's cases");
   std::error_code ec;
-  fs::create_directories(dir / "cases", ec);
-  if (ec) throw IoError((dir / "cases").string() + ": cannot create (" + ec.message() + ")");
 
   // The matrix; each case checked on its own, so an impossible one fails alone.
   std::vector<Entry> entries;

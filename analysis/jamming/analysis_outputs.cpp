@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -21,6 +23,7 @@
 #include "analysis/layer/layer_outputs.hpp"
 #include "sim/errors.hpp"
 #include "sim/schema/io_message.hpp"
+#include "sim/schema/output_folder.hpp"
 
 namespace jam::jamming {
 
@@ -307,7 +310,7 @@ class Staging {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
     out.close();
-    if (!out) throw IoError(target.string() + ": cannot write (" + tmp.string() + " failed)");
+    if (!out) throw IoError(target.string() + ": cannot write (" + tmp.string() + ": " + std::strerror(errno) + ")");
     return target;
   }
   fs::path add(const std::string& name, const std::string& text) {
@@ -691,6 +694,7 @@ AnalyseRun analyse_to_directory(const std::string& dump_path, const fs::path& di
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   const dump::Dump d = dump::open_dump(dump_path);
+  schema::require_output_folder(dir, "write the analysis");
   AnalyseRun run{analyse_jamming(d, params), {}, {}, {}, 0.0, 0.0};
   run.layer = analyse_layer_results(d, run.analysis, params);
   if (options.plot) run.cluster_views = cluster_views(d, run.analysis);

@@ -54,7 +54,15 @@ class Hid {
 // HDF5 prints its whole error stack to stderr by default; our errors say it better.
 // The setting is the library's (per thread), so it is applied on every entry point
 // rather than once at start-up.
-void silence_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+//
+// Before the library's first use it is also told not to close files itself at exit: a
+// file whose close failed (a full disk) stays half-open in libhdf5 1.10, and closing it
+// again from the exit handler crashes. Every File closes its own handles anyway.
+void silence_hdf5() {
+  static const bool no_atexit = [] { return H5dont_atexit() >= 0; }();
+  (void)no_atexit;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 herr_t collect_error(unsigned, const H5E_error2_t* err, void* data) {
   auto* out = static_cast<std::vector<std::string>*>(data);
@@ -69,7 +77,16 @@ std::string hdf5_detail() {
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_error, &messages);
   H5Eclear2(H5E_DEFAULT);
   if (messages.empty()) return "HDF5 error";
-  return "HDF5: " + messages.back();
+  const std::string& m = messages.back();
+  // A failed write's message spans lines (time, buffer address, byte counts); the system's
+  // reason is what a reader can act on.
+  const std::string key = "error message = '";
+  if (const auto at = m.find(key); at != std::string::npos) {
+    const auto end = m.find('\'', at + key.size());
+    const auto head = m.find(':');
+    return "HDF5: " + m.substr(0, head) + ": " + m.substr(at + key.size(), end - at - key.size());
+  }
+  return "HDF5: " + m;
 }
 
 std::size_t product(const Shape& s) {

@@ -184,3 +184,10 @@ echo "PASS: too few cases refused"
 add_test(NAME cli_pool_too_few_cases
   COMMAND bash ${CMAKE_CURRENT_BINARY_DIR}/pool_too_few.sh $<TARGET_FILE:jamscope> ${CMAKE_CURRENT_BINARY_DIR}/pool_too_few)
 set_tests_properties(cli_pool_too_few_cases PROPERTIES PASS_REGULAR_EXPRESSION "PASS: too few cases refused")
+
+# A file-size limit, a full disk (a small tmpfs, where root may mount one) and read-only
+# output folders: one message, nothing half-written, the dump readable, --resume bit-exact.
+add_test(NAME cli_faults
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults.sh $<TARGET_FILE:jamscope> ${CMAKE_CURRENT_BINARY_DIR}/faults
+          ${JAMSCOPE_SHORT_SMOKE})
+set_tests_properties(cli_faults PROPERTIES PASS_REGULAR_EXPRESSION "PASS: faults handled" TIMEOUT 300 RUN_SERIAL ON)

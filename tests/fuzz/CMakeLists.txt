@@ -2,16 +2,16 @@
 # write. scripts/fuzz builds and runs them; tests/data/fuzz/<target>/ holds their seeds and
 # every input that once found a bug.
 set(JAMSCOPE_FUZZ_TARGETS
-  fuzz_scene_toml:jamscope::sim
-  fuzz_study_toml:jamscope::cli
-  fuzz_case_set:jamscope::cli
-  fuzz_lammps_text:jamscope::analysis
-  fuzz_dump_bytes:jamscope::analysis
-  fuzz_dump_schema:jamscope::analysis
-  fuzz_analysis_json:jamscope::analysis)
+  fuzz_scene_toml=jamscope::sim
+  fuzz_study_toml=jamscope::cli
+  fuzz_case_set=jamscope::cli
+  fuzz_lammps_text=jamscope::analysis
+  fuzz_dump_bytes=jamscope::analysis
+  fuzz_dump_schema=jamscope::analysis
+  fuzz_analysis_json=jamscope::analysis)
 find_package(HDF5 REQUIRED COMPONENTS C)
 foreach(entry ${JAMSCOPE_FUZZ_TARGETS})
-  string(REPLACE ":" ";" parts ${entry})
+  string(REPLACE "=" ";" parts ${entry})
   list(GET parts 0 name)
   list(GET parts 1 lib)
   add_executable(${name} ${name}.cpp)
