@@ -167,9 +167,10 @@ StudyPlan parse_study_text(const std::string& text, const std::string& path) {
   }
   StudyPlan p;
   static const char* known[] = {"preset", "gaps", "gaps_d90", "bases", "seeds", "jobs", "threads", "retries", "title", "set"};
-  for (const auto& [k, v] : t) {
-    if (std::find_if(std::begin(known), std::end(known), [&](const char* n) { return k.str() == n; }) == std::end(known))
-      throw ConfigError(path, std::string(k.str()),
+  for (const auto& entry : t) {
+    const std::string key(entry.first.str());
+    if (std::find(std::begin(known), std::end(known), key) == std::end(known))
+      throw ConfigError(path, key,
                         "unknown key; expected preset, gaps, gaps_d90, bases, seeds, jobs, threads, retries, title or [set]");
   }
   // Present keys must have their type: a quoted number or a wrong type is an error, not a default.

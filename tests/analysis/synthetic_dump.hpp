@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,7 @@ struct Options {
   bool all_parameters = true;       // false: leave out d90 and seed
   bool float32_velocities = false;  // velocity and angular_velocity as float32
   Break breaks = Break::none;
+  std::size_t chunk_rows = 0;  // rows per chunk of the extendible datasets; 0: the writer's choice
   // /parameters values the layer tests vary.
   double gap_height = 1.0e-4;
   double layer_x_min = 5.0e-4, layer_x_max = 1.5e-3;
@@ -249,8 +251,8 @@ class Writer {
     // The particle clock, shared by hard links (H5MD: elements sampled together).
     const std::string pstep = std::string(sc::position) + "/step";
     const std::string ptime = std::string(sc::position) + "/time";
-    f_.create_extendible(pstep, h5::Type::int64, {});
-    f_.create_extendible(ptime, h5::Type::float64, {});
+    f_.create_extendible(pstep, h5::Type::int64, {}, t_.options.chunk_rows);
+    f_.create_extendible(ptime, h5::Type::float64, {}, t_.options.chunk_rows);
     f_.write_string_attribute(ptime, sc::unit_attr, br == Break::time_unit ? "ms" : sc::unit_s);
     if (br != Break::position_value_missing) {
       value(sc::position, h5::Type::float64, {n, 3},
@@ -277,11 +279,11 @@ class Writer {
     f_.write_dataset(sc::species, {n}, std::span<const std::int32_t>(t_.species));
 
     if (o.contacts) {
-      f_.create_extendible(sc::contacts_step, h5::Type::int64, {});
-      f_.create_extendible(sc::contacts_time, h5::Type::float64, {});
+      f_.create_extendible(sc::contacts_step, h5::Type::int64, {}, t_.options.chunk_rows);
+      f_.create_extendible(sc::contacts_time, h5::Type::float64, {}, t_.options.chunk_rows);
       f_.write_string_attribute(sc::contacts_time, sc::unit_attr, sc::unit_s);
-      f_.create_extendible(sc::contacts_offset, h5::Type::int64, {});
-      f_.create_extendible(sc::contacts_pair, h5::Type::int64, {2});
+      f_.create_extendible(sc::contacts_offset, h5::Type::int64, {}, t_.options.chunk_rows);
+      f_.create_extendible(sc::contacts_pair, h5::Type::int64, {2}, t_.options.chunk_rows);
       extendible_with_unit(sc::contacts_normal_force, {3}, sc::unit_N);
       extendible_with_unit(sc::contacts_tangential_force, {3}, sc::unit_N);
       extendible_with_unit(sc::contacts_point, {3}, sc::unit_m);
@@ -291,8 +293,8 @@ class Writer {
     }
 
     if (o.timeseries) {
-      f_.create_extendible(sc::timeseries_step, h5::Type::int64, {});
-      f_.create_extendible(sc::timeseries_time, h5::Type::float64, {});
+      f_.create_extendible(sc::timeseries_step, h5::Type::int64, {}, t_.options.chunk_rows);
+      f_.create_extendible(sc::timeseries_time, h5::Type::float64, {}, t_.options.chunk_rows);
       f_.write_string_attribute(sc::timeseries_time, sc::unit_attr, sc::unit_s);
       value(sc::base_force, h5::Type::float64, {3}, sc::unit_N);
       value(sc::blade_force, h5::Type::float64, {3},
@@ -385,6 +387,45 @@ class Writer {
     f_.append(std::string(sc::blade_position) + "/value", row(t_.blade_position));
   }
 
+  // Streaming, for dumps too large to hold as a Truth (tests/tools/write_big_dump.cpp):
+  // header() from a Truth with no frames, then rows given by the caller.
+  void append_particle_frame(std::int64_t step, double time, std::span<const std::int64_t> ids,
+                             const std::vector<double>& x, const std::vector<double>& v,
+                             const std::vector<double>& w) {
+    one(std::string(sc::position) + "/step", step);
+    one(std::string(sc::position) + "/time", time);
+    append(sc::position, x);
+    append(sc::velocity, v);
+    append(sc::angular_velocity, w);
+    f_.append(std::string(sc::id) + "/value", ids);
+    append(sc::box_edges, t_.edges);
+  }
+  // end_offset: the contact rows written so far, this frame's included.
+  void append_contact_frame(std::int64_t step, double time, std::span<const std::int64_t> pair,
+                            std::span<const double> normal, std::span<const double> tangential,
+                            std::span<const double> point, std::span<const double> overlap,
+                            std::int64_t end_offset) {
+    one(sc::contacts_step, step);
+    one(sc::contacts_time, time);
+    if (!overlap.empty()) {
+      f_.append(sc::contacts_pair, pair);
+      f_.append(sc::contacts_normal_force, normal);
+      f_.append(sc::contacts_tangential_force, tangential);
+      f_.append(sc::contacts_point, point);
+      f_.append(sc::contacts_overlap, overlap);
+    }
+    one(sc::contacts_offset, end_offset);
+  }
+  void append_samples(std::span<const std::int64_t> steps, std::span<const double> times,
+                      std::span<const double> base, std::span<const double> blade,
+                      std::span<const double> blade_position) {
+    f_.append(sc::timeseries_step, steps);
+    f_.append(sc::timeseries_time, times);
+    f_.append(std::string(sc::base_force) + "/value", base);
+    f_.append(std::string(sc::blade_force) + "/value", blade);
+    f_.append(std::string(sc::blade_position) + "/value", blade_position);
+  }
+
   void flush() { f_.flush(); }
   void close() { f_.close(); }
 
@@ -412,11 +453,11 @@ class Writer {
 
   void value(const char* element, h5::Type type, const h5::Shape& row, const char* unit) {
     const std::string v = std::string(element) + "/value";
-    f_.create_extendible(v, type, row);
+    f_.create_extendible(v, type, row, t_.options.chunk_rows);
     if (unit != nullptr) f_.write_string_attribute(v, sc::unit_attr, unit);
   }
   void extendible_with_unit(const char* path, const h5::Shape& row, const char* unit) {
-    f_.create_extendible(path, h5::Type::float64, row);
+    f_.create_extendible(path, h5::Type::float64, row, t_.options.chunk_rows);
     f_.write_string_attribute(path, sc::unit_attr, unit);
   }
   void append(const char* element, const std::vector<double>& row) {

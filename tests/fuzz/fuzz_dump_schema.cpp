@@ -192,8 +192,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   o.all_parameters = (flags & 16) == 0;
   o.float32_velocities = (flags & 32) != 0;
   o.config_bytes = 1 + b.u8() * 4u;
+  o.chunk_rows = 1 + b.u8() % 8;  // the writer's default (256 KiB chunks) is slow to fuzz
   const std::uint8_t br = b.u8();
   o.breaks = br < 128 ? td::Break::none : static_cast<td::Break>(br % (static_cast<int>(td::Break::base_type) + 1));
+  if (o.breaks != td::Break::none) {
+    // The breaks edit fixed rows of the default layout: give them the default sizes.
+    const td::Options defaults;
+    o.slots = defaults.slots;
+    o.particle_frames = defaults.particle_frames;
+    o.contact_frames = defaults.contact_frames;
+    o.contacts_per_frame = defaults.contacts_per_frame;
+    o.samples = defaults.samples;
+    o.contacts = o.timeseries = true;
+  }
   if (b.u8() < 32) o.base_type = b.text();
   if (b.u8() < 32) o.gap_height = b.f64();
 

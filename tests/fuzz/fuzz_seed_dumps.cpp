@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   auto write = [&](const std::string& name, td::Options o) {
     o.samples = 12;
     o.config_bytes = 64;
+    o.chunk_rows = 4;  // small chunks: fast to read, and frames that straddle them
     td::write_synthetic((dir / (name + ".h5")).string(), o);
   };
   write("valid", {});
