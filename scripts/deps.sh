@@ -2,7 +2,7 @@
 # builds with (and the Python packages the example notebook runs on), only those
 # that are missing, without prompts.
 JAMSCOPE_PACKAGES=(
-  build-essential cmake pkg-config
+  build-essential cmake pkg-config time
   libeigen3-dev libhdf5-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev libcgal-dev

@@ -254,7 +254,7 @@ void event_clusters(const ClusterContext& ctx, EventAnalysis& ev, SkipCounts& sk
       std::upper_bound(times.begin(), times.end(), ev.event.t_end) - times.begin());
   // A few frames at a time, each searched and dropped: a long event of a big dump never
   // sits in memory whole (each frame carries its particle table).
-  constexpr std::size_t batch = 8;
+  constexpr std::size_t batch = 2;
   std::vector<network::FrameJams> found;
   try {
     for (std::size_t at = first; at < last; at += batch) {

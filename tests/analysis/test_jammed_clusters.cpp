@@ -679,3 +679,26 @@ TEST(JammedEvents, PrimaryFirstOrdersTiesByLength) {
 }
 
 }  // namespace
+
+// What analyse does with a long event of a big dump: each frame searched on its own as it
+// is read, then grouped. The result must be the one of the whole event at once.
+TEST(JammedEvents, StreamedFramesGroupLikeTheWholeEvent) {
+  const Event e = long_jam(5, {true, true, false, true, true});
+  const EventJams whole = find_event_clusters(e.frames, e.geometry);
+  std::vector<FrameJams> one_by_one;
+  for (std::size_t k = 0; k < e.frames.size(); ++k) one_by_one.push_back(find_jammed_clusters(e.frames[k], e.geometry[k]));
+  const EventJams streamed = group_event_clusters(std::move(one_by_one));
+  ASSERT_EQ(streamed.frames.size(), whole.frames.size());
+  ASSERT_EQ(streamed.clusters.size(), whole.clusters.size());
+  ASSERT_EQ(whole.clusters.size(), 1u);
+  for (std::size_t i = 0; i < whole.clusters.size(); ++i) {
+    EXPECT_EQ(streamed.clusters[i].particle_ids, whole.clusters[i].particle_ids);
+    EXPECT_EQ(streamed.clusters[i].time, whole.clusters[i].time);
+    EXPECT_EQ(streamed.clusters[i].frames_jammed, 4u);
+    EXPECT_EQ(streamed.clusters[i].event_frames, 5u);
+    EXPECT_EQ(streamed.clusters[i].persistent, whole.clusters[i].persistent);
+  }
+  JamClusterParams bad;
+  bad.min_jaccard = 0.0;
+  EXPECT_THROW(group_event_clusters({}, bad), std::invalid_argument);
+}

@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
       }
       steps.push_back(step_of(time));
       times.push_back(time);
-      base.insert(base.end(), {0.0, 0.0, f});
+      base.insert(base.end(), {0.0, 0.0, -f});  // the push on the base is along -z
       blade.insert(blade.end(), {0.2 * f, 0.0, 0.0});
       blade_pos.insert(blade_pos.end(), {o.blade_start_x + o.blade_speed * time, 0.0, o.gap_height});
     }
