@@ -97,8 +97,14 @@ void write_xdmf(const std::string& path, const XdmfFrames& frames) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw IoError(tmp + ": cannot open for writing (" + std::strerror(errno) + ")");
     out << xdmf_text(frames);
-    out.flush();
-    if (!out) throw IoError(tmp + ": write failed");
+    out.close();
+    if (!out) {
+      // A full disk: the previous sidecar stays, and no partial one beside it.
+      const std::string reason = std::strerror(errno);
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      throw IoError(path + ": cannot write the sidecar, the previous one is kept (" + tmp + ": " + reason + ")");
+    }
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);

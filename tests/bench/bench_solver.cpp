@@ -114,6 +114,36 @@ void run(benchmark::State& state, const Scene& scene) {
   state.counters["n_faster_1cm_s"] = static_cast<double>(fast);
 }
 
+// Like for like with the LAMMPS deck of ../shared/bench/lammps (and LIGGGHTS before it):
+// the bed as read, no warm-up, one uninterrupted run of JAMSCOPE_BENCH_STEPS (default
+// 20,000) steps, timed whole. The bed compacts under JKR as it runs, so a window after a
+// warm-up reads high; this is the figure scripts/bench-compare sets beside LAMMPS.
+void BM_Settled10kFullRun(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  omp_set_num_threads(threads);
+  const char* env = std::getenv("JAMSCOPE_BENCH_STEPS");
+  const std::int64_t steps = env ? std::atoll(env) : 20000;
+  std::size_t n = 0, contacts = 0, rebuilds = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    World w = make_world(bed_scene(1, false, Law::full));
+    state.ResumeTiming();
+    advance(w, steps);
+    state.PauseTiming();
+    n = w.p.size();
+    contacts = 0;
+    for (auto a : w.nl.active) contacts += a;
+    rebuilds = static_cast<std::size_t>(w.timers.rebuilds);
+    state.ResumeTiming();
+  }
+  const double ps = static_cast<double>(n) * static_cast<double>(steps) * static_cast<double>(state.iterations());
+  state.counters["particles"] = static_cast<double>(n);
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["psteps_per_s"] = benchmark::Counter(ps, benchmark::Counter::kIsRate);
+  state.counters["contacts_at_end"] = static_cast<double>(contacts);
+  state.counters["rebuilds"] = static_cast<double>(rebuilds);
+}
+
 void BM_Settled10k(benchmark::State& state) { run(state, bed_scene(1, false, Law::full)); }
 void BM_Settled10k_NoCohesionNoRolling(benchmark::State& state) {
   run(state, bed_scene(1, false, Law::hertz_friction));
@@ -133,6 +163,7 @@ void BM_Rebuild10k(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Rebuild10k)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Settled10kFullRun)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_Settled10k)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(6);
 BENCHMARK(BM_Settled10k_NoCohesionNoRolling)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(6);
 BENCHMARK(BM_Bed5k)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(6);
