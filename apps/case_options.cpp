@@ -5,7 +5,7 @@
 #include <limits>
 #include <map>
 
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 
 namespace jam::app {
 

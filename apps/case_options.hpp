@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/spreading_case.hpp"
+#include "sim/scene/spreading_case.hpp"
 
 namespace jam::app {
 

@@ -9,9 +9,9 @@
 #include "apps/case_options.hpp"
 #include "apps/run_scene.hpp"
 #include "apps/shell_text.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 #include "sim/schema/output_folder.hpp"
-#include "sim/psd.hpp"
+#include "sim/scene/psd.hpp"
 #include "sim/schema/io_message.hpp"
 
 namespace jam::app {

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "analysis/report/case_record.hpp"
-#include "sim/spreading_case.hpp"
+#include "sim/scene/spreading_case.hpp"
 
 namespace jam::app {
 

@@ -24,7 +24,7 @@
 
 #include "analysis/jamming/analysis_outputs.hpp"
 #include "apps/commands.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 
 namespace jam::app {
 

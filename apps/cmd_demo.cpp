@@ -1,7 +1,7 @@
 // jamscope demo: the built-in small scene, end to end.
 #include "apps/commands.hpp"
 #include "apps/run_scene.hpp"
-#include "sim/demo_scene.hpp"
+#include "sim/scene/demo_scene.hpp"
 
 namespace jam::app {
 

@@ -14,7 +14,7 @@
 #include "analysis/io_import/import_dump.hpp"
 #include "apps/commands.hpp"
 #include "apps/shell_text.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 
 namespace jam::app {
 

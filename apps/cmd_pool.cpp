@@ -10,7 +10,7 @@
 #include "analysis/layer/jam_layer_correlation.hpp"
 #include "analysis/pool/pool_report.hpp"
 #include "apps/commands.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 #include "sim/schema/output_folder.hpp"
 
 namespace jam::app {

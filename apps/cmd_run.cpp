@@ -5,7 +5,7 @@
 #include "apps/case_runner.hpp"
 #include "apps/commands.hpp"
 #include "apps/number_option.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 
 namespace jam::app {
 

@@ -12,9 +12,9 @@
 #include "apps/run_report.hpp"
 #include "apps/run_scene.hpp"
 #include "apps/shell_text.hpp"
-#include "sim/scene_toml.hpp"
+#include "sim/scene/scene_toml.hpp"
 #include "sim/schema/io_message.hpp"
-#include "sim/spreading_case.hpp"
+#include "sim/scene/spreading_case.hpp"
 
 namespace jam::app {
 

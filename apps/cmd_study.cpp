@@ -8,7 +8,7 @@
 
 #include "apps/commands.hpp"
 #include "apps/study_runner.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 
 namespace jam::app {
 

@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "apps/commands.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 
 int main(int argc, char** argv) {
   // A file-size limit (ulimit -f) would kill the process mid-write; ignored, the write

@@ -11,8 +11,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "sim/energy.hpp"
-#include "sim/errors.hpp"
+#include "sim/core/energy.hpp"
+#include "sim/schema/errors.hpp"
 
 namespace jam::app {
 

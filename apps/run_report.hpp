@@ -3,9 +3,9 @@
 // (summary.json, final particle table).
 #include <string>
 
-#include "sim/run_loop.hpp"
-#include "sim/spreading_case.hpp"
-#include "sim/world.hpp"
+#include "sim/core/run_loop.hpp"
+#include "sim/scene/spreading_case.hpp"
+#include "sim/core/world.hpp"
 
 namespace jam::app {
 

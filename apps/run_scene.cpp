@@ -14,11 +14,11 @@
 #include <numeric>
 
 #include "apps/run_report.hpp"
-#include "sim/checkpoint.hpp"
-#include "sim/dump_writer.hpp"
-#include "sim/errors.hpp"
-#include "sim/world.hpp"
-#include "sim/xdmf.hpp"
+#include "sim/output/checkpoint.hpp"
+#include "sim/output/dump_writer.hpp"
+#include "sim/schema/errors.hpp"
+#include "sim/core/world.hpp"
+#include "sim/output/xdmf.hpp"
 
 namespace jam::app {
 

@@ -2,8 +2,8 @@
 #include <optional>
 #include <string>
 
-#include "sim/scene.hpp"
-#include "sim/spreading_case.hpp"
+#include "sim/scene/scene.hpp"
+#include "sim/scene/spreading_case.hpp"
 
 namespace jam::app {
 

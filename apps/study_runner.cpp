@@ -23,7 +23,7 @@
 #include "analysis/report/case_report.hpp"
 #include "analysis/report/study_report.hpp"
 #include "apps/case_runner.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 #include "sim/schema/output_folder.hpp"
 #include "sim/schema/io_message.hpp"
 

@@ -1,8 +1,27 @@
-# The DEM solver. Every .cpp in this folder is part of it; heavy third-party
-# headers stay inside the .cpp files that need them.
-file(GLOB JAMSCOPE_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(jamscope_sim STATIC ${JAMSCOPE_SIM_SOURCES})
+# The DEM solver, one target per folder, each layer linking only the ones below it:
+#   scene/    what is simulated: the scene and its TOML, validation, the PSD, walls, the
+#             blade's path, the spreading case and its presets, the demo scene
+#   contact/  the contact model: JKR, the contact law, the per-pair parameter table
+#   core/     the stepping core: particles, neighbour list and its update, forces,
+#             integration, the run loop, the world; vectors, the box, threads, energy
+#   output/   what a run writes: the dump, its XDMF sidecar, checkpoints, contact
+#             records, LAMMPS data files
+# jamscope::sim is all four. Heavy third-party headers stay inside the .cpp files that
+# need them. vec.hpp and box.hpp (core) are header-only, so scene/ uses them unlinked.
+function(jamscope_sim_layer name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  add_library(jamscope_sim_${name} STATIC ${sources})
+  add_library(jamscope::sim_${name} ALIAS jamscope_sim_${name})
+  target_link_libraries(jamscope_sim_${name} PUBLIC jamscope_options jamscope::schema Eigen3::Eigen ${ARGN})
+endfunction()
+
+jamscope_sim_layer(scene)
+target_link_libraries(jamscope_sim_scene PRIVATE tomlplusplus::tomlplusplus)
+jamscope_sim_layer(contact jamscope::sim_scene)
+jamscope_sim_layer(core jamscope::sim_contact jamscope::sim_scene OpenMP::OpenMP_CXX)
+jamscope_sim_layer(output jamscope::sim_core)
+
+add_library(jamscope_sim INTERFACE)
 add_library(jamscope::sim ALIAS jamscope_sim)
-target_link_libraries(jamscope_sim
-  PUBLIC jamscope_options jamscope::schema Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(jamscope_sim INTERFACE jamscope::sim_output jamscope::sim_core jamscope::sim_contact
+  jamscope::sim_scene)

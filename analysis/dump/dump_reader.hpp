@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "analysis/network/contact_frame.hpp"
-#include "sim/errors.hpp"  // jam::IoError, what every problem is thrown as
+#include "sim/schema/errors.hpp"  // jam::IoError, what every problem is thrown as
 
 namespace jam::dump {
 

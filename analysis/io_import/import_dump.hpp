@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/errors.hpp"  // jam::IoError, what every problem is thrown as
+#include "sim/schema/errors.hpp"  // jam::IoError, what every problem is thrown as
 
 namespace jam::io_import {
 

@@ -24,7 +24,7 @@
 #include <system_error>
 #include <unordered_map>
 
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 
 namespace jam::io_import {
 

@@ -21,7 +21,7 @@
 
 #include "analysis/layer/layer_figures.hpp"
 #include "analysis/layer/layer_outputs.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 #include "sim/schema/io_message.hpp"
 #include "sim/schema/output_folder.hpp"
 

@@ -6,7 +6,7 @@
 #include <unordered_set>
 #include <utility>
 
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 #include "sim/schema/io_message.hpp"
 #include "sim/schema/schema.hpp"
 

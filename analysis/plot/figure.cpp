@@ -19,7 +19,7 @@
 #include <thread>
 
 #include "analysis/plot/ticks.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 
 namespace jam::plot {
 

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "analysis/report/case_record.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 
 namespace jam::pool {
 

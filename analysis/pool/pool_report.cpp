@@ -6,7 +6,7 @@
 
 #include "analysis/pool/pool_figures.hpp"
 #include "analysis/pool/pool_text.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 
 namespace jam::pool {
 

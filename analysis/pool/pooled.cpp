@@ -9,7 +9,7 @@
 
 #include "analysis/pool/pool_text.hpp"
 #include "analysis/pool/statistics.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 
 namespace jam::pool {
 

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "analysis/report/html.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 
 namespace jam::report {
 

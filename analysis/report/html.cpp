@@ -9,7 +9,7 @@
 #include <sstream>
 #include <system_error>
 
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 #include "sim/schema/markup.hpp"
 
 namespace jam::report {

@@ -5,7 +5,7 @@
 #include <charconv>
 #include <string>
 
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 
 namespace jam::schema {
 

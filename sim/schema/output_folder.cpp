@@ -7,7 +7,7 @@
 #include <cstring>
 #include <system_error>
 
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 
 namespace jam::schema {
 

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "analysis/dump/dump_reader.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 #include "sim/schema/h5_file.hpp"
 #include "sim/schema/schema.hpp"
 #include "sim/schema/schema_check.hpp"

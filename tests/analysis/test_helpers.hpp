@@ -12,7 +12,7 @@
 #include <system_error>
 
 #include "analysis/network/contact_frame.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 
 namespace jam::testing {
 

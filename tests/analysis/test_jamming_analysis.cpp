@@ -33,7 +33,7 @@
 #include "analysis/jamming/jamming_analysis.hpp"
 #include "analysis/plot/figure.hpp"
 #include "analysis/plot/ticks.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 #include "tests/analysis/synthetic_dump.hpp"
 #include "tests/analysis/test_helpers.hpp"
 

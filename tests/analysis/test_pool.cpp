@@ -18,7 +18,7 @@
 #include "analysis/pool/pool_report.hpp"
 #include "analysis/pool/pooled.hpp"
 #include "analysis/pool/statistics.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 #include "tests/analysis/synthetic_case.hpp"
 #include "tests/analysis/test_helpers.hpp"
 

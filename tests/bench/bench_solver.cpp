@@ -11,10 +11,10 @@
 #include <cstdlib>
 #include <string>
 
-#include "sim/integrate.hpp"
-#include "sim/lammps_data.hpp"
-#include "sim/neighbor_update.hpp"
-#include "sim/world.hpp"
+#include "sim/core/integrate.hpp"
+#include "sim/output/lammps_data.hpp"
+#include "sim/core/neighbor_update.hpp"
+#include "sim/core/world.hpp"
 
 using namespace jam;
 

@@ -11,7 +11,7 @@
 #include "analysis/pool/pool_inputs.hpp"
 #include "analysis/report/case_record.hpp"
 #include "analysis/report/case_report.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 namespace fs = std::filesystem;

@@ -6,8 +6,8 @@
 #include <string>
 
 #include "apps/case_options.hpp"
-#include "sim/errors.hpp"
-#include "sim/spreading_case.hpp"
+#include "sim/schema/errors.hpp"
+#include "sim/scene/spreading_case.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 #include "tests/fuzz/read_whole_dump.hpp"
 

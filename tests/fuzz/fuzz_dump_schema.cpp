@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 #include "sim/schema/h5_file.hpp"
 #include "tests/analysis/synthetic_dump.hpp"
 #include "tests/fuzz/fuzz_support.hpp"

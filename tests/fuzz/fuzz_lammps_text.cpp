@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "analysis/io_import/liggghts_text.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 namespace io = jam::io_import;

@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <string>
 
-#include "sim/errors.hpp"
-#include "sim/scene_toml.hpp"
+#include "sim/schema/errors.hpp"
+#include "sim/scene/scene_toml.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

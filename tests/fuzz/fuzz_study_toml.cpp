@@ -4,7 +4,7 @@
 #include <string>
 
 #include "apps/study_runner.hpp"
-#include "sim/errors.hpp"
+#include "sim/schema/errors.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

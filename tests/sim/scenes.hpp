@@ -4,8 +4,8 @@
 #include <cmath>
 #include <string>
 
-#include "sim/scene.hpp"
-#include "sim/world.hpp"
+#include "sim/scene/scene.hpp"
+#include "sim/core/world.hpp"
 
 namespace jam::test {
 

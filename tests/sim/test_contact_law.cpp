@@ -6,9 +6,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "sim/contact_law.hpp"
-#include "sim/jkr.hpp"
-#include "sim/pair_table.hpp"
+#include "sim/contact/contact_law.hpp"
+#include "sim/contact/jkr.hpp"
+#include "sim/contact/pair_table.hpp"
 
 using namespace jam;
 

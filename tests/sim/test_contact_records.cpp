@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "scenes.hpp"
-#include "sim/contact_records.hpp"
-#include "sim/integrate.hpp"
+#include "sim/output/contact_records.hpp"
+#include "sim/core/integrate.hpp"
 
 using namespace jam;
 using namespace jam::test;

@@ -8,9 +8,9 @@
 #include <string>
 
 #include "scenes.hpp"
-#include "sim/errors.hpp"
-#include "sim/integrate.hpp"
-#include "sim/world.hpp"
+#include "sim/core/simulation_error.hpp"
+#include "sim/core/integrate.hpp"
+#include "sim/core/world.hpp"
 
 using namespace jam;
 using namespace jam::test;

@@ -18,15 +18,15 @@
 #include <string>
 #include <vector>
 
-#include "sim/checkpoint.hpp"
-#include "sim/dump_writer.hpp"
-#include "sim/errors.hpp"
-#include "sim/integrate.hpp"
+#include "sim/output/checkpoint.hpp"
+#include "sim/output/dump_writer.hpp"
+#include "sim/schema/errors.hpp"
+#include "sim/core/integrate.hpp"
 #include "sim/schema/h5_file.hpp"
 #include "sim/schema/schema.hpp"
 #include "sim/schema/schema_check.hpp"
-#include "sim/spreading_case.hpp"
-#include "sim/xdmf.hpp"
+#include "sim/scene/spreading_case.hpp"
+#include "sim/output/xdmf.hpp"
 
 extern char** environ;
 

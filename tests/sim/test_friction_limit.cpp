@@ -9,11 +9,11 @@
 #include <string>
 
 #include "scenes.hpp"
-#include "sim/contact_law.hpp"
-#include "sim/errors.hpp"
-#include "sim/jkr.hpp"
-#include "sim/pair_table.hpp"
-#include "sim/scene_toml.hpp"
+#include "sim/contact/contact_law.hpp"
+#include "sim/schema/errors.hpp"
+#include "sim/contact/jkr.hpp"
+#include "sim/contact/pair_table.hpp"
+#include "sim/scene/scene_toml.hpp"
 
 using namespace jam;
 using namespace jam::test;

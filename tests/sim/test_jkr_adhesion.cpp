@@ -6,9 +6,9 @@
 #include <numbers>
 
 #include "scenes.hpp"
-#include "sim/integrate.hpp"
-#include "sim/jkr.hpp"
-#include "sim/world.hpp"
+#include "sim/core/integrate.hpp"
+#include "sim/contact/jkr.hpp"
+#include "sim/core/world.hpp"
 
 using namespace jam;
 using namespace jam::test;

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "sim/kinematic_path.hpp"
+#include "sim/scene/kinematic_path.hpp"
 
 using namespace jam;
 

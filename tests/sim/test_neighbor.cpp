@@ -7,9 +7,9 @@
 #include <set>
 
 #include "scenes.hpp"
-#include "sim/integrate.hpp"
-#include "sim/neighbor_list.hpp"
-#include "sim/world.hpp"
+#include "sim/core/integrate.hpp"
+#include "sim/core/neighbor_list.hpp"
+#include "sim/core/world.hpp"
 
 using namespace jam;
 using namespace jam::test;

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <map>
 
-#include "sim/psd.hpp"
+#include "sim/scene/psd.hpp"
 
 using namespace jam;
 

@@ -11,12 +11,12 @@
 #include <numbers>
 
 #include "scenes.hpp"
-#include "sim/contact_law.hpp"
-#include "sim/integrate.hpp"
-#include "sim/jkr.hpp"
-#include "sim/pair_table.hpp"
-#include "sim/spreading_case.hpp"
-#include "sim/world.hpp"
+#include "sim/contact/contact_law.hpp"
+#include "sim/core/integrate.hpp"
+#include "sim/contact/jkr.hpp"
+#include "sim/contact/pair_table.hpp"
+#include "sim/scene/spreading_case.hpp"
+#include "sim/core/world.hpp"
 
 using namespace jam;
 using namespace jam::test;

@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "scenes.hpp"
-#include "sim/integrate.hpp"
-#include "sim/world.hpp"
+#include "sim/core/integrate.hpp"
+#include "sim/core/world.hpp"
 
 using namespace jam;
 using namespace jam::test;

@@ -6,9 +6,9 @@
 #include <limits>
 
 #include "scenes.hpp"
-#include "sim/errors.hpp"
-#include "sim/integrate.hpp"
-#include "sim/world.hpp"
+#include "sim/core/simulation_error.hpp"
+#include "sim/core/integrate.hpp"
+#include "sim/core/world.hpp"
 
 using namespace jam;
 using namespace jam::test;

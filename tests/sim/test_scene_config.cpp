@@ -11,9 +11,9 @@
 #include <limits>
 #include <string>
 
-#include "sim/errors.hpp"
-#include "sim/scene_toml.hpp"
-#include "sim/scene_validate.hpp"
+#include "sim/schema/errors.hpp"
+#include "sim/scene/scene_toml.hpp"
+#include "sim/scene/scene_validate.hpp"
 
 namespace {
 

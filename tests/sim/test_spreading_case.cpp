@@ -5,11 +5,11 @@
 #include <cmath>
 #include <map>
 
-#include "sim/errors.hpp"
-#include "sim/integrate.hpp"
-#include "sim/neighbor_list.hpp"
-#include "sim/spreading_case.hpp"
-#include "sim/world.hpp"
+#include "sim/schema/errors.hpp"
+#include "sim/core/integrate.hpp"
+#include "sim/core/neighbor_list.hpp"
+#include "sim/scene/spreading_case.hpp"
+#include "sim/core/world.hpp"
 
 using namespace jam;
 

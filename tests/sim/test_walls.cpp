@@ -6,9 +6,9 @@
 #include <random>
 
 #include "scenes.hpp"
-#include "sim/integrate.hpp"
-#include "sim/walls.hpp"
-#include "sim/world.hpp"
+#include "sim/core/integrate.hpp"
+#include "sim/scene/walls.hpp"
+#include "sim/core/world.hpp"
 
 using namespace jam;
 using namespace jam::test;

@@ -1,0 +1,99 @@
+#include "sim/core/parallel.hpp"
+#include "sim/core/integrate.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <limits>
+
+#include "sim/core/simulation_error.hpp"
+#include "sim/core/forces.hpp"
+#include "sim/core/neighbor_update.hpp"
+
+namespace jam {
+
+void update_walls(World& w) {
+  for (Wall& wall : w.walls) {
+    if (wall.kind != WallKind::block) continue;
+    wall.offset = wall.motion.displacement(w.time);
+    wall.velocity = wall.motion.velocity(w.time);
+  }
+}
+
+namespace {
+
+// The closing half kick, which also looks for a non-finite state in the same
+// pass (the first bad particle by index, whatever the thread count).
+std::size_t half_kick_and_check(Particles& p, double half_dt) {
+  const std::size_t n = p.size();
+  std::size_t first = std::numeric_limits<std::size_t>::max();
+#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(min : first)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.v[i] += (half_dt * p.inv_mass[i]) * p.f[i];
+    p.w[i] += (half_dt * p.inv_inertia[i]) * p.t[i];
+    if (!(p.x[i].allFinite() && p.v[i].allFinite() && p.w[i].allFinite())) first = std::min(first, i);
+  }
+  return first;
+}
+
+[[noreturn]] void throw_not_finite(const World& w, std::int64_t step, std::size_t i) {
+  throw SimulationError(step, w.p.id[i], "position or velocity is not finite");
+}
+
+// The opening half kick and the drift in one pass, which also finds the
+// largest squared displacement since the last neighbour build and whether
+// anyone left the box. A non-finite particle is reported here, before the
+// rebuild could mistake it for one that left.
+bool kick_drift(World& w) {
+  Particles& p = w.p;
+  const std::size_t n = p.size();
+  const double dt = w.dt, half_dt = 0.5 * w.dt;
+  double max_d2 = 0.0;
+  int left = 0;
+  std::size_t bad = std::numeric_limits<std::size_t>::max();
+#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(max : max_d2) reduction(| : left) \
+    reduction(min : bad)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.v[i] += (half_dt * p.inv_mass[i]) * p.f[i];
+    p.w[i] += (half_dt * p.inv_inertia[i]) * p.t[i];
+    if (!p.v[i].allFinite()) bad = std::min(bad, i);
+    Vec3 x = p.x[i] + dt * p.v[i];
+    x.y() = w.box.wrap_y(x.y());
+    p.x[i] = x;
+    max_d2 = std::max(max_d2, w.box.separation(x, w.x_at_build[i]).squaredNorm());
+    left |= w.box.contains_xz(x) ? 0 : 1;
+  }
+  if (bad != std::numeric_limits<std::size_t>::max()) throw_not_finite(w, w.step + 1, bad);  // the step being taken
+  const double thr = rebuild_threshold(w);
+  return left != 0 || max_d2 > thr * thr;
+}
+
+}  // namespace
+
+void advance(World& w) {
+  double t0 = omp_get_wtime();
+  const bool stale = kick_drift(w);
+  w.time = static_cast<double>(w.step + 1) * w.dt;
+  update_walls(w);
+  double t1 = omp_get_wtime();
+  w.timers.integrate += t1 - t0;
+  if (stale || w.needs_rebuild) {
+    rebuild_neighbors(w);
+    const double t2 = omp_get_wtime();
+    w.timers.neighbor += t2 - t1;
+    t1 = t2;
+  }
+  compute_forces(w);
+  const double t2 = omp_get_wtime();
+  w.timers.force += t2 - t1;
+  const std::size_t bad = half_kick_and_check(w.p, 0.5 * w.dt);
+  ++w.step;
+  if (bad != std::numeric_limits<std::size_t>::max()) throw_not_finite(w, w.step, bad);
+  w.timers.integrate += omp_get_wtime() - t2;
+}
+
+void advance(World& w, std::int64_t n) {
+  for (std::int64_t k = 0; k < n; ++k) advance(w);
+}
+
+}  // namespace jam

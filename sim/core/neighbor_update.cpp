@@ -1,0 +1,168 @@
+#include "sim/core/parallel.hpp"
+#include "sim/core/neighbor_update.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace jam {
+
+double rebuild_threshold(const World& w) { return 0.5 * (w.skin - w.detach_margin); }
+
+namespace {
+
+// A history vector is expressed for the row particle; swapping the roles of
+// the two particles flips its sign.
+void carry_pair_histories(const PairList& old, const std::vector<std::size_t>& order, PairList& nl) {
+  const std::size_t n = nl.start.size() - 1;
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto oi = static_cast<std::uint32_t>(order[i]);
+    for (std::uint32_t k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+      const auto oj = static_cast<std::uint32_t>(order[nl.j[k]]);
+      const bool same = oi < oj;
+      const std::int64_t e = same ? old.find(oi, oj) : old.find(oj, oi);
+      if (e < 0 || !old.active[static_cast<std::size_t>(e)]) continue;
+      ContactHistory h = old.hist[static_cast<std::size_t>(e)];
+      if (!same) {
+        h.xi = -h.xi;
+        h.m_roll = -h.m_roll;
+      }
+      nl.hist[k] = h;
+      nl.active[k] = 1;
+    }
+  }
+}
+
+// Calls f(cap) for each cap of the rough base within reach of particle i
+// (radius + cap radius + skin), in a fixed order.
+template <class F>
+void for_each_cap_near(const World& w, std::size_t i, F&& f) {
+  const RoughBase& rb = w.rough;
+  const Vec3& x = w.p.x[i];
+  const double r = w.p.radius[i];
+  if (x.z() - r >= rb.top_z + w.skin) return;
+  const double reach = r + rb.cap_radius + w.skin;
+  // One extra pitch each side covers the caps' jitter (below half a pitch).
+  const int ix0 = std::max(0, static_cast<int>(std::floor((x.x() - reach - rb.x0) / rb.pitch_x)) - 1);
+  const int ix1 = std::min(rb.nx - 1, static_cast<int>(std::ceil((x.x() + reach - rb.x0) / rb.pitch_x)) + 1);
+  const int iyc = static_cast<int>(std::floor((x.y() - rb.y0) / rb.pitch_y + 0.5));
+  const int span = static_cast<int>(std::ceil(reach / rb.pitch_y)) + 1;
+  // Each cap once, also when the reach covers the whole periodic width.
+  const bool all_y = 2 * span + 1 >= rb.ny;
+  const int ylo = all_y ? 0 : iyc - span, yhi = all_y ? rb.ny - 1 : iyc + span;
+  for (int ix = ix0; ix <= ix1; ++ix)
+    for (int iy = ylo; iy <= yhi; ++iy) {
+      const int cy = ((iy % rb.ny) + rb.ny) % rb.ny;
+      const auto c = static_cast<std::uint32_t>(ix * rb.ny + cy);
+      if (w.box.separation(x, rb.centres[c]).norm() < reach) f(c);
+    }
+}
+
+// Two passes over the particles, both parallel: count each row, then fill
+// and sort it in place; rows are independent, so any thread count gives the
+// same list.
+void build_cap_list(const World& w, const CapList* old, const std::vector<std::size_t>& order, CapList& out) {
+  const std::size_t n = w.p.size();
+  out.start.assign(n + 1, 0);
+  out.cap.clear();
+  out.hist.clear();
+  out.active.clear();
+  out.force.clear();
+  if (w.rough.empty()) return;
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t count = 0;
+    for_each_cap_near(w, i, [&](std::uint32_t) { ++count; });
+    out.start[i + 1] = count;
+  }
+  for (std::size_t i = 0; i < n; ++i) out.start[i + 1] += out.start[i];
+  out.cap.resize(out.start[n]);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t k = out.start[i];
+    for_each_cap_near(w, i, [&](std::uint32_t c) { out.cap[k++] = c; });
+    std::sort(out.cap.begin() + out.start[i], out.cap.begin() + out.start[i + 1]);
+  }
+  out.hist.assign(out.cap.size(), ContactHistory{});
+  out.active.assign(out.cap.size(), 0);
+  out.force.assign(out.cap.size(), Vec3::Zero());
+  if (!old || old->start.empty()) return;
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t oi = order[i];
+    const auto ob = old->cap.begin() + old->start[oi], oe = old->cap.begin() + old->start[oi + 1];
+    for (std::uint32_t k = out.start[i]; k < out.start[i + 1]; ++k) {
+      const auto it = std::lower_bound(ob, oe, out.cap[k]);
+      if (it == oe || *it != out.cap[k]) continue;
+      const auto e = static_cast<std::size_t>(it - old->cap.begin());
+      if (!old->active[e]) continue;
+      out.hist[k] = old->hist[e];
+      out.active[k] = 1;
+    }
+  }
+}
+
+}  // namespace
+
+// A static plane farther than the skin cannot be reached before the next
+// rebuild (particles move at most (skin - |delta_c|) / 2 until then).
+void mark_walls_near(World& w) {
+  const std::size_t n = w.p.size(), nw = w.walls.size();
+  w.wall_near.assign(n, 0);
+  for (std::size_t k = 0; k < nw; ++k) {
+    const std::uint64_t bit = k < 64 ? std::uint64_t{1} << k : 0;
+    const Wall& wall = w.walls[k];
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool near = k >= 64 || wall.kind != WallKind::plane || w.wall_contacts.active[k * n + i] ||
+                        plane_hit(wall, w.x_at_build[i]).dist - w.p.radius[i] < w.skin;
+      if (near) w.wall_near[i] |= bit;
+    }
+  }
+}
+
+void rebuild_neighbors(World& w) {
+  const std::size_t n_old = w.p.size();
+  // Particles that left the box (x or z; y is periodic) are removed here, at
+  // the next rebuild, and counted.
+  std::vector<std::uint8_t> keep(n_old, 1);
+  for (std::size_t i = 0; i < n_old; ++i) {
+    if (!w.box.contains_xz(w.p.x[i])) {
+      keep[i] = 0;
+      ++w.removed;
+      w.removed_ids.push_back(w.p.id[i]);
+    }
+  }
+  std::vector<std::size_t> order;
+  order.reserve(n_old);
+  for (std::size_t i : cell_order(w.p, w.grid))
+    if (keep[i]) order.push_back(i);
+
+  PairList old_nl = std::move(w.nl);
+  CapList old_caps = std::move(w.caps);
+  WallContacts old_walls = std::move(w.wall_contacts);
+  const bool had_lists = !old_nl.start.empty();
+
+  w.p.permute(order);
+  const std::size_t n = w.p.size();
+  w.x_at_build = w.p.x;
+  build_pair_list(w.p, w.box, w.grid, w.skin, w.nl);
+  if (had_lists) carry_pair_histories(old_nl, order, w.nl);
+  build_cap_list(w, had_lists ? &old_caps : nullptr, order, w.caps);
+
+  const std::size_t nw = w.walls.size();
+  w.wall_contacts.hist.assign(nw * n, ContactHistory{});
+  w.wall_contacts.active.assign(nw * n, 0);
+  w.wall_contacts.force.assign(nw * n, Vec3::Zero());
+  if (had_lists && !old_walls.hist.empty())
+    for (std::size_t k = 0; k < nw; ++k)
+      for (std::size_t i = 0; i < n; ++i) {
+        w.wall_contacts.hist[k * n + i] = old_walls.hist[k * n_old + order[i]];
+        w.wall_contacts.active[k * n + i] = old_walls.active[k * n_old + order[i]];
+        w.wall_contacts.force[k * n + i] = old_walls.force[k * n_old + order[i]];
+      }
+  mark_walls_near(w);
+  w.needs_rebuild = false;
+  ++w.timers.rebuilds;
+}
+
+}  // namespace jam

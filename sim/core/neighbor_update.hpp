@@ -1,0 +1,15 @@
+#pragma once
+// Keeps the neighbour structures valid: decides when the Verlet list is stale,
+// removes particles that left the box, re-sorts particles by cell for memory
+// locality and carries every contact history over to the new lists.
+#include "sim/core/world.hpp"
+
+namespace jam {
+
+// Maximum displacement a particle may make before the list can miss a contact.
+double rebuild_threshold(const World& w);
+void rebuild_neighbors(World& w);
+// Which walls each particle may reach before the next rebuild (World::wall_near).
+void mark_walls_near(World& w);
+
+}  // namespace jam

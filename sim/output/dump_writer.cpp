@@ -1,0 +1,664 @@
+#include "sim/output/dump_writer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "sim/output/checkpoint.hpp"
+#include "sim/schema/errors.hpp"
+#include "sim/core/integrate.hpp"
+#include "sim/scene/psd.hpp"
+#include "sim/schema/h5_file.hpp"
+#include "sim/schema/schema.hpp"
+#include "sim/output/xdmf.hpp"
+
+namespace jam {
+
+namespace sc = jam::schema;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Signals are many and cheap: they wait in memory, but never longer than this much wall
+// time, so a live or killed run's file is at most this stale.
+constexpr double kSignalFlushPeriod = 0.05;  // [s]
+// Chunk rows of the datasets whose rows are small (clocks, contact rows, wall signals).
+// The writer flushes often (every frame, and every 0.05 s for signals), and a flush
+// re-compresses every chunk that changed, fill included: with the h5 layer's default of up to
+// 8192 rows a flush deflated ~2 MB for a few hundred new rows (20 % of a smoke run's time).
+// 1024 rows (8-32 KiB) cut that eightfold and still compress and read in large blocks.
+constexpr std::size_t kSmallRowChunk = 1024;
+// The contact region's floor below the base top: contacts of particles resting on the
+// rough base's caps lie a little below the cap tops.
+constexpr double kRegionFloorBelowBase = 1e-4;  // [m]
+
+std::string value_of(const char* element) { return std::string(element) + "/" + sc::value; }
+std::string step_of(const char* element) { return std::string(element) + "/" + sc::step; }
+std::string time_of(const char* element) { return std::string(element) + "/" + sc::time; }
+
+const std::string k_region_limited = std::string(sc::contacts) + "/region_limited";  // int32 [C]
+const std::string k_region = std::string(sc::contacts) + "/region";                  // float64 [C,4] m
+
+int wall_named(const std::vector<WallSpec>& walls, const char* name) {
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    if (walls[k].name == name) return static_cast<int>(k);
+  return -1;
+}
+
+// The datasets that grow, grouped by what counts their rows.
+const std::vector<std::string>& particle_row_datasets() {
+  static const std::vector<std::string> v{step_of(sc::position),     time_of(sc::position),
+                                          value_of(sc::position),    value_of(sc::velocity),
+                                          value_of(sc::angular_velocity), value_of(sc::id),
+                                          value_of(sc::box_edges)};
+  return v;
+}
+const std::vector<std::string>& contact_frame_datasets() {
+  static const std::vector<std::string> v{sc::contacts_step, sc::contacts_time, k_region_limited, k_region};
+  return v;
+}
+const std::vector<std::string>& contact_row_datasets() {
+  static const std::vector<std::string> v{sc::contacts_pair, sc::contacts_normal_force,
+                                          sc::contacts_tangential_force, sc::contacts_point,
+                                          sc::contacts_overlap};
+  return v;
+}
+const std::vector<std::string>& sample_datasets() {
+  static const std::vector<std::string> v{sc::timeseries_step, sc::timeseries_time, value_of(sc::base_force),
+                                          value_of(sc::blade_force), value_of(sc::blade_position)};
+  return v;
+}
+
+std::unordered_map<std::int64_t, std::size_t> slots_of(const Scene& scene, const std::string& path) {
+  std::unordered_map<std::int64_t, std::size_t> m;
+  for (std::size_t k = 0; k < scene.particles.size(); ++k) {
+    const std::int64_t id = scene.particles[k].id >= 0 ? scene.particles[k].id : static_cast<std::int64_t>(k);
+    if (!m.emplace(id, k).second)
+      throw IoError(path + ": expected unique particle ids in the scene, got id " + std::to_string(id) + " twice");
+  }
+  return m;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ meta, counts
+
+DumpMeta spreading_dump_meta(const SpreadingCase& c) {
+  const SpreadingLayout l = spreading_layout(c);
+  DumpMeta m;
+  m.gap_height = c.gap_height;
+  m.blade_speed = c.blade_speed;
+  m.blade_thickness = c.blade_thickness;
+  m.lift_start_time = l.lift_start_time;
+  m.motion_start_time = l.motion_start_time;
+  m.blade_start_x = l.blade_start_x;
+  m.layer_x_min = l.layer_x_min;
+  m.layer_x_max = l.layer_x_max;
+  return m;
+}
+
+std::map<std::string, std::int64_t> dump_counters(const DumpCounts& c) {
+  return {{"dump_particle_frames", c.particle_frames},
+          {"dump_contact_frames", c.contact_frames},
+          {"dump_contact_rows", c.contact_rows},
+          {"dump_samples", c.samples}};
+}
+
+DumpCounts dump_counts_from(const std::map<std::string, std::int64_t>& m, const std::string& source) {
+  const auto get = [&](const char* key) {
+    const auto it = m.find(key);
+    if (it == m.end()) throw IoError(source + ": expected the dump's row counts (" + key + "), got none");
+    return it->second;
+  };
+  DumpCounts c;
+  c.particle_frames = get("dump_particle_frames");
+  c.contact_frames = get("dump_contact_frames");
+  c.contact_rows = get("dump_contact_rows");
+  c.samples = get("dump_samples");
+  return c;
+}
+
+// ------------------------------------------------------------------ the writer's state
+
+struct DumpWriter::State {
+  h5::File file;
+  std::string path, xdmf_path;
+  std::size_t slots = 0;
+  std::unordered_map<std::int64_t, std::size_t> slot_of;
+  Vec3 box_lower = Vec3::Zero(), box_upper = Vec3::Zero();
+  int base_wall = -1, blade_wall = -1;  // indices into World::walls (scene order)
+  bool signals = false;
+  DumpCounts counts;  // on file (signals: appended, not buffered)
+  std::int64_t last_particle_step = -1;
+  std::vector<double> frame_times;  // for the sidecar
+
+  // Buffered wall signals.
+  std::vector<std::int64_t> sig_step;
+  std::vector<double> sig_time, sig_base, sig_blade, sig_blade_pos;
+  Clock::time_point last_flush = Clock::now();
+  double write_seconds = 0.0;
+
+  explicit State(h5::File f) : file(std::move(f)) {}
+
+  void sidecar() {
+    XdmfFrames x;
+    x.h5_file = std::filesystem::path(path).filename().string();
+    x.slots = slots;
+    x.times = frame_times;
+    write_xdmf(xdmf_path, x);
+  }
+
+  void append_signals() {
+    if (sig_step.empty()) return;
+    file.append(sc::timeseries_step, std::span<const std::int64_t>(sig_step));
+    file.append(sc::timeseries_time, std::span<const double>(sig_time));
+    file.append(value_of(sc::base_force), std::span<const double>(sig_base));
+    file.append(value_of(sc::blade_force), std::span<const double>(sig_blade));
+    file.append(value_of(sc::blade_position), std::span<const double>(sig_blade_pos));
+    counts.samples += static_cast<std::int64_t>(sig_step.size());
+    sig_step.clear();
+    sig_time.clear();
+    sig_base.clear();
+    sig_blade.clear();
+    sig_blade_pos.clear();
+  }
+
+  // Bytes the file grew by between two flushes, at most: what the next period needs.
+  std::uint64_t end_at_flush = 0, largest_growth = 0;
+
+  void flush() {
+    append_signals();
+    file.flush();
+    last_flush = Clock::now();
+    // Twice the largest growth seen, 1 MiB at least: a disk that cannot take the next
+    // frames refuses them here, with the file as just flushed, not halfway through a write.
+    const std::uint64_t need = std::max<std::uint64_t>(std::uint64_t{1} << 20, 2 * largest_growth);
+    const std::uint64_t end = file.reserve_after_end(need);
+    if (end_at_flush > 0 && end > end_at_flush) largest_growth = std::max(largest_growth, end - end_at_flush);
+    end_at_flush = end;
+  }
+};
+
+namespace {
+
+// Adds to the writer's write time however the call leaves (an error included).
+struct Timed {
+  double& total;
+  Clock::time_point t0 = Clock::now();
+  ~Timed() { total += seconds_since(t0); }
+};
+
+void write_parameters(h5::File& f, const Scene& scene, const World& w, const DumpMeta& meta) {
+  namespace pm = sc::param;
+  const char* p = sc::parameters;
+  f.create_group(p);
+  const auto opt = [&](const char* key, const std::optional<double>& v) {
+    if (v) f.write_double_attribute(p, key, *v);
+  };
+  opt(pm::gap_height, meta.gap_height);
+  opt(pm::blade_speed, meta.blade_speed);
+  opt(pm::blade_thickness, meta.blade_thickness);
+  opt(pm::lift_start_time, meta.lift_start_time);
+  opt(pm::motion_start_time, meta.motion_start_time);
+  opt(pm::blade_start_x, meta.blade_start_x);
+  opt(pm::layer_x_min, meta.layer_x_min);
+  opt(pm::layer_x_max, meta.layer_x_max);
+
+  // The base: a rough plane (caps) or a smooth plane facing +z; another kind of wall named
+  // "base" has no base_type in the schema's terms, so those keys stay out.
+  const int b = wall_named(scene.walls, sc::base_wall_name);
+  if (b >= 0) {
+    const WallSpec& base = scene.walls[static_cast<std::size_t>(b)];
+    if (base.kind == WallKind::rough_plane) {
+      f.write_string_attribute(p, pm::base_type, sc::base_type_rough);
+      f.write_double_attribute(p, pm::base_top_z, w.rough.top_z);
+      f.write_double_attribute(p, pm::base_roughness_ra, w.rough.ra);  // as built and measured
+    } else if (base.kind == WallKind::plane && base.normal.normalized().isApprox(Vec3(0, 0, 1))) {
+      f.write_string_attribute(p, pm::base_type, sc::base_type_smooth);
+      f.write_double_attribute(p, pm::base_top_z, base.point.z());
+      f.write_double_attribute(p, pm::base_roughness_ra, 0.0);
+    }
+  }
+  if (!scene.particles.empty()) {
+    std::vector<double> d;
+    d.reserve(scene.particles.size());
+    for (const auto& ps : scene.particles) d.push_back(2.0 * ps.radius);
+    f.write_double_attribute(p, pm::d90, number_percentile(d, 0.9));  // number-based, initial particles
+  }
+  f.write_double_attribute(p, pm::surface_energy, scene.default_interaction.surface_energy);
+  f.write_string_attribute(p, pm::surface_energy_convention,
+                           scene.contact.adhesion_convention == AdhesionConvention::edem ? "edem"
+                                                                                          : "work_of_adhesion");
+  f.write_double_attribute(p, pm::time_step, w.dt);
+  f.write_int_attribute(p, pm::seed, static_cast<std::int64_t>(scene.run.seed));
+  f.write_string_attribute(p, pm::config, scene.source_text);
+
+  f.create_group(sc::parameters_walls);
+  for (std::size_t k = 0; k < w.walls.size(); ++k) {
+    const std::string name = w.walls[k].name.empty() ? "wall " + std::to_string(k) : w.walls[k].name;
+    f.write_string_attribute(sc::parameters_walls, std::to_string(wall_dump_id(w, k)), name);
+  }
+}
+
+void element_value(h5::File& f, const char* element, h5::Type type, const h5::Shape& row, const char* unit,
+                   std::size_t chunk_rows = 0) {
+  f.create_extendible(value_of(element), type, row, chunk_rows);
+  if (unit != nullptr) f.write_string_attribute(value_of(element), sc::unit_attr, unit);
+}
+
+void with_unit(h5::File& f, const std::string& path, const h5::Shape& row, const char* unit) {
+  f.create_extendible(path, h5::Type::float64, row, kSmallRowChunk);
+  f.write_string_attribute(path, sc::unit_attr, unit);
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ create / resume
+
+DumpWriter::DumpWriter(std::unique_ptr<State> s) : s_(std::move(s)) {}
+DumpWriter::DumpWriter(DumpWriter&&) noexcept = default;
+DumpWriter& DumpWriter::operator=(DumpWriter&&) noexcept = default;
+DumpWriter::~DumpWriter() {
+  try {
+    close();
+  } catch (...) {  // a destructor must not throw; close() reports
+  }
+}
+
+// What create and resume both take from the scene: paths, slots, box, walls.
+void describe_scene(DumpWriter::State& s, const std::string& path, const Scene& scene) {
+  s.path = path;
+  s.xdmf_path = xdmf_path_for(path);
+  s.slots = scene.particles.size();
+  s.slot_of = slots_of(scene, path);
+  s.box_lower = scene.domain.lower;
+  s.box_upper = scene.domain.upper;
+  s.base_wall = wall_named(scene.walls, sc::base_wall_name);
+  s.blade_wall = wall_named(scene.walls, sc::blade_wall_name);
+}
+
+DumpWriter DumpWriter::create(const std::string& path, const Scene& scene, const World& w, const DumpMeta& meta) {
+  auto st = std::make_unique<State>(h5::File::create(path));
+  Timed timed{st->write_seconds};
+  State& s = *st;
+  h5::File& f = s.file;
+  describe_scene(s, path, scene);
+  s.signals = s.base_wall >= 0 && s.blade_wall >= 0;
+
+  // /h5md
+  f.create_group(sc::h5md);
+  f.write_ints_attribute(sc::h5md, sc::version_attr, std::span<const std::int64_t>(sc::h5md_version));
+  f.create_group(sc::h5md_author);
+  std::string author = meta.author;
+  if (author.empty()) {
+    const char* user = std::getenv("USER");
+    author = user != nullptr && user[0] != '\0' ? user : "unknown";
+  }
+  f.write_string_attribute(sc::h5md_author, sc::name_attr, author);
+  f.create_group(sc::h5md_creator);
+  f.write_string_attribute(sc::h5md_creator, sc::name_attr, sc::creator_name);
+  f.write_string_attribute(sc::h5md_creator, sc::version_attr, kJamscopeVersion);
+  f.write_int_attribute(sc::h5md_creator, sc::schema_version_attr, sc::schema_version);
+
+  // /particles/grains: one clock (position's) linked into every element sampled with it.
+  const std::size_t n = s.slots;
+  f.create_extendible(step_of(sc::position), h5::Type::int64, {}, kSmallRowChunk);
+  f.create_extendible(time_of(sc::position), h5::Type::float64, {}, kSmallRowChunk);
+  f.write_string_attribute(time_of(sc::position), sc::unit_attr, sc::unit_s);
+  element_value(f, sc::position, h5::Type::float64, {n, 3}, sc::unit_m);
+  element_value(f, sc::velocity, h5::Type::float64, {n, 3}, sc::unit_m_per_s);
+  element_value(f, sc::angular_velocity, h5::Type::float64, {n, 3}, sc::unit_rad_per_s);
+  element_value(f, sc::id, h5::Type::int64, {n}, nullptr);  // dimensionless: no unit (H5MD)
+  element_value(f, sc::box_edges, h5::Type::float64, {3}, sc::unit_m, kSmallRowChunk);
+  for (const char* e : {sc::velocity, sc::angular_velocity, sc::id, sc::box_edges}) {
+    f.hard_link(step_of(sc::position), step_of(e));
+    f.hard_link(time_of(sc::position), time_of(e));
+  }
+  f.write_int_attribute(sc::box, sc::dimension_attr, sc::box_dimension);
+  f.write_strings_attribute(sc::box, sc::boundary_attr,
+                            {sc::box_boundary[0], sc::box_boundary[1], sc::box_boundary[2]});
+  const double origin[3] = {s.box_lower.x(), s.box_lower.y(), s.box_lower.z()};
+  f.write_dataset(sc::box_origin, {3}, std::span<const double>(origin));
+  f.write_string_attribute(sc::box_origin, sc::unit_attr, sc::unit_m);
+  std::vector<double> radius(n);
+  std::vector<std::int32_t> species(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    radius[k] = scene.particles[k].radius;
+    species[k] = material_index(scene, scene.particles[k].material);
+  }
+  f.write_dataset(sc::radius, {n}, std::span<const double>(radius));
+  f.write_string_attribute(sc::radius, sc::unit_attr, sc::unit_m);
+  f.write_dataset(sc::species, {n}, std::span<const std::int32_t>(species));
+
+  // /contacts: CSR by frame, plus which frames are limited to the blade-edge region.
+  f.create_extendible(sc::contacts_step, h5::Type::int64, {}, kSmallRowChunk);
+  f.create_extendible(sc::contacts_time, h5::Type::float64, {}, kSmallRowChunk);
+  f.write_string_attribute(sc::contacts_time, sc::unit_attr, sc::unit_s);
+  f.create_extendible(sc::contacts_offset, h5::Type::int64, {}, kSmallRowChunk);
+  f.create_extendible(sc::contacts_pair, h5::Type::int64, {2}, kSmallRowChunk);
+  with_unit(f, sc::contacts_normal_force, {3}, sc::unit_N);
+  with_unit(f, sc::contacts_tangential_force, {3}, sc::unit_N);
+  with_unit(f, sc::contacts_point, {3}, sc::unit_m);
+  with_unit(f, sc::contacts_overlap, {}, sc::unit_m);
+  f.create_extendible(k_region_limited, h5::Type::int32, {}, kSmallRowChunk);
+  with_unit(f, k_region, {4}, sc::unit_m);
+  const std::int64_t zero = 0;
+  f.append(sc::contacts_offset, std::span<const std::int64_t>(&zero, 1));
+
+  // /timeseries: only with both walls the signals are about.
+  if (s.signals) {
+    f.create_extendible(sc::timeseries_step, h5::Type::int64, {}, kSmallRowChunk);
+    f.create_extendible(sc::timeseries_time, h5::Type::float64, {}, kSmallRowChunk);
+    f.write_string_attribute(sc::timeseries_time, sc::unit_attr, sc::unit_s);
+    element_value(f, sc::base_force, h5::Type::float64, {3}, sc::unit_N, kSmallRowChunk);
+    element_value(f, sc::blade_force, h5::Type::float64, {3}, sc::unit_N, kSmallRowChunk);
+    element_value(f, sc::blade_position, h5::Type::float64, {3}, sc::unit_m, kSmallRowChunk);
+    for (const char* e : {sc::base_force, sc::blade_force, sc::blade_position}) {
+      f.hard_link(sc::timeseries_step, step_of(e));
+      f.hard_link(sc::timeseries_time, time_of(e));
+    }
+  }
+
+  write_parameters(f, scene, w, meta);
+  s.flush();
+  s.sidecar();
+  return DumpWriter(std::move(st));
+}
+
+DumpWriter DumpWriter::resume(const std::string& path, const Scene& scene, const DumpCounts& want) {
+  auto st = std::make_unique<State>(h5::File::open(path, h5::Mode::read_write));
+  Timed timed{st->write_seconds};
+  State& s = *st;
+  h5::File& f = s.file;
+  describe_scene(s, path, scene);
+  s.signals = s.base_wall >= 0 && s.blade_wall >= 0 && f.exists(sc::timeseries);
+
+  const auto slots = f.shape(sc::radius);
+  if (slots.size() != 1 || slots[0] != s.slots)
+    throw IoError(path + ": " + sc::radius + ": expected " + std::to_string(s.slots) +
+                  " slots (the scene's particles), got shape " + h5::shape_text(slots));
+  const auto cut = [&](const std::vector<std::string>& datasets, std::int64_t rows) {
+    for (const auto& d : datasets) {
+      const std::size_t have = f.shape(d).at(0);
+      if (static_cast<std::int64_t>(have) < rows)
+        throw IoError(path + ": " + d + ": expected at least " + std::to_string(rows) +
+                      " rows (as many as the checkpoint wrote), got " + std::to_string(have) +
+                      "; the dump and its checkpoint are not of the same run");
+      f.truncate(d, static_cast<std::size_t>(rows));
+    }
+  };
+  cut(particle_row_datasets(), want.particle_frames);
+  cut(contact_frame_datasets(), want.contact_frames);
+  cut({sc::contacts_offset}, want.contact_frames + 1);
+  cut(contact_row_datasets(), want.contact_rows);
+  if (s.signals) cut(sample_datasets(), want.samples);
+  const auto last_offset = f.read_ints(sc::contacts_offset, static_cast<std::size_t>(want.contact_frames), 1);
+  if (last_offset.front() != want.contact_rows)
+    throw IoError(path + ": " + sc::contacts_offset + ": expected offset[" + std::to_string(want.contact_frames) +
+                  "] = " + std::to_string(want.contact_rows) + " (the checkpoint's contact rows), got " +
+                  std::to_string(last_offset.front()));
+  s.counts = want;
+  if (!s.signals) s.counts.samples = 0;
+  s.frame_times = f.read_doubles(time_of(sc::position));
+  if (!s.frame_times.empty())
+    s.last_particle_step = f.read_ints(step_of(sc::position), s.frame_times.size() - 1, 1).front();
+  s.flush();
+  s.sidecar();
+  return DumpWriter(std::move(st));
+}
+
+// ------------------------------------------------------------------ frames
+
+void DumpWriter::write_particle_frame(const World& w) {
+  State& s = live();
+  Timed timed{s.write_seconds};
+  const std::size_t n = s.slots;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> x(3 * n, nan), v(3 * n, nan), om(3 * n, nan);
+  std::vector<std::int64_t> id(n, sc::empty_slot_id);
+  for (std::size_t i = 0; i < w.p.size(); ++i) {
+    const auto it = s.slot_of.find(w.p.id[i]);
+    if (it == s.slot_of.end())
+      throw IoError(s.path + ": expected particle ids of the initial scene, got id " + std::to_string(w.p.id[i]));
+    const std::size_t k = it->second;
+    for (int c = 0; c < 3; ++c) {
+      x[3 * k + c] = w.p.x[i][c];
+      v[3 * k + c] = w.p.v[i][c];
+      om[3 * k + c] = w.p.w[i][c];
+    }
+    id[k] = w.p.id[i];
+  }
+  h5::File& f = s.file;
+  f.append(step_of(sc::position), std::span<const std::int64_t>(&w.step, 1));
+  f.append(time_of(sc::position), std::span<const double>(&w.time, 1));
+  f.append(value_of(sc::position), std::span<const double>(x));
+  f.append(value_of(sc::velocity), std::span<const double>(v));
+  f.append(value_of(sc::angular_velocity), std::span<const double>(om));
+  f.append(value_of(sc::id), std::span<const std::int64_t>(id));
+  const Vec3 edges = s.box_upper - s.box_lower;
+  const double e[3] = {edges.x(), edges.y(), edges.z()};
+  f.append(value_of(sc::box_edges), std::span<const double>(e));
+  ++s.counts.particle_frames;
+  s.last_particle_step = w.step;
+  s.frame_times.push_back(w.time);
+  s.flush();
+  s.sidecar();  // after the flush: the sidecar never names a frame the file lacks
+}
+
+void DumpWriter::write_contact_frame(const World& w, const std::optional<XzRegion>& region) {
+  State& s = live();
+  Timed timed{s.write_seconds};
+  const std::vector<ContactRecord> rows = collect_contacts(w, region);
+  h5::File& f = s.file;
+  const std::int32_t limited = region ? 1 : 0;
+  const double bounds[4] = {region ? region->x_min : s.box_lower.x(), region ? region->x_max : s.box_upper.x(),
+                            region ? region->z_min : s.box_lower.z(), region ? region->z_max : s.box_upper.z()};
+  f.append(sc::contacts_step, std::span<const std::int64_t>(&w.step, 1));
+  f.append(sc::contacts_time, std::span<const double>(&w.time, 1));
+  f.append(k_region_limited, std::span<const std::int32_t>(&limited, 1));
+  f.append(k_region, std::span<const double>(bounds));
+  if (!rows.empty()) {
+    const std::size_t m = rows.size();
+    std::vector<std::int64_t> pair(2 * m);
+    std::vector<double> fn(3 * m), ft(3 * m), pt(3 * m), ov(m);
+    for (std::size_t r = 0; r < m; ++r) {
+      pair[2 * r] = rows[r].id_a;
+      pair[2 * r + 1] = rows[r].id_b;
+      for (int c = 0; c < 3; ++c) {
+        fn[3 * r + c] = rows[r].normal_force[c];
+        ft[3 * r + c] = rows[r].tangential_force[c];
+        pt[3 * r + c] = rows[r].point[c];
+      }
+      ov[r] = rows[r].overlap;
+    }
+    f.append(sc::contacts_pair, std::span<const std::int64_t>(pair));
+    f.append(sc::contacts_normal_force, std::span<const double>(fn));
+    f.append(sc::contacts_tangential_force, std::span<const double>(ft));
+    f.append(sc::contacts_point, std::span<const double>(pt));
+    f.append(sc::contacts_overlap, std::span<const double>(ov));
+  }
+  s.counts.contact_rows += static_cast<std::int64_t>(rows.size());
+  f.append(sc::contacts_offset, std::span<const std::int64_t>(&s.counts.contact_rows, 1));
+  ++s.counts.contact_frames;
+  s.flush();
+}
+
+void DumpWriter::write_signals(const World& w) {
+  State& s = live();
+  if (!s.signals) return;
+  Timed timed{s.write_seconds};
+  const Wall& base = w.walls.at(static_cast<std::size_t>(s.base_wall));
+  const Wall& blade = w.walls.at(static_cast<std::size_t>(s.blade_wall));
+  s.sig_step.push_back(w.step);
+  s.sig_time.push_back(w.time);
+  s.sig_base.insert(s.sig_base.end(), {base.force.x(), base.force.y(), base.force.z()});
+  s.sig_blade.insert(s.sig_blade.end(), {blade.force.x(), blade.force.y(), blade.force.z()});
+  s.sig_blade_pos.insert(s.sig_blade_pos.end(), {blade.upper().x(), 0.0, blade.lower().z()});
+  if (seconds_since(s.last_flush) >= kSignalFlushPeriod) s.flush();
+}
+
+void DumpWriter::flush() {
+  State& s = live();
+  Timed timed{s.write_seconds};
+  s.flush();
+}
+
+void DumpWriter::close() {
+  if (!s_) return;
+  std::unique_ptr<State> s = std::move(s_);
+  s->append_signals();
+  s->file.close();
+}
+
+DumpWriter::State& DumpWriter::live() const {
+  if (!s_) throw IoError("DumpWriter used after close() or a move");
+  return *s_;
+}
+
+DumpCounts DumpWriter::counts() const {
+  DumpCounts c = live().counts;
+  c.samples += static_cast<std::int64_t>(live().sig_step.size());
+  return c;
+}
+std::int64_t DumpWriter::last_particle_step() const { return live().last_particle_step; }
+bool DumpWriter::has_signals() const { return live().signals; }
+const std::string& DumpWriter::path() const { return live().path; }
+const std::string& DumpWriter::xdmf_path() const { return live().xdmf_path; }
+double DumpWriter::write_seconds() const { return live().write_seconds; }
+
+// ------------------------------------------------------------------ schedule
+
+namespace {
+std::int64_t steps_of(double interval, double dt) {
+  return interval > 0.0 ? std::max<std::int64_t>(1, std::llround(interval / dt)) : 0;
+}
+bool on(std::int64_t step, std::int64_t every) { return every > 0 && step % every == 0; }
+}  // namespace
+
+bool DumpSchedule::particle_frame_due(std::int64_t step) const {
+  return step == end_step || (particle_every > 0 ? step % particle_every == 0 : step == 0);
+}
+bool DumpSchedule::full_contact_frame_due(std::int64_t step) const {
+  const bool contacts = contact_every > 0 || full_contact_every > 0;
+  return contacts && (step == end_step || on(step, full_contact_every));
+}
+bool DumpSchedule::limited_contact_frame_due(std::int64_t step) const {
+  return on(step, contact_every) && !full_contact_frame_due(step);
+}
+bool DumpSchedule::signals_due(std::int64_t step) const {
+  return signal_every > 0 && (step == end_step || step % signal_every == 0);
+}
+
+DumpSchedule spreading_schedule(const SpreadingCase& c, double dt) {
+  DumpSchedule s;
+  s.end_step = std::llround(spreading_layout(c).end_time / dt);
+  s.particle_every = steps_of(c.frame_interval, dt);
+  s.contact_every = steps_of(c.contact_interval, dt);
+  s.full_contact_every = steps_of(c.full_contact_interval, dt);
+  s.signal_every = steps_of(c.signal_interval, dt);
+  s.contact_region = c.contact_region;
+  s.base_top_z = 0.0;  // build_spreading_scene puts the base top at z = 0
+  return s;
+}
+
+DumpSchedule scene_schedule(const Scene& scene, double dt) {
+  DumpSchedule s;
+  s.end_step = std::llround(scene.run.duration / dt);
+  s.particle_every = steps_of(scene.run.output_interval, dt);
+  // Without an interval, contacts and signals at the start and the end, like the frames.
+  const std::int64_t every = s.particle_every > 0 ? s.particle_every : s.end_step;
+  s.full_contact_every = every;
+  s.signal_every = every;
+  for (const auto& ws : scene.walls)
+    if (ws.name == sc::base_wall_name)
+      s.base_top_z = ws.kind == WallKind::rough_plane ? ws.top_z : ws.point.z();
+  return s;
+}
+
+std::optional<XzRegion> blade_edge_region(const World& w, const DumpSchedule& schedule) {
+  for (const Wall& wall : w.walls) {
+    if (wall.name != sc::blade_wall_name) continue;
+    const double h = schedule.contact_region;
+    return XzRegion{wall.lower().x() - h, wall.upper().x() + h, schedule.base_top_z - kRegionFloorBelowBase,
+                    wall.lower().z() + h};
+  }
+  return std::nullopt;
+}
+
+bool write_due_outputs(DumpWriter& dump, const World& w, const DumpSchedule& schedule) {
+  const std::int64_t step = w.step;
+  if (schedule.signals_due(step)) dump.write_signals(w);
+  if (schedule.full_contact_frame_due(step)) {
+    dump.write_contact_frame(w);
+  } else if (schedule.limited_contact_frame_due(step)) {
+    // Without a blade there is no edge to limit to: the frame is then a full one.
+    dump.write_contact_frame(w, blade_edge_region(w, schedule));
+  }
+  if (!schedule.particle_frame_due(step)) return false;
+  dump.write_particle_frame(w);
+  return true;
+}
+
+// ------------------------------------------------------------------ the run loop
+
+DumpRunResult run_with_dump(World& w, DumpWriter& dump, const DumpSchedule& schedule, const DumpRunOptions& o) {
+  DumpRunResult res;
+  const auto t0 = Clock::now();
+  double last_progress = 0.0;
+  std::int64_t checkpointed = -1;
+  const auto checkpoint = [&] {
+    if (o.checkpoint_path.empty()) return;
+    dump.flush();  // the counts saved must be on disk
+    const auto c0 = Clock::now();
+    save_checkpoint(o.checkpoint_path, w, CheckpointTags{dump_counters(dump.counts()), o.fingerprint});
+    res.checkpoint_seconds += seconds_since(c0);
+    ++res.checkpoints;
+    checkpointed = w.step;
+  };
+  const auto outputs = [&] {
+    if (!write_due_outputs(dump, w, schedule)) return;
+    if (o.on_particle_frame) o.on_particle_frame(w);
+    checkpoint();
+  };
+  // A resumed dump already holds the outputs of the checkpoint's step.
+  if (dump.counts().particle_frames == 0) outputs();
+  while (w.step < schedule.end_step) {
+    if (o.stop && o.stop(w)) {
+      res.stopped = true;
+      break;
+    }
+    advance(w);
+    ++res.stats.steps;
+    res.stats.particle_steps += static_cast<double>(w.p.size());
+    outputs();
+    if (o.on_progress && (w.step & 63) == 0) {
+      const double now = seconds_since(t0);
+      if (now - last_progress >= o.progress_period) {
+        o.on_progress(w, now);
+        last_progress = now;
+      }
+    }
+  }
+  if (res.stopped) {
+    dump.flush();
+    if (checkpointed != w.step) checkpoint();
+    // Off the schedule, so after the checkpoint: a resume drops it again.
+    if (dump.last_particle_step() != w.step) {
+      dump.write_particle_frame(w);
+      if (o.on_particle_frame) o.on_particle_frame(w);
+    }
+  }
+  dump.flush();
+  res.stats.wall_seconds = seconds_since(t0);
+  return res;
+}
+
+}  // namespace jam
