@@ -19,6 +19,7 @@ trap cleanup EXIT
 "$jamscope" simulate --quiet "$@" --out "$dir/ref.h5" > "$dir/ref.txt" 2>&1 || { cat "$dir/ref.txt"; fail "reference run"; }
 ref=$(grep -o 'digest [0-9a-f]*' "$dir/ref.txt")
 refc=$(grep -o '[0-9]* particle frames.*wall samples' "$dir/ref.txt")
+case_args=("$@")
 
 # stopped_run LOG DUMP CAUSE: the checks on a run stopped by a fault, then its resume.
 stopped_run() {
@@ -32,16 +33,21 @@ stopped_run() {
   "$jamscope" analyse "$dump" --out "$dir/analysis-of-stopped" > "$dir/analysis-of-stopped.txt" 2>&1 ||
     { cat "$dir/analysis-of-stopped.txt"; fail "the dump left by the stopped run is not readable"; }
 }
+# resume_matches DUMP LABEL: --resume with room again ends where the uninterrupted run did.
+resume_matches() {
+  local dump=$1 log=$1.resume.txt got gotc
+  "$jamscope" simulate --quiet "${case_args[@]}" --out "$dump" --resume > "$log" 2>&1 || { cat "$log"; fail "resume"; }
+  got=$(grep -o 'digest [0-9a-f]*' "$log"); gotc=$(grep -o '[0-9]* particle frames.*wall samples' "$log")
+  [ "$got" = "$ref" ] || fail "$2: resumed final state $got, uninterrupted $ref"
+  [ "$gotc" = "$refc" ] || fail "$2: resumed dump $gotc, uninterrupted $refc"
+  echo "$2: stopped, readable, resumed bit-exact ($got; $gotc)"
+}
+
 # 1. ulimit -f: 1200 KiB, most of the way through the 1.9 MB dump.
 mkdir -p "$dir/limit"
 ( ulimit -f 1200; exec "$jamscope" simulate --quiet "$@" --out "$dir/limit/run.h5" ) > "$dir/limit.txt" 2>&1
 stopped_run "$dir/limit.txt" "$dir/limit/run.h5" "File too large" $?
-dump=$dir/limit/run.h5 log=$dir/limit-resume.txt
-"$jamscope" simulate --quiet "$@" --out "$dump" --resume > "$log" 2>&1 || { cat "$log"; fail "resume"; }
-got=$(grep -o 'digest [0-9a-f]*' "$log"); gotc=$(grep -o '[0-9]* particle frames.*wall samples' "$log")
-[ "$got" = "$ref" ] || fail "resumed final state $got, uninterrupted $ref"
-[ "$gotc" = "$refc" ] || fail "resumed dump $gotc, uninterrupted $refc"
-echo "file-size limit: stopped, readable, resumed bit-exact ($got; $gotc)"
+resume_matches "$dir/limit/run.h5" "file-size limit"
 
 # 2. A full file system.
 mkdir -p "$dir/full"
@@ -50,12 +56,7 @@ if mount -t tmpfs -o size=1600k tmpfs "$dir/full" 2>/dev/null; then
   "$jamscope" simulate --quiet "$@" --out "$dir/full/run.h5" > "$dir/full.txt" 2>&1
   stopped_run "$dir/full.txt" "$dir/full/run.h5" "No space left on device" $?
   mount -o remount,size=64m "$dir/full" || fail "remount"
-  dump=$dir/full/run.h5 log=$dir/full-resume.txt
-  "$jamscope" simulate --quiet "$@" --out "$dump" --resume > "$log" 2>&1 || { cat "$log"; fail "resume"; }
-  got=$(grep -o 'digest [0-9a-f]*' "$log"); gotc=$(grep -o '[0-9]* particle frames.*wall samples' "$log")
-  [ "$got" = "$ref" ] || fail "resumed final state $got, uninterrupted $ref"
-  [ "$gotc" = "$refc" ] || fail "resumed dump $gotc, uninterrupted $refc"
-  echo "full disk: stopped, readable, resumed bit-exact ($got; $gotc)"
+  resume_matches "$dir/full/run.h5" "full disk"
   # The analysis of the reference run into a 200 KiB file system: its figures do not fit.
   mkdir -p "$dir/small"
   mount -t tmpfs -o size=200k tmpfs "$dir/small" && mounts+=("$dir/small") || fail "mount"
