@@ -368,6 +368,56 @@ struct File::Impl {
     return classify(t.get());
   }
 
+  // What a damaged or hostile header could make libhdf5 (or us) allocate, checked before
+  // it does: a dataset cannot hold more than its storage decompresses to (deflate: at most
+  // about 1032 times), and no chunk it reads can be larger than the file or end past it.
+  void check_storage(hid_t d, const std::string& path_in, const Shape& dims, bool whole, std::size_t first,
+                     std::size_t count) const {
+    Hid type(H5Dget_type(d), H5Tclose);
+    const double element = type.valid() ? static_cast<double>(H5Tget_size(type.get())) : 8.0;
+    const double logical = static_cast<double>(product(dims)) * element;
+    const double stored = static_cast<double>(H5Dget_storage_size(d));
+    if (logical > 1100.0 * stored + 1048576.0) {
+      fail(path_in, "a dataset whose elements are stored in the file",
+           shape_text(dims) + " (" + std::to_string(static_cast<long long>(logical)) + " bytes) in " +
+               std::to_string(static_cast<long long>(stored)) + " bytes of storage (rows never written, or a damaged header)");
+    }
+    Hid dcpl(H5Dget_create_plist(d), H5Pclose);
+    if (!dcpl.valid() || H5Pget_layout(dcpl.get()) != H5D_CHUNKED || dims.empty()) return;
+    std::vector<hsize_t> chunk(dims.size());
+    if (H5Pget_chunk(dcpl.get(), static_cast<int>(dims.size()), chunk.data()) != static_cast<int>(dims.size())) return;
+    hsize_t file_bytes = 0;
+    if (H5Fget_filesize(file, &file_bytes) < 0) return;
+    // The chunks the selection touches, in row-major order of their grid positions.
+    std::vector<hsize_t> lo(dims.size()), hi(dims.size());
+    for (std::size_t k = 0; k < dims.size(); ++k) {
+      const hsize_t begin = (k == 0 && !whole) ? first : 0, end = (k == 0 && !whole) ? first + count : dims[k];
+      if (end == 0 || chunk[k] == 0) return;
+      lo[k] = begin / chunk[k];
+      hi[k] = (end - 1) / chunk[k];
+    }
+    std::vector<hsize_t> at = lo, offset(dims.size());
+    while (true) {
+      for (std::size_t k = 0; k < dims.size(); ++k) offset[k] = at[k] * chunk[k];
+      unsigned mask = 0;
+      haddr_t addr = HADDR_UNDEF;
+      hsize_t bytes = 0;
+      if (H5Dget_chunk_info_by_coord(d, offset.data(), &mask, &addr, &bytes) >= 0 && addr != HADDR_UNDEF &&
+          (bytes > file_bytes || addr > file_bytes - bytes)) {
+        fail(path_in, "chunks inside the file (" + std::to_string(file_bytes) + " bytes)",
+             "a chunk of " + std::to_string(bytes) + " bytes at byte " + std::to_string(addr) + " (a damaged chunk index)");
+      }
+      H5Eclear2(H5E_DEFAULT);
+      std::size_t k = dims.size();
+      while (k > 0 && at[k - 1] == hi[k - 1]) {
+        at[k - 1] = lo[k - 1];
+        --k;
+      }
+      if (k == 0) break;
+      ++at[k - 1];
+    }
+  }
+
   // Reads all of a dataset, or rows [first, first+count) of its first dimension.
   void read(const std::string& path_in, hid_t memtype, void* out, std::size_t n_expected,
             bool whole, std::size_t first, std::size_t count, const Shape& dims) {
@@ -412,6 +462,7 @@ struct File::Impl {
       }
       n = (dims[0] == 0 ? 0 : n / dims[0]) * count;
     }
+    if (n > 0) check_storage(d, path_in, dims, whole, first, count);  // before the allocation below
     std::vector<T> out(n);
     read(path_in, memtype, out.data(), n, whole, first, count, dims);
     return out;

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -22,6 +23,7 @@
 #include "sim/schema/schema_check.hpp"
 #include "tests/analysis/synthetic_dump.hpp"
 #include "tests/analysis/test_helpers.hpp"
+#include "tests/fuzz/read_whole_dump.hpp"
 
 namespace {
 
@@ -746,3 +748,39 @@ TEST_F(DumpTest, ReadsARunSizedDumpQuickly) {
 }
 
 }  // namespace
+
+// Inputs the fuzz targets found (tests/data/fuzz/fuzz_dump_bytes): each is refused with a
+// jam::Error, or read, but never crashes or makes the reader (or libhdf5) allocate what
+// the file cannot hold.
+TEST(DumpReaderFuzzFindings, EveryFindingIsReadOrRefusedWithAnIoError) {
+  const char* root = std::getenv("JAMSCOPE_SOURCE_DIR");
+  ASSERT_NE(root, nullptr);
+  const fs::path dir = fs::path(root) / "tests/data/fuzz/fuzz_dump_bytes";
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    ++files;
+    try {
+      (void)jam::fuzz::read_whole_dump(e.path().string());
+    } catch (const jam::Error& err) {
+      EXPECT_NE(std::string(err.what()).find(e.path().string()), std::string::npos) << err.what();
+    }
+  }
+  EXPECT_GE(files, 1u);
+}
+
+// A chunk index whose record says 4 GB for a chunk of a 44 KB file: libhdf5 allocated the
+// 4 GB before it read (the fuzzer's out-of-memory finding); the reader now refuses it first.
+TEST(DumpReaderFuzzFindings, ChunkLargerThanTheFileIsRefusedBeforeTheRead) {
+  const char* root = std::getenv("JAMSCOPE_SOURCE_DIR");
+  ASSERT_NE(root, nullptr);
+  const std::string path = (fs::path(root) / "tests/data/fuzz/fuzz_dump_bytes/oom-chunk-size.h5").string();
+  try {
+    (void)jam::fuzz::read_whole_dump(path);
+    FAIL() << "read a dump with a 4 GB chunk";
+  } catch (const jam::IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("/particles/grains/position/value: expected chunks inside the file"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("a damaged chunk index"), std::string::npos) << e.what();
+  }
+}

@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string path =
       jam::fuzz::write_scratch("bytes.h5", {reinterpret_cast<const char*>(data), size}).string();
   try {
-    jam::fuzz::read_whole_dump(path);
+    (void)jam::fuzz::read_whole_dump(path);
   } catch (const jam::Error&) {
   }
   return 0;

@@ -220,7 +220,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;  // an edit the writer refused: nothing to read
   }
   try {
-    jam::fuzz::read_whole_dump(path);
+    (void)jam::fuzz::read_whole_dump(path);
   } catch (const jam::Error&) {
   }
   return 0;

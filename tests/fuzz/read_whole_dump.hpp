@@ -11,7 +11,8 @@
 
 namespace jam::fuzz {
 
-inline void read_whole_dump(const std::string& path) {
+// Returns a sum of what was read, so nothing can be optimised away.
+inline std::size_t read_whole_dump(const std::string& path) {
   const dump::Dump d = dump::open_dump(path);
   std::size_t sink = d.notes().size() + d.parameters().walls.size() + d.slot_count();
   const std::size_t particle_frames = d.particle_frame_count();
@@ -26,8 +27,7 @@ inline void read_whole_dump(const std::string& path) {
   }
   if (contact_frames > 0) sink += d.read_contact_frames(0, std::min<std::size_t>(contact_frames, 4)).size();
   if (d.has().timeseries) sink += d.read_timeseries().size();
-  static volatile std::size_t keep;
-  keep = sink;
+  return sink;
 }
 
 }  // namespace jam::fuzz
