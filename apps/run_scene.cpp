@@ -304,10 +304,9 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
     std::string kept = "no checkpoint was written yet: rerun with --overwrite";
     try {
       const CheckpointInfo c = read_checkpoint_info(ckpt);
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "%s holds the state at t = %.6g s (step %lld)", ckpt.c_str(), c.time,
-                    static_cast<long long>(c.step));
-      kept = buf;
+      char when[64];
+      std::snprintf(when, sizeof when, "t = %.6g s (step %lld)", c.time, static_cast<long long>(c.step));
+      kept = ckpt + " holds the state at " + when;  // a long path is never cut
     } catch (const Error&) {
     }
     throw IoError(std::string(e.what()) + "\n  the run stopped at step " + std::to_string(w.step) + " of " +

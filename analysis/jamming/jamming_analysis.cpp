@@ -255,8 +255,9 @@ void event_clusters(const ClusterContext& ctx, EventAnalysis& ev, SkipCounts& sk
   // A few frames at a time, each searched and dropped: a long event of a big dump never
   // sits in memory whole (each frame carries its particle table).
   constexpr std::size_t batch = 2;
-  std::vector<network::FrameJams> found;
+  network::EventJams jams;
   try {
+    std::vector<network::FrameJams> found;
     for (std::size_t at = first; at < last; at += batch) {
       std::vector<network::ContactFrame> frames = dump.read_contact_frames(at, std::min(batch, last - at));
       for (const auto& f : frames) {
@@ -272,16 +273,10 @@ void event_clusters(const ClusterContext& ctx, EventAnalysis& ev, SkipCounts& sk
         found.push_back(network::find_jammed_clusters(f, g, ctx.params));
       }
     }
-  } catch (const IoError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw IoError(dump.path() + ": " + sc::contacts + ": jammed clusters of the event at t = " +
-                  sc::number_text(ev.event.t_peak) + " s: " + e.what());
-  }
-  ev.contact_frames = found.size();
-  network::EventJams jams;
-  try {
+    ev.contact_frames = found.size();
     jams = network::group_event_clusters(std::move(found), ctx.params);
+  } catch (const IoError&) {
+    throw;  // the dump's own problem, already named
   } catch (const std::exception& e) {
     throw IoError(dump.path() + ": " + sc::contacts + ": jammed clusters of the event at t = " +
                   sc::number_text(ev.event.t_peak) + " s: " + e.what());
