@@ -18,6 +18,11 @@ endfunction()
 jamscope_sim_layer(scene)
 target_link_libraries(jamscope_sim_scene PRIVATE tomlplusplus::tomlplusplus)
 jamscope_sim_layer(contact jamscope::sim_scene)
+# The batched contact law is written for the vectorizer: OpenMP's simd loops (no threads),
+# square roots that never set errno, and operations computed in every lane whatever the
+# select then keeps (no trapping). None of these changes a result's bits.
+set_source_files_properties(contact/contact_batch.cpp PROPERTIES COMPILE_OPTIONS
+  "-fopenmp-simd;-fno-math-errno;-fno-trapping-math")
 jamscope_sim_layer(core jamscope::sim_contact jamscope::sim_scene OpenMP::OpenMP_CXX)
 jamscope_sim_layer(output jamscope::sim_core)
 

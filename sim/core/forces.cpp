@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <limits>
+#include <memory>
 
+#include "sim/contact/contact_batch.hpp"
 #include "sim/core/simulation_error.hpp"
 
 namespace jam {
@@ -20,92 +22,142 @@ constexpr std::size_t kBlock = 512;  // particles per deterministic reduction bl
 
 inline double reduced(double a, double b) { return a * b / (a + b); }
 
+// The deepest overlap seen by one thread, in its order of contacts.
+struct DeepOverlap {
+  double frac = 0.0;
+  std::size_t i = 0, k = 0;
+};
+
+// The touching entries of a thread's rows are gathered into batches (contact_batch.hpp),
+// evaluated lane by lane, and scattered back in entry order, so every particle sums its
+// row in the same order as a plain loop over its entries would.
+struct PairBatcher {
+  World& w;
+  double dt;
+  ContactBatch b;
+  std::uint32_t row[ContactBatch::kLanes], entry[ContactBatch::kLanes];
+  std::size_t first_bad = std::numeric_limits<std::size_t>::max();
+  std::int64_t deep_count = 0;
+  DeepOverlap deep;
+
+  void add(std::size_t i, std::uint32_t k, const Vec3& d, double d2, double rsum) {
+    const Particles& p = w.p;
+    const std::uint32_t j = w.nl.j[k];
+    const std::size_t l = b.size++;
+    row[l] = static_cast<std::uint32_t>(i);
+    entry[l] = k;
+    b.dx[l] = d.x(), b.dy[l] = d.y(), b.dz[l] = d.z(), b.d2[l] = d2;
+    b.rsum[l] = rsum, b.ri[l] = p.radius[i], b.rj[l] = p.radius[j];
+    b.sr[l] = p.inv_radius[i] + p.inv_radius[j];
+    b.sm[l] = p.inv_mass[i] + p.inv_mass[j];
+    b.si_r[l] = p.inv_roll_mass[i] + p.inv_roll_mass[j];
+    if (b.size == ContactBatch::kLanes) flush();
+  }
+
+  void flush() {
+    if (b.size == 0) return;
+    Particles& p = w.p;
+    PairList& nl = w.nl;
+    contact_batch_geometry(b);
+    // Necks that broke leave the batch; the others take their motion, history and constants.
+    std::size_t kept = 0;
+    for (std::size_t l = 0; l < b.size; ++l) {
+      const std::size_t i = row[l];
+      const std::uint32_t k = entry[l];
+      const std::uint32_t j = nl.j[k];
+      const PairParams& pp = w.pairs(p.species[i], p.species[j]);
+      const double overlap = b.overlap[l];
+      if (overlap < 0.0 && jkr_neck_broken(overlap, b.r_eff[l], pp.detach_k3)) {
+        nl.active[k] = 0;  // the neck broke: the contact and its memory end
+        nl.hist[k] = ContactHistory{};
+        continue;
+      }
+      const double r_min = std::min(b.ri[l], b.rj[l]);
+      if (overlap > kDeepOverlapFraction * r_min) {
+        const double frac = overlap / r_min;
+        if (frac > kMaxOverlapFraction) first_bad = std::min(first_bad, i);
+        ++deep_count;
+        if (frac > deep.frac) deep = {frac, i, k};
+      }
+      nl.active[k] = 1;
+      if (kept != l) move_lane(l, kept);
+      b.set_motion(kept, p.v[i], p.w[i], p.v[j], p.w[j]);
+      b.set_history(kept, nl.hist[k]);
+      b.set_params(kept, pp, pp.net_friction_pairs);
+      ++kept;
+    }
+    b.size = kept;
+    contact_batch_law(b, dt);
+    for (std::size_t l = 0; l < kept; ++l) {
+      const std::size_t i = row[l];
+      const std::uint32_t k = entry[l];
+      nl.hist[k] = b.history(l);
+      const Vec3 f = b.force_i(l);
+      p.f[i] += f;
+      p.t[i] += b.torque_i(l);
+      nl.force[k] = f;
+      nl.torque_j[k] = b.torque_j(l);
+    }
+    b.size = 0;
+  }
+
+  // The geometry a lane keeps when an earlier lane of the batch left it.
+  void move_lane(std::size_t from, std::size_t to) {
+    row[to] = row[from];
+    entry[to] = entry[from];
+    b.nx[to] = b.nx[from], b.ny[to] = b.ny[from], b.nz[to] = b.nz[from];
+    b.overlap[to] = b.overlap[from], b.r_eff[to] = b.r_eff[from], b.m_eff[to] = b.m_eff[from];
+    b.inertia_r[to] = b.inertia_r[from], b.arm_i[to] = b.arm_i[from], b.arm_j[to] = b.arm_j[from];
+    b.sr[to] = b.sr[from];
+  }
+};
+
 void pair_forces(World& w, std::size_t& bad) {
   Particles& p = w.p;
   PairList& nl = w.nl;
   const std::size_t n = p.size();
-  const double dt = w.dt;
   std::size_t first_bad = std::numeric_limits<std::size_t>::max();
   // The deepest overlap of this step: per thread, then the largest (ties to the
   // lowest i, so any thread count gives the same record).
-  double deepest = 0.0;
-  std::size_t deep_i = 0, deep_k = 0;
+  DeepOverlap deepest;
   std::int64_t deep_count = 0;
 #pragma omp parallel if (n >= kParallelMin)
   {
-    double my_deepest = 0.0;
-    std::size_t my_i = 0, my_k = 0;
-#pragma omp for schedule(static) reduction(min : first_bad) reduction(+ : deep_count) nowait
+    // Heap, not stack: a batch is some 40 KB, more than a worker thread may have to spare.
+    auto batcher = std::make_unique<PairBatcher>(PairBatcher{w, w.dt, {}, {}, {}, std::numeric_limits<std::size_t>::max(), 0, {}});
+    PairBatcher& pb = *batcher;
+#pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
+      p.f[i] = Vec3::Zero();
+      p.t[i] = Vec3::Zero();
       const Vec3 xi = p.x[i];
       const double ri = p.radius[i];
-      const int si = p.species[i];
-      Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
       for (std::uint32_t k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-        const std::uint32_t j = nl.j[k];
-        const Vec3 d = w.box.separation(xi, p.x[j]);
-        const double rsum = ri + p.radius[j];
+        const Vec3 d = w.box.separation(xi, p.x[nl.j[k]]);
+        const double rsum = ri + p.radius[nl.j[k]];
         const double d2 = d.squaredNorm();
         if (!nl.active[k] && d2 >= rsum * rsum) continue;
-        const PairParams& pp = w.pairs(si, p.species[j]);
-        const double dist = std::sqrt(d2);
-        const double overlap = rsum - dist;
-        // One division gives R*, m* and I_r: 1/R* = 1/r_i + 1/r_j and alike.
-        const double sr = p.inv_radius[i] + p.inv_radius[j];
-        const double sm = p.inv_mass[i] + p.inv_mass[j];
-        const double si_r = p.inv_roll_mass[i] + p.inv_roll_mass[j];
-        const double q = 1.0 / (sr * sm * si_r * dist);
-        const double r_eff = sm * si_r * dist * q;
-        if (overlap < 0.0 && jkr_neck_broken(overlap, r_eff, pp.detach_k3)) {
-          nl.active[k] = 0;  // the neck broke: the contact and its memory end
-          nl.hist[k] = ContactHistory{};
-          continue;
-        }
-        if (overlap > kDeepOverlapFraction * std::min(ri, p.radius[j])) {
-          const double frac = overlap / std::min(ri, p.radius[j]);
-          if (frac > kMaxOverlapFraction) first_bad = std::min(first_bad, i);
-          ++deep_count;
-          if (frac > my_deepest) {
-            my_deepest = frac;
-            my_i = i;
-            my_k = k;
-          }
-        }
-        nl.active[k] = 1;
-        ContactGeometry g;
-        g.n = d * (sr * sm * si_r * q);  // d / dist
-        g.overlap = overlap;
-        g.r_eff = r_eff;
-        g.inv_r_eff = sr;
-        g.m_eff = sr * si_r * dist * q;
-        g.arm_i = ri - 0.5 * overlap;
-        g.arm_j = p.radius[j] - 0.5 * overlap;
-        g.inertia_r = sr * sm * dist * q;
-        ContactMotion m{p.v[i], p.w[i], p.v[j], p.w[j], 0.5 * (p.w[i] + p.w[j]).dot(g.n)};
-        const ContactResult r = evaluate_contact(pp, g, m, dt, nl.hist[k], pp.net_friction_pairs);
-        fi += r.force_i;
-        ti += r.torque_i;
-        nl.force[k] = r.force_i;
-        nl.torque_j[k] = r.torque_j;
+        pb.add(i, k, d, d2, rsum);
       }
-      p.f[i] = fi;
-      p.t[i] = ti;
     }
+    pb.flush();
 #pragma omp critical(jam_deepest_overlap)
-    if (my_deepest > deepest || (my_deepest == deepest && my_deepest > 0.0 && my_i < deep_i)) {
-      deepest = my_deepest;
-      deep_i = my_i;
-      deep_k = my_k;
+    {
+      first_bad = std::min(first_bad, pb.first_bad);
+      deep_count += pb.deep_count;
+      const DeepOverlap& mine = pb.deep;
+      if (mine.frac > deepest.frac || (mine.frac == deepest.frac && mine.frac > 0.0 && mine.i < deepest.i))
+        deepest = mine;
     }
   }
   bad = first_bad;
   OverlapRecord& rec = w.overlap;
   rec.deep_pair_steps += deep_count;
-  if (deepest > rec.deepest) {
-    rec.deepest = deepest;
+  if (deepest.frac > rec.deepest) {
+    rec.deepest = deepest.frac;
     rec.step = w.step;
-    rec.id_i = p.id[deep_i];
-    rec.id_j = p.id[nl.j[deep_k]];
+    rec.id_i = p.id[deepest.i];
+    rec.id_j = p.id[nl.j[deepest.k]];
   }
 }
 
