@@ -55,7 +55,15 @@ struct alignas(64) ContactBatch {
   alignas(64) std::int64_t newton_done[kLanes], newton_scalar[kLanes], carry_scalar[kLanes];
   alignas(64) double xi0x[kLanes], xi0y[kLanes], xi0z[kLanes], mr0x[kLanes], mr0y[kLanes], mr0z[kLanes];
 
+  // Which constants each lane holds: a lane that gets the same pair type as in the last
+  // batch (every lane, in a bed of one material) keeps them instead of copying 14 values.
+  const PairParams* lane_params[kLanes] = {};
+  alignas(64) std::int64_t lane_net_cap[kLanes] = {};
+
   void set_params(std::size_t l, const PairParams& p, bool net_cap) {
+    if (lane_params[l] == &p && lane_net_cap[l] == net_cap) return;
+    lane_params[l] = &p;
+    lane_net_cap[l] = net_cap;
     e_star[l] = p.e_star;
     g_star[l] = p.g_star;
     damp_coef[l] = 1.8257418583505538 * p.beta;  // 2 sqrt(5/6) beta, as evaluate_contact groups it

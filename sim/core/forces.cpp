@@ -40,10 +40,12 @@ struct PairBatcher {
   std::int64_t deep_count = 0;
   DeepOverlap deep;
 
-  void add(std::size_t i, std::uint32_t k, const Vec3& d, double d2, double rsum) {
+  // Writes entry k into the next lane, which it keeps only when `touching`: no branch to
+  // mispredict on whether a pair of the list touches.
+  void add(std::size_t i, std::uint32_t k, std::uint32_t j, const Vec3& d, double d2, double rsum, bool touching) {
     const Particles& p = w.p;
-    const std::uint32_t j = w.nl.j[k];
-    const std::size_t l = b.size++;
+    const std::size_t l = b.size;
+    b.size += touching;
     row[l] = static_cast<std::uint32_t>(i);
     entry[l] = k;
     b.dx[l] = d.x(), b.dy[l] = d.y(), b.dz[l] = d.z(), b.d2[l] = d2;
@@ -133,11 +135,11 @@ void pair_forces(World& w, std::size_t& bad) {
       const Vec3 xi = p.x[i];
       const double ri = p.radius[i];
       for (std::uint32_t k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-        const Vec3 d = w.box.separation(xi, p.x[nl.j[k]]);
-        const double rsum = ri + p.radius[nl.j[k]];
+        const std::uint32_t j = nl.j[k];
+        const Vec3 d = w.box.separation(xi, p.x[j]);
+        const double rsum = ri + p.radius[j];
         const double d2 = d.squaredNorm();
-        if (!nl.active[k] && d2 >= rsum * rsum) continue;
-        pb.add(i, k, d, d2, rsum);
+        pb.add(i, k, j, d, d2, rsum, (nl.active[k] != 0) | (d2 < rsum * rsum));
       }
     }
     pb.flush();
