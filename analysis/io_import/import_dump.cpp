@@ -529,6 +529,7 @@ Signals read_signals(const ImportOptions& o, std::vector<std::string>& notes) {
   };
   const Table t =
       read_table(path, k_signal_fields, parse_column_names(o.signal_columns), "--signal-columns", check_columns);
+  notes.insert(notes.end(), t.notes.begin(), t.notes.end());
 
   const CaseParameters& p = o.parameters;
   const bool have_x = t.has(s_blade_x), have_z = t.has(s_blade_z);

@@ -591,9 +591,149 @@ bool LocalDumpReader::next(LocalSnapshot& s) {
 
 // ------------------------------------------------------------------ tables
 
+namespace {
+
+// Which column holds each field, from the names of the columns ("-" skips one, "-q" holds
+// minus q). `where` is the header line for messages (0: the names came from the option).
+void resolve_table_columns(Table& t, const std::string& path, const std::vector<std::string>& fields,
+                           const std::vector<std::string>& names, const std::string& names_option,
+                           bool from_option, std::size_t where) {
+  t.names = names;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::string& nm = names[i];
+    if (nm == "-") continue;
+    const bool neg = nm.size() > 1 && nm[0] == '-';
+    const std::string base = neg ? nm.substr(1) : nm;
+    for (std::size_t f = 0; f < fields.size(); ++f) {
+      if (base != fields[f]) continue;
+      if (t.column_of[f] >= 0) {
+        fail_at(path, from_option ? 0 : where,
+                (from_option ? names_option : std::string("the header")) + " names " + fields[f] + " twice");
+      }
+      t.column_of[f] = static_cast<int>(i);
+      t.sign[f] = neg ? -1.0 : 1.0;
+    }
+  }
+}
+
+// One row of numbers into the table (its count checked against the columns).
+void add_table_row(Table& t, const std::vector<std::string_view>& w, const std::string& path, std::size_t ln,
+                   const std::string& line, const std::vector<std::string>& fields, const std::string& named_by) {
+  if (w.size() != t.names.size()) {
+    fail_at(path, ln,
+            "expected " + std::to_string(t.names.size()) + " numbers (the columns named " + named_by + "), got " +
+                std::to_string(w.size()) + " values: " + shown(line));
+  }
+  t.line.push_back(ln);
+  for (std::size_t f = 0; f < fields.size(); ++f) {
+    const int c = t.column_of[f];
+    t.values.push_back(c < 0 ? std::numeric_limits<double>::quiet_NaN()
+                             : t.sign[f] * parse_number(w[static_cast<std::size_t>(c)], path, ln,
+                                                        t.names[static_cast<std::size_t>(c)]));
+  }
+}
+
+bool is_loop_time(const std::vector<std::string_view>& w) { return w.size() > 1 && w[0] == "Loop" && w[1] == "time"; }
+
+// A LAMMPS or LIGGGHTS log: some line is a thermo header ("Step ...") followed by a row.
+bool is_thermo_log(const std::string& path) {
+  LineReader in(path);
+  bool header = false;
+  while (in.next()) {
+    const auto w = split_words(in.line());
+    if (w.empty()) continue;
+    if (header && is_number(w[0])) return true;
+    header = w[0] == "Step";
+  }
+  return false;
+}
+
+// Every thermo table of a log, found by its "Step" header and ended by "Loop time": the
+// lines around them (the processor grid, neighbour settings, timings) are not rows. The
+// tables of later runs are appended when they have the first one's columns.
+Table read_thermo_log(const std::string& path, const std::vector<std::string>& fields, std::vector<std::string> names,
+                      const std::string& names_option, const std::function<void(const Table&)>& check_columns) {
+  LineReader in(path);
+  Table t;
+  t.column_of.assign(fields.size(), -1);
+  t.sign.assign(fields.size(), 1.0);
+  const bool from_option = !names.empty();
+  std::vector<std::string_view> first_header;
+  std::string first_header_text;
+  std::vector<std::size_t> tables, skipped;
+  std::size_t warnings = 0, unfinished = 0;
+  bool in_table = false, skipping = false;
+  std::string named_by;
+  while (in.next()) {
+    const auto w = split_words(in.line());
+    if (w.empty()) continue;
+    if (!in_table) {
+      if (w[0] != "Step") continue;
+      in_table = true;
+      unfinished = in.number();
+      if (tables.empty() && skipped.empty()) {
+        first_header_text = in.line();
+        first_header = split_words(first_header_text);
+        if (from_option && names.size() != first_header.size()) {
+          fail_at(path, in.number(),
+                  names_option + " names " + std::to_string(names.size()) + " columns, the thermo header has " +
+                      std::to_string(first_header.size()) + ": " + shown(in.line()));
+        }
+        if (!from_option) names = parse_column_names(in.line());
+        t.header_line = from_option ? 0 : in.number();
+        named_by = from_option ? "by " + names_option : "at line " + std::to_string(in.number());
+        resolve_table_columns(t, path, fields, names, names_option, from_option, in.number());
+        if (check_columns) check_columns(t);
+      }
+      skipping = split_words(in.line()) != first_header;
+      (skipping ? skipped : tables).push_back(in.number());
+      continue;
+    }
+    if (is_loop_time(w)) {
+      in_table = false;
+      unfinished = 0;
+      continue;
+    }
+    if (!is_number(w[0])) {
+      // LAMMPS prints warnings between the rows; anything else ends the table.
+      if (w[0].starts_with("WARNING")) {
+        ++warnings;
+        continue;
+      }
+      in_table = false;
+      continue;
+    }
+    if (!skipping) add_table_row(t, w, path, in.number(), in.line(), fields, named_by);
+  }
+  if (tables.empty() || t.rows() == 0) fail_at(path, 0, "expected a thermo table (a 'Step ...' header and rows), got none");
+  auto lines = [](const std::vector<std::size_t>& v) {
+    std::string s;
+    for (const std::size_t l : v) s += (s.empty() ? "" : ", ") + std::to_string(l);
+    return s;
+  };
+  if (tables.size() > 1) {
+    t.notes.push_back(path + ": " + std::to_string(tables.size()) + " thermo tables (one per run; headers at lines " +
+                      lines(tables) + ") read in order, the later runs appended to the first");
+  }
+  if (!skipped.empty()) {
+    t.notes.push_back(path + ": thermo table(s) at line(s) " + lines(skipped) +
+                      " skipped: their columns differ from the first table's " + shown(first_header_text));
+  }
+  if (warnings > 0)
+    t.notes.push_back(path + ": " + std::to_string(warnings) + " WARNING line(s) between the rows skipped");
+  if (unfinished > 0) {
+    t.notes.push_back(path + ": the thermo table at line " + std::to_string(unfinished) +
+                      " has no 'Loop time' after it (a run that stopped early?)");
+  }
+  return t;
+}
+
+}  // namespace
+
 Table read_table(const std::string& path, const std::vector<std::string>& fields,
                  std::vector<std::string> names, const std::string& names_option,
                  const std::function<void(const Table&)>& check_columns) {
+  if (is_thermo_log(path)) return read_thermo_log(path, fields, std::move(names), names_option, check_columns);
   LineReader in(path);
   Table t;
   t.column_of.assign(fields.size(), -1);
@@ -602,40 +742,19 @@ Table read_table(const std::string& path, const std::vector<std::string>& fields
   std::size_t header_line = 0;
   bool started = false;
   const bool from_option = !names.empty();
-  auto resolve = [&](std::size_t first_row_line) {
-    if (!from_option) {
-      std::string text = header_text;
-      const std::size_t hash = text.find_first_not_of(" \t");
-      if (hash != std::string::npos && text[hash] == '#') text = text.substr(hash + 1);
-      names = parse_column_names(text);
-      if (names.empty()) {
-        fail_at(path, first_row_line,
-                "expected a header line naming the columns before the first row, got none (name "
-                "them with " + names_option + ")");
-      }
-      t.header_line = header_line;
-    }
-    t.names = names;
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      const std::string& nm = names[i];
-      if (nm == "-") continue;
-      const bool neg = nm.size() > 1 && nm[0] == '-';
-      const std::string base = neg ? nm.substr(1) : nm;
-      for (std::size_t f = 0; f < fields.size(); ++f) {
-        if (base != fields[f]) continue;
-        if (t.column_of[f] >= 0) {
-          fail_at(path, from_option ? 0 : header_line,
-                  (from_option ? names_option : std::string("the header")) + " names " + fields[f] +
-                      " twice");
-        }
-        t.column_of[f] = static_cast<int>(i);
-        t.sign[f] = neg ? -1.0 : 1.0;
-      }
-    }
-  };
+  std::string named_by;
+  std::size_t loop_line = 0;
   while (in.next()) {
     const auto w = split_words(in.line());
     if (w.empty()) continue;
+    if (loop_line > 0) {
+      if (is_number(w[0])) {
+        t.notes.push_back(path + ": rows after 'Loop time' at line " + std::to_string(loop_line) +
+                          " ignored (from line " + std::to_string(in.number()) + ")");
+        break;
+      }
+      continue;
+    }
     if (w[0].front() == '#') {
       if (!started) {
         header_text = in.line();
@@ -650,25 +769,26 @@ Table read_table(const std::string& path, const std::vector<std::string>& fields
         continue;
       }
       started = true;
-      resolve(in.number());
+      if (!from_option) {
+        std::string text = header_text;
+        const std::size_t hash = text.find_first_not_of(" \t");
+        if (hash != std::string::npos && text[hash] == '#') text = text.substr(hash + 1);
+        names = parse_column_names(text);
+        if (names.empty()) {
+          fail_at(path, in.number(),
+                  "expected a header line naming the columns before the first row, got none (name "
+                  "them with " + names_option + ")");
+        }
+        t.header_line = header_line;
+      }
+      named_by = from_option ? "by " + names_option : "at line " + std::to_string(t.header_line);
+      resolve_table_columns(t, path, fields, names, names_option, from_option, header_line);
       if (check_columns) check_columns(t);
-    } else if (w[0] == "Loop" && w.size() > 1 && w[1] == "time") {
-      break;  // the end of a LAMMPS thermo table
+    } else if (is_loop_time(w)) {
+      loop_line = in.number();  // the end of a LAMMPS thermo table
+      continue;
     }
-    const std::size_t ln = in.number();
-    if (w.size() != t.names.size()) {
-      fail_at(path, ln,
-              "expected " + std::to_string(t.names.size()) + " numbers (the columns named " +
-                  (from_option ? "by " + names_option : "at line " + std::to_string(t.header_line)) +
-                  "), got " + std::to_string(w.size()) + " values: " + shown(in.line()));
-    }
-    t.line.push_back(ln);
-    for (std::size_t f = 0; f < fields.size(); ++f) {
-      const int c = t.column_of[f];
-      t.values.push_back(c < 0 ? std::numeric_limits<double>::quiet_NaN()
-                               : t.sign[f] * parse_number(w[static_cast<std::size_t>(c)], path, ln,
-                                                          t.names[static_cast<std::size_t>(c)]));
-    }
+    add_table_row(t, w, path, in.number(), in.line(), fields, named_by);
   }
   if (!started) fail_at(path, 0, "expected rows of numbers, got none");
   return t;

@@ -189,6 +189,7 @@ struct Table {
   std::vector<double> sign;        // per field: -1 when the column holds minus it ("-name")
   std::vector<int> column_of;      // per field: its column, -1 when absent
   std::vector<std::size_t> line;   // of each row
+  std::vector<std::string> notes;  // what the reader skipped or joined
   std::size_t rows() const { return line.size(); }
   bool has(std::size_t f) const { return column_of[f] >= 0; }
   double at(std::size_t row, std::size_t field) const { return values[row * column_of.size() + field]; }
@@ -196,9 +197,12 @@ struct Table {
 
 // A whitespace table: '#' lines and blank lines anywhere are skipped; the header is the
 // last other line before the first numeric line (a leading '#' removed), unless `names`
-// are given; the table ends at the end of the file or at a "Loop time" line (LAMMPS
-// thermo output). A name "-q" marks a column holding minus q. Names match
-// case-insensitively.
+// are given; the table ends at the end of the file or at a "Loop time" line (a note says
+// when rows follow it). A LAMMPS or LIGGGHTS log (a "Step ..." header line followed by a
+// row) is read as its thermo tables instead: each found by its "Step" header, ended by
+// "Loop time", WARNING lines between rows skipped, later runs with the same columns
+// appended (with a note), other lines of the log ignored. A name "-q" marks a column
+// holding minus q. Names match case-insensitively.
 // `check_columns` sees the table once its columns are known, before any row is read, so a
 // missing column is reported ahead of a row that does not fit the header.
 Table read_table(const std::string& path, const std::vector<std::string>& fields,

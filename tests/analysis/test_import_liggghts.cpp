@@ -947,6 +947,88 @@ TEST_F(ImportBadInput, SignalTables) {
                                   "--time-step right?)");
 }
 
+// A whole LAMMPS log as --signals (LAMMPS 29 Sep 2021, Debian's 20220106 package): the
+// processor grid and the other numeric lines around the thermo tables are not rows; a
+// second run's table is appended (its first row repeats the step the first run ended on),
+// WARNING lines between rows are skipped, and each of these is noted.
+TEST_F(ImportBadInput, WholeLammpsLogsWithTwoRuns) {
+  write_file(o_.particles, two_snapshots());
+  o_.signals = (dir_ / "spread.log").string();
+  const std::string head =
+      "LAMMPS (29 Sep 2021 - Update 2)\n"
+      "OMP_NUM_THREADS environment is not set. Defaulting to 1 thread. (src/comm.cpp:98)\n"
+      "  using 1 OpenMP thread(s) per MPI task\n"
+      "Reading data file ...\n"
+      "  orthogonal box = (0.0000000 0.0000000 0.0000000) to (0.0040000 0.0010000 0.0015000)\n"
+      "  1 by 1 by 1 MPI processor grid\n"
+      "  reading atoms ...\n"
+      "  2 atoms\n"
+      "  read_data CPU = 0.001 seconds\n"
+      "Setting up Verlet run ...\n"
+      "  Unit style    : si\n"
+      "  Current step  : 0\n"
+      "  Time step     : 1e-06\n"
+      "Per MPI rank memory allocation (min/avg/max) = 5.906 | 5.906 | 5.906 Mbytes\n";
+  const std::string header = "Step Time v_bfx v_bfy v_bfz v_dfx v_dfy v_dfz v_bx v_bz \n";
+  const std::string run1 = header +
+                           "       0            0  1 2 3 4 5 6 7 8 \n"
+                           "       5        5e-06  1 2 3 4 5 6 7 8 \n"
+                           "Loop time of 0.0012 on 1 procs for 5 steps with 2 atoms\n\n"
+                           "99.6% CPU use with 1 MPI tasks x 1 OpenMP threads\n\n"
+                           "MPI task timing breakdown:\n"
+                           "Pair    | 0.0001     | 0.0001     | 0.0001     |   0.0 | 12.03\n"
+                           "Nlocal:        2.00000 ave           2 max           2 min\n"
+                           "Histogram: 1 0 0 0 0 0 0 0 0 0\n"
+                           "Setting up Verlet run ...\n"
+                           "  Current step  : 5\n";
+  const std::string run2 = header +
+                           "       5        5e-06  1 2 3 4 5 6 7 8 \n"
+                           "WARNING: Fix wall/gran/region contact with a moving region (src/fix.cpp:1)\n"
+                           "      10        1e-05  1 2 3 4 5 6 7 9 \n";
+  const std::string loop = "Loop time of 0.0011 on 1 procs for 5 steps with 2 atoms\n\nTotal wall time: 0:00:00\n";
+  write_file(o_.signals, head + run1 + run2 + loop);
+  o_.signal_columns = "step time base_fx base_fy base_fz blade_fx blade_fy blade_fz blade_x blade_z";
+  const io::ImportReport r = io::import_liggghts(o_);
+  EXPECT_EQ(r.samples, 3u);  // steps 0, 5, 10
+  EXPECT_TRUE(any_note(r.notes, "2 thermo tables (one per run; headers at lines 15, 28) read in order"));
+  EXPECT_TRUE(any_note(r.notes, "1 WARNING line(s) between the rows skipped"));
+  EXPECT_TRUE(any_note(r.notes, "1 row(s) repeating the previous step"));
+  const jam::dump::Dump d = jam::dump::open_dump(o_.output);
+  EXPECT_EQ(d.read_timeseries().blade_position.back()[2], 9.0);
+  fs::remove(o_.output);
+
+  // A run killed mid-table: the rows so far, and a note that no "Loop time" ended it.
+  write_file(o_.signals, head + run1 + run2);
+  const io::ImportReport killed = io::import_liggghts(o_);
+  EXPECT_EQ(killed.samples, 3u);
+  EXPECT_TRUE(any_note(killed.notes, "the thermo table at line 28 has no 'Loop time' after it"));
+  fs::remove(o_.output);
+
+  // The header's own names, when they are the fields' names.
+  o_.signal_columns.clear();
+  write_file(o_.signals, head + "Step Time base_fx base_fy base_fz blade_fx blade_fy blade_fz blade_x blade_z\n"
+                                "0 0 1 2 3 4 5 6 7 8\n10 1e-05 1 2 3 4 5 6 7 8\n" + loop);
+  EXPECT_EQ(io::import_liggghts(o_).samples, 2u);
+  fs::remove(o_.output);
+
+  // Names for a different number of columns than the thermo header has.
+  o_.signal_columns = "step base_fx base_fy base_fz blade_fx blade_fy blade_fz";
+  write_file(o_.signals, head + run1 + loop);
+  EXPECT_EQ(fails(), o_.signals + ": line 15: --signal-columns names 7 columns, the thermo header has 10: '" +
+                         header.substr(0, header.size() - 1) + "'");
+}
+
+// Rows after "Loop time" in a table that is not a log are not read silently.
+TEST_F(ImportBadInput, RowsAfterLoopTimeAreNoted) {
+  write_file(o_.particles, two_snapshots());
+  o_.signals = (dir_ / "s.txt").string();
+  write_file(o_.signals, "# step base_fx base_fy base_fz blade_fx blade_fy blade_fz blade_x blade_z\n"
+                         "0 1 2 3 4 5 6 7 8\n5 1 2 3 4 5 6 7 8\nLoop time of 1.5 on 1 procs\n10 1 2 3 4 5 6 7 8\n");
+  const io::ImportReport r = io::import_liggghts(o_);
+  EXPECT_EQ(r.samples, 2u);
+  EXPECT_TRUE(any_note(r.notes, "rows after 'Loop time' at line 4 ignored (from line 5)"));
+}
+
 TEST_F(ImportBadInput, OptionsAreChecked) {
   write_file(o_.particles, two_snapshots());
   o_.time_step = 0.0;
