@@ -220,11 +220,14 @@ void read_box(LineReader& in, const std::vector<std::string_view>& words, Snapsh
   const std::size_t item_line = in.number();
   // words: BOX BOUNDS [xy xz yz] [f1 f2 f3]
   std::vector<std::string_view> rest(words.begin() + 2, words.end());
+  // A triclinic box (`change_box all triclinic`) is read when its tilts are zero: its
+  // bounds then are the box's own lo and hi.
+  const bool triclinic = rest.size() >= 3 && rest[0] == "xy" && rest[1] == "xz" && rest[2] == "yz";
+  if (triclinic) rest.erase(rest.begin(), rest.begin() + 3);
   for (const auto w : rest) {
     if (w == "xy" || w == "xz" || w == "yz") {
       fail_at(in.path(), item_line,
-              "expected an orthogonal box, got a triclinic one (BOX BOUNDS xy xz yz): not "
-              "supported");
+              "expected BOX BOUNDS [xy xz yz] [flags], got " + shown(in.line()));
     }
   }
   BoxBounds b;
@@ -257,12 +260,21 @@ void read_box(LineReader& in, const std::vector<std::string_view>& words, Snapsh
                   (in.line().empty() ? std::string("the end of the file") : shown(in.line())));
     }
     const auto w = split_words(in.line());
-    if (w.size() != 2) {
+    static const char* tilt[] = {"xy", "xz", "yz"};
+    if (w.size() != (triclinic ? 3u : 2u)) {
       fail_at(in.path(), in.number(),
-              std::string("expected two numbers (") + axis[c] + "lo " + axis[c] +
-                  "hi), got " + shown(in.line()));
+              std::string("expected ") + (triclinic ? "three" : "two") + " numbers (" + axis[c] + "lo " + axis[c] +
+                  "hi" + (triclinic ? std::string(" ") + tilt[c] : std::string()) + "), got " + shown(in.line()));
     }
     const std::string what = std::string(1, axis[c]) + " bounds";
+    if (triclinic) {
+      const double t = parse_number(w[2], in.path(), in.number(), tilt[c]);
+      if (t != 0.0) {
+        fail_at(in.path(), in.number(),
+                std::string(tilt[c]) + " = " + number_text(t) +
+                    ": expected an orthogonal box (a triclinic one with zero tilt), got a tilted one: not supported");
+      }
+    }
     b.lo[c] = parse_number(w[0], in.path(), in.number(), what);
     b.hi[c] = parse_number(w[1], in.path(), in.number(), what);
     if (!(b.hi[c] > b.lo[c])) {

@@ -1018,6 +1018,27 @@ TEST_F(ImportBadInput, WholeLammpsLogsWithTwoRuns) {
                          header.substr(0, header.size() - 1) + "'");
 }
 
+// `change_box all triclinic` makes LAMMPS write BOX BOUNDS xy xz yz and a tilt per line:
+// with zero tilts the box is the orthogonal one; a tilted box is refused with its tilt.
+TEST_F(ImportBadInput, TriclinicBoxesWithZeroTilt) {
+  const std::string ortho = "ITEM: BOX BOUNDS ff pp ff\n0 0.004\n0 0.001\n0 0.0015\n";
+  std::string text = two_snapshots();
+  auto with_box = [&](const std::string& box) {
+    std::string t = text;
+    for (std::size_t at = t.find(ortho); at != std::string::npos; at = t.find(ortho, at + box.size()))
+      t.replace(at, ortho.size(), box);
+    return t;
+  };
+  write_file(o_.particles, with_box("ITEM: BOX BOUNDS xy xz yz ff pp ff\n0 0.004 0\n0 0.001 0.0\n0 0.0015 0\n"));
+  EXPECT_EQ(io::import_liggghts(o_).particle_frames, 2u);
+  fs::remove(o_.output);
+  write_file(o_.particles, with_box("ITEM: BOX BOUNDS xy xz yz ff pp ff\n0 0.004 0\n0 0.001 1e-4\n0 0.0015 0\n"));
+  EXPECT_EQ(fails(), o_.particles + ": line 7: xz = 1e-04: expected an orthogonal box (a triclinic one with zero "
+                                    "tilt), got a tilted one: not supported");
+  write_file(o_.particles, with_box("ITEM: BOX BOUNDS xy xz yz ff pp ff\n0 0.004\n0 0.001\n0 0.0015\n"));
+  EXPECT_EQ(fails(), o_.particles + ": line 6: expected three numbers (xlo xhi xy), got '0 0.004'");
+}
+
 // Rows after "Loop time" in a table that is not a log are not read silently.
 TEST_F(ImportBadInput, RowsAfterLoopTimeAreNoted) {
   write_file(o_.particles, two_snapshots());
