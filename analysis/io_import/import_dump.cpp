@@ -243,6 +243,9 @@ struct Source {
   std::size_t repeats = 0;
   std::size_t missing_frames = 0;
   std::optional<std::int64_t> first_missing_step;
+  // Rows of pairs that do not touch (negative overlap, no force), as compute pair/local
+  // writes every pair of the neighbour list unless given `cutoff radius`.
+  std::size_t separated = 0;
   // What the columns give; what is computed.
   bool xa = false, xb = false, f = false, fn = false, ft = false, delta = false, cp = false;
   bool need_geometry = false;  // normal, overlap or point from positions
@@ -352,7 +355,7 @@ class Converter {
       : slots_(slots), particles_(particles), mesh_wall_(mesh_wall) {}
 
   // Rows of the head snapshot of `s` (at step `step`), appended to out.
-  void convert(const Source& s, const Frame& frame, std::vector<Row>& out) const {
+  void convert(Source& s, const Frame& frame, std::vector<Row>& out) const {
     const LocalSnapshot& snap = s.head;
     const std::size_t nf = f_count;
     const auto& names = s.wall ? k_wall_fields : k_pair_fields;
@@ -441,6 +444,10 @@ class Converter {
         row.ft = sub(f, row.fn);
       }
       row.overlap = s.delta ? v(f_delta) : (s.wall ? ra - dist : ra + rb - dist);
+      if (row.overlap < 0.0 && dot(row.fn, row.fn) == 0.0 && dot(row.ft, row.ft) == 0.0) {
+        ++s.separated;  // not a contact: a stretched JKR neck still carries a force
+        continue;
+      }
       if (s.cp) {
         row.point = v3(f_cp0);
       } else {
@@ -958,6 +965,11 @@ ImportReport import_liggghts(const ImportOptions& o) {
     if (s.repeats > 0) {
       notes.push_back(s.label + ": " + std::to_string(s.repeats) +
                       " snapshot(s) repeating the previous step skipped");
+    }
+    if (s.separated > 0) {
+      notes.push_back(s.label + ": " + std::to_string(s.separated) +
+                      " row(s) of pairs apart (negative overlap and no force: not contacts, as compute "
+                      "pair/local writes every neighbour pair without `cutoff radius`) dropped");
     }
     if (s.missing_frames > 0) {
       notes.push_back(s.label + ": no snapshot at " + std::to_string(s.missing_frames) + " of the " +

@@ -1018,6 +1018,40 @@ TEST_F(ImportBadInput, WholeLammpsLogsWithTwoRuns) {
                          header.substr(0, header.size() - 1) + "'");
 }
 
+// compute pair/local without `cutoff radius` writes every pair of the neighbour list: the
+// pairs apart (negative overlap) with no force are dropped and counted; a stretched JKR
+// neck (negative overlap, a force) stays a contact.
+TEST(ImportFallbacks, PairLocalRowsOfPairsApartAreDropped) {
+  const jam::testing::ScratchDir scratch("import_apart");
+  const fs::path& dir = scratch.path();
+  const std::string box = "ITEM: BOX BOUNDS ff pp ff\n0 0.004\n0 0.001\n0 0.0015\n";
+  write_file(dir / "p.dump", "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n4\n" + box +
+                                 "ITEM: ATOMS id type x y z vx vy vz radius\n"
+                                 "1 1 0.001 0.0005 0.0001 0 0 0 2e-05\n"
+                                 "2 1 0.001035 0.0005 0.0001 0 0 0 2e-05\n"
+                                 "3 1 0.0011 0.0005 0.0001 0 0 0 2e-05\n"
+                                 "4 1 0.001076 0.0005 0.0001 0 0 0 2e-05\n");
+  write_file(dir / "pairs.dump", "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ENTRIES\n3\n" + box +
+                                     "ITEM: ENTRIES c_pl[1] c_pl[2] c_pl[3] c_pl[4] c_pl[5] c_pl[6]\n"
+                                     "1 2 0 -1e-4 0 0\n1 3 0 0 0 0\n2 4 0 1e-6 0 0\n");
+  io::ImportOptions o;
+  o.particles = (dir / "p.dump").string();
+  o.pair_contacts = (dir / "pairs.dump").string();
+  o.pair_columns = "id1 id2 periodic fx fy fz";
+  o.time_step = 1e-6;
+  o.output = (dir / "out.h5").string();
+  const io::ImportReport r = io::import_liggghts(o);
+  EXPECT_TRUE(any_note(r.notes, "1 row(s) of pairs apart (negative overlap and no force")) << r.notes.size();
+  const jam::dump::Dump d = jam::dump::open_dump(o.output);
+  const jam::network::ContactFrame cf = d.read_contact_frame(0);
+  ASSERT_EQ(cf.contacts.size(), 2u);
+  EXPECT_EQ(cf.contacts[0].id_b, 2);
+  EXPECT_NEAR(cf.contacts[0].overlap, 5e-6, 1e-12);
+  EXPECT_EQ(cf.contacts[1].id_a, 2);
+  EXPECT_EQ(cf.contacts[1].id_b, 4);
+  EXPECT_NEAR(cf.contacts[1].overlap, -1e-6, 1e-12);
+}
+
 // `change_box all triclinic` makes LAMMPS write BOX BOUNDS xy xz yz and a tilt per line:
 // with zero tilts the box is the orthogonal one; a tilted box is refused with its tilt.
 TEST_F(ImportBadInput, TriclinicBoxesWithZeroTilt) {
