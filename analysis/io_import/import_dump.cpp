@@ -222,14 +222,15 @@ enum Field : std::size_t {
   f_xa0, f_xa1, f_xa2, f_xb0, f_xb1, f_xb2,
   f_f0, f_f1, f_f2, f_fn0, f_fn1, f_fn2, f_ft0, f_ft1, f_ft2,
   f_delta, f_cp0, f_cp1, f_cp2,
+  f_contact,  // LAMMPS' per-atom wall contacts: 1 in contact, 0 not
   f_count
 };
 const std::vector<std::string> k_pair_fields = {
     "id1", "id2", "",    "x1",  "y1",  "z1",  "x2",  "y2",  "z2",  "fx",  "fy",
-    "fz",  "fnx", "fny", "fnz", "ftx", "fty", "ftz", "delta", "cpx", "cpy", "cpz"};
+    "fz",  "fnx", "fny", "fnz", "ftx", "fty", "ftz", "delta", "cpx", "cpy", "cpz", ""};
 const std::vector<std::string> k_wall_fields = {
     "id", "",    "mesh", "x",   "y",   "z",   "",    "",    "",    "fx",  "fy",
-    "fz", "fnx", "fny",  "fnz", "ftx", "fty", "ftz", "delta", "cpx", "cpy", "cpz"};
+    "fz", "fnx", "fny",  "fnz", "ftx", "fty", "ftz", "delta", "cpx", "cpy", "cpz", "contact"};
 
 struct Source {
   bool wall = false;
@@ -246,6 +247,7 @@ struct Source {
   // Rows of pairs that do not touch (negative overlap, no force), as compute pair/local
   // writes every pair of the neighbour list unless given `cutoff radius`.
   std::size_t separated = 0;
+  std::size_t not_in_contact = 0;  // per-atom rows whose contact flag is 0
   // What the columns give; what is computed.
   bool xa = false, xb = false, f = false, fn = false, ft = false, delta = false, cp = false;
   bool need_geometry = false;  // normal, overlap or point from positions
@@ -281,6 +283,11 @@ Group group_of(const LocalDumpReader& r, std::size_t first, std::vector<std::str
 void plan(Source& s, std::vector<std::string>& notes) {
   const LocalDumpReader& r = *s.reader;
   const auto& names = s.wall ? k_wall_fields : k_pair_fields;
+  if (r.per_atom() && !s.wall) {
+    fail_at(s.path, r.columns_line(),
+            "expected pair contacts as dump local entries (NUMBER OF ENTRIES, e.g. of compute pair/local), got a "
+            "per-atom dump (NUMBER OF ATOMS)");
+  }
   std::vector<std::string> missing;
   if (!r.has(f_ida)) missing.push_back(names[f_ida]);
   if (!s.wall && !r.has(f_idb)) missing.push_back(names[f_idb]);
@@ -301,8 +308,12 @@ void plan(Source& s, std::vector<std::string>& notes) {
   if (ft == Group::absent && f == Group::absent) missing.emplace_back("ftx, fty, ftz (or fx, fy, fz)");
   if (s.wall && cp == Group::absent)
     missing.emplace_back("cpx, cpy, cpz (the contact point: the first three values of wall/gran/local's pos)");
+  if (r.per_atom() && !r.has(f_contact))
+    missing.emplace_back("contact (a per-atom file: the first value of fix wall/gran's contacts array, 1 in contact)");
+
   if (!missing.empty()) {
-    const std::string by = r.names_option().empty() ? "the ENTRIES header" : r.names_option();
+    const std::string by =
+        r.names_option().empty() ? (r.per_atom() ? "the ATOMS header" : "the ENTRIES header") : r.names_option();
     fail_at(s.path, r.columns_line(), "the columns (" + by + ") lack " + join(missing, ", "));
   }
   const bool split = !(s.fn && s.ft) && !(s.f && (s.fn || s.ft));
@@ -366,6 +377,10 @@ class Converter {
       const std::size_t ln = snap.line[r];
       auto v = [&](std::size_t f) { return snap.at(r, f, nf); };
       auto v3 = [&](std::size_t f) { return V3{v(f), v(f + 1), v(f + 2)}; };
+      if (s.wall && s.reader->per_atom() && v(f_contact) == 0.0) {
+        ++s.not_in_contact;  // an atom the wall does not touch
+        continue;
+      }
       Row row;
       std::size_t slot_a = 0, slot_b = 0;
       row.a = particle(s, ln, names[f_ida], v(f_ida), step, frame_here ? &frame : nullptr, slot_a);
@@ -965,6 +980,10 @@ ImportReport import_liggghts(const ImportOptions& o) {
     if (s.repeats > 0) {
       notes.push_back(s.label + ": " + std::to_string(s.repeats) +
                       " snapshot(s) repeating the previous step skipped");
+    }
+    if (s.reader && s.reader->per_atom()) {
+      notes.push_back(s.label + ": a per-atom contacts array (dump custom of fix wall/gran ... contacts): " +
+                      std::to_string(s.not_in_contact) + " atom row(s) with the contact flag 0 skipped");
     }
     if (s.separated > 0) {
       notes.push_back(s.label + ": " + std::to_string(s.separated) +

@@ -288,7 +288,7 @@ void read_box(LineReader& in, const std::vector<std::string_view>& words, Snapsh
 // Reads the items of one snapshot up to and including its columns line ("ATOMS ..." or
 // "ENTRIES ..."). false at a clean end of the file.
 bool read_header(LineReader& in, bool& pending, const char* count_item, const char* columns_item,
-                 SnapshotHeader& h) {
+                 SnapshotHeader& h, const char* atom_count_item = nullptr, const char* atom_columns_item = nullptr) {
   h = SnapshotHeader{};
   bool any = false, have_step = false, have_count = false, have_box = false;
   while (true) {
@@ -336,7 +336,9 @@ bool read_header(LineReader& in, bool& pending, const char* count_item, const ch
       for (std::size_t i = 0; i < words.size(); ++i) s += (i ? " " : "") + std::string(words[i]);
       return s;
     }();
-    if (joined == count_item) {
+    const bool atom_form = atom_count_item != nullptr && joined == atom_count_item;
+    if (joined == count_item || atom_form) {
+      h.per_atom = atom_form;
       const std::string_view v = value_line(in, count_item, here);
       const std::int64_t n = parse_integer(v, in.path(), in.number(), std::string("ITEM: ") + count_item);
       if (n < 0) {
@@ -353,7 +355,13 @@ bool read_header(LineReader& in, bool& pending, const char* count_item, const ch
       have_box = true;
       continue;
     }
-    if (item == columns_item) {
+    if (item == columns_item || (atom_columns_item != nullptr && item == atom_columns_item)) {
+      if (have_count && (item == columns_item) == h.per_atom) {
+        fail_at(in.path(), here,
+                std::string("expected ITEM: ") + (h.per_atom ? atom_columns_item : columns_item) + " after ITEM: " +
+                    (h.per_atom ? atom_count_item : count_item) + " (line " + std::to_string(h.count_line) +
+                    "), got " + shown(in.line()));
+      }
       std::vector<std::string> missing;
       if (!have_count) missing.push_back(std::string("ITEM: ") + count_item);
       if (!have_box) missing.emplace_back("ITEM: BOX BOUNDS");
@@ -574,20 +582,31 @@ void LocalDumpReader::resolve_columns(const SnapshotHeader& h) {
 }
 
 bool LocalDumpReader::next(LocalSnapshot& s) {
-  if (!read_header(in_, pending_, "NUMBER OF ENTRIES", "ENTRIES", s.header)) return false;
+  // dump local, or dump custom of a per-atom array (LAMMPS' fix wall/gran `contacts`).
+  if (!read_header(in_, pending_, "NUMBER OF ENTRIES", "ENTRIES", s.header, "NUMBER OF ATOMS", "ATOMS")) return false;
   const SnapshotHeader& h = s.header;
+  if (!form_known_) {
+    per_atom_ = h.per_atom;
+    form_known_ = true;
+  } else if (h.per_atom != per_atom_) {
+    fail_at(path(), h.count_line,
+            std::string("expected ITEM: ") + (per_atom_ ? "NUMBER OF ATOMS" : "NUMBER OF ENTRIES") +
+                " as in the first snapshot, got the other form");
+  }
   resolve_columns(h);
   const std::size_t n = h.count, nf = fields_.size();
   s.rows = n;
   s.values.assign(n * nf, std::numeric_limits<double>::quiet_NaN());
   s.line.assign(n, 0);
   for (std::size_t r = 0; r < n; ++r) {
-    next_row(in_, pending_, h, r, "entry lines", "NUMBER OF ENTRIES");
+    next_row(in_, pending_, h, r, per_atom_ ? "atom lines" : "entry lines",
+             per_atom_ ? "NUMBER OF ATOMS" : "NUMBER OF ENTRIES");
     const std::size_t ln = in_.number();
     const auto w = split_words(in_.line());
     if (w.size() != width_) {
       fail_at(path(), ln,
-              "expected " + std::to_string(width_) + " values (the ENTRIES columns of line " +
+              "expected " + std::to_string(width_) + " values (the " + (per_atom_ ? "ATOMS" : "ENTRIES") +
+                  " columns of line " +
                   std::to_string(h.columns_line) + "), got " + std::to_string(w.size()));
     }
     s.line[r] = ln;

@@ -85,6 +85,7 @@ struct SnapshotHeader {
   BoxBounds box;
   std::vector<std::string> columns;  // after ATOMS / ENTRIES, as written
   std::size_t columns_line = 0;
+  bool per_atom = false;  // a dump local file written as NUMBER OF ATOMS / ATOMS (a per-atom array)
 };
 
 // ------------------------------------------------------------------ dump custom (particles)
@@ -150,7 +151,8 @@ struct LocalSnapshot {
   }
 };
 
-// Reads `dump local` snapshots whose columns mean what `names` says (one name per column,
+// Reads `dump local` snapshots (or a per-atom array written by `dump custom`, as LAMMPS
+// writes fix wall/gran's `contacts`) whose columns mean what `names` says (one name per column,
 // "-" to skip, unknown names ignored); without names, the ENTRIES header's own names.
 // `fields` are the names the caller understands, in the order values are stored; only
 // those columns are parsed.
@@ -166,10 +168,14 @@ class LocalDumpReader {
   // The line of the first ENTRIES header (for messages about the column set).
   std::size_t columns_line() const { return columns_line_; }
   const std::string& names_option() const { return names_option_; }
+  // After the first next(): the file is a per-atom array written by dump custom (one row
+  // per atom, NUMBER OF ATOMS / ATOMS), not dump local entries.
+  bool per_atom() const { return per_atom_; }
 
  private:
   LineReader in_;
   bool pending_ = false;
+  bool form_known_ = false, per_atom_ = false;
   std::vector<std::string> fields_, names_;
   std::string names_option_;
   std::vector<std::string> columns_;  // the first snapshot's header columns

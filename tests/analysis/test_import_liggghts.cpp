@@ -1052,6 +1052,54 @@ TEST(ImportFallbacks, PairLocalRowsOfPairsApartAreDropped) {
   EXPECT_NEAR(cf.contacts[1].overlap, -1e-6, 1e-12);
 }
 
+// LAMMPS 20220106 has no wall/gran/local: its wall contacts are the per-atom array of
+// `fix wall/gran ... contacts` (flag, force on the atom, contact point, radius), written by
+// dump custom (NUMBER OF ATOMS / ATOMS). The text below is what Debian's lmp wrote for a
+// 40 um sphere 10 um into the base plane and one in the air.
+TEST(ImportFallbacks, LammpsPerAtomWallContacts) {
+  const jam::testing::ScratchDir scratch("import_wall_atoms");
+  const fs::path& dir = scratch.path();
+  const std::string box = "ITEM: BOX BOUNDS ff pp ff\n0.0000000000000000e+00 1.0000000000000000e-03\n"
+                          "0.0000000000000000e+00 1.0000000000000000e-03\n0.0000000000000000e+00 1.0000000000000000e-03\n";
+  write_file(dir / "p.dump", "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\n" + box +
+                                 "ITEM: ATOMS id type x y z vx vy vz radius\n"
+                                 "1 1 0.0005 0.0005 3e-05 0 0 0 4e-05\n2 1 0.0002 0.0005 0.0005 0 0 0 4e-05\n");
+  const std::string walls = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\n" + box +
+                            "ITEM: ATOMS id f_wz[1] f_wz[2] f_wz[3] f_wz[4] f_wz[5] f_wz[6] f_wz[7] f_wz[8]\n"
+                            "1 1 0 0 0.00952381 0.0005 0.0005 0 4e-05\n2 0 0 0 0 0 0 0 0\n";
+  write_file(dir / "walls.dump", walls);
+  io::ImportOptions o;
+  o.particles = (dir / "p.dump").string();
+  o.wall_contacts = {{"base", (dir / "walls.dump").string()}};
+  o.wall_columns = "id contact fx fy fz cpx cpy cpz -";
+  o.time_step = 3e-7;
+  o.output = (dir / "out.h5").string();
+  const io::ImportReport r = io::import_liggghts(o);
+  EXPECT_TRUE(any_note(r.notes, "a per-atom contacts array (dump custom of fix wall/gran ... contacts): 1 atom row(s)"));
+  const jam::dump::Dump d = jam::dump::open_dump(o.output);
+  const jam::network::ContactFrame cf = d.read_contact_frame(0);
+  ASSERT_EQ(cf.contacts.size(), 1u);
+  const jam::network::Contact& c = cf.contacts[0];
+  EXPECT_EQ(c.id_a, 1);
+  EXPECT_EQ(c.id_b, sc::base_wall_id);
+  EXPECT_NEAR(c.normal_force[2], 0.00952381, 1e-15);
+  for (const double ft : c.tangential_force) EXPECT_NEAR(ft, 0.0, 1e-15);
+  EXPECT_NEAR(c.overlap, 1e-5, 1e-15);
+
+  // Without the flag every atom would be a contact: the column is required.
+  o.wall_columns = "id - fx fy fz cpx cpy cpz -";
+  o.overwrite = true;
+  EXPECT_EQ(io_error_of([&] { io::import_liggghts(o); }),
+            o.wall_contacts[0].path +
+                ": line 9: the columns (--wall-columns) lack contact (a per-atom file: the first value of fix "
+                "wall/gran's contacts array, 1 in contact)");
+  // Nor can a per-atom file hold pair contacts.
+  o.wall_contacts.clear();
+  o.pair_contacts = (dir / "walls.dump").string();
+  o.pair_columns = "id1 - fx fy fz - - - -";
+  EXPECT_TRUE(contains(io_error_of([&] { io::import_liggghts(o); }), "expected pair contacts as dump local entries"));
+}
+
 // `change_box all triclinic` makes LAMMPS write BOX BOUNDS xy xz yz and a tilt per line:
 // with zero tilts the box is the orthogonal one; a tilted box is refused with its tilt.
 TEST_F(ImportBadInput, TriclinicBoxesWithZeroTilt) {
