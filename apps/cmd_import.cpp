@@ -83,19 +83,25 @@ void add_import_command(CLI::App& app) {
       ->required();
   cmd->add_option("--out", o->output, "the dump to write (HDF5, dump schema v1)")->required();
   cmd->add_flag("--overwrite", o->overwrite, "replace an existing --out");
+  cmd->add_flag("--drop-incomplete-last", o->drop_incomplete_last,
+                "import a run that stopped early: a last snapshot cut short by the end of its file is dropped "
+                "(with a note) instead of failing the import");
   cmd->add_option("--time-step", o->time_step, "the simulation's time step [s]: time = step x this")->required();
   cmd->add_option("--pair-contacts", o->pair_contacts, "dump local file of compute pair/gran/local");
   cmd->add_option("--pair-columns", o->pair_columns,
                   "meaning of each of its columns: id1 id2 fx fy fz fnx fny fnz ftx fty ftz delta cpx cpy cpz "
                   "x1 y1 z1 x2 y2 z2 (default: the ENTRIES header)");
   cmd->add_option("--wall-contacts", *walls,
-                  "dump local file of compute wall/gran/local: NAME=FILE for one wall (base, blade, ...), or "
-                  "FILE with a mesh column and --mesh-walls (repeatable)");
+                  "dump local file of compute wall/gran/local (or dump custom of LAMMPS' fix wall/gran ... contacts "
+                  "array, with a contact column): NAME=FILE for one wall (base, blade, ...), or FILE with a mesh "
+                  "column and --mesh-walls (repeatable)");
   cmd->add_option("--wall-columns", o->wall_columns,
                   "meaning of each column of the wall files: id (the particle) mesh fx fy fz fnx fny fnz ftx fty ftz "
-                  "delta cpx cpy cpz (contact point) x y z (particle centre)");
+                  "delta cpx cpy cpz (contact point) x y z (particle centre) contact (LAMMPS' per-atom flag)");
   cmd->add_option("--mesh-walls", *mesh_walls, "wall name of each mesh id of the wall files, e.g. \"0=base 1=blade\"");
-  cmd->add_option("--signals", o->signals, "table of wall signals (fix print or thermo output) with a header line");
+  cmd->add_option("--signals", o->signals,
+                  "table of wall signals with a header line (fix print output), or a whole LAMMPS/LIGGGHTS log "
+                  "(its thermo tables)");
   cmd->add_option("--signal-columns", o->signal_columns,
                   "meaning of each of its columns: step time base_fx base_fy base_fz blade_fx blade_fy blade_fz "
                   "blade_x blade_z (default: the header's names)");

@@ -104,8 +104,10 @@ void check_time_item(const std::string& file, const SnapshotHeader& h, double dt
   }
 }
 
-SlotTable scan_particles(const std::string& path, double dt, std::vector<std::string>& notes) {
+SlotTable scan_particles(const std::string& path, double dt, bool drop_incomplete_last,
+                         std::vector<std::string>& notes) {
   AtomDumpReader in(path);
+  in.drop_incomplete_last(drop_incomplete_last);
   AtomSnapshot s;
   struct Seen {
     double radius;
@@ -795,6 +797,7 @@ ImportReport import_liggghts(const ImportOptions& o) {
     s.label = "pair contacts (" + s.path + ")";
     s.reader = std::make_unique<LocalDumpReader>(s.path, k_pair_fields, parse_column_names(o.pair_columns),
                                                  o.pair_columns.empty() ? "" : "--pair-columns");
+    s.reader->drop_incomplete_last(o.drop_incomplete_last);
     sources.push_back(std::move(s));
   }
   for (const auto& w : o.wall_contacts) {
@@ -805,12 +808,13 @@ ImportReport import_liggghts(const ImportOptions& o) {
     s.label = "wall contacts " + (w.name.empty() ? std::string() : w.name + " ") + "(" + s.path + ")";
     s.reader = std::make_unique<LocalDumpReader>(s.path, k_wall_fields, parse_column_names(o.wall_columns),
                                                  o.wall_columns.empty() ? "" : "--wall-columns");
+    s.reader->drop_incomplete_last(o.drop_incomplete_last);
     sources.push_back(std::move(s));
   }
   for (const auto& [mesh, name] : o.mesh_walls) mesh_wall[mesh] = wall_id_for(name, other_walls);
 
   // Everything that can be checked before writing.
-  const SlotTable slots = scan_particles(o.particles, dt, notes);
+  const SlotTable slots = scan_particles(o.particles, dt, o.drop_incomplete_last, notes);
   for (Source& s : sources) {
     if (s.advance(dt)) {
       plan(s, notes);
@@ -884,6 +888,7 @@ ImportReport import_liggghts(const ImportOptions& o) {
 
   // Pass 2: particle frames and contact frames in step order.
   AtomDumpReader atoms(o.particles);
+  atoms.drop_incomplete_last(o.drop_incomplete_last);
   AtomSnapshot snap;
   std::optional<std::int64_t> last_atoms;
   std::size_t atom_repeats = 0;
@@ -976,7 +981,15 @@ ImportReport import_liggghts(const ImportOptions& o) {
     ++report.contact_frames;
   }
   report.contact_rows = static_cast<std::size_t>(offset);
+  if (atoms.dropped_line() > 0) {
+    notes.push_back(o.particles + ": the last snapshot, cut short by the end of the file at line " +
+                    std::to_string(atoms.dropped_line()) + ", dropped (--drop-incomplete-last)");
+  }
   for (const Source& s : sources) {
+    if (s.reader && s.reader->dropped_line() > 0) {
+      notes.push_back(s.label + ": the last snapshot, cut short by the end of the file at line " +
+                      std::to_string(s.reader->dropped_line()) + ", dropped (--drop-incomplete-last)");
+    }
     if (s.repeats > 0) {
       notes.push_back(s.label + ": " + std::to_string(s.repeats) +
                       " snapshot(s) repeating the previous step skipped");

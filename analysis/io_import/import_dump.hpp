@@ -88,6 +88,9 @@ struct ImportOptions {
 
   std::string output;      // the dump to write
   bool overwrite = false;  // replace an existing output
+  // A last snapshot that the end of its file cuts short (a run killed or still running)
+  // is dropped with a note instead of failing the import.
+  bool drop_incomplete_last = false;
 };
 
 struct ImportReport {

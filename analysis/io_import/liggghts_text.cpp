@@ -474,7 +474,38 @@ void AtomDumpReader::resolve_columns(const SnapshotHeader& h) {
   omega_ = any_w ? w : std::array<int, 3>{-1, -1, -1};
 }
 
+// A snapshot after the first that fails where its file ends is the tail a killed or still
+// running run left: with `drop` it ends the file (its line kept in `dropped`); without, the
+// error says how to import what is before it. A failure with more of the file after it, or
+// in the first snapshot, is bad data and is thrown as it is.
+template <class Read>
+bool read_unless_cut_tail(LineReader& in, bool drop, std::size_t& read_count, std::size_t& dropped, Read&& read) {
+  try {
+    const bool got = read();
+    read_count += got;
+    return got;
+  } catch (const IoError& e) {
+    if (read_count == 0) throw;
+    const std::size_t at = in.number();
+    while (in.next()) {
+      if (!split_words(in.line()).empty()) throw;
+    }
+    if (drop) {
+      dropped = at;
+      return false;
+    }
+    throw IoError(std::string(e.what()) +
+                  " (the file ends there: a run that stopped early? --drop-incomplete-last imports the "
+                  "snapshots before it)");
+  }
+}
+
 bool AtomDumpReader::next(AtomSnapshot& s) {
+  return read_unless_cut_tail(in_, drop_incomplete_last_, read_count_, dropped_line_,
+                              [&] { return read_snapshot(s); });
+}
+
+bool AtomDumpReader::read_snapshot(AtomSnapshot& s) {
   if (!read_header(in_, pending_, "NUMBER OF ATOMS", "ATOMS", s.header)) return false;
   const SnapshotHeader& h = s.header;
   resolve_columns(h);
@@ -582,6 +613,11 @@ void LocalDumpReader::resolve_columns(const SnapshotHeader& h) {
 }
 
 bool LocalDumpReader::next(LocalSnapshot& s) {
+  return read_unless_cut_tail(in_, drop_incomplete_last_, read_count_, dropped_line_,
+                              [&] { return read_snapshot(s); });
+}
+
+bool LocalDumpReader::read_snapshot(LocalSnapshot& s) {
   // dump local, or dump custom of a per-atom array (LAMMPS' fix wall/gran `contacts`).
   if (!read_header(in_, pending_, "NUMBER OF ENTRIES", "ENTRIES", s.header, "NUMBER OF ATOMS", "ATOMS")) return false;
   const SnapshotHeader& h = s.header;

@@ -122,9 +122,16 @@ class AtomDumpReader {
   bool radius_from_diameter() const { return from_diameter_; }
   // Most significant digits met in a position value so far (the dump's print precision).
   int position_digits() const { return position_digits_; }
+  // A last snapshot (not the first) cut short by the end of the file (a run killed while
+  // writing it) ends the file instead of failing; dropped_line() is then the line where it was cut (0: none).
+  void drop_incomplete_last(bool on) { drop_incomplete_last_ = on; }
+  std::size_t dropped_line() const { return dropped_line_; }
 
  private:
+  bool read_snapshot(AtomSnapshot& s);
   LineReader in_;
+  bool drop_incomplete_last_ = false;
+  std::size_t read_count_ = 0, dropped_line_ = 0;
   bool pending_ = false;  // in_.line() is an unread header line
   std::vector<std::string> columns_;
   std::size_t columns_line_ = 0;
@@ -171,9 +178,15 @@ class LocalDumpReader {
   // After the first next(): the file is a per-atom array written by dump custom (one row
   // per atom, NUMBER OF ATOMS / ATOMS), not dump local entries.
   bool per_atom() const { return per_atom_; }
+  // As AtomDumpReader's.
+  void drop_incomplete_last(bool on) { drop_incomplete_last_ = on; }
+  std::size_t dropped_line() const { return dropped_line_; }
 
  private:
+  bool read_snapshot(LocalSnapshot& s);
   LineReader in_;
+  bool drop_incomplete_last_ = false;
+  std::size_t read_count_ = 0, dropped_line_ = 0;
   bool pending_ = false;
   bool form_known_ = false, per_atom_ = false;
   std::vector<std::string> fields_, names_;

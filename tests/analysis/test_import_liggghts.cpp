@@ -797,7 +797,25 @@ TEST_F(ImportBadInput, FewerAtomLinesThanNumberOfAtoms) {
   text.resize(text.rfind("2 1 0.0015"));
   write_file(o_.particles, text);
   EXPECT_EQ(fails(), o_.particles +
-                         ": line 21: expected 2 atom lines (NUMBER OF ATOMS at line 14), got 1 before the end of the file");
+                         ": line 21: expected 2 atom lines (NUMBER OF ATOMS at line 14), got 1 before the end of the file "
+                         "(the file ends there: a run that stopped early? --drop-incomplete-last imports the snapshots "
+                         "before it)");
+  // A run killed while writing its last snapshot: what is before it, on request.
+  o_.drop_incomplete_last = true;
+  const io::ImportReport r = io::import_liggghts(o_);
+  EXPECT_EQ(r.particle_frames, 1u);
+  EXPECT_TRUE(any_note(r.notes, "the last snapshot, cut short by the end of the file at line 21, dropped"));
+  fs::remove(o_.output);
+  // A last row cut mid-line, and a header cut short, are such tails too.
+  write_file(o_.particles, two_snapshots().substr(0, two_snapshots().size() - 12));
+  EXPECT_EQ(io::import_liggghts(o_).particle_frames, 1u);
+  fs::remove(o_.output);
+  write_file(o_.particles, two_snapshots() + "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ATOMS\n");
+  EXPECT_EQ(io::import_liggghts(o_).particle_frames, 2u);
+  fs::remove(o_.output);
+  // Bad data with more of the file after it is not a tail.
+  write_file(o_.particles, two_snapshots("id type x y z vx vy vz radius", "2 1 0.0015 0.0005 0.0001 abc 0 0 2e-05"));
+  EXPECT_EQ(fails(), o_.particles + ": line 11: vx: expected a number, got 'abc'");
 }
 
 TEST_F(ImportBadInput, NonNumericValuesAndShortLines) {
