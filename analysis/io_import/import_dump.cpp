@@ -250,6 +250,9 @@ struct Source {
   // writes every pair of the neighbour list unless given `cutoff radius`.
   std::size_t separated = 0;
   std::size_t not_in_contact = 0;  // per-atom rows whose contact flag is 0
+  // Per wall id: the sum of its contact points' z and their count (walls named the wrong
+  // way round show as a base above the blade).
+  std::map<std::int64_t, std::pair<double, std::size_t>> point_z;
   // What the columns give; what is computed.
   bool xa = false, xb = false, f = false, fn = false, ft = false, delta = false, cp = false;
   bool need_geometry = false;  // normal, overlap or point from positions
@@ -484,6 +487,11 @@ class Converter {
           row.point[c] = p;
         }
       }
+      if (s.wall) {
+        auto& [sum, count] = s.point_z[row.b];
+        sum += row.point[2];
+        ++count;
+      }
       out.push_back(row);
     }
   }
@@ -709,6 +717,34 @@ std::string config_text(const ImportOptions& o) {
     c += "signal columns: " + (o.signal_columns.empty() ? std::string("(the header)") : o.signal_columns) + "\n";
   }
   return c;
+}
+
+// The base lies below the blade: the blade touches the heap from its lower edge upwards,
+// the base at its top. Contacts named base that lie on average above those named blade
+// mean the names are the wrong way round (--mesh-walls "1=base 0=blade" for 0=base 1=blade).
+void check_wall_names(const ImportOptions& o, const std::vector<Source>& sources) {
+  std::map<std::int64_t, std::pair<double, std::size_t>> z;
+  for (const Source& s : sources) {
+    for (const auto& [wall, zs] : s.point_z) {
+      z[wall].first += zs.first;
+      z[wall].second += zs.second;
+    }
+  }
+  const auto base = z.find(sc::base_wall_id), blade = z.find(sc::blade_wall_id);
+  if (base == z.end() || blade == z.end() || base->second.second == 0 || blade->second.second == 0) return;
+  const double zb = base->second.first / static_cast<double>(base->second.second);
+  const double zk = blade->second.first / static_cast<double>(blade->second.second);
+  if (zb <= zk) return;
+  std::string named;
+  for (const auto& [mesh, name] : o.mesh_walls) named += (named.empty() ? "" : " ") + std::to_string(mesh) + "=" + name;
+  std::string files;
+  for (const auto& w : o.wall_contacts)
+    if (!w.name.empty()) files += (files.empty() ? "" : ", ") + w.name + "=" + w.path;
+  throw ConfigError("command line", named.empty() ? "--wall-contacts" : "--mesh-walls",
+                    "the contacts named base lie above those named blade (mean contact-point z " + rounded_text(zb) +
+                        " m against " + rounded_text(zk) + " m, " + std::to_string(base->second.second) + " and " +
+                        std::to_string(blade->second.second) + " contacts): the two are the wrong way round? (" +
+                        (named.empty() ? files : "\"" + named + "\"") + ")");
 }
 
 // Removes a file when the import fails before it is renamed into place.
@@ -981,6 +1017,7 @@ ImportReport import_liggghts(const ImportOptions& o) {
     ++report.contact_frames;
   }
   report.contact_rows = static_cast<std::size_t>(offset);
+  check_wall_names(o, sources);
   if (atoms.dropped_line() > 0) {
     notes.push_back(o.particles + ": the last snapshot, cut short by the end of the file at line " +
                     std::to_string(atoms.dropped_line()) + ", dropped (--drop-incomplete-last)");

@@ -1139,6 +1139,33 @@ TEST_F(ImportBadInput, TriclinicBoxesWithZeroTilt) {
   EXPECT_EQ(fails(), o_.particles + ": line 6: expected three numbers (xlo xhi xy), got '0 0.004'");
 }
 
+// Mesh ids named the wrong way round ("1=base 0=blade" for a file whose mesh 0 is the base)
+// put the base above the blade: refused, naming both mean heights.
+TEST_F(ImportBadInput, SwappedMeshWallsAreCaught) {
+  write_file(o_.particles, two_snapshots());
+  const std::string walls = "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ENTRIES\n2\nITEM: BOX BOUNDS ff pp ff\n0 0.004\n"
+                            "0 0.001\n0 0.0015\nITEM: ENTRIES c_wl[1] c_wl[2] c_wl[3] c_wl[4] c_wl[5] c_wl[6] "
+                            "c_wl[7] c_wl[8]\n"
+                            "0.001 0.0005 8e-05 1 0 0 0 1e-4\n0.00148 0.0005 0.0001 2 1 1e-4 0 0\n";
+  o_.wall_contacts = {{"", (dir_ / "walls.dump").string()}};
+  write_file(o_.wall_contacts[0].path, walls);
+  o_.wall_columns = "cpx cpy cpz id mesh fx fy fz";
+  o_.mesh_walls = io::parse_mesh_walls("0=base 1=blade", "--mesh-walls");
+  EXPECT_EQ(io::import_liggghts(o_).contact_rows, 2u);
+  fs::remove(o_.output);
+  o_.mesh_walls = io::parse_mesh_walls("1=base 0=blade", "--mesh-walls");
+  std::string msg;
+  try {
+    io::import_liggghts(o_);
+  } catch (const jam::ConfigError& e) {
+    msg = e.what();
+  }
+  EXPECT_EQ(msg,
+            "command line: --mesh-walls: the contacts named base lie above those named blade (mean contact-point z "
+            "0.0001 m against 8e-05 m, 1 and 1 contacts): the two are the wrong way round? (\"1=base 0=blade\")");
+  EXPECT_FALSE(fs::exists(o_.output));
+}
+
 // Rows after "Loop time" in a table that is not a log are not read silently.
 TEST_F(ImportBadInput, RowsAfterLoopTimeAreNoted) {
   write_file(o_.particles, two_snapshots());
