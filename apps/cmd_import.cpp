@@ -70,6 +70,9 @@ void add_import_command(CLI::App& app) {
       "    --gap-height 4e-4 --blade-speed 0.05 --blade-thickness 1e-3 --base-type rough --base-top-z 0 \\\n"
       "    --motion-start-time 0.02 --blade-start-x 1e-3 --layer-x-min 5e-3 --layer-x-max 35e-3\n"
       "  jamscope analyse run.h5 --out run-analysis\n"
+      "  jamscope import post/dump*.liggghts --time-step 1e-6 --out run.h5 --signals log.lammps \\\n"
+      "    --signal-columns \"step time -base_fx -base_fy -base_fz blade_fx blade_fy blade_fz\" --drop-incomplete-last \\\n"
+      "    --blade-start-x 1e-3 --blade-speed 0.05 --motion-start-time 0.02 --base-top-z 0 --gap-height 4e-4\n"
       "Column names: '-' (or any unknown name) skips a column; '-NAME' in --signal-columns marks a\n"
       "column holding minus NAME. Wall names: base (id -1), blade (-2), others -3, -4 ... in the\n"
       "order given. All values SI; time = step x --time-step. Formats, the LIGGGHTS commands that\n"
@@ -79,7 +82,10 @@ void add_import_command(CLI::App& app) {
   auto walls = std::make_shared<std::vector<std::string>>();
   auto mesh_walls = std::make_shared<std::string>();
   auto quiet = std::make_shared<bool>(false);
-  cmd->add_option("particles", o->particles, "dump custom file of the particles (id type x y z vx vy vz radius ...)")
+  auto particle_files = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("particles", *particle_files,
+                  "dump custom file(s) of the particles (id type x y z vx vy vz radius ...); several files of one "
+                  "run (dump*.txt, one snapshot each) are read in the order of their first step")
       ->required();
   cmd->add_option("--out", o->output, "the dump to write (HDF5, dump schema v1)")->required();
   cmd->add_flag("--overwrite", o->overwrite, "replace an existing --out");
@@ -142,6 +148,8 @@ void add_import_command(CLI::App& app) {
 
   cmd->callback([=] {
     io_import::ImportOptions opts = *o;
+    opts.particles = particle_files->front();
+    opts.more_particles.assign(particle_files->begin() + 1, particle_files->end());
     for (std::size_t i = 0; i < number_options.size(); ++i)
       if (number_options[i]->count() > 0) opts.parameters.*(numbers[i].member) = (*values)[i];
     if (base_type_opt->count() > 0) opts.parameters.base_type = *base_type;

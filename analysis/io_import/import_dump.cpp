@@ -104,9 +104,20 @@ void check_time_item(const std::string& file, const SnapshotHeader& h, double dt
   }
 }
 
-SlotTable scan_particles(const std::string& path, double dt, bool drop_incomplete_last,
-                         std::vector<std::string>& notes) {
-  AtomDumpReader in(path);
+std::vector<std::string> particle_files(const ImportOptions& o) {
+  std::vector<std::string> files{o.particles};
+  files.insert(files.end(), o.more_particles.begin(), o.more_particles.end());
+  return files;
+}
+
+SlotTable scan_particles(const ImportOptions& o, double dt, std::vector<std::string>& notes) {
+  const std::string& path = o.particles;
+  const bool drop_incomplete_last = o.drop_incomplete_last;
+  AtomDumpReader in(particle_files(o));
+  if (in.files().size() > 1) {
+    notes.push_back(std::to_string(in.files().size()) + " particle files read in the order of their first step: " +
+                    in.files().front() + " ... " + in.files().back());
+  }
   in.drop_incomplete_last(drop_incomplete_last);
   AtomSnapshot s;
   struct Seen {
@@ -122,13 +133,13 @@ SlotTable scan_particles(const std::string& path, double dt, bool drop_incomplet
   bool origin_moves = false;
   while (in.next(s)) {
     const SnapshotHeader& h = s.header;
-    if (!keep_step(path, h.line, h.step, last, repeats)) continue;
-    check_time_item(path, h, dt);
+    if (!keep_step(in.path(), h.line, h.step, last, repeats)) continue;
+    check_time_item(in.path(), h, dt);
     if (t.frames == 0) {
       t.first_box = h.box;
     } else {
       if (h.box.periodic != t.first_box.periodic) {
-        fail_at(path, h.line + 4,
+        fail_at(in.path(), h.line + 4,
                 "ITEM: BOX BOUNDS: expected the boundary flags of the first snapshot (" +
                     t.first_box.flags + "), got " + h.box.flags);
       }
@@ -137,23 +148,23 @@ SlotTable scan_particles(const std::string& path, double dt, bool drop_incomplet
     ++t.frames;
     for (std::size_t a = 0; a < s.size(); ++a) {
       const std::int64_t id = s.id[a];
-      if (id < 0) fail_at(path, s.line[a], "id: expected >= 0, got " + std::to_string(id));
+      if (id < 0) fail_at(in.path(), s.line[a], "id: expected >= 0, got " + std::to_string(id));
       if (s.type[a] < std::numeric_limits<std::int32_t>::min() ||
           s.type[a] > std::numeric_limits<std::int32_t>::max()) {
-        fail_at(path, s.line[a], "type: expected a 32-bit integer, got " + std::to_string(s.type[a]));
+        fail_at(in.path(), s.line[a], "type: expected a 32-bit integer, got " + std::to_string(s.type[a]));
       }
       const auto [it, fresh] = seen.emplace(id, Seen{s.radius[a], s.type[a], s.line[a], 0});
       Seen& e = it->second;
       ++e.frames;
       if (fresh) continue;
       if (s.radius[a] != e.radius) {
-        fail_at(path, s.line[a],
+        fail_at(in.path(), s.line[a],
                 "id " + std::to_string(id) + ": radius " + number_text(s.radius[a]) +
                     " differs from " + number_text(e.radius) + " at line " + std::to_string(e.line) +
                     " (the schema keeps one radius per particle)");
       }
       if (s.type[a] != e.type) {
-        fail_at(path, s.line[a],
+        fail_at(in.path(), s.line[a],
                 "id " + std::to_string(id) + ": type " + std::to_string(s.type[a]) +
                     " differs from " + std::to_string(e.type) + " at line " +
                     std::to_string(e.line) + " (the schema keeps one species per particle)");
@@ -699,6 +710,7 @@ std::string config_text(const ImportOptions& o) {
   c += "command line: " + (o.command_line.empty() ? std::string("(library call)") : o.command_line) + "\n";
   c += "time step: " + number_text(o.time_step) + " s\n";
   c += "particles: " + o.particles + "\n";
+  for (const std::string& more : o.more_particles) c += "particles: " + more + "\n";
   if (!o.pair_contacts.empty()) {
     c += "pair contacts: " + o.pair_contacts + "\n";
     c += "pair columns: " + (o.pair_columns.empty() ? std::string("(the ENTRIES header)") : o.pair_columns) + "\n";
@@ -850,7 +862,7 @@ ImportReport import_liggghts(const ImportOptions& o) {
   for (const auto& [mesh, name] : o.mesh_walls) mesh_wall[mesh] = wall_id_for(name, other_walls);
 
   // Everything that can be checked before writing.
-  const SlotTable slots = scan_particles(o.particles, dt, o.drop_incomplete_last, notes);
+  const SlotTable slots = scan_particles(o, dt, notes);
   for (Source& s : sources) {
     if (s.advance(dt)) {
       plan(s, notes);
@@ -923,14 +935,14 @@ ImportReport import_liggghts(const ImportOptions& o) {
   }
 
   // Pass 2: particle frames and contact frames in step order.
-  AtomDumpReader atoms(o.particles);
+  AtomDumpReader atoms(particle_files(o));
   atoms.drop_incomplete_last(o.drop_incomplete_last);
   AtomSnapshot snap;
   std::optional<std::int64_t> last_atoms;
   std::size_t atom_repeats = 0;
   auto next_atoms = [&] {
     while (atoms.next(snap)) {
-      if (keep_step(o.particles, snap.header.line, snap.header.step, last_atoms, atom_repeats)) return true;
+      if (keep_step(atoms.path(), snap.header.line, snap.header.step, last_atoms, atom_repeats)) return true;
     }
     return false;
   };
@@ -957,7 +969,7 @@ ImportReport import_liggghts(const ImportOptions& o) {
       for (std::size_t a = 0; a < snap.size(); ++a) {
         const auto it = slots.slot_of.find(snap.id[a]);
         if (it == slots.slot_of.end()) {
-          fail_at(o.particles, snap.line[a], "id " + std::to_string(snap.id[a]) + " was not there on the first reading (the file changed while importing)");
+          fail_at(atoms.path(), snap.line[a], "id " + std::to_string(snap.id[a]) + " was not there on the first reading (the file changed while importing)");
         }
         const std::size_t k = it->second;
         frame.id[k] = snap.id[a];

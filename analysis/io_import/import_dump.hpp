@@ -59,6 +59,9 @@ struct WallContacts {
 
 struct ImportOptions {
   std::string particles;  // dump custom
+  // Further dump custom files of the same run (one snapshot per file, as `dump ... dump*.txt`
+  // writes them): all are read in the order of their first step.
+  std::vector<std::string> more_particles;
 
   std::string pair_contacts;  // dump local of pair/gran/local; empty: none
   // Meaning of each column, space-separated ("-" or an unknown name: ignored). Known:

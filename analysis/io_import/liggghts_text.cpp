@@ -408,7 +408,38 @@ double wrap(double x, double lo, double hi) {
 
 // ------------------------------------------------------------------ AtomDumpReader
 
-AtomDumpReader::AtomDumpReader(const std::string& path) : in_(path) {}
+namespace {
+
+// The step of a dump file's first snapshot.
+std::int64_t first_step(const std::string& path) {
+  LineReader in(path);
+  while (in.next()) {
+    if (split_words(in.line()).empty()) continue;
+    if (in.line().rfind("ITEM: TIMESTEP", 0) != 0 || !in.next())
+      fail_at(path, in.number(), "expected ITEM: TIMESTEP and its step, got " + shown(in.line()));
+    return parse_integer(in.line(), path, in.number(), "ITEM: TIMESTEP");
+  }
+  fail_at(path, 0, "expected at least one snapshot (ITEM: TIMESTEP), got none");
+}
+
+std::vector<std::string> in_step_order(std::vector<std::string> paths) {
+  if (paths.empty()) throw IoError("particles: expected at least one dump custom file");
+  if (paths.size() == 1) return paths;
+  std::vector<std::pair<std::int64_t, std::string>> by_step;
+  for (std::string& p : paths) by_step.emplace_back(first_step(p), std::move(p));
+  std::stable_sort(by_step.begin(), by_step.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::string> out;
+  for (auto& [step, p] : by_step) out.push_back(std::move(p));
+  return out;
+}
+
+}  // namespace
+
+AtomDumpReader::AtomDumpReader(const std::string& path) : AtomDumpReader(std::vector<std::string>{path}) {}
+
+AtomDumpReader::AtomDumpReader(std::vector<std::string> paths)
+    : files_(in_step_order(std::move(paths))), in_(files_.front()) {}
 
 void AtomDumpReader::resolve_columns(const SnapshotHeader& h) {
   if (!columns_.empty() || columns_line_ != 0) {
@@ -501,8 +532,16 @@ bool read_unless_cut_tail(LineReader& in, bool drop, std::size_t& read_count, st
 }
 
 bool AtomDumpReader::next(AtomSnapshot& s) {
-  return read_unless_cut_tail(in_, drop_incomplete_last_, read_count_, dropped_line_,
-                              [&] { return read_snapshot(s); });
+  while (true) {
+    // Only the last file can end in the cut tail of a run that stopped.
+    const bool last = file_ + 1 == files_.size();
+    if (read_unless_cut_tail(in_, drop_incomplete_last_ && last, read_count_, dropped_line_,
+                             [&] { return read_snapshot(s); }))
+      return true;
+    if (last || dropped_line_ > 0) return false;
+    in_ = LineReader(files_[++file_]);
+    pending_ = false;
+  }
 }
 
 bool AtomDumpReader::read_snapshot(AtomSnapshot& s) {

@@ -111,6 +111,12 @@ struct AtomSnapshot {
 class AtomDumpReader {
  public:
   explicit AtomDumpReader(const std::string& path);
+  // Several files of one run (LAMMPS' `dump ... dump*.liggghts`, one snapshot per file),
+  // read one after the other in the order of their first step, whatever order the shell
+  // gave them in.
+  explicit AtomDumpReader(std::vector<std::string> paths);
+  // The files in the order they are read.
+  const std::vector<std::string>& files() const { return files_; }
   // The next snapshot; false at the end of the file. Throws IoError for a bad snapshot:
   // a missing item, missing columns (listed by name), fewer atom lines than NUMBER OF
   // ATOMS, a non-numeric value, an id twice.
@@ -129,6 +135,8 @@ class AtomDumpReader {
 
  private:
   bool read_snapshot(AtomSnapshot& s);
+  std::vector<std::string> files_;
+  std::size_t file_ = 0;
   LineReader in_;
   bool drop_incomplete_last_ = false;
   std::size_t read_count_ = 0, dropped_line_ = 0;

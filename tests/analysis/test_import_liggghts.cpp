@@ -1166,6 +1166,34 @@ TEST_F(ImportBadInput, SwappedMeshWallsAreCaught) {
   EXPECT_FALSE(fs::exists(o_.output));
 }
 
+// One file per snapshot (`dump ... dump*.txt`): the shell gives dump100 before dump50; the
+// files are read in the order of their first step.
+TEST_F(ImportBadInput, OneFilePerSnapshotInStepOrder) {
+  const std::string both = two_snapshots();
+  const std::size_t second = both.find("ITEM: TIMESTEP\n100");
+  const std::string at0 = both.substr(0, second), at100 = both.substr(second);
+  std::string at50 = at100;
+  at50.replace(at50.find("\n100\n"), 5, "\n50\n");
+  o_.particles = (dir_ / "dump100.txt").string();
+  write_file(o_.particles, at100);
+  write_file(dir_ / "dump50.txt", at50);
+  write_file(dir_ / "dump0.txt", at0);
+  o_.more_particles = {(dir_ / "dump50.txt").string(), (dir_ / "dump0.txt").string()};
+  const io::ImportReport r = io::import_liggghts(o_);
+  EXPECT_EQ(r.particle_frames, 3u);
+  EXPECT_TRUE(any_note(r.notes, "3 particle files read in the order of their first step: " +
+                                    (dir_ / "dump0.txt").string() + " ... " + o_.particles));
+  const jam::dump::Dump d = jam::dump::open_dump(o_.output);
+  ASSERT_EQ(d.particle_times().size(), 3u);
+  EXPECT_NEAR(d.particle_times()[1], 50e-6, 1e-18);
+  fs::remove(o_.output);
+  // A bad value in a later file names that file.
+  std::string bad = at50;
+  bad.replace(bad.find("2e-05\n"), 5, "abc");
+  write_file(dir_ / "dump50.txt", bad);
+  EXPECT_TRUE(contains(fails(), (dir_ / "dump50.txt").string() + ": line 10: radius: expected a number"));
+}
+
 // Rows after "Loop time" in a table that is not a log are not read silently.
 TEST_F(ImportBadInput, RowsAfterLoopTimeAreNoted) {
   write_file(o_.particles, two_snapshots());
