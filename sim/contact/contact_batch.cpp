@@ -100,7 +100,10 @@ JAM_BATCH_CLONES void normal_and_carry_stage(ContactBatch& b, double dt) {
     b.fn[l] = b.f_elastic[l] + damp_n * vn;
 
     // carry_into_plane(xi, m_roll, n, spin dt)
-    const double spin_n = 0.5 * ((b.wix[l] + b.wjx[l]) * nx + (b.wiy[l] + b.wjy[l]) * ny + (b.wiz[l] + b.wjz[l]) * nz);
+    // A pair's contact frame turns with the mean spin of the two about n; a wall's does not turn.
+    const double mean_spin =
+        0.5 * ((b.wix[l] + b.wjx[l]) * nx + (b.wiy[l] + b.wjy[l]) * ny + (b.wiz[l] + b.wjz[l]) * nz);
+    const double spin_n = b.frame_turns[l] ? mean_spin : 0.0;
     const double angle = spin_n * dt;
     double h1x = b.xix[l], h1y = b.xiy[l], h1z = b.xiz[l];
     double h2x = b.mrx[l], h2y = b.mry[l], h2z = b.mrz[l];
@@ -140,7 +143,10 @@ JAM_BATCH_CLONES void normal_and_carry_stage(ContactBatch& b, double dt) {
   for (L l = 0; l < n; ++l) {
     if (!b.carry_scalar[l]) continue;
     Vec3 h1(b.xi0x[l], b.xi0y[l], b.xi0z[l]), h2(b.mr0x[l], b.mr0y[l], b.mr0z[l]);
-    const double spin_n = 0.5 * (Vec3(b.wix[l], b.wiy[l], b.wiz[l]) + Vec3(b.wjx[l], b.wjy[l], b.wjz[l])).dot(b.normal(l));
+    const double spin_n =
+        b.frame_turns[l]
+            ? 0.5 * (Vec3(b.wix[l], b.wiy[l], b.wiz[l]) + Vec3(b.wjx[l], b.wjy[l], b.wjz[l])).dot(b.normal(l))
+            : 0.0;
     carry_into_plane(h1, h2, b.normal(l), spin_n * dt);
     b.xix[l] = h1.x(), b.xiy[l] = h1.y(), b.xiz[l] = h1.z();
     b.mrx[l] = h2.x(), b.mry[l] = h2.y(), b.mrz[l] = h2.z();

@@ -79,7 +79,12 @@ struct alignas(64) ContactBatch {
     rolling[l] = p.rolling_friction > 0.0;
     hertz_rolling[l] = p.hertz_rolling_limit;
   }
-  void set_motion(std::size_t l, const Vec3& v_i, const Vec3& w_i, const Vec3& v_j, const Vec3& w_j) {
+  // 1: a pair (the contact frame turns with the pair's mean spin about n); 0: a wall.
+  alignas(64) std::int64_t frame_turns[kLanes];
+
+  void set_motion(std::size_t l, const Vec3& v_i, const Vec3& w_i, const Vec3& v_j, const Vec3& w_j,
+                  bool pair = true) {
+    frame_turns[l] = pair;
     vix[l] = v_i.x(), viy[l] = v_i.y(), viz[l] = v_i.z();
     wix[l] = w_i.x(), wiy[l] = w_i.y(), wiz[l] = w_i.z();
     vjx[l] = v_j.x(), vjy[l] = v_j.y(), vjz[l] = v_j.z();
@@ -104,7 +109,8 @@ struct alignas(64) ContactBatch {
 };
 
 // From the inputs d, d2, rsum, r_i, r_j, sr, sm, si_r: the unit normal, the overlap and
-// the reduced quantities, as pair_forces computes them for evaluate_contact.
+// the reduced quantities, as pair_forces computes them for evaluate_contact. (Wall lanes
+// set the geometry themselves: nx ... arm_j and sr = 1 / R*.)
 void contact_batch_geometry(ContactBatch& b);
 
 // The law of evaluate_contact for every lane (motion, history and constants set): fills

@@ -163,39 +163,105 @@ void pair_forces(World& w, std::size_t& bad) {
   }
 }
 
-// One particle against a flat or block wall, or a cap; accumulates into f, t
-// and the wall's block sum.
-struct WallAccumulator {
-  Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+// The wall and cap contacts of a block of particles, batched as the pairs are: each
+// contact's result is kept in the order the contacts were met (particle by particle, walls
+// in their order, then caps), and the per-particle sums then consume them in that order.
+struct WallResult {
+  std::uint32_t i;
+  std::int32_t wall;
+  Vec3 f, t;
 };
 
-inline void wall_contact(const World& w, std::size_t i, const PairParams& pp, const Vec3& n, double overlap,
-                         double r_eff, double arm_j, const Vec3& wall_velocity, ContactHistory& h,
-                         std::uint8_t& active, Vec3& contact_force, WallAccumulator& acc, Vec3& wall_force) {
-  const Particles& p = w.p;
-  if (!active && overlap <= 0.0) return;
-  if (overlap < 0.0 && jkr_neck_broken(overlap, r_eff, pp.detach_k3)) {
-    active = 0;
-    h = ContactHistory{};
-    return;
+struct WallBatcher {
+  explicit WallBatcher(const World& world) : w(world) {}
+  const World& w;
+  ContactBatch b;
+  ContactHistory* hist[ContactBatch::kLanes] = {};
+  Vec3* force_out[ContactBatch::kLanes] = {};
+  std::size_t result[ContactBatch::kLanes] = {};
+  std::vector<WallResult> results;
+
+  // One particle against a flat or block wall, or a cap (arm_j > 0), as evaluate_contact
+  // takes it: a partner of infinite mass that does not spin.
+  void add(std::size_t i, std::int32_t wall, const PairParams& pp, const Vec3& n, double overlap, double r_eff,
+           double arm_j, const Vec3& wall_velocity, ContactHistory& h, std::uint8_t& active, Vec3& contact_force) {
+    const Particles& p = w.p;
+    if (!active && overlap <= 0.0) return;
+    if (overlap < 0.0 && jkr_neck_broken(overlap, r_eff, pp.detach_k3)) {
+      active = 0;
+      h = ContactHistory{};
+      return;
+    }
+    active = 1;
+    const double ri = p.radius[i];
+    const std::size_t l = b.size++;
+    b.nx[l] = n.x(), b.ny[l] = n.y(), b.nz[l] = n.z();
+    b.overlap[l] = overlap;
+    b.r_eff[l] = r_eff;
+    b.sr[l] = 1.0 / r_eff;
+    b.m_eff[l] = p.mass[i];
+    b.arm_i[l] = arm_j > 0.0 ? ri - 0.5 * overlap : ri - overlap;
+    b.arm_j[l] = arm_j;
+    b.inertia_r[l] = p.inertia[i] + p.mass[i] * ri * ri;
+    b.set_motion(l, p.v[i], p.w[i], wall_velocity, Vec3::Zero(), false);
+    b.set_history(l, h);
+    b.set_params(l, pp, pp.net_friction_walls);
+    hist[l] = &h;
+    force_out[l] = &contact_force;
+    result[l] = results.size();
+    results.push_back({static_cast<std::uint32_t>(i), wall, Vec3::Zero(), Vec3::Zero()});
+    if (b.size == ContactBatch::kLanes) flush();
   }
-  active = 1;
-  const double ri = p.radius[i];
-  ContactGeometry g;
-  g.n = n;
-  g.overlap = overlap;
-  g.r_eff = r_eff;
-  g.inv_r_eff = 1.0 / r_eff;
-  g.m_eff = p.mass[i];
-  g.arm_i = arm_j > 0.0 ? ri - 0.5 * overlap : ri - overlap;
-  g.arm_j = arm_j;
-  g.inertia_r = p.inertia[i] + p.mass[i] * ri * ri;
-  ContactMotion m{p.v[i], p.w[i], wall_velocity, Vec3::Zero(), 0.0};
-  const ContactResult r = evaluate_contact(pp, g, m, w.dt, h, pp.net_friction_walls);
-  acc.f += r.force_i;
-  acc.t += r.torque_i;
-  wall_force -= r.force_i;
-  contact_force = r.force_i;
+
+  void flush() {
+    if (b.size == 0) return;
+    contact_batch_law(b, w.dt);
+    for (std::size_t l = 0; l < b.size; ++l) {
+      *hist[l] = b.history(l);
+      const Vec3 f = b.force_i(l);
+      *force_out[l] = f;
+      results[result[l]].f = f;
+      results[result[l]].t = b.torque_i(l);
+    }
+    b.size = 0;
+  }
+};
+
+// Evaluates the wall and cap contacts of particles [begin, end) into wb.results.
+void wall_contacts_of_block(World& w, std::size_t begin, std::size_t end, WallBatcher& wb) {
+  Particles& p = w.p;
+  const std::size_t n = p.size();
+  const std::size_t nw = w.walls.size();
+  const int rough_wall = w.rough.empty() ? -1 : w.rough.wall;
+  wb.results.clear();
+  for (std::size_t i = begin; i < end; ++i) {
+    const double ri = p.radius[i];
+    const std::uint64_t near = w.wall_near[i];
+    for (std::size_t wi = 0; wi < nw; ++wi) {
+      const Wall& wall = w.walls[wi];
+      if (wall.kind == WallKind::rough_plane || (wi < 64 && !((near >> wi) & 1u))) continue;
+      const WallHit hit = wall.kind == WallKind::plane ? plane_hit(wall, p.x[i]) : block_hit(wall, p.x[i]);
+      const std::size_t slot = wi * n + i;
+      const PairParams& pp = w.pairs(p.species[i], wall.material);
+      const Vec3 vel = wall.kind == WallKind::block ? wall.velocity : Vec3::Zero();
+      wb.add(i, static_cast<std::int32_t>(wi), pp, hit.n, ri - hit.dist, ri, 0.0, vel, w.wall_contacts.hist[slot],
+             w.wall_contacts.active[slot], w.wall_contacts.force[slot]);
+    }
+    if (rough_wall >= 0) {
+      const RoughBase& rb = w.rough;
+      const PairParams& pp = w.pairs(p.species[i], w.walls[static_cast<std::size_t>(rough_wall)].material);
+      const double r_eff = reduced(ri, rb.cap_radius);
+      for (std::uint32_t k = w.caps.start[i]; k < w.caps.start[i + 1]; ++k) {
+        const Vec3 d = w.box.separation(p.x[i], rb.centres[w.caps.cap[k]]);
+        const double dist = d.norm();
+        const double overlap = ri + rb.cap_radius - dist;
+        if (!w.caps.active[k] && overlap <= 0.0) continue;
+        wb.add(i, rough_wall, pp, d / dist, overlap, r_eff, rb.cap_radius - 0.5 * overlap, Vec3::Zero(),
+               w.caps.hist[k], w.caps.active[k], w.caps.force[k]);
+      }
+    }
+  }
+  wb.flush();
 }
 
 }  // namespace
@@ -212,50 +278,37 @@ void compute_forces(World& w) {
   const std::size_t nw = w.walls.size();
   const std::size_t nblocks = (n + kBlock - 1) / kBlock;
   std::vector<Vec3> block_force(nblocks * nw, Vec3::Zero());
-  const int rough_wall = w.rough.empty() ? -1 : w.rough.wall;
 
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::size_t b = 0; b < nblocks; ++b) {
-    Vec3* wall_force = block_force.data() + b * nw;
-    const std::size_t end = std::min(n, (b + 1) * kBlock);
-    for (std::size_t i = b * kBlock; i < end; ++i) {
-      // Fixed order: the row side (summed in pair_forces), the partner side, gravity, walls.
-      WallAccumulator acc{p.f[i], p.t[i]};
-      for (std::uint32_t q = nl.rev_start[i]; q < nl.rev_start[i + 1]; ++q) {
-        const std::uint32_t k = nl.rev_entry[q];
-        if (nl.active[k]) {
-          acc.f -= nl.force[k];
-          acc.t += nl.torque_j[k];
+#pragma omp parallel if (n >= kParallelMin)
+  {
+    auto batcher = std::make_unique<WallBatcher>(w);
+    WallBatcher& wb = *batcher;
+#pragma omp for schedule(static)
+    for (std::size_t b = 0; b < nblocks; ++b) {
+      Vec3* wall_force = block_force.data() + b * nw;
+      const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
+      wall_contacts_of_block(w, begin, end, wb);
+      std::size_t r = 0;
+      for (std::size_t i = begin; i < end; ++i) {
+        // Fixed order: the row side (summed in pair_forces), the partner side, gravity, walls.
+        Vec3 f = p.f[i], t = p.t[i];
+        for (std::uint32_t q = nl.rev_start[i]; q < nl.rev_start[i + 1]; ++q) {
+          const std::uint32_t k = nl.rev_entry[q];
+          if (nl.active[k]) {
+            f -= nl.force[k];
+            t += nl.torque_j[k];
+          }
         }
-      }
-      acc.f += p.mass[i] * w.gravity;
-      const double ri = p.radius[i];
-      const std::uint64_t near = w.wall_near[i];
-      for (std::size_t wi = 0; wi < nw; ++wi) {
-        const Wall& wall = w.walls[wi];
-        if (wall.kind == WallKind::rough_plane || (wi < 64 && !((near >> wi) & 1u))) continue;
-        const WallHit hit = wall.kind == WallKind::plane ? plane_hit(wall, p.x[i]) : block_hit(wall, p.x[i]);
-        const std::size_t slot = wi * n + i;
-        const PairParams& pp = w.pairs(p.species[i], wall.material);
-        const Vec3 vel = wall.kind == WallKind::block ? wall.velocity : Vec3::Zero();
-        wall_contact(w, i, pp, hit.n, ri - hit.dist, ri, 0.0, vel, w.wall_contacts.hist[slot],
-                     w.wall_contacts.active[slot], w.wall_contacts.force[slot], acc, wall_force[wi]);
-      }
-      if (rough_wall >= 0) {
-        const RoughBase& rb = w.rough;
-        const PairParams& pp = w.pairs(p.species[i], w.walls[static_cast<std::size_t>(rough_wall)].material);
-        const double r_eff = reduced(ri, rb.cap_radius);
-        for (std::uint32_t k = w.caps.start[i]; k < w.caps.start[i + 1]; ++k) {
-          const Vec3 d = w.box.separation(p.x[i], rb.centres[w.caps.cap[k]]);
-          const double dist = d.norm();
-          const double overlap = ri + rb.cap_radius - dist;
-          if (!w.caps.active[k] && overlap <= 0.0) continue;
-          wall_contact(w, i, pp, d / dist, overlap, r_eff, rb.cap_radius - 0.5 * overlap, Vec3::Zero(),
-                       w.caps.hist[k], w.caps.active[k], w.caps.force[k], acc, wall_force[rough_wall]);
+        f += p.mass[i] * w.gravity;
+        for (; r < wb.results.size() && wb.results[r].i == i; ++r) {
+          const WallResult& c = wb.results[r];
+          f += c.f;
+          t += c.t;
+          wall_force[c.wall] -= c.f;
         }
+        p.f[i] = f;
+        p.t[i] = t;
       }
-      p.f[i] = acc.f;
-      p.t[i] = acc.t;
     }
   }
   for (std::size_t wi = 0; wi < nw; ++wi) {

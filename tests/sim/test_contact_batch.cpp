@@ -162,3 +162,56 @@ TEST(ContactBatch, EveryLaneHasTheBitsOfTheScalarLaw) {
   EXPECT_GT(carry_fallbacks, 500u);
   EXPECT_GT(sliding, 1000u);
 }
+
+// Wall lanes (planes, blocks and rough-base caps): a partner of infinite mass that does not
+// spin, the geometry set by the caller; the same bits as evaluate_contact.
+TEST(ContactBatch, WallLanesHaveTheBitsOfTheScalarLaw) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  constexpr double dt = 3e-7;
+  std::size_t lanes = 0;
+  for (int round = 0; round < 100; ++round) {
+    ContactBatch b;
+    std::vector<Case> cases;
+    std::vector<ContactGeometry> geo;
+    std::vector<Vec3> wall_v;
+    for (std::size_t l = 0; l < ContactBatch::kLanes; ++l) {
+      cases.push_back(random_case(rng, round % 3));
+      const Case& c = cases.back();
+      const bool cap = u(rng) < 0.5;
+      const double cap_r = 250e-6;
+      ContactGeometry g;
+      g.n = random_vec(rng, 1.0).normalized();
+      g.overlap = (u(rng) - 0.02) * 0.05 * c.ri;
+      g.r_eff = cap ? c.ri * cap_r / (c.ri + cap_r) : c.ri;
+      g.inv_r_eff = 1.0 / g.r_eff;
+      g.m_eff = 1.0 / c.inv_mi;
+      g.arm_j = cap ? cap_r - 0.5 * g.overlap : 0.0;
+      g.arm_i = g.arm_j > 0.0 ? c.ri - 0.5 * g.overlap : c.ri - g.overlap;
+      g.inertia_r = 1.0 / c.inv_ri_roll;
+      geo.push_back(g);
+      wall_v.push_back(u(rng) < 0.5 ? Vec3(0.05, 0.0, 0.0) : Vec3::Zero());
+      b.nx[l] = g.n.x(), b.ny[l] = g.n.y(), b.nz[l] = g.n.z();
+      b.overlap[l] = g.overlap, b.r_eff[l] = g.r_eff, b.sr[l] = g.inv_r_eff, b.m_eff[l] = g.m_eff;
+      b.arm_i[l] = g.arm_i, b.arm_j[l] = g.arm_j, b.inertia_r[l] = g.inertia_r;
+      b.set_motion(l, c.vi, c.wi, wall_v.back(), Vec3::Zero(), false);
+      b.set_history(l, c.h);
+      b.set_params(l, c.pp, c.pp.net_friction_walls);
+    }
+    b.size = cases.size();
+    contact_batch_law(b, dt);
+    for (std::size_t l = 0; l < b.size; ++l) {
+      const Case& c = cases[l];
+      if (geo[l].overlap < 0.0 && jkr_neck_broken(geo[l].overlap, geo[l].r_eff, c.pp.detach_k3)) continue;
+      ContactHistory h = c.h;
+      const ContactMotion m{c.vi, c.wi, wall_v[l], Vec3::Zero(), 0.0};
+      const ContactResult r = evaluate_contact(c.pp, geo[l], m, dt, h, c.pp.net_friction_walls);
+      ASSERT_TRUE(same_bits(r.force_i, b.force_i(l))) << "round " << round << " lane " << l;
+      ASSERT_TRUE(same_bits(r.torque_i, b.torque_i(l))) << "round " << round << " lane " << l;
+      const ContactHistory hb = b.history(l);
+      ASSERT_TRUE(same_bits(h.xi, hb.xi) && same_bits(h.m_roll, hb.m_roll) && same_bits(h.sqrt_a, hb.sqrt_a));
+      ++lanes;
+    }
+  }
+  EXPECT_GT(lanes, 5000u);
+}
