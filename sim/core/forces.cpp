@@ -32,8 +32,8 @@ struct DeepOverlap {
 // evaluated lane by lane, and scattered back in entry order, so every particle sums its
 // row in the same order as a plain loop over its entries would.
 struct PairBatcher {
+  explicit PairBatcher(World& world) : w(world) {}
   World& w;
-  double dt;
   ContactBatch b;
   std::uint32_t row[ContactBatch::kLanes], entry[ContactBatch::kLanes];
   std::size_t first_bad = std::numeric_limits<std::size_t>::max();
@@ -89,7 +89,7 @@ struct PairBatcher {
       ++kept;
     }
     b.size = kept;
-    contact_batch_law(b, dt);
+    contact_batch_law(b, w.dt);
     for (std::size_t l = 0; l < kept; ++l) {
       const std::size_t i = row[l];
       const std::uint32_t k = entry[l];
@@ -126,7 +126,7 @@ void pair_forces(World& w, std::size_t& bad) {
 #pragma omp parallel if (n >= kParallelMin)
   {
     // Heap, not stack: a batch is some 40 KB, more than a worker thread may have to spare.
-    auto batcher = std::make_unique<PairBatcher>(PairBatcher{w, w.dt, {}, {}, {}, std::numeric_limits<std::size_t>::max(), 0, {}});
+    auto batcher = std::make_unique<PairBatcher>(w);
     PairBatcher& pb = *batcher;
 #pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
