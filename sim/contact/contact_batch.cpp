@@ -30,7 +30,7 @@ JAM_BATCH_CLONES void newton_stage(ContactBatch& b) {
     const bool warm = b.sqrt_a[l] > 0.0;
     b.x_root[l] = warm ? b.sqrt_a[l] : 1.0;
     const bool jkr = b.jkr[l] != 0;
-    b.newton_scalar[l] = jkr & warm ? 0 : jkr;
+    b.newton_scalar[l] = jkr & !warm;
     b.newton_done[l] = !jkr | !warm;
   }
   for (int it = 0; it < 60; ++it) {
