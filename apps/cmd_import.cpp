@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/io_import/exported_deck.hpp"
 #include "analysis/io_import/import_dump.hpp"
 #include "apps/commands.hpp"
 #include "apps/shell_text.hpp"
@@ -49,6 +50,17 @@ io_import::WallContacts wall_spec(const std::string& spec) {
   return {spec.substr(0, eq), spec.substr(eq + 1)};
 }
 
+void print_import(const io_import::ImportReport& r, bool quiet) {
+  if (quiet) return;
+  std::cout << "jamscope import: wrote " << r.output << ": " << r.slots << " particles";
+  if (r.slots_sometimes_empty > 0) std::cout << " (" << r.slots_sometimes_empty << " absent from some frames)";
+  std::cout << ", " << r.particle_frames << " particle frames, " << r.contact_frames << " contact frames ("
+            << r.contact_rows << " contacts), " << r.samples << " wall-signal samples\n";
+  for (const auto& n : r.notes) std::cout << "  note: " << n << "\n";
+  std::cout << "Analyse it with: jamscope analyse " << r.output << " --out "
+            << std::filesystem::path(r.output).replace_extension("").string() << "-analysis\n";
+}
+
 }  // namespace
 
 void add_import_command(CLI::App& app) {
@@ -70,6 +82,7 @@ void add_import_command(CLI::App& app) {
       "    --gap-height 4e-4 --blade-speed 0.05 --blade-thickness 1e-3 --base-type rough --base-top-z 0 \\\n"
       "    --motion-start-time 0.02 --blade-start-x 1e-3 --layer-x-min 5e-3 --layer-x-max 35e-3\n"
       "  jamscope analyse run.h5 --out run-analysis\n"
+      "  jamscope import lmp-deck --out run.h5       (a folder of 'jamscope export lammps', after LAMMPS ran it)\n"
       "  jamscope import post/dump*.liggghts --time-step 1e-6 --out run.h5 --signals log.lammps \\\n"
       "    --signal-columns \"step time -base_fx -base_fy -base_fz blade_fx blade_fy blade_fz\" --drop-incomplete-last \\\n"
       "    --blade-start-x 1e-3 --blade-speed 0.05 --motion-start-time 0.02 --base-top-z 0 --gap-height 4e-4\n"
@@ -85,18 +98,24 @@ void add_import_command(CLI::App& app) {
   auto particle_files = std::make_shared<std::vector<std::string>>();
   cmd->add_option("particles", *particle_files,
                   "dump custom file(s) of the particles (id type x y z vx vy vz radius ...); several files of one "
-                  "run (dump*.txt, one snapshot each) are read in the order of their first step")
+                  "run (dump*.txt, one snapshot each) are read in the order of their first step; or the folder "
+                  "of a deck 'jamscope export lammps' wrote, after its run (its manifest gives every option)")
       ->required();
   cmd->add_option("--out", o->output, "the dump to write (HDF5, dump schema v1)")->required();
   cmd->add_flag("--overwrite", o->overwrite, "replace an existing --out");
   cmd->add_flag("--drop-incomplete-last", o->drop_incomplete_last,
                 "import a run that stopped early: a last snapshot cut short by the end of its file is dropped "
                 "(with a note) instead of failing the import");
-  cmd->add_option("--time-step", o->time_step, "the simulation's time step [s]: time = step x this")->required();
+  auto* time_step_opt =
+      cmd->add_option("--time-step", o->time_step, "the simulation's time step [s]: time = step x this (required "
+                                                   "unless importing an exported deck's folder)");
   cmd->add_option("--pair-contacts", o->pair_contacts, "dump local file of compute pair/gran/local");
   cmd->add_option("--pair-columns", o->pair_columns,
                   "meaning of each of its columns: id1 id2 fx fy fz fnx fny fnz ftx fty ftz delta cpx cpy cpz "
                   "x1 y1 z1 x2 y2 z2 (default: the ENTRIES header)");
+  cmd->add_option("--base-particles", o->base_particles,
+                  "dump custom snapshot (id type x y z vx vy vz radius) of frozen spheres that form the base (a "
+                  "rough base of caps): pair contacts with them become base contacts");
   cmd->add_option("--wall-contacts", *walls,
                   "dump local file of compute wall/gran/local (or dump custom of LAMMPS' fix wall/gran ... contacts "
                   "array, with a contact column): NAME=FILE for one wall (base, blade, ...), or FILE with a mesh "
@@ -147,6 +166,25 @@ void add_import_command(CLI::App& app) {
   auto* seed_opt = cmd->add_option("--seed", *seed, "the run's random seed");
 
   cmd->callback([=] {
+    if (particle_files->size() == 1 && io_import::is_exported_deck(particle_files->front())) {
+      // Everything but the output comes from the manifest; a file option would be ignored.
+      for (const CLI::Option* opt : cmd->get_options()) {
+        const std::string name = opt->get_name();
+        if (opt->count() > 0 && name != "particles" && name != "--out" && name != "--overwrite" &&
+            name != "--drop-incomplete-last" && name != "--author" && name != "--quiet")
+          throw ConfigError("command line", name,
+                            "not with the folder of an exported deck: its manifest (" +
+                                std::string(io_import::kExportManifest) + ") gives the files and the parameters");
+      }
+      io_import::ImportOptions opts = io_import::exported_deck_options(particle_files->front(), o->drop_incomplete_last);
+      opts.output = o->output;
+      opts.overwrite = o->overwrite;
+      opts.author = o->author;
+      opts.command_line = command_line(*cmd);
+      print_import(io_import::import_liggghts(opts), *quiet);
+      return;
+    }
+    if (time_step_opt->count() == 0) throw CLI::RequiredError("--time-step");
     io_import::ImportOptions opts = *o;
     opts.particles = particle_files->front();
     opts.more_particles.assign(particle_files->begin() + 1, particle_files->end());
@@ -159,15 +197,7 @@ void add_import_command(CLI::App& app) {
     opts.mesh_walls = io_import::parse_mesh_walls(*mesh_walls, "--mesh-walls");
     opts.command_line = command_line(*cmd);
 
-    const io_import::ImportReport r = io_import::import_liggghts(opts);
-    if (*quiet) return;
-    std::cout << "jamscope import: wrote " << r.output << ": " << r.slots << " particles";
-    if (r.slots_sometimes_empty > 0) std::cout << " (" << r.slots_sometimes_empty << " absent from some frames)";
-    std::cout << ", " << r.particle_frames << " particle frames, " << r.contact_frames << " contact frames ("
-              << r.contact_rows << " contacts), " << r.samples << " wall-signal samples\n";
-    for (const auto& n : r.notes) std::cout << "  note: " << n << "\n";
-    std::cout << "Analyse it with: jamscope analyse " << r.output << " --out "
-              << std::filesystem::path(r.output).replace_extension("").string() << "-analysis\n";
+    print_import(io_import::import_liggghts(opts), *quiet);
   });
 }
 

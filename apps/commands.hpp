@@ -11,5 +11,6 @@ void add_run_command(CLI::App& app);
 void add_study_command(CLI::App& app);
 void add_import_command(CLI::App& app);
 void add_pool_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 
 }  // namespace jam::app

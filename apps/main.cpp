@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   jam::app::add_study_command(app);
   jam::app::add_import_command(app);
   jam::app::add_pool_command(app);
+  jam::app::add_export_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

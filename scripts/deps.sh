@@ -6,6 +6,7 @@ JAMSCOPE_PACKAGES=(
   libeigen3-dev libhdf5-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev libcgal-dev
+  lammps openmpi-bin
   python3-h5py python3-matplotlib python3-nbformat jupyter-nbconvert python3-ipykernel
 )
 

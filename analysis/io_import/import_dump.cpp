@@ -261,6 +261,11 @@ struct Source {
   // writes every pair of the neighbour list unless given `cutoff radius`.
   std::size_t separated = 0;
   std::size_t not_in_contact = 0;  // per-atom rows whose contact flag is 0
+  // Rows that overlap but carry exactly no force: LAMMPS 2021's pair granular single()
+  // (behind compute pair/local) returns zeros for JKR contacts shallower than the pull-off distance.
+  std::size_t unloaded = 0;
+  std::size_t base_rows = 0;       // pair rows with a sphere of the base: base contacts
+  std::size_t base_base = 0;       // pair rows of two base spheres: skipped
   // Per wall id: the sum of its contact points' z and their count (walls named the wrong
   // way round show as a base above the blade).
   std::map<std::int64_t, std::pair<double, std::size_t>> point_z;
@@ -357,6 +362,29 @@ void plan(Source& s, std::vector<std::string>& notes) {
   }
 }
 
+// Spheres that form the base (ImportOptions::base_particles), by id.
+struct BaseSphere {
+  V3 x{};
+  double radius = 0.0;
+};
+using BaseSpheres = std::map<std::int64_t, BaseSphere>;
+
+BaseSpheres read_base_spheres(const std::string& path, const SlotTable& slots) {
+  BaseSpheres out;
+  if (path.empty()) return out;
+  AtomDumpReader r(path);
+  AtomSnapshot snap;
+  if (!r.next(snap)) throw IoError(path + ": expected one snapshot of the base's spheres, got none");
+  for (std::size_t a = 0; a < snap.size(); ++a) {
+    if (slots.slot_of.count(snap.id[a]) > 0) {
+      fail_at(path, snap.line[a],
+              "id " + std::to_string(snap.id[a]) + ": expected a sphere of the base, got the id of a particle");
+    }
+    out[snap.id[a]] = {{snap.position[3 * a], snap.position[3 * a + 1], snap.position[3 * a + 2]}, snap.radius[a]};
+  }
+  return out;
+}
+
 // The particle frame of the step being written (positions by slot).
 struct Frame {
   bool valid = false;
@@ -374,12 +402,14 @@ struct Row {
 
 V3 sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+// Exactly zero force: no contact a solver computed (any overlap or neck gives some force).
+bool no_force(const Row& r) { return dot(r.fn, r.fn) == 0.0 && dot(r.ft, r.ft) == 0.0; }
 
 class Converter {
  public:
   Converter(const SlotTable& slots, const std::string& particles,
-            const std::map<std::int64_t, std::int64_t>& mesh_wall)
-      : slots_(slots), particles_(particles), mesh_wall_(mesh_wall) {}
+            const std::map<std::int64_t, std::int64_t>& mesh_wall, const BaseSpheres& base)
+      : slots_(slots), particles_(particles), mesh_wall_(mesh_wall), base_(base) {}
 
   // Rows of the head snapshot of `s` (at step `step`), appended to out.
   void convert(Source& s, const Frame& frame, std::vector<Row>& out) const {
@@ -396,6 +426,19 @@ class Converter {
       if (s.wall && s.reader->per_atom() && v(f_contact) == 0.0) {
         ++s.not_in_contact;  // an atom the wall does not touch
         continue;
+      }
+      if (!s.wall && !base_.empty()) {
+        const auto ca = base_.find(integral(s, ln, names[f_ida], v(f_ida)));
+        const auto cb = base_.find(integral(s, ln, names[f_idb], v(f_idb)));
+        if (ca != base_.end() && cb != base_.end()) {
+          ++s.base_base;  // two spheres of the base: no contact of the particles
+          continue;
+        }
+        if (ca != base_.end() || cb != base_.end()) {
+          base_row(s, r, frame_here ? &frame : nullptr, ca != base_.end() ? ca->second : cb->second,
+                   /*particle_first=*/cb != base_.end(), out);
+          continue;
+        }
       }
       Row row;
       std::size_t slot_a = 0, slot_b = 0;
@@ -459,24 +502,10 @@ class Converter {
         n = {d[0] / dist, d[1] / dist, d[2] / dist};
       }
 
-      if (s.fn && s.ft) {
-        row.fn = v3(f_fn0);
-        row.ft = v3(f_ft0);
-      } else if (s.f && s.fn) {
-        row.fn = v3(f_fn0);
-        row.ft = sub(v3(f_f0), row.fn);
-      } else if (s.f && s.ft) {
-        row.ft = v3(f_ft0);
-        row.fn = sub(v3(f_f0), row.ft);
-      } else {
-        const V3 f = v3(f_f0);
-        const double fnn = dot(f, n);
-        row.fn = {fnn * n[0], fnn * n[1], fnn * n[2]};
-        row.ft = sub(f, row.fn);
-      }
+      split_forces(s, v3, n, row);
       row.overlap = s.delta ? v(f_delta) : (s.wall ? ra - dist : ra + rb - dist);
-      if (row.overlap < 0.0 && dot(row.fn, row.fn) == 0.0 && dot(row.ft, row.ft) == 0.0) {
-        ++s.separated;  // not a contact: a stretched JKR neck still carries a force
+      if (no_force(row)) {
+        ++(row.overlap < 0.0 ? s.separated : s.unloaded);  // a stretched JKR neck still carries a force
         continue;
       }
       if (s.cp) {
@@ -507,10 +536,104 @@ class Converter {
     }
   }
 
+  // fn and ft of a row on the first of its pair, from what the columns give; f alone is
+  // split along the unit normal n.
+  template <class V3Of>
+  static void split_forces(const Source& s, const V3Of& v3, const V3& n, Row& row) {
+    if (s.fn && s.ft) {
+      row.fn = v3(f_fn0);
+      row.ft = v3(f_ft0);
+    } else if (s.f && s.fn) {
+      row.fn = v3(f_fn0);
+      row.ft = sub(v3(f_f0), row.fn);
+    } else if (s.f && s.ft) {
+      row.ft = v3(f_ft0);
+      row.fn = sub(v3(f_f0), row.ft);
+    } else {
+      const V3 f = v3(f_f0);
+      const double fnn = dot(f, n);
+      row.fn = {fnn * n[0], fnn * n[1], fnn * n[2]};
+      row.ft = sub(f, row.fn);
+    }
+  }
+
+  // A pair row between a particle and a sphere of the base (a frozen cap): a contact with
+  // the base (wall id -1), forces on the particle, geometry from the sphere's centre.
+  void base_row(Source& s, std::size_t r, const Frame* frame, const BaseSphere& cap, bool particle_first,
+                std::vector<Row>& out) const {
+    const LocalSnapshot& snap = s.head;
+    const std::size_t nf = f_count;
+    const std::size_t ln = snap.line[r];
+    const std::int64_t step = snap.header.step;
+    const BoxBounds& box = snap.header.box;
+    auto v = [&](std::size_t f) { return snap.at(r, f, nf); };
+    auto v3 = [&](std::size_t f) { return V3{v(f), v(f + 1), v(f + 2)}; };
+    const std::size_t id_field = particle_first ? f_ida : f_idb;
+    Row row;
+    std::size_t slot = 0;
+    row.a = particle(s, ln, k_pair_fields[id_field], v(id_field), step, frame, slot);
+    row.b = sc::base_wall_id;
+    V3 xa{};
+    if (s.positions_from_snapshot || !s.xa) {
+      if (frame == nullptr) {
+        fail_at(s.path, ln,
+                "expected a particle snapshot at step " + std::to_string(step) + " in " + particles_ +
+                    " to place this contact with the base from, got none (dump the particles at the steps of the "
+                    "contacts)");
+      }
+      xa = {frame->position[3 * slot], frame->position[3 * slot + 1], frame->position[3 * slot + 2]};
+    } else {
+      xa = v3(particle_first ? f_xa0 : f_xb0);
+    }
+    V3 d = sub(cap.x, xa);
+    for (std::size_t c = 0; c < 3; ++c) {
+      if (!box.periodic[c]) continue;
+      const double len = box.hi[c] - box.lo[c];
+      d[c] -= len * std::round(d[c] / len);
+    }
+    const double dist = std::sqrt(dot(d, d));
+    if (!(dist > 0.0)) fail_at(s.path, ln, "expected a particle apart from the base sphere's centre, got them at one point");
+    const V3 n{d[0] / dist, d[1] / dist, d[2] / dist};
+    split_forces(s, v3, n, row);
+    if (!particle_first) {  // the row's forces are on the base sphere
+      for (std::size_t c = 0; c < 3; ++c) {
+        row.fn[c] = -row.fn[c];
+        row.ft[c] = -row.ft[c];
+      }
+    }
+    const double ra = slots_.radius[slot];
+    row.overlap = s.delta ? v(f_delta) : ra + cap.radius - dist;
+    if (no_force(row)) {
+      ++(row.overlap < 0.0 ? s.separated : s.unloaded);
+      return;
+    }
+    if (s.cp) {
+      row.point = v3(f_cp0);
+    } else {
+      const double k = ra - 0.5 * row.overlap;
+      for (std::size_t c = 0; c < 3; ++c) {
+        double p = xa[c] + k * n[c];
+        if (box.periodic[c]) {
+          const double len = box.hi[c] - box.lo[c];
+          double q = std::fmod(p - box.lo[c], len);
+          if (q < 0.0) q += len;
+          p = box.lo[c] + q;
+        }
+        row.point[c] = p;
+      }
+    }
+    auto& [sum, count] = s.point_z[row.b];
+    sum += row.point[2];
+    ++count;
+    ++s.base_rows;
+    out.push_back(row);
+  }
+
  private:
   const SlotTable& slots_;
   const std::string& particles_;
   const std::map<std::int64_t, std::int64_t>& mesh_wall_;
+  const BaseSpheres& base_;
 
   static std::int64_t integral(const Source& s, std::size_t ln, const std::string& what, double v) {
     constexpr double limit = 9007199254740992.0;
@@ -715,6 +838,7 @@ std::string config_text(const ImportOptions& o) {
     c += "pair contacts: " + o.pair_contacts + "\n";
     c += "pair columns: " + (o.pair_columns.empty() ? std::string("(the ENTRIES header)") : o.pair_columns) + "\n";
   }
+  if (!o.base_particles.empty()) c += "base particles: " + o.base_particles + "\n";
   for (const auto& w : o.wall_contacts)
     c += "wall contacts: " + (w.name.empty() ? std::string("(by mesh id)") : w.name) + " = " + w.path + "\n";
   if (!o.wall_contacts.empty())
@@ -948,7 +1072,8 @@ ImportReport import_liggghts(const ImportOptions& o) {
   };
   bool have_atoms = next_atoms();
   Frame frame;
-  const Converter convert(slots, o.particles, mesh_wall);
+  const BaseSpheres base_spheres = read_base_spheres(o.base_particles, slots);
+  const Converter convert(slots, o.particles, mesh_wall, base_spheres);
   std::vector<Row> rows;
   std::int64_t offset = 0;
   while (true) {
@@ -1047,10 +1172,20 @@ ImportReport import_liggghts(const ImportOptions& o) {
       notes.push_back(s.label + ": a per-atom contacts array (dump custom of fix wall/gran ... contacts): " +
                       std::to_string(s.not_in_contact) + " atom row(s) with the contact flag 0 skipped");
     }
+    if (s.base_rows > 0 || s.base_base > 0) {
+      notes.push_back(s.label + ": " + std::to_string(s.base_rows) + " row(s) with a sphere of the base (" +
+                      o.base_particles + ") imported as base contacts, " + std::to_string(s.base_base) +
+                      " row(s) of two base spheres skipped");
+    }
     if (s.separated > 0) {
       notes.push_back(s.label + ": " + std::to_string(s.separated) +
                       " row(s) of pairs apart (negative overlap and no force: not contacts, as compute "
                       "pair/local writes every neighbour pair without `cutoff radius`) dropped");
+    }
+    if (s.unloaded > 0) {
+      notes.push_back(s.label + ": " + std::to_string(s.unloaded) +
+                      " row(s) overlapping but with exactly zero force dropped (LAMMPS 2021's compute pair/local "
+                      "writes zeros for JKR contacts shallower than the pull-off distance)");
     }
     if (s.missing_frames > 0) {
       notes.push_back(s.label + ": no snapshot at " + std::to_string(s.missing_frames) + " of the " +

@@ -69,6 +69,12 @@ struct ImportOptions {
   // Empty: the ENTRIES header's names.
   std::string pair_columns;
 
+  // A `dump custom` snapshot (id type x y z vx vy vz radius) of the spheres that form the
+  // base, such as a rough base of frozen caps: pair contacts with one of them become
+  // contacts with the base (wall id -1, forces on the particle); they are no particles of
+  // the dump. Empty: none.
+  std::string base_particles;
+
   std::vector<WallContacts> wall_contacts;
   // Known: id (the particle), mesh, fx fy fz, fnx fny fnz, ftx fty ftz, delta,
   // cpx cpy cpz (the contact point: the first three values of wall/gran/local's pos),
