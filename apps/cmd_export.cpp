@@ -34,7 +34,8 @@ void write_text(const fs::path& p, const std::string& text) {
 nlohmann::json manifest_of(const LammpsDeck& d, const SpreadingCase& c, const std::string& command) {
   const LammpsDeckFiles& f = d.files;
   const SpreadingLayout& l = d.layout;
-  nlohmann::json files = {{"input", f.input},         {"data", f.data},     {"particles", f.particles},
+  nlohmann::json files = {{"input", f.input},         {"resume_input", f.resume_input},
+                          {"resume_script", f.resume_script}, {"data", f.data}, {"particles", f.particles},
                           {"pairs", f.pairs},         {"blade_contacts", f.blade_contacts},
                           {"signals", f.signals},     {"complete", f.complete}};
   if (c.base == BaseType::rough)
@@ -137,6 +138,10 @@ void add_export_command(CLI::App& app) {
     try {
       const LammpsDeckFiles& f = deck.files;
       write_text(tmp / f.input, deck.input);
+      write_text(tmp / f.resume_input, deck.resume_input);
+      write_text(tmp / f.resume_script, deck.resume_script);
+      fs::permissions(tmp / f.resume_script, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
+                      fs::perm_options::add);
       write_text(tmp / f.data, deck.data);
       if (!deck.base_caps.empty()) write_text(tmp / f.base_caps, deck.base_caps);
       write_text(tmp / f.readme, deck.readme);

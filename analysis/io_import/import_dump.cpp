@@ -574,7 +574,7 @@ class Converter {
     row.a = particle(s, ln, k_pair_fields[id_field], v(id_field), step, frame, slot);
     row.b = sc::base_wall_id;
     V3 xa{};
-    if (s.positions_from_snapshot || !s.xa) {
+    if (!(particle_first ? s.xa : s.xb)) {  // no position columns of the particle: its snapshot
       if (frame == nullptr) {
         fail_at(s.path, ln,
                 "expected a particle snapshot at step " + std::to_string(step) + " in " + particles_ +

@@ -118,9 +118,13 @@ LammpsDeck make_lammps_deck(const SpreadingCase& c, const std::string& command) 
   const PairParams& pb = table(0, 1);
   const MaterialSpec& sand = scene.materials[0];
   const double nu = sand.poisson_ratio;
-  const double gamma = c.surface_energy;  // LAMMPS's gamma: half the work of adhesion, jamscope's edem value
+  // LAMMPS's gamma is half the work of adhesion (jamscope's edem value), whatever convention
+  // turned the case's surface energy into w.
+  const double gamma = 0.5 * pp.work_of_adhesion;
+  // Tsuji's alpha that makes LAMMPS's damping force jamscope's: alpha = sqrt(5) |beta|.
+  const auto tsuji_e = [](const PairParams& p) { return tsuji_restitution_for_alpha(std::sqrt(5.0) * std::abs(p.beta)); };
   const double alpha = std::sqrt(5.0) * std::abs(pp.beta);
-  const double e_tsuji = tsuji_restitution_for_alpha(alpha);
+  const double e_tsuji = tsuji_e(pp);
 
   // Particle pairs (and particle-cap pairs: the caps are sand): explicit coefficients.
   GranularArgs pair;
@@ -144,7 +148,8 @@ LammpsDeck make_lammps_deck(const SpreadingCase& c, const std::string& command) 
   // (4 pi gamma' R), and k_t = 8 G* given (its NULL is not 8 G*).
   const auto wall_args = [&](const PairParams& p) {
     GranularArgs w = pair;
-    w.normal = "dmt " + g(2.0 * (1.0 - nu) * p.e_star) + " " + g(e_tsuji) + " " + g(nu) + " " + g(0.75 * gamma);
+    w.normal = "dmt " + g(2.0 * (1.0 - nu) * p.e_star) + " " + g(tsuji_e(p)) + " " + g(nu) + " " +
+               g(0.75 * 0.5 * p.work_of_adhesion);
     w.kt = 8.0 * p.g_star;
     w.x_gammat = p.tangential_damping_scale;
     w.mu = p.friction;
@@ -211,17 +216,24 @@ LammpsDeck make_lammps_deck(const SpreadingCase& c, const std::string& command) 
   const double blade_top = scene.walls[1].upper.z();
   const double accel = c.blade_speed / c.accel_time;
   const std::int64_t frame_every = steps_of(c.frame_interval, dt);
+  // Restart files on contact-dump steps, about one per particle frame.
+  const std::int64_t restart_every =
+      d.contact_every * std::max<std::int64_t>(1, std::llround(static_cast<double>(frame_every) / static_cast<double>(d.contact_every)));
+  const auto deck_text = [&](bool resume) {
+  const std::string append = resume ? " append yes" : "";
   std::ostringstream in;
   in << "# LAMMPS input written by: " << command << "\n"
      << "# The jamscope spreading case (" << c.preset << " preset, gap " << g(c.gap_height) << " m, " << base_name(c.base)
      << " base, seed " << c.seed << "), SI units. README.txt maps every parameter.\n"
-     << "# Run from this folder:  mpirun -np 2 lmp -in " << f.input << "\n"
+     << (resume ? "# Continues the run of " + f.input + " from a restart file: use ./" + f.resume_script +
+                      ", which cuts the outputs back to the restart's step first.\n"
+                : "# Run from this folder:  mpirun -np 2 lmp -in " + f.input + "\n")
      << "# Then:                  jamscope import . --out run.h5\n\n"
      << "units           si\natom_style      sphere\natom_modify     map array\n"
      << "boundary        f p f          # x, z bounded: particles that leave are lost (removed); y periodic\n"
      << "newton          off\ncomm_modify     vel yes\n"
      << "processors      * 1 1          # ranks split the spreading direction (fix balance below follows the heap)\n"
-     << "read_data       " << f.data << "\n"
+     << (resume ? "read_restart    ${restart_file}\n" : "read_data       " + f.data + "\n")
      << "group           grains type 1\n";
   if (rough) in << "group           caps type 2\n";
   in << "neighbor        " << g(skin) << " bin\n"
@@ -238,12 +250,14 @@ LammpsDeck make_lammps_deck(const SpreadingCase& c, const std::string& command) 
     in << "fix             base grains wall/gran granular " << base_wall.text() << " zplane 0.0 NULL contacts\n";
   in << "\n# The blade: a block, lifted by the gap in lift_time, then accelerated to U over accel_time.\n"
      // LAMMPS's min()/max() reduce vectors; a clamp is written with its comparison operators.
-     << "variable        blade_u equal time-" << g(l.motion_start_time) << "\n"
+     // Time as step x dt: LAMMPS 2021's read_restart restores the step but sets `time` to 0.
+     << "variable        t equal step*" << g(dt) << "\n"
+     << "variable        blade_u equal v_t-" << g(l.motion_start_time) << "\n"
      << "variable        blade_s equal v_blade_u*(v_blade_u>0)*(v_blade_u<" << g(c.accel_time) << ")+" << g(c.accel_time)
      << "*(v_blade_u>=" << g(c.accel_time) << ")\n"
-     << "variable        blade_dx equal " << g(0.5 * accel) << "*v_blade_s*v_blade_s+" << g(c.blade_speed) << "*(time-"
-     << g(l.constant_speed_time) << ")*(time>" << g(l.constant_speed_time) << ")\n"
-     << "variable        blade_q equal (time-" << g(l.lift_start_time) << ")/" << g(c.lift_time) << "\n"
+     << "variable        blade_dx equal " << g(0.5 * accel) << "*v_blade_s*v_blade_s+" << g(c.blade_speed) << "*(v_t-"
+     << g(l.constant_speed_time) << ")*(v_t>" << g(l.constant_speed_time) << ")\n"
+     << "variable        blade_q equal (v_t-" << g(l.lift_start_time) << ")/" << g(c.lift_time) << "\n"
      << "variable        blade_dz equal " << g(c.gap_height) << "*(v_blade_q*(v_blade_q>0)*(v_blade_q<1)+(v_blade_q>=1))\n"
      << "region          blade block " << g(l.blade_start_x - c.blade_thickness) << " " << g(l.blade_start_x)
      << " INF INF " << g(0.0) << " " << g(blade_top) << " side out move v_blade_dx NULL v_blade_dz units box\n"
@@ -258,18 +272,18 @@ LammpsDeck make_lammps_deck(const SpreadingCase& c, const std::string& command) 
      << "compute         pairs_f all pair/local fx fy fz p1 p2 p3 p10 p11 p12 cutoff radius\n"
      << "dump            particles grains custom " << d.contact_every << " " << f.particles
      << " id type radius x y z vx vy vz omegax omegay omegaz\n"
-     << "dump_modify     particles format float %.10g sort id\n"
+     << "dump_modify     particles format float %.10g sort id" << append << "\n"
      << "dump            pairs all local " << d.contact_every << " " << f.pairs
      << " c_pairs_id[1] c_pairs_id[2] c_pairs_f[1] c_pairs_f[2] c_pairs_f[3] c_pairs_f[4] c_pairs_f[5] c_pairs_f[6]"
         " c_pairs_f[7] c_pairs_f[8] c_pairs_f[9]\n"
-     << "dump_modify     pairs format float %.10g\n"
+     << "dump_modify     pairs format float %.10g" << append << "\n"
      << "dump            blade_contacts grains custom " << d.contact_every << " " << f.blade_contacts
      << " id x y z f_blade[1] f_blade[2] f_blade[3] f_blade[4] f_blade[5] f_blade[6] f_blade[7]\n"
-     << "dump_modify     blade_contacts format float %.10g thresh f_blade[1] > 0.5\n";
+     << "dump_modify     blade_contacts format float %.10g thresh f_blade[1] > 0.5" << append << "\n";
   if (!rough)
     in << "dump            base_contacts grains custom " << d.contact_every << " " << f.base_contacts
        << " id x y z f_base[1] f_base[2] f_base[3] f_base[4] f_base[5] f_base[6] f_base[7]\n"
-       << "dump_modify     base_contacts format float %.10g thresh f_base[1] > 0.5\n";
+       << "dump_modify     base_contacts format float %.10g thresh f_base[1] > 0.5" << append << "\n";
   in << "compute         blade_f grains reduce sum f_blade[2] f_blade[3] f_blade[4]\n";
   if (!rough) in << "compute         base_f grains reduce sum f_base[2] f_base[3] f_base[4]\n";
   // Forces on the walls: the caps' own (fix freeze) or minus the walls' forces on the particles.
@@ -282,15 +296,48 @@ LammpsDeck make_lammps_deck(const SpreadingCase& c, const std::string& command) 
      << "variable        blade_x equal " << g(l.blade_start_x) << "+v_blade_dx\n"
      << "variable        blade_z equal v_blade_dz\n"
      << "fix             signals all print " << d.signal_every
-     << " \"$(step) $(time:%.12g) $(v_base_fx:%.10g) $(v_base_fy:%.10g) $(v_base_fz:%.10g) $(v_blade_fx:%.10g)"
-        " $(v_blade_fy:%.10g) $(v_blade_fz:%.10g) $(v_blade_x:%.12g) $(v_blade_z:%.12g)\" file "
-     << f.signals << " screen no title \"step time base_fx base_fy base_fz blade_fx blade_fy blade_fz blade_x blade_z\"\n\n"
+     << " \"$(step) $(v_t:%.12g) $(v_base_fx:%.10g) $(v_base_fy:%.10g) $(v_base_fz:%.10g) $(v_blade_fx:%.10g)"
+        " $(v_blade_fy:%.10g) $(v_blade_fz:%.10g) $(v_blade_x:%.12g) $(v_blade_z:%.12g)\" "
+     << (resume ? "append " : "file ") << f.signals << " screen no title \""
+     << (resume ? "# resumed from a restart file" : "step time base_fx base_fy base_fz blade_fx blade_fy blade_fz blade_x blade_z")
+     << "\"\n\n"
      << "thermo_style    custom step time atoms ke cpu\nthermo_modify   lost ignore norm no\n"
      << "thermo          " << frame_every << "\n"
      << "# One run: fix wall/gran converts its Tsuji coefficient again at every run command.\n"
-     << "run             " << d.steps << "\n"
+     << "restart         " << restart_every << " restart.*.bin   # " << f.resume_script << " continues from the newest\n"
+     << "run             " << d.steps << (resume ? " upto" : "") << "\n"
      << "print           \"jamscope-export: run complete at step $(step)\" file " << f.complete << "\n";
-  d.input = in.str();
+  return in.str();
+  };
+  d.input = deck_text(false);
+  d.resume_input = deck_text(true);
+  {
+    std::ostringstream sh;
+    sh << "#!/bin/sh\n"
+       << "# Continues the LAMMPS run of " << f.input << " after it stopped (killed, out of time): finds the\n"
+       << "# newest restart file, cuts every output back to its step and runs " << f.resume_input << " from there.\n"
+       << "#   ./" << f.resume_script << "                   2 ranks with mpirun\n"
+       << "#   NP=64 ./" << f.resume_script << "             64 ranks\n"
+       << "#   LAUNCH=\"srun\" ./" << f.resume_script << "      the batch system's launcher\n"
+       << "set -eu\ncd \"$(dirname \"$0\")\"\n"
+       << "last=$(ls restart.*.bin 2>/dev/null | sed -n 's/^restart\\.\\([0-9]*\\)\\.bin$/\\1/p' | sort -n | tail -1)\n"
+       << "[ -n \"$last\" ] || { echo \"" << f.resume_script << ": no restart.*.bin here: start with " << f.input
+       << "\" >&2; exit 1; }\n"
+       << "for f in " << f.particles << " " << f.pairs << " " << f.blade_contacts << (rough ? "" : " " + f.base_contacts)
+       << "; do\n"
+       << "  [ -f \"$f\" ] || continue\n"
+       << "  awk -v last=\"$last\" '/^ITEM: TIMESTEP/ { getline step; keep = (step + 0 <= last);"
+          " if (keep) { print \"ITEM: TIMESTEP\"; print step }; next } keep' \"$f\" > \"$f.cut\"\n"
+       << "  mv \"$f.cut\" \"$f\"\n"
+       << "done\n"
+       << "awk -v last=\"$last\" 'NR == 1 || ($1 ~ /^[0-9]+$/ && $1 + 0 <= last)' " << f.signals << " > "
+       << f.signals << ".cut\n"
+       << "mv " << f.signals << ".cut " << f.signals << "\n"
+       << "rm -f " << f.complete << "\n"
+       << "echo \"" << f.resume_script << ": continuing from step $last (restart.$last.bin)\"\n"
+       << "${LAUNCH:-mpirun -np ${NP:-2}} lmp -in " << f.resume_input << " -var restart_file \"restart.$last.bin\"\n";
+    d.resume_script = sh.str();
+  }
 
   // The mapping table.
   const double w = pp.work_of_adhesion;
@@ -326,7 +373,7 @@ LammpsDeck make_lammps_deck(const SpreadingCase& c, const std::string& command) 
                    ", gamma' = 0.75 gamma, k_t = 8G* = " + s4(8.0 * pb.g_star) + ", mu = " + s4(pb.friction),
                "DMT as on the base; the region's velocity is a finite difference of its displacement (one step late); the blade spans y"});
   m.push_back({"timeline", "lift " + s4(l.lift_start_time) + " s + " + s4(c.lift_time) + " s, accelerate " + s4(c.accel_time) + " s to " + s4(c.blade_speed) + " m/s, end " + s4(l.end_time) + " s",
-               "the same displacement, equal-style variables of time; run " + std::to_string(d.steps) + " steps", ""});
+               "the same displacement, equal-style variables of step x dt; run " + std::to_string(d.steps) + " steps", ""});
   m.push_back({"domain", "x 0.." + s4(box.upper.x()) + " m, periodic y " + s4(c.width) + " m, z " + s4(box.lower.z()) + ".." + s4(box.upper.z()) + " m; leavers removed",
                "boundary f p f, thermo_modify lost ignore", "LAMMPS removes a leaver at its next re-neighbouring"});
   m.push_back({"outputs", "frames " + s4(c.frame_interval) + " s, contacts near the blade " + s4(c.contact_interval) + " s, signals " + s4(c.signal_interval) + " s",
@@ -338,6 +385,8 @@ LammpsDeck make_lammps_deck(const SpreadingCase& c, const std::string& command) 
      << "Written by: " << command << "\n\n"
      << "Run (N MPI ranks, from this folder; LAMMPS 29 Sep 2021 or later with GRANULAR):\n"
      << "  mpirun -np N lmp -in " << f.input << "\n"
+     << "If it stops (killed, out of time), continue from its newest restart file:\n"
+     << "  ./" << f.resume_script << "          (NP=N ./" << f.resume_script << ", or LAUNCH=\"srun\" ./" << f.resume_script << ")\n"
      << "Then import and analyse with jamscope:\n"
      << "  jamscope import . --out run.h5\n  jamscope analyse run.h5 --out run-analysis\n\n"
      << "Files: " << f.data << " (" << d.particles << " particles" << (rough ? ", " + std::to_string(d.caps) + " base caps" : "")

@@ -33,6 +33,8 @@ struct LammpsMappingRow {
 // File names inside the deck folder (the import finds them through the manifest).
 struct LammpsDeckFiles {
   std::string input = "in.jamscope";
+  std::string resume_input = "in.resume";      // the same run continued from a restart file
+  std::string resume_script = "resume.sh";     // cuts the outputs to the newest restart, runs in.resume
   std::string data = "case.data";
   std::string readme = "README.txt";
   std::string manifest = "jamscope-export.json";
@@ -47,7 +49,7 @@ struct LammpsDeckFiles {
 
 struct LammpsDeck {
   LammpsDeckFiles files;
-  std::string input, data, base_caps, readme;  // file contents (base_caps empty: smooth base)
+  std::string input, resume_input, resume_script, data, base_caps, readme;  // file contents (base_caps empty: smooth base)
   std::vector<LammpsMappingRow> mapping;
   // Facts the import needs.
   double time_step = 0.0;                // [s]

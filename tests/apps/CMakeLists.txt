@@ -191,3 +191,23 @@ add_test(NAME cli_faults
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults.sh $<TARGET_FILE:jamscope> ${CMAKE_CURRENT_BINARY_DIR}/faults
           ${JAMSCOPE_SHORT_SMOKE})
 set_tests_properties(cli_faults PROPERTIES PASS_REGULAR_EXPRESSION "PASS: faults handled" TIMEOUT 300 RUN_SERIAL ON)
+
+# jamscope export lammps: help with an example; what LAMMPS cannot express is refused by
+# name before any folder is written; an existing folder is not replaced without --overwrite.
+jamscope_cli_test(export_lammps_help ARGS export lammps --help PASS "Examples:.*jamscope export lammps --preset quick")
+add_test(NAME cli_export_lammps_friction_limit
+  COMMAND jamscope export lammps --preset smoke --set friction_limit=hertz --out ${CMAKE_CURRENT_BINARY_DIR}/export_refused)
+set_tests_properties(cli_export_lammps_friction_limit PROPERTIES
+  PASS_REGULAR_EXPRESSION "error: --set: friction_limit: the LAMMPS export cannot express it")
+add_test(NAME cli_export_lammps_writes_deck
+  COMMAND jamscope export lammps --preset smoke --base smooth --out ${CMAKE_CURRENT_BINARY_DIR}/export_deck --overwrite)
+set_tests_properties(cli_export_lammps_writes_deck PROPERTIES
+  PASS_REGULAR_EXPRESSION "wrote .*export_deck/ \\(300 particles, [0-9]+ steps" FIXTURES_SETUP jamscope_export_deck)
+add_test(NAME cli_export_lammps_exists
+  COMMAND jamscope export lammps --preset smoke --out ${CMAKE_CURRENT_BINARY_DIR}/export_deck)
+set_tests_properties(cli_export_lammps_exists PROPERTIES
+  PASS_REGULAR_EXPRESSION "export_deck: already exists \\(pass --overwrite" FIXTURES_REQUIRED jamscope_export_deck)
+add_test(NAME cli_import_deck_not_run
+  COMMAND jamscope import ${CMAKE_CURRENT_BINARY_DIR}/export_deck --out ${CMAKE_CURRENT_BINARY_DIR}/export_deck.h5)
+set_tests_properties(cli_import_deck_not_run PROPERTIES
+  PASS_REGULAR_EXPRESSION "particles.dump: missing: the LAMMPS run did not write it" FIXTURES_REQUIRED jamscope_export_deck)

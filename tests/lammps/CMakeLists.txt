@@ -10,3 +10,8 @@ add_test(NAME lammps_smoke_mpi
 # Two ranks and two threads: alone on the machine.
 set_tests_properties(lammps_smoke_mpi PROPERTIES
   PASS_REGULAR_EXPRESSION "PASS: LAMMPS smoke case agrees" SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL ON)
+add_test(NAME lammps_resume
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume.sh $<TARGET_FILE:jamscope> ${CMAKE_CURRENT_BINARY_DIR}/resume)
+set_tests_properties(lammps_resume PROPERTIES
+  PASS_REGULAR_EXPRESSION "PASS: the resumed LAMMPS run imports whole|SKIP: the run ended" SKIP_RETURN_CODE 77
+  TIMEOUT 300 RUN_SERIAL ON)

@@ -4,8 +4,9 @@
 # caps, DMT walls, one SDS rolling stiffness) do not give equal layers, so the tolerances are
 # seed-to-seed spreads of jamscope's smoke case, measured over seeds 1-5 (docs/lammps.md):
 # particles on the layer 47, 69, 62, 45, 81 (sd 15), empty area 0.69, 0.56, 0.59, 0.70, 0.48
-# (sd 0.09), mean base force during spreading 2.2e-5 .. 4.6e-4 N (a jam can multiply it).
-# Checked: both within 2 sd for the layer, the base force within a factor 2; the blade's
+# (sd 0.09), median base force while spreading 1.2e-5 .. 2.2e-5 N (the median: one jam can
+# multiply the mean 20-fold, as seed 2's, and a run of LAMMPS can jam where another does not).
+# Checked: both within 2 sd for the layer, the median base force within a factor 2; the blade's
 # path the same to 1 nm at every signal time; every heap particle accounted for; the base and
 # the blade both carrying contacts. Skipped (exit 77) without lmp and mpirun.
 set -u
@@ -34,14 +35,14 @@ def case(name):
     rows = list(csv.DictReader(open(f"{d}/{name}-analysis/signal.csv")))
     x0 = float(rows[0]["blade_front_x"])  # spreading: from the moment the blade moves along x
     spread = [float(r["force"]) for r in rows if float(r["blade_front_x"]) > x0]
-    return s, rows, statistics.mean(spread)
+    return s, rows, statistics.median(spread)
 sl, rl, fl = case("lammps")
 sj, rj, fj = case("jamscope")
 ll, lj = sl["layer"], sj["layer"]
 print(f"{'':28s}{'LAMMPS (2 ranks)':>18s}{'jamscope (2 threads)':>22s}")
 print(f"{'particles on the layer':28s}{ll['particle_count']:>18d}{lj['particle_count']:>22d}")
 print(f"{'empty area':28s}{ll['empty_area_fraction']:>18.4f}{lj['empty_area_fraction']:>22.4f}")
-print(f"{'mean base force, spreading':28s}{fl:>18.3e}{fj:>22.3e}")
+print(f"{'median base force, spreading':28s}{fl:>18.3e}{fj:>22.3e}")
 print(f"{'wall time [s]':28s}{lmp_s:>18s}{js_s:>22s}")
 ok = True
 def check(cond, what):
@@ -50,7 +51,7 @@ def check(cond, what):
         print("FAIL:", what); ok = False
 check(abs(ll["particle_count"] - lj["particle_count"]) <= 30, "particles on the layer differ by more than 30 (2 sd of seeds)")
 check(abs(ll["empty_area_fraction"] - lj["empty_area_fraction"]) <= 0.18, "empty area differs by more than 0.18 (2 sd)")
-check(fl > 0 and fj > 0 and 0.5 <= fl / fj <= 2.0, "mean base force differs by more than a factor 2 (or is not a push)")
+check(fl > 0 and fj > 0 and 0.5 <= fl / fj <= 2.0, "median base force differs by more than a factor 2 (or is not a push)")
 # The blade path: LAMMPS's region variables against jamscope's analytic path, at equal times.
 bj = {round(float(r["time"]), 9): float(r["blade_front_x"]) for r in rj}
 pairs = [(float(r["blade_front_x"]), bj[round(float(r["time"]), 9)]) for r in rl if round(float(r["time"]), 9) in bj]
