@@ -402,6 +402,21 @@ struct Row {
 
 V3 sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+// x + k n, wrapped into the box along its periodic axes.
+V3 contact_point(const V3& x, double k, const V3& n, const BoxBounds& box) {
+  V3 out{};
+  for (std::size_t c = 0; c < 3; ++c) {
+    double p = x[c] + k * n[c];
+    if (box.periodic[c]) {
+      const double len = box.hi[c] - box.lo[c];
+      double q = std::fmod(p - box.lo[c], len);
+      if (q < 0.0) q += len;
+      p = box.lo[c] + q;
+    }
+    out[c] = p;
+  }
+  return out;
+}
 // Exactly zero force: no contact a solver computed (any overlap or neck gives some force).
 bool no_force(const Row& r) { return dot(r.fn, r.fn) == 0.0 && dot(r.ft, r.ft) == 0.0; }
 
@@ -515,17 +530,7 @@ class Converter {
                           ? V3{frame.position[3 * slot_a], frame.position[3 * slot_a + 1],
                                frame.position[3 * slot_a + 2]}
                           : v3(f_xa0);
-        const double k = ra - 0.5 * row.overlap;
-        for (std::size_t c = 0; c < 3; ++c) {
-          double p = xa[c] + k * n[c];
-          if (box.periodic[c]) {
-            const double len = box.hi[c] - box.lo[c];
-            double q = std::fmod(p - box.lo[c], len);
-            if (q < 0.0) q += len;
-            p = box.lo[c] + q;
-          }
-          row.point[c] = p;
-        }
+        row.point = contact_point(xa, ra - 0.5 * row.overlap, n, box);
       }
       if (s.wall) {
         auto& [sum, count] = s.point_z[row.b];
@@ -610,17 +615,7 @@ class Converter {
     if (s.cp) {
       row.point = v3(f_cp0);
     } else {
-      const double k = ra - 0.5 * row.overlap;
-      for (std::size_t c = 0; c < 3; ++c) {
-        double p = xa[c] + k * n[c];
-        if (box.periodic[c]) {
-          const double len = box.hi[c] - box.lo[c];
-          double q = std::fmod(p - box.lo[c], len);
-          if (q < 0.0) q += len;
-          p = box.lo[c] + q;
-        }
-        row.point[c] = p;
-      }
+      row.point = contact_point(xa, ra - 0.5 * row.overlap, n, box);
     }
     auto& [sum, count] = s.point_z[row.b];
     sum += row.point[2];
