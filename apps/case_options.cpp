@@ -5,7 +5,9 @@
 #include <limits>
 #include <map>
 
+#include "apps/shell_text.hpp"
 #include "sim/schema/errors.hpp"
+#include "sim/schema/io_message.hpp"
 
 namespace jam::app {
 
@@ -119,6 +121,24 @@ void apply_case_setting(SpreadingCase& c, const std::string& assignment) {
     throw ConfigError("--set", key, "unknown key; expected one of " + keys);
   }
   it->second(c, key, value);
+}
+
+SpreadingCase spreading_case_from(const std::string& preset, double gap, const std::string& base,
+                                  const std::vector<std::string>& sets) {
+  SpreadingCase c = spreading_preset(preset);
+  if (gap != 0.0) c.gap_height = gap;
+  if (!base.empty()) c.base = parse_base_type(base);
+  for (const auto& s : sets) apply_case_setting(c, s);
+  return c;
+}
+
+std::string case_option_words(const std::string& preset, double gap, const std::string& base,
+                              const std::vector<std::string>& sets) {
+  std::string words = "--preset " + shell_word(preset);
+  if (gap != 0.0) words += " --gap " + shell_word(schema::number_text(gap));
+  if (!base.empty()) words += " --base " + shell_word(base);
+  for (const auto& s : sets) words += " --set " + shell_word(s);
+  return words;
 }
 
 }  // namespace jam::app

@@ -15,4 +15,13 @@ std::vector<std::string> case_setting_keys();
 
 BaseType parse_base_type(const std::string& name);
 
+// The case that --preset, --gap (0: the preset's), --base (empty: the preset's) and each
+// --set give, in that order; not yet checked (check_spreading_case).
+SpreadingCase spreading_case_from(const std::string& preset, double gap, const std::string& base,
+                                  const std::vector<std::string>& sets);
+// The same options as shell words ("--preset quick --gap 0.0004 --set seed=2"), for the
+// command lines printed or stored (resume hints, exported decks).
+std::string case_option_words(const std::string& preset, double gap, const std::string& base,
+                              const std::vector<std::string>& sets);
+
 }  // namespace jam::app

@@ -101,25 +101,19 @@ void add_export_command(CLI::App& app) {
   lmp->add_option("--out", *out, "the deck folder to write")->required();
   lmp->add_flag("--overwrite", *overwrite, "replace an existing deck folder (one that export wrote)");
   lmp->callback([=] {
-    SpreadingCase c = spreading_preset(*preset);
-    if (*gap != 0.0) c.gap_height = *gap;
-    if (!base->empty()) c.base = parse_base_type(*base);
+    // LAMMPS has one friction cap and one rolling cap (mu |F_ne + 2 F_pulloff|): the choice
+    // between jamscope's caps has no counterpart there.
     for (const auto& s : *sets) {
       const std::string key = s.substr(0, s.find('='));
-      // LAMMPS has one friction cap and one rolling cap (mu |F_ne + 2 F_pulloff|): the
-      // choice between jamscope's caps has no counterpart there.
       if (key == "friction_limit" || key == "rolling_limit")
         throw ConfigError("--set", key,
                           "the LAMMPS export cannot express it: LAMMPS caps friction and rolling on |F_ne + 2 F_pulloff| "
                           "whatever this is set to (README.txt of an export lists the difference)");
-      apply_case_setting(c, s);
     }
+    const SpreadingCase c = spreading_case_from(*preset, *gap, *base, *sets);
     for (const auto& w : check_spreading_case(c)) std::fprintf(stderr, "jamscope: warning: %s\n", w.c_str());
-    std::string command = "jamscope export lammps --preset " + shell_word(*preset);
-    if (*gap != 0.0) command += " --gap " + shell_word(schema::number_text(*gap));
-    if (!base->empty()) command += " --base " + shell_word(*base);
-    for (const auto& s : *sets) command += " --set " + shell_word(s);
-    command += " --out " + shell_word(*out);
+    const std::string command =
+        "jamscope export lammps " + case_option_words(*preset, *gap, *base, *sets) + " --out " + shell_word(*out);
     const LammpsDeck deck = make_lammps_deck(c, command);
 
     const fs::path dir(*out);

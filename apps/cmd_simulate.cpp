@@ -13,7 +13,6 @@
 #include "apps/run_scene.hpp"
 #include "apps/shell_text.hpp"
 #include "sim/scene/scene_toml.hpp"
-#include "sim/schema/io_message.hpp"
 #include "sim/scene/spreading_case.hpp"
 
 namespace jam::app {
@@ -66,10 +65,7 @@ void add_simulate_command(CLI::App& app) {
     SpreadingCase spreading_case;
     if (!preset->empty()) {
       SpreadingCase& c = spreading_case;
-      c = spreading_preset(*preset);
-      if (*gap != 0.0) c.gap_height = *gap;
-      if (!base->empty()) c.base = parse_base_type(*base);
-      for (const auto& s : *sets) apply_case_setting(c, s);
+      c = spreading_case_from(*preset, *gap, *base, *sets);
       for (const auto& w : check_spreading_case(c)) std::fprintf(stderr, "jamscope: warning: %s\n", w.c_str());
       scene = build_spreading_scene(c);
     } else {
@@ -90,10 +86,7 @@ void add_simulate_command(CLI::App& app) {
     // The options that chose the inputs, for the resume hint (threads and quiet do not matter).
     std::string inputs;
     if (!preset->empty()) {
-      inputs = "--preset " + shell_word(*preset);
-      if (*gap != 0.0) inputs += " --gap " + shell_word(schema::number_text(*gap));
-      if (!base->empty()) inputs += " --base " + shell_word(*base);
-      for (const auto& s : *sets) inputs += " --set " + shell_word(s);
+      inputs = case_option_words(*preset, *gap, *base, *sets);
     } else {
       inputs = "--config " + shell_word(*config);
     }
