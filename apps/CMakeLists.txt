@@ -7,6 +7,9 @@ add_library(jamscope::cli ALIAS jamscope_cli)
 target_link_libraries(jamscope_cli PUBLIC jamscope::sim jamscope::analysis CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus)
 target_include_directories(jamscope_cli PUBLIC ${PROJECT_SOURCE_DIR})
+# CLI11 and nlohmann-json are header-only and take ~9 s of each command file's compile:
+# parsed once here instead.
+target_precompile_headers(jamscope_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>)
 
 add_executable(jamscope main.cpp)
 target_link_libraries(jamscope PRIVATE jamscope::cli)

@@ -82,12 +82,12 @@ const std::map<std::string, Setter>& setters() {
     s["base"] = [](SpreadingCase& c, const std::string&, const std::string& v) { c.base = parse_base_type(v); };
     s["friction_limit"] = [](SpreadingCase& c, const std::string& k, const std::string& v) {
       const auto f = parse_friction_limit(v);
-      if (!f) throw ConfigError("--set", k, "expected hertz, net or net_on_walls, got '" + v + "'");
+      if (!f) throw ConfigError("--set", k, "expected hertz, net, net_on_walls or offset, got '" + v + "'");
       c.friction_limit = *f;
     };
     s["rolling_limit"] = [](SpreadingCase& c, const std::string& k, const std::string& v) {
       const auto r = parse_rolling_limit(v);
-      if (!r) throw ConfigError("--set", k, "expected net or hertz, got '" + v + "'");
+      if (!r) throw ConfigError("--set", k, "expected net, hertz or offset, got '" + v + "'");
       c.rolling_limit = *r;
     };
     return s;

@@ -239,8 +239,13 @@ void report(const jamming::AnalyseRun& run, const std::string& dump) {
         clusters = ev.clusters->empty() ? "none" : "";
         for (const auto& c : *ev.clusters) {
           std::string ids;
-          for (auto id : c.particle_ids) ids += (ids.empty() ? "" : " ") + std::to_string(id);
-          clusters += (clusters.empty() ? "" : "; ") + ids + (c.persistent ? " (persistent)" : "");
+          for (auto id : c.particle_ids) {
+            if (!ids.empty()) ids += ' ';
+            ids += std::to_string(id);
+          }
+          if (!clusters.empty()) clusters += "; ";
+          clusters += ids;
+          if (c.persistent) clusters += " (persistent)";
         }
       }
       std::printf("  %5zu  %-5s  %10.5f  %13.2f  %9.3f  %12s  %s\n", i,

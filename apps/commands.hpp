@@ -12,5 +12,6 @@ void add_study_command(CLI::App& app);
 void add_import_command(CLI::App& app);
 void add_pool_command(CLI::App& app);
 void add_export_command(CLI::App& app);
+void add_layer_image_command(CLI::App& app);
 
 }  // namespace jam::app

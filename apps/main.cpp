@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
       "  jamscope study --preset smoke --gaps 300e-6,600e-6 --bases rough,smooth --out study1\n"
       "  jamscope pool study1 --out study1-pooled       (the paper's claims tested over the cases)\n"
       "  jamscope demo --out demo-output\n"
+      "  jamscope layer-image layer.jpg --pixel-size 5e-6 --out photo1   (a photo measured like a layer)\n"
       "  jamscope simulate --config docs/examples/two_particle_collision.toml --out run1\n"
       "Run 'jamscope COMMAND --help' for the options of each command.");
   app.require_subcommand(1);
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
   jam::app::add_import_command(app);
   jam::app::add_pool_command(app);
   jam::app::add_export_command(app);
+  jam::app::add_layer_image_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -21,6 +21,8 @@
 
 #include "analysis/layer/layer_figures.hpp"
 #include "analysis/layer/layer_outputs.hpp"
+#include "analysis/layer/layer_render.hpp"
+#include "analysis/report/staged_files.hpp"
 #include "sim/schema/errors.hpp"
 #include "sim/schema/io_message.hpp"
 #include "sim/schema/output_folder.hpp"
@@ -287,53 +289,6 @@ json resolved_json(const JammingAnalysis& a) {
       {"short_long_boundary", s.long_min_duration},
   };
 }
-
-// ------------------------------------------------------------------ staged files
-
-// Files written to temporaries in one folder and renamed into place together.
-class Staging {
- public:
-  explicit Staging(fs::path dir) : dir_(std::move(dir)) {}
-  Staging(const Staging&) = delete;
-  Staging& operator=(const Staging&) = delete;
-  ~Staging() {
-    std::error_code ec;
-    for (const auto& f : files_) fs::remove(f.tmp, ec);
-  }
-
-  fs::path add(const std::string& name, const void* data, std::size_t size) {
-    const fs::path target = dir_ / name;
-    const fs::path tmp =
-        dir_ / ("." + name + ".tmp" + std::to_string(::getpid()) + "-" +
-                std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id())));
-    files_.push_back({tmp, target});
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
-    out.close();
-    if (!out) throw IoError(target.string() + ": cannot write (" + tmp.string() + ": " + std::strerror(errno) + ")");
-    return target;
-  }
-  fs::path add(const std::string& name, const std::string& text) {
-    return add(name, text.data(), text.size());
-  }
-
-  // Renames in the order added; the caller adds summary.json last.
-  void commit() {
-    for (auto& f : files_) {
-      std::error_code ec;
-      fs::rename(f.tmp, f.target, ec);
-      if (ec) throw IoError(f.target.string() + ": cannot move into place (" + ec.message() + ")");
-      f.tmp.clear();
-    }
-  }
-
- private:
-  struct Staged {
-    fs::path tmp, target;
-  };
-  fs::path dir_;
-  std::vector<Staged> files_;
-};
 
 // ------------------------------------------------------------------ figure helpers
 
@@ -655,11 +610,12 @@ OutputFiles write_outputs(const JammingAnalysis& a, const LayerResults& lr, cons
   if (options.plot && a.signal_available) {
     png = signal_figure(a, options.plot_width, options.plot_height).encode_png();
   }
-  std::vector<std::uint8_t> layer_png, patches_png, strip_png;
+  std::vector<std::uint8_t> layer_png, patches_png, strip_png, render_png;
   const std::string file = fs::path(a.input).filename().string();
   if (options.plot && lr.layer) {
     layer_png = layer::layer_figure(*lr.layer, file + ": spread layer", options.plot_width).encode_png();
     patches_png = layer::patches_figure(*lr.layer, file + ": empty patches", options.plot_width).encode_png();
+    render_png = layer::encode_grey_png(layer::render_layer(*lr.layer, layer::render_size(*lr.layer)));
     if (a.signal_available && a.blade && a.case_parameters.blade_thickness) {
       strip_png = layer::layer_strip_figure(a, *lr.layer, lr.jams, lr.correlation, options.plot_width).encode_png();
     }
@@ -669,7 +625,7 @@ OutputFiles write_outputs(const JammingAnalysis& a, const LayerResults& lr, cons
   const std::string summary = summary_json(a, lr, options).dump(2) + "\n";
 
   OutputFiles files;
-  Staging staging(dir);
+  report::StagedFiles staging(dir);
   files.events = staging.add("events.csv", events);
   files.clusters = staging.add("clusters.csv", clusters);
   if (a.signal_available) files.signal_table = staging.add("signal.csv", signal_csv(a));
@@ -682,6 +638,7 @@ OutputFiles write_outputs(const JammingAnalysis& a, const LayerResults& lr, cons
   }
   if (!layer_png.empty()) files.layer_plot = staging.add("layer.png", layer_png.data(), layer_png.size());
   if (!patches_png.empty()) files.patches_plot = staging.add("patches.png", patches_png.data(), patches_png.size());
+  if (!render_png.empty()) files.layer_render = staging.add("layer_render.png", render_png.data(), render_png.size());
   if (!strip_png.empty()) files.strip_plot = staging.add("layer_strip.png", strip_png.data(), strip_png.size());
   if (!cluster_png.empty()) files.cluster_plot = staging.add("clusters.png", cluster_png.data(), cluster_png.size());
   files.summary = staging.add("summary.json", summary);

@@ -69,7 +69,7 @@ struct OutputFiles {
   std::filesystem::path signal_table;  // empty without a signal
   std::filesystem::path signal_plot;  // empty when no plot was drawn (no signal)
   // Empty without a layer analysis (no particle frame, no region).
-  std::filesystem::path patches, layer_profile, layer_columns, size_classes, layer_plot, patches_plot;
+  std::filesystem::path patches, layer_profile, layer_columns, size_classes, layer_plot, patches_plot, layer_render;
   std::filesystem::path strip_plot;  // also empty without a signal or blade path
   std::filesystem::path cluster_plot;  // empty without jammed clusters to draw
 };

@@ -131,6 +131,44 @@ PatchMap find_empty_patches(const Raster& raster) {
     out.patches.push_back(patch);
   }
 
+  // Second moments, with each piece at the shift its patch placed it.
+  struct Moments {
+    double n = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, syy = 0.0, sxy = 0.0;
+  };
+  std::vector<Moments> mom(out.patches.size());
+  for (int j = 0; j < ny; ++j) {
+    const int* row = labels.ptr<int>(j);
+    for (int i = 0; i < nx; ++i) {
+      if (row[i] == 0) continue;
+      const auto piece = static_cast<std::size_t>(row[i] - 1);
+      Moments& mo = mom[static_cast<std::size_t>(group_of[piece])];
+      // Relative to the region's corner: small numbers, no cancellation.
+      const double x = (i + 0.5) * raster.dx, y = (j + 0.5) * raster.dy + *shift[piece] * W;
+      mo.n += 1.0;
+      mo.sx += x;
+      mo.sy += y;
+      mo.sxx += x * x;
+      mo.syy += y * y;
+      mo.sxy += x * y;
+    }
+  }
+  for (std::size_t g = 0; g < out.patches.size(); ++g) {
+    const Moments& mo = mom[g];
+    Patch& patch = out.patches[g];
+    const double mx = mo.sx / mo.n, my = mo.sy / mo.n;
+    // A pixel's own moment (dx^2/12) keeps one-pixel-wide patches finite.
+    const double cxx = mo.sxx / mo.n - mx * mx + raster.dx * raster.dx / 12.0;
+    const double cyy = mo.syy / mo.n - my * my + raster.dy * raster.dy / 12.0;
+    const double cxy = mo.sxy / mo.n - mx * my;
+    const double half_trace = 0.5 * (cxx + cyy);
+    const double root = std::sqrt(std::max(0.0, 0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy));
+    const double l1 = half_trace + root, l2 = std::max(half_trace - root, 1e-300);
+    patch.equivalent_diameter = std::sqrt(4.0 * patch.area / std::numbers::pi);
+    patch.elongation = std::sqrt(l1 / l2);
+    patch.orientation = 0.5 * std::atan2(2.0 * cxy, cxx - cyy);
+    if (patch.orientation <= -0.5 * std::numbers::pi) patch.orientation += std::numbers::pi;
+  }
+
   // Largest first; ties by position, so the order is reproducible.
   std::vector<std::size_t> order(out.patches.size());
   std::iota(order.begin(), order.end(), std::size_t{0});

@@ -20,6 +20,13 @@ struct Patch {
   double x_min = 0.0, x_max = 0.0;      // [m] bounding box (pixel edges)
   double y_min = 0.0, y_max = 0.0;      // [m] unwrapped: may pass the period's edges
   double aspect = 1.0;                  // bounding-box length along x / width along y
+  // From the second moments of the patch's pixels (each a square, so a one-pixel line has
+  // a width): the diameter of the disc of the same area, the axis ratio of the ellipse of
+  // the same moments (>= 1) and the angle of its long axis from +x towards +y, in
+  // (-pi/2, pi/2] [rad]. A patch that wraps round the period is measured unwrapped once.
+  double equivalent_diameter = 0.0;     // [m]
+  double elongation = 1.0;
+  double orientation = 0.0;             // [rad]
   std::size_t pixels = 0;
   bool wraps_y = false;                 // runs all the way round the period
   bool touches_x_edge = false;          // cut by x_min or x_max: the region cuts it short

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "analysis/layer/layer_render.hpp"
 #include "sim/schema/io_message.hpp"
 
 namespace jam::layer {
@@ -58,6 +59,9 @@ json layer_json(const std::optional<LayerAnalysis>& la) {
   j["empty_area_fraction_image_minus_exact"] = image - exact;
   j["pixel_size"] = {{"asked", a.pixel_size}, {"x", a.raster.dx}, {"y", a.raster.dy}};
   j["image_size"] = {a.raster.nx, a.raster.ny};
+  // layer_render.png (written with the figures): its pixel, for `jamscope layer-image`.
+  const RenderSize render = render_size(a);
+  j["render"] = {{"file", "layer_render.png"}, {"pixel_size", render.pixel_size}, {"size", {render.nx, render.ny}}};
   j["patches_larger_than_d10_disc"] = a.patches_larger_than_d10_disc;
   j["largest_patch_area"] = a.patches.patches.empty() ? json(nullptr) : json(a.patches.patches.front().area);
   j["exact_discs"] = a.exact.discs;
@@ -95,16 +99,19 @@ json correlation_json(const std::optional<JamLayerCorrelation>& c) {
           {"seed", c->seed}};
 }
 
-std::string patches_csv(const LayerAnalysis& a) {
+std::string patches_csv(const LayerAnalysis& a) { return patches_csv(a.patches); }
+
+std::string patches_csv(const PatchMap& patches) {
   std::string out =
       "patch,area,centroid_x,centroid_y,bbox_x_min,bbox_x_max,bbox_y_min,bbox_y_max,aspect,pixels,"
-      "wraps_y,touches_x_edge\n";
-  for (std::size_t k = 0; k < a.patches.patches.size(); ++k) {
-    const Patch& p = a.patches.patches[k];
+      "wraps_y,touches_x_edge,equivalent_diameter,elongation,orientation\n";
+  for (std::size_t k = 0; k < patches.patches.size(); ++k) {
+    const Patch& p = patches.patches[k];
     out += std::to_string(k) + "," + num(p.area) + "," + num(p.centroid_x) + "," + num(p.centroid_y) + "," +
            num(p.x_min) + "," + num(p.x_max) + "," + num(p.y_min) + "," + num(p.y_max) + "," + num(p.aspect) +
            "," + std::to_string(p.pixels) + "," + (p.wraps_y ? "true" : "false") + "," +
-           (p.touches_x_edge ? "true" : "false") + "\n";
+           (p.touches_x_edge ? "true" : "false") + "," + num(p.equivalent_diameter) + "," + num(p.elongation) + "," +
+           num(p.orientation) + "\n";
   }
   return out;
 }

@@ -17,8 +17,9 @@ namespace jam::layer {
 nlohmann::json layer_json(const std::optional<LayerAnalysis>& a);
 nlohmann::json correlation_json(const std::optional<JamLayerCorrelation>& c);
 
-// One row per empty patch, largest first.
+// One row per empty patch, largest first: its area, centroid, box, shape (empty_patches.hpp).
 std::string patches_csv(const LayerAnalysis& a);
+std::string patches_csv(const PatchMap& patches);
 // One row per x bin: centre, empty fraction, particle volume per area.
 std::string layer_profile_csv(const LayerAnalysis& a);
 // One row per image column: centre x, empty fraction over the width (the

@@ -167,7 +167,7 @@ JAM_BATCH_CLONES void tangential_and_rolling_stage(ContactBatch& b, double dt) {
     double fty = -s_t * xiy + dt_scale * b.vty[l];
     double ftz = -s_t * xiz + dt_scale * b.vtz[l];
     const double f_el = b.f_elastic[l], f_hz = b.f_hertz[l];
-    const double load = b.cap_on_net[l] ? f_el : f_hz;
+    const double load = b.cap_on_net[l] ? f_el + b.friction_offset[l] * b.r_eff[l] : f_hz;
     const double ft_cap = b.friction[l] * (load < 0.0 ? 0.0 : load);
     const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
     const bool slide = ft2 > ft_cap * ft_cap;
@@ -200,7 +200,7 @@ JAM_BATCH_CLONES void tangential_and_rolling_stage(ContactBatch& b, double dt) {
     const double k_r = b.k_r_factor[l] * s_n * mu_r * mu_r * r * r;
     const double kdt = k_r * dt;
     double mx = b.mrx[l] - kdt * wrx, my = b.mry[l] - kdt * wry, mz = b.mrz[l] - kdt * wrz;
-    const double m_cap = mu_r * r * (b.hertz_rolling[l] ? f_hz : std::abs(f_el));
+    const double m_cap = mu_r * r * (b.hertz_rolling[l] ? f_hz : std::abs(f_el + b.rolling_offset[l] * r));
     const double mm = mx * mx + my * my + mz * mz;
     const bool roll_slip = mm > m_cap * m_cap;
     const double m_scale = m_cap / std::sqrt(mm);

@@ -42,7 +42,7 @@ struct alignas(64) ContactBatch {
   // The pair's constants.
   alignas(64) double e_star[kLanes], g_star[kLanes], damp_coef[kLanes], friction[kLanes];
   alignas(64) double mu_r[kLanes], eta_r[kLanes], k_r_factor[kLanes], t_damp_scale[kLanes];
-  alignas(64) double jkr_c[kLanes], jkr_pull[kLanes];
+  alignas(64) double jkr_c[kLanes], jkr_pull[kLanes], friction_offset[kLanes], rolling_offset[kLanes];
   alignas(64) std::int64_t jkr[kLanes], cap_on_net[kLanes], rolling[kLanes], hertz_rolling[kLanes];
 
   // Output: forces on i, torques on i and on the partner.
@@ -78,6 +78,8 @@ struct alignas(64) ContactBatch {
     cap_on_net[l] = net_cap;
     rolling[l] = p.rolling_friction > 0.0;
     hertz_rolling[l] = p.hertz_rolling_limit;
+    friction_offset[l] = p.friction_offset;
+    rolling_offset[l] = p.rolling_offset;
   }
   // 1: a pair (the contact frame turns with the pair's mean spin about n); 0: a wall.
   alignas(64) std::int64_t frame_turns[kLanes];

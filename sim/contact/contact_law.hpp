@@ -125,7 +125,8 @@ inline void carry_into_plane(Vec3& h1, Vec3& h2, const Vec3& n, double spin_angl
   // On the net force only the load beyond the adhesion resists sliding (the
   // scene default); on the Hertz term a contact held by adhesion resists shear as
   // if pressed by it, up to 4 mu pull-off forces at rest (contact.friction_limit).
-  const double ft_cap = p.friction * std::max(cap_on_net ? f_elastic : f_hertz, 0.0);
+  const double ft_cap =
+      p.friction * std::max(cap_on_net ? f_elastic + p.friction_offset * g.r_eff : f_hertz, 0.0);
   const double ft2 = ft.squaredNorm();
   if (ft2 > ft_cap * ft_cap) {
     ft *= ft_cap / std::sqrt(ft2);
@@ -146,7 +147,8 @@ inline void carry_into_plane(Vec3& h1, Vec3& h2, const Vec3& n, double spin_angl
     w_r -= w_r.dot(n) * n;  // rolling only; twisting is left free
     const double k_r = p.rolling_stiffness_factor * s_n * p.rolling_friction * p.rolling_friction * g.r_eff * g.r_eff;
     h.m_roll -= k_r * dt * w_r;
-    const double m_cap = p.rolling_friction * g.r_eff * (p.hertz_rolling_limit ? f_hertz : std::abs(f_elastic));
+    const double m_cap = p.rolling_friction * g.r_eff *
+                         (p.hertz_rolling_limit ? f_hertz : std::abs(f_elastic + p.rolling_offset * g.r_eff));
     const double m2 = h.m_roll.squaredNorm();
     Vec3 m_total;
     if (m2 > m_cap * m_cap) {

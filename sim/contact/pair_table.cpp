@@ -58,9 +58,13 @@ PairTable build_pair_table(const Scene& scene) {
       p.rolling_damping = it.rolling_damping;
       p.work_of_adhesion = work_of_adhesion(it.surface_energy, scene.contact.adhesion_convention);
       p.rolling_stiffness_factor = scene.contact.rolling_stiffness_factor;
-      p.net_friction_pairs = scene.contact.friction_limit == FrictionLimit::net;
-      p.net_friction_walls = scene.contact.friction_limit != FrictionLimit::hertz;
+      const FrictionLimit fl = scene.contact.friction_limit;
+      p.net_friction_pairs = fl == FrictionLimit::net || fl == FrictionLimit::offset;
+      p.net_friction_walls = fl != FrictionLimit::hertz;
       p.hertz_rolling_limit = scene.contact.rolling_limit == RollingLimit::hertz;
+      const double two_pull_off_per_r = 3.0 * std::numbers::pi * p.work_of_adhesion;
+      p.friction_offset = fl == FrictionLimit::offset ? two_pull_off_per_r : 0.0;
+      p.rolling_offset = scene.contact.rolling_limit == RollingLimit::offset ? two_pull_off_per_r : 0.0;
       finish_pair_params(p);
     }
   }

@@ -27,6 +27,9 @@ struct PairParams {
   bool net_friction_pairs = false, net_friction_walls = false;
   // Rolling moment capped on the Hertz part instead of the net force (contact.rolling_limit).
   bool hertz_rolling_limit = false;
+  // The load the "offset" caps add to the net force, per metre of R*: 2 F_pull-off / R* =
+  // 3 pi w (0 for the other caps). Friction: on the contacts whose cap is on the net force.
+  double friction_offset = 0.0, rolling_offset = 0.0;  // [N m-1]
 };
 
 // Species are materials: index i of Scene::materials. Walls carry a material

@@ -46,17 +46,20 @@ enum class FrictionLimit {
   hertz,         // the repulsive Hertz term alone (model-notes.md's reading; a contact at rest holds a large shear)
   net,           // max(net JKR force, 0) on every contact (default)
   net_on_walls,  // the net JKR force on wall contacts (base, blade), the Hertz term between particles
+  offset,        // |net JKR force + 2 F_pull-off| on every contact (Thornton and Yin 1991; LAMMPS's
+                 // pair granular jkr and EDEM-like codes that shift the Coulomb cone by the adhesion)
 };
 
-// "hertz", "net", "net_on_walls"; nullopt for another word.
+// "hertz", "net", "net_on_walls", "offset"; nullopt for another word.
 inline std::optional<FrictionLimit> parse_friction_limit(const std::string& word) {
   if (word == "hertz") return FrictionLimit::hertz;
   if (word == "net") return FrictionLimit::net;
   if (word == "net_on_walls") return FrictionLimit::net_on_walls;
+  if (word == "offset") return FrictionLimit::offset;
   return std::nullopt;
 }
 inline const char* friction_limit_name(FrictionLimit f) {
-  return f == FrictionLimit::hertz ? "hertz" : f == FrictionLimit::net ? "net" : "net_on_walls";
+  return f == FrictionLimit::hertz ? "hertz" : f == FrictionLimit::net ? "net" : f == FrictionLimit::offset ? "offset" : "net_on_walls";
 }
 
 // Which normal force caps the rolling moment |M_r| <= mu_r R_r F under adhesion.
@@ -64,15 +67,19 @@ enum class RollingLimit {
   net,    // the net JKR elastic force (model-notes.md "|F_n|"): no rolling resistance at zero net load
   hertz,  // the repulsive Hertz part: an adhesive contact at zero net load keeps its contact
           // area and resists rolling (Dominik and Tielens 1995), as the friction cap assumes
+  offset, // |net JKR force + 2 F_pull-off|: LAMMPS's pair granular jkr with rolling sds
 };
 
-// "net", "hertz"; nullopt for another word.
+// "net", "hertz", "offset"; nullopt for another word.
 inline std::optional<RollingLimit> parse_rolling_limit(const std::string& word) {
   if (word == "net") return RollingLimit::net;
   if (word == "hertz") return RollingLimit::hertz;
+  if (word == "offset") return RollingLimit::offset;
   return std::nullopt;
 }
-inline const char* rolling_limit_name(RollingLimit r) { return r == RollingLimit::net ? "net" : "hertz"; }
+inline const char* rolling_limit_name(RollingLimit r) {
+  return r == RollingLimit::net ? "net" : r == RollingLimit::hertz ? "hertz" : "offset";
+}
 
 struct ContactModelSpec {
   AdhesionConvention adhesion_convention = AdhesionConvention::edem;

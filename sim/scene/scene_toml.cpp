@@ -245,12 +245,12 @@ ContactModelSpec parse_contact(const Section& s) {
   if (const auto f = parse_friction_limit(limit))
     c.friction_limit = *f;
   else
-    s.fail("friction_limit", "expected \"hertz\", \"net\" or \"net_on_walls\", got \"" + limit + "\"");
+    s.fail("friction_limit", "expected \"hertz\", \"net\", \"net_on_walls\" or \"offset\", got \"" + limit + "\"");
   const std::string rolling = s.string("rolling_limit", "net");
   if (const auto r = parse_rolling_limit(rolling))
     c.rolling_limit = *r;
   else
-    s.fail("rolling_limit", "expected \"net\" or \"hertz\", got \"" + rolling + "\"");
+    s.fail("rolling_limit", "expected \"net\", \"hertz\" or \"offset\", got \"" + rolling + "\"");
   return c;
 }
 

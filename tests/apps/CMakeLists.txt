@@ -104,7 +104,7 @@ else()
   set(JAMSCOPE_RESUME_TIMEOUT 120)
 endif()
 set_tests_properties(cli_simulate_interrupt_resume PROPERTIES PASS_REGULAR_EXPRESSION "PASS: resumed run matches"
-  TIMEOUT ${JAMSCOPE_RESUME_TIMEOUT})
+  TIMEOUT ${JAMSCOPE_RESUME_TIMEOUT} COST 16)
 
 # jamscope run / study / import: help with examples; an impossible case is reported without
 # stopping the others; a 2 gaps x 2 bases smoke study is interrupted, resumed and reported.
@@ -119,7 +119,8 @@ set_tests_properties(cli_study_impossible_case PROPERTIES PASS_REGULAR_EXPRESSIO
   TIMEOUT 120)
 add_test(NAME cli_study_interrupt_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_resume.sh $<TARGET_FILE:jamscope> ${CMAKE_CURRENT_BINARY_DIR}/study_resume)
-set_tests_properties(cli_study_interrupt_resume PROPERTIES PASS_REGULAR_EXPRESSION "PASS: study interrupted" TIMEOUT 600)
+set_tests_properties(cli_study_interrupt_resume PROPERTIES PASS_REGULAR_EXPRESSION "PASS: study interrupted" TIMEOUT 600
+  COST 20)
 
 # The LIGGGHTS example of docs/import.md (tests/data/liggghts): imported, then analysed
 # unchanged; its planted short and long force peaks must come out as one of each.
@@ -211,3 +212,12 @@ add_test(NAME cli_import_deck_not_run
   COMMAND jamscope import ${CMAKE_CURRENT_BINARY_DIR}/export_deck --out ${CMAKE_CURRENT_BINARY_DIR}/export_deck.h5)
 set_tests_properties(cli_import_deck_not_run PROPERTIES
   PASS_REGULAR_EXPRESSION "particles.dump: missing: the LAMMPS run did not write it" FIXTURES_REQUIRED jamscope_export_deck)
+
+# jamscope layer-image: help with examples; the render of a simulated layer measured back as
+# a photo agrees with the analysis within 0.5 point; bad photos and options leave nothing.
+jamscope_cli_test(layer_image_help ARGS layer-image --help PASS "Examples:.*jamscope layer-image layer.jpg")
+add_test(NAME cli_layer_image_render
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layer_image_render.sh $<TARGET_FILE:jamscope>
+          ${PROJECT_SOURCE_DIR}/notebooks_data/smoke-rough-400um/run.h5 ${CMAKE_CURRENT_BINARY_DIR}/layer_image)
+set_tests_properties(cli_layer_image_render PROPERTIES PASS_REGULAR_EXPRESSION "PASS: layer-image of the render agrees"
+  TIMEOUT 120)

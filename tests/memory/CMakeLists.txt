@@ -8,5 +8,5 @@ if(TARGET jamscope)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/memory_bounded.sh $<TARGET_FILE:write_big_dump> $<TARGET_FILE:jamscope>
             ${CMAKE_CURRENT_BINARY_DIR}/big 0.25 20000 200 250 40000)
   set_tests_properties(memory_bounded_analyse PROPERTIES PASS_REGULAR_EXPRESSION "PASS: bounded memory"
-    TIMEOUT 900 RUN_SERIAL ON)
+    TIMEOUT 900 COST 60)  # started first: the longest test; its peak RSS does not depend on what runs beside it
 endif()

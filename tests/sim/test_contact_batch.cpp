@@ -37,6 +37,9 @@ PairParams random_params(std::mt19937_64& rng) {
   p.work_of_adhesion = u(rng) < 0.25 ? 0.0 : 0.05 * u(rng);
   p.net_friction_pairs = u(rng) < 0.5;
   p.hertz_rolling_limit = u(rng) < 0.3;
+  // The "offset" caps (2 F_pull-off / R* = 3 pi w added to the net force).
+  p.friction_offset = u(rng) < 0.3 ? 3.0 * std::numbers::pi * p.work_of_adhesion : 0.0;
+  p.rolling_offset = !p.hertz_rolling_limit && u(rng) < 0.4 ? 3.0 * std::numbers::pi * p.work_of_adhesion : 0.0;
   finish_pair_params(p);
   return p;
 }

@@ -84,3 +84,40 @@ TEST(FrictionLimit, SceneKeyChoosesItForPairsAndWalls) {
     EXPECT_NE(m.find("net_on_walls"), std::string::npos) << m;
   }
 }
+
+// "offset" (LAMMPS's pair granular jkr, Thornton and Yin): both caps on |F_net + 2 F_pull-off|,
+// so a contact held only by adhesion (F_net = 0) resists sliding with mu 2 F_pull-off and
+// rolling with mu_r R* 2 F_pull-off, and a stretched neck at pull-off still holds mu F_pull-off.
+TEST(FrictionLimit, OffsetCapsAddTwicePullOffToTheNetForce) {
+  const Scene s = load_scene_string(
+      sand_scene_toml("friction_limit = \"offset\"\nrolling_limit = \"offset\"\n") + "rolling_friction = 0.8\n", "f.toml");
+  EXPECT_EQ(s.contact.friction_limit, FrictionLimit::offset);
+  EXPECT_EQ(s.contact.rolling_limit, RollingLimit::offset);
+  const PairParams p = build_pair_table(s)(0, 0);
+  ASSERT_EQ(p.work_of_adhesion, kW);
+  EXPECT_TRUE(p.net_friction_pairs);
+  EXPECT_TRUE(p.net_friction_walls);
+  EXPECT_FALSE(p.hertz_rolling_limit);
+  EXPECT_DOUBLE_EQ(p.friction_offset, 3.0 * std::numbers::pi * kW);
+  EXPECT_DOUBLE_EQ(p.rolling_offset, 3.0 * std::numbers::pi * kW);
+  ASSERT_GT(p.rolling_friction, 0.0);
+  const double pull_off = 1.5 * std::numbers::pi * kW * kR;
+  const double m = sphere_mass(kR), inertia = 0.4 * m * kR * kR;
+  for (const double overlap : {0.0, 0.2e-6, 1e-6, 4e-6}) {
+    const double a = jkr_contact_radius(overlap, kR, p.e_star, kW, 0.0);
+    const double f_net = jkr_force(a, kR, p.e_star, kW);
+    const double load = f_net + 2.0 * pull_off;
+    const ContactResult r = sliding(p, overlap, true);
+    EXPECT_NEAR(r.ft.norm(), p.friction * load, 1e-9 * p.friction * load) << overlap;
+    // A rolling spring wound far beyond its cap is held at mu_r R* (F_net + 2 F_pull-off).
+    const ContactGeometry g{Vec3(0, 0, 1), overlap, kR, 1.0 / kR, m, kR - overlap, 0.0, inertia + m * kR * kR};
+    const ContactMotion rest{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0.0};
+    ContactHistory h{Vec3::Zero(), Vec3(0, 1.0, 0), 0.0};
+    evaluate_contact(p, g, rest, 3e-7, h, true);
+    EXPECT_NEAR(h.m_roll.norm(), p.rolling_friction * kR * load, 1e-9 * p.rolling_friction * kR * load) << overlap;
+  }
+  // Where the net law has nothing at zero net load, offset keeps 2 mu pull-off forces.
+  const PairParams net = build_pair_table(sand_scene(Vec3::Zero(), Vec3::Ones()))(0, 0);
+  EXPECT_EQ(net.friction_offset, 0.0);
+  EXPECT_EQ(net.rolling_offset, 0.0);
+}

@@ -1,0 +1,424 @@
+#include "analysis/layer/photo_layer.hpp"
+
+#include <Eigen/Dense>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <stdexcept>
+
+#include "sim/schema/errors.hpp"
+
+namespace jam::layer {
+
+namespace {
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// Otsu's level of an 8-bit image and the share of its variance between the two classes
+// (1: two spikes, 2/pi for one Gaussian cut in two).
+struct Otsu {
+  double level = 0.0, separability = 0.0;
+};
+
+Otsu otsu(const cv::Mat& grey) {
+  std::array<double, 256> hist{};
+  for (int j = 0; j < grey.rows; ++j) {
+    const auto* row = grey.ptr<std::uint8_t>(j);
+    for (int i = 0; i < grey.cols; ++i) hist[row[i]] += 1.0;
+  }
+  const double n = static_cast<double>(grey.total());
+  double mean = 0.0, total_var = 0.0;
+  for (int g = 0; g < 256; ++g) mean += g * hist[static_cast<std::size_t>(g)] / n;
+  for (int g = 0; g < 256; ++g) total_var += (g - mean) * (g - mean) * hist[static_cast<std::size_t>(g)] / n;
+  Otsu best;
+  double w0 = 0.0, s0 = 0.0, best_between = -1.0;
+  for (int t = 0; t < 255; ++t) {
+    w0 += hist[static_cast<std::size_t>(t)] / n;
+    s0 += t * hist[static_cast<std::size_t>(t)] / n;
+    const double w1 = 1.0 - w0;
+    if (w0 <= 0.0 || w1 <= 0.0) continue;
+    const double m0 = s0 / w0, m1 = (mean - s0) / w1;
+    const double between = w0 * w1 * (m0 - m1) * (m0 - m1);
+    if (between > best_between) {
+      best_between = between;
+      best.level = t;
+    }
+  }
+  best.separability = total_var > 0.0 ? std::max(0.0, best_between) / total_var : 0.0;
+  return best;
+}
+
+// Particles (dark after the inversion of light ones) are the pixels at or below the level.
+cv::Mat particles_at_or_below(const cv::Mat& grey, double level) {
+  cv::Mat mask;
+  cv::threshold(grey, mask, level, 255, cv::THRESH_BINARY_INV);
+  return mask;
+}
+
+struct FlatField {
+  cv::Mat flattened;  // 8-bit, the light divided out
+  cv::Mat mask;       // particles of the flattened image
+  Otsu otsu;
+  double range = 1.0;
+  int iterations = 0;
+};
+
+// log I = c0 + c1 u + c2 v + c3 u^2 + c4 uv + c5 v^2 + c6 [particle], u, v in [-1, 1]:
+// the light is the surface, the particles' darker reflectance the offset. Fitted over both
+// phases, so it needs no clean view of the base anywhere.
+FlatField flat_field(const cv::Mat& grey, cv::Mat mask) {
+  const int w = grey.cols, h = grey.rows;
+  const double n = static_cast<double>(w) * h;
+  const int stride = std::max(1, static_cast<int>(std::sqrt(n / 200000.0)));
+  cv::Mat logi;
+  grey.convertTo(logi, CV_64F);
+  cv::log(logi + 1.0, logi);
+  FlatField out;
+  auto terms = [&](int i, int j, double* t) {
+    const double u = w > 1 ? 2.0 * i / (w - 1) - 1.0 : 0.0, v = h > 1 ? 2.0 * j / (h - 1) - 1.0 : 0.0;
+    t[0] = u;
+    t[1] = v;
+    t[2] = u * u;
+    t[3] = u * v;
+    t[4] = v * v;
+  };
+  for (int it = 1; it <= 12; ++it) {
+    Eigen::Matrix<double, 7, 7> ata = Eigen::Matrix<double, 7, 7>::Zero();
+    Eigen::Matrix<double, 7, 1> atb = Eigen::Matrix<double, 7, 1>::Zero();
+    for (int j = 0; j < h; j += stride) {
+      const auto* lrow = logi.ptr<double>(j);
+      const auto* mrow = mask.ptr<std::uint8_t>(j);
+      for (int i = 0; i < w; i += stride) {
+        Eigen::Matrix<double, 7, 1> a;
+        double t[5];
+        terms(i, j, t);
+        a << 1.0, t[0], t[1], t[2], t[3], t[4], mrow[i] ? 1.0 : 0.0;
+        ata.noalias() += a * a.transpose();
+        atb.noalias() += a * lrow[i];
+      }
+    }
+    const Eigen::Matrix<double, 7, 1> c = ata.ldlt().solve(atb);
+    cv::Mat light(h, w, CV_64F);
+    double lo = 1e300, hi = -1e300;
+    for (int j = 0; j < h; ++j) {
+      auto* row = light.ptr<double>(j);
+      for (int i = 0; i < w; ++i) {
+        double t[5];
+        terms(i, j, t);
+        row[i] = std::exp(c[1] * t[0] + c[2] * t[1] + c[3] * t[2] + c[4] * t[3] + c[5] * t[4]);
+        lo = std::min(lo, row[i]);
+        hi = std::max(hi, row[i]);
+      }
+    }
+    cv::Mat flat;
+    grey.convertTo(flat, CV_64F);
+    flat = (flat + 1.0) / light;
+    // Back to 8 bits over the range the base and particles span (the extreme 0.1 % clipped).
+    cv::Mat flat32;
+    flat.convertTo(flat32, CV_32F);
+    std::vector<float> values(flat32.begin<float>(), flat32.end<float>());
+    const auto at = [&](double q) {
+      auto k = values.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(values.size() - 1));
+      std::nth_element(values.begin(), k, values.end());
+      return static_cast<double>(*k);
+    };
+    const double f_lo = at(0.001), f_hi = at(0.999);
+    const double scale = f_hi > f_lo ? 255.0 / (f_hi - f_lo) : 1.0;
+    cv::Mat flat8;
+    flat.convertTo(flat8, CV_8U, scale, -f_lo * scale);
+    const Otsu o = otsu(flat8);
+    cv::Mat next = particles_at_or_below(flat8, o.level);
+    const double changed = static_cast<double>(cv::countNonZero(next != mask));
+    mask = next;
+    out = FlatField{flat8, mask, o, hi / lo, it};
+    if (changed <= 1e-4 * n) break;
+  }
+  return out;
+}
+
+// The grey level of the phase boundary itself: along the boundary of Otsu's classes, the
+// midpoint between the darkest and brightest grey within 2 px (the two sides of the edge),
+// and the median of those midpoints. A pixel the edge cuts in half (anti-aliasing, blur)
+// sits half-way between its two sides, so this level keeps each grain's area, where Otsu's
+// level (pulled towards the middle of the grains' grey, not their rims) shrinks the base.
+std::optional<double> edge_level(const cv::Mat& grey, const cv::Mat& mask) {
+  const cv::Mat k3 = cv::Mat::ones(3, 3, CV_8U), k5 = cv::Mat::ones(5, 5, CV_8U);
+  cv::Mat grown, shrunk, lo, hi;
+  cv::dilate(mask, grown, k3);
+  cv::erode(mask, shrunk, k3);
+  const cv::Mat band = grown != shrunk;
+  cv::erode(grey, lo, k5);
+  cv::dilate(grey, hi, k5);
+  std::vector<float> mids;
+  for (int j = 0; j < grey.rows; ++j) {
+    const auto* b = band.ptr<std::uint8_t>(j);
+    const auto* l = lo.ptr<std::uint8_t>(j);
+    const auto* h = hi.ptr<std::uint8_t>(j);
+    for (int i = 0; i < grey.cols; ++i)
+      if (b[i]) mids.push_back(0.5f * (static_cast<float>(l[i]) + static_cast<float>(h[i])));
+  }
+  if (mids.empty()) return std::nullopt;
+  auto mid = mids.begin() + static_cast<std::ptrdiff_t>(mids.size() / 2);
+  std::nth_element(mids.begin(), mid, mids.end());
+  return static_cast<double>(*mid);
+}
+
+// Only the pixels along the class boundary move to the edge's level: the grains' insides
+// and the open base keep Otsu's classes (a grain lit brighter at its top than its edge's
+// midpoint stays a grain).
+void refine_edges(const cv::Mat& grey, cv::Mat& mask, double level) {
+  const cv::Mat k3 = cv::Mat::ones(3, 3, CV_8U);
+  cv::Mat grown, shrunk;
+  cv::dilate(mask, grown, k3);
+  cv::erode(mask, shrunk, k3);
+  for (int j = 0; j < grey.rows; ++j) {
+    const auto* g = grey.ptr<std::uint8_t>(j);
+    const auto* a = grown.ptr<std::uint8_t>(j);
+    const auto* b = shrunk.ptr<std::uint8_t>(j);
+    auto* m = mask.ptr<std::uint8_t>(j);
+    for (int i = 0; i < grey.cols; ++i)
+      if (a[i] != b[i]) m[i] = g[i] <= level ? 255 : 0;
+  }
+}
+
+// Components of `phase` (255) smaller than `min_pixels` become the other phase.
+std::size_t remove_specks(cv::Mat& mask, bool phase_is_particles, double min_pixels) {
+  cv::Mat phase = phase_is_particles ? mask.clone() : (mask == 0);
+  cv::Mat labels, stats, centroids;
+  // Empty patches are 4-connected (empty_patches.hpp), so particles are 8-connected.
+  const int n = cv::connectedComponentsWithStats(phase, labels, stats, centroids, phase_is_particles ? 8 : 4, CV_32S);
+  std::vector<std::uint8_t> small(static_cast<std::size_t>(n), 0);
+  std::size_t removed = 0;
+  for (int c = 1; c < n; ++c)
+    if (stats.at<int>(c, cv::CC_STAT_AREA) < min_pixels) {
+      small[static_cast<std::size_t>(c)] = 1;
+      ++removed;
+    }
+  if (removed == 0) return 0;
+  for (int j = 0; j < mask.rows; ++j) {
+    const int* lrow = labels.ptr<int>(j);
+    auto* mrow = mask.ptr<std::uint8_t>(j);
+    for (int i = 0; i < mask.cols; ++i)
+      if (small[static_cast<std::size_t>(lrow[i])]) mrow[i] = phase_is_particles ? 0 : 255;
+  }
+  return removed;
+}
+
+// Twice the area-weighted median inscribed radius of the grains [px]: the distance-transform maxima of
+// the particle phase, largest first, each kept only when it lies outside the inscribed
+// discs of those kept before (the ridge between two overlapping grains is a maximum of its
+// 3x3 neighbourhood too, but it lies inside a grain already counted).
+std::pair<double, std::size_t> particle_diameter_px(const cv::Mat& mask) {
+  cv::Mat dist, grown;
+  cv::distanceTransform(mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  cv::dilate(dist, grown, cv::Mat::ones(3, 3, CV_8U));
+  struct Max {
+    float r;
+    int i, j;
+  };
+  std::vector<Max> candidates;
+  for (int j = 0; j < dist.rows; ++j) {
+    const auto* d = dist.ptr<float>(j);
+    const auto* g = grown.ptr<float>(j);
+    for (int i = 0; i < dist.cols; ++i)
+      if (d[i] >= 1.0f && d[i] >= g[i]) candidates.push_back({d[i], i, j});
+  }
+  std::stable_sort(candidates.begin(), candidates.end(), [](const Max& a, const Max& b) { return a.r > b.r; });
+  // Kept centres on a grid of cells as wide as the largest radius: a candidate is checked
+  // against the kept centres of the 3x3 cells around it.
+  const double cell = candidates.empty() ? 1.0 : std::max(1.0, static_cast<double>(candidates.front().r));
+  const int cx = static_cast<int>(mask.cols / cell) + 1, cy = static_cast<int>(mask.rows / cell) + 1;
+  std::vector<std::vector<Max>> grid(static_cast<std::size_t>(cx) * static_cast<std::size_t>(cy));
+  std::vector<float> radii;
+  for (const Max& c : candidates) {
+    const int gi = static_cast<int>(c.i / cell), gj = static_cast<int>(c.j / cell);
+    bool inside = false;
+    for (int b = std::max(0, gj - 1); b <= std::min(cy - 1, gj + 1) && !inside; ++b)
+      for (int a = std::max(0, gi - 1); a <= std::min(cx - 1, gi + 1) && !inside; ++a)
+        for (const Max& k : grid[static_cast<std::size_t>(b) * cx + a]) {
+          const double di = c.i - k.i, dj = c.j - k.j;
+          if (di * di + dj * dj < static_cast<double>(k.r) * k.r) {
+            inside = true;
+            break;
+          }
+        }
+    if (inside) continue;
+    grid[static_cast<std::size_t>(gj) * cx + gi].push_back(c);
+    radii.push_back(c.r);
+  }
+  if (radii.empty()) return {0.0, 0};
+  // The median by covered area (weights r^2): a few hundred specks of dust cannot pull it
+  // down to their size, as they would pull a median by number.
+  std::sort(radii.begin(), radii.end());
+  double total = 0.0;
+  for (const float r : radii) total += static_cast<double>(r) * r;
+  double below = 0.0;
+  for (const float r : radii) {
+    below += static_cast<double>(r) * r;
+    if (below >= 0.5 * total) return {2.0 * static_cast<double>(r), radii.size()};
+  }
+  return {2.0 * static_cast<double>(radii.back()), radii.size()};
+}
+
+}  // namespace
+
+const char* photo_threshold_name(PhotoThreshold t) {
+  return t == PhotoThreshold::automatic ? "auto" : t == PhotoThreshold::otsu ? "otsu" : "flat_field";
+}
+
+GreyImage read_grey_image(const std::filesystem::path& path) {
+  if (!std::filesystem::is_regular_file(path)) throw IoError(path.string() + ": no such image file");
+  const cv::Mat m = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
+  if (m.empty())
+    throw IoError(path.string() + ": not an image OpenCV can read (expected PNG, JPEG, TIFF, BMP, ...)");
+  GreyImage g;
+  g.width = m.cols;
+  g.height = m.rows;
+  g.pixels.resize(m.total());
+  for (int j = 0; j < m.rows; ++j) std::copy_n(m.ptr<std::uint8_t>(j), m.cols, g.pixels.data() + static_cast<std::size_t>(j) * m.cols);
+  return g;
+}
+
+PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, const std::string& source) {
+  if (!(std::isfinite(params.pixel_size) && params.pixel_size > 0.0))
+    throw std::invalid_argument("--pixel-size: expected a finite length > 0 [m], got " + num(params.pixel_size));
+  if (image.width <= 0 || image.height <= 0 ||
+      image.pixels.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height))
+    throw IoError(source + ": an empty image");
+  std::array<int, 4> roi{0, 0, image.width, image.height};
+  if (params.roi) {
+    roi = *params.roi;
+    if (roi[0] < 0 || roi[1] < 0 || roi[2] > image.width || roi[3] > image.height || roi[0] >= roi[2] ||
+        roi[1] >= roi[3])
+      throw std::invalid_argument("--roi: expected X0,Y0,X1,Y1 with 0 <= X0 < X1 <= " + std::to_string(image.width) +
+                                  " and 0 <= Y0 < Y1 <= " + std::to_string(image.height) + " (the image's pixels), got " +
+                                  std::to_string(roi[0]) + "," + std::to_string(roi[1]) + "," +
+                                  std::to_string(roi[2]) + "," + std::to_string(roi[3]));
+  }
+  if (params.speck_size && !(std::isfinite(*params.speck_size) && *params.speck_size >= 0.0))
+    throw std::invalid_argument("--speck-size: expected a finite length >= 0 [m], got " + num(*params.speck_size));
+  if (params.profile_bin && !(std::isfinite(*params.profile_bin) && *params.profile_bin > 0.0))
+    throw std::invalid_argument("--profile-bin: expected a finite length > 0 [m], got " + num(*params.profile_bin));
+
+  const cv::Mat whole(image.height, image.width, CV_8U, const_cast<std::uint8_t*>(image.pixels.data()));
+  cv::Mat grey = whole(cv::Rect(roi[0], roi[1], roi[2] - roi[0], roi[3] - roi[1])).clone();
+  if (!params.particles_dark) grey = 255 - grey;
+
+  double g_min = 0.0, g_max = 0.0;
+  cv::minMaxLoc(grey, &g_min, &g_max);
+  if (g_max - g_min < 1.0)
+    throw IoError(source + ": no contrast: every pixel of the region has grey level " + num(g_min));
+
+  PhotoLayer out;
+  out.source = source;
+  out.image_width = image.width;
+  out.image_height = image.height;
+  out.roi = roi;
+
+  const Otsu raw = otsu(grey);
+  cv::Mat mask = particles_at_or_below(grey, raw.level);
+  out.separability_grey = raw.separability;
+  out.threshold_grey = raw.level;
+  out.threshold_used = PhotoThreshold::otsu;
+  cv::Mat flat8;
+  if (params.threshold != PhotoThreshold::otsu) {
+    const FlatField ff = flat_field(grey, mask);
+    out.separability_flat = ff.otsu.separability;
+    out.illumination_range = ff.range;
+    out.flat_field_iterations = ff.iterations;
+    if (params.threshold == PhotoThreshold::flat_field || ff.otsu.separability > raw.separability) {
+      mask = ff.mask;
+      flat8 = ff.flattened;
+      out.threshold_grey = ff.otsu.level;
+      out.threshold_used = PhotoThreshold::flat_field;
+    }
+  }
+  {
+    const cv::Mat& thresholded = out.threshold_used == PhotoThreshold::flat_field ? flat8 : grey;
+    out.threshold_otsu = out.threshold_grey;
+    if (const auto edge = edge_level(thresholded, mask)) {
+      out.threshold_grey = *edge;
+      refine_edges(thresholded, mask, *edge);
+    }
+  }
+  // Two equal classes D apart under noise sigma put D^2 / (D^2 + 4 sigma^2) of the variance
+  // between them: 0.7 is D = 3 sigma, below which a pixel's class is a guess (a single
+  // Gaussian cut in two gives 2/pi = 0.64).
+  const double separability = std::max(out.separability_grey, out.separability_flat);
+  if (separability < 0.7)
+    throw IoError(source + ": no contrast: the grey levels do not fall into particles and base (Otsu's between-class "
+                  "share of the variance " + num(separability) + ", below 0.7: classes less than 3 noise sigmas apart)");
+
+  const auto [diameter_px, maxima] = particle_diameter_px(mask);
+  out.particle_diameter = diameter_px * params.pixel_size;
+  out.particle_maxima = maxima;
+  out.speck_size = params.speck_size.value_or(0.25 * out.particle_diameter);
+  const double speck_px = out.speck_size / params.pixel_size;
+  const double speck_pixels = std::numbers::pi * 0.25 * speck_px * speck_px;
+  out.specks_filled = remove_specks(mask, false, speck_pixels);
+  out.specks_cleared = remove_specks(mask, true, speck_pixels);
+
+  Raster& r = out.raster;
+  r.region.x_min = roi[0] * params.pixel_size;
+  r.region.x_max = roi[2] * params.pixel_size;
+  r.region.y_min = roi[1] * params.pixel_size;
+  r.region.width = (roi[3] - roi[1]) * params.pixel_size;
+  r.region.periodic_y = false;
+  r.nx = mask.cols;
+  r.ny = mask.rows;
+  r.dx = r.dy = params.pixel_size;
+  r.covered.resize(mask.total());
+  for (int j = 0; j < mask.rows; ++j) {
+    const auto* row = mask.ptr<std::uint8_t>(j);
+    for (int i = 0; i < mask.cols; ++i) r.covered[r.index(i, j)] = row[i] ? 1 : 0;
+  }
+  out.patches = find_empty_patches(r);
+
+  out.profile_bin = params.profile_bin.value_or(out.particle_diameter > 0.0 ? 2.0 * out.particle_diameter
+                                                                             : r.region.length() / 20.0);
+  const int per_bin = std::max(1, static_cast<int>(std::lround(out.profile_bin / params.pixel_size)));
+  for (int i0 = 0; i0 < r.nx; i0 += per_bin) {
+    const int i1 = std::min(r.nx, i0 + per_bin);
+    std::size_t empty = 0;
+    for (int j = 0; j < r.ny; ++j)
+      for (int i = i0; i < i1; ++i) empty += r.covered[r.index(i, j)] ? 0 : 1;
+    out.profile_x.push_back(r.region.x_min + 0.5 * (i0 + i1) * params.pixel_size);
+    out.profile_empty.push_back(static_cast<double>(empty) / (static_cast<double>(i1 - i0) * r.ny));
+  }
+  return out;
+}
+
+std::vector<std::uint8_t> photo_overlay_png(const GreyImage& image, const PhotoLayer& layer) {
+  const cv::Mat whole(image.height, image.width, CV_8U, const_cast<std::uint8_t*>(image.pixels.data()));
+  const auto& roi = layer.roi;
+  cv::Mat bgr;
+  cv::cvtColor(whole(cv::Rect(roi[0], roi[1], roi[2] - roi[0], roi[3] - roi[1])), bgr, cv::COLOR_GRAY2BGR);
+  const Raster& r = layer.raster;
+  cv::Mat empty(r.ny, r.nx, CV_8U);
+  for (int j = 0; j < r.ny; ++j)
+    for (int i = 0; i < r.nx; ++i) empty.at<std::uint8_t>(j, i) = r.covered[r.index(i, j)] ? 0 : 255;
+  // Okabe-Ito blue over the empty base, the patch outlines in vermilion.
+  const cv::Vec3b blue(178, 114, 0);
+  for (int j = 0; j < r.ny; ++j)
+    for (int i = 0; i < r.nx; ++i)
+      if (empty.at<std::uint8_t>(j, i)) {
+        cv::Vec3b& p = bgr.at<cv::Vec3b>(j, i);
+        for (int c = 0; c < 3; ++c) p[c] = static_cast<std::uint8_t>(0.45 * p[c] + 0.55 * blue[c]);
+      }
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(empty, contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+  cv::drawContours(bgr, contours, -1, cv::Scalar(0, 94, 213), 1);
+  std::vector<std::uint8_t> png;
+  cv::imencode(".png", bgr, png);
+  return png;
+}
+
+}  // namespace jam::layer

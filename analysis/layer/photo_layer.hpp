@@ -1,0 +1,91 @@
+#pragma once
+// A photo of a spread layer (or any render of one) measured like a simulated layer: the
+// image is thresholded into particles and base, specks smaller than a fraction of a
+// particle are removed, and the result becomes the same coverage raster the dump analysis
+// builds (coverage_raster.hpp), so the same patch code (empty_patches.hpp) measures both.
+//
+// Every choice is automatic and reported with its value:
+// - particles dark or light (given): light particles are inverted, so one path follows;
+// - the classes: Otsu on the grey levels, or Otsu after a flat-field correction. The
+//   flat field is fitted, not guessed: log I = quadratic surface in x, y (the light) + an
+//   offset on the particle pixels (their reflectance), by least squares over both phases,
+//   with the phases re-classified until they stop changing. "auto" keeps the one whose
+//   classes are better separated (Otsu's between-class share of the variance);
+// - the level: the grey of the boundary between those classes, the median midpoint between
+//   the two sides of the edge along it (a pixel half covered is half-way between them), not
+//   Otsu's level itself;
+// - the particle size: twice the area-weighted median inscribed radius of the grains (distance-transform
+//   maxima of the particle phase that lie outside the grains already counted);
+// - specks: components of either phase smaller than a disc of speck_size (default a
+//   quarter of that diameter: highlights on a grain, dust on the base, pixels noise put on
+//   the wrong side) join the other phase.
+//
+// Lengths in metres; the image's x runs along its columns (the spreading direction, as the
+// renders of `jamscope analyse` have it), y along its rows. OpenCV stays in the .cpp.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/layer/coverage_raster.hpp"
+#include "analysis/layer/empty_patches.hpp"
+
+namespace jam::layer {
+
+enum class PhotoThreshold { automatic, otsu, flat_field };
+
+struct PhotoParams {
+  double pixel_size = 0.0;                  // [m] edge of one image pixel; required, > 0
+  std::optional<std::array<int, 4>> roi;    // pixels x0, y0, x1, y1 (x1, y1 excluded); whole image when unset
+  bool particles_dark = true;               // false: light particles on a dark base
+  PhotoThreshold threshold = PhotoThreshold::automatic;
+  std::optional<double> speck_size;         // [m] diameter; default a quarter of the particle size found
+  std::optional<double> profile_bin;        // [m] x bins of the profile; default twice the particle size found
+};
+
+struct GreyImage {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> pixels;  // row-major, height rows of width
+};
+
+struct PhotoLayer {
+  std::string source;                     // the file, for messages and the summary
+  int image_width = 0, image_height = 0;  // [px] whole image
+  std::array<int, 4> roi{};               // [px] analysed part
+  Raster raster;                          // covered = particle
+  PatchMap patches;
+
+  PhotoThreshold threshold_used = PhotoThreshold::otsu;
+  double threshold_otsu = 0.0;            // Otsu's level, 0-255, on the image it thresholded
+  double threshold_grey = 0.0;            // the level used: the edges' own (see the .cpp), or Otsu's
+  double separability_grey = 0.0;         // Otsu's between-class share of the variance, raw grey
+  double separability_flat = 0.0;         // the same after the flat-field correction
+  double illumination_range = 1.0;        // max / min of the fitted light over the roi
+  int flat_field_iterations = 0;
+  double particle_diameter = 0.0;         // [m] found (twice the median distance maximum)
+  std::size_t particle_maxima = 0;        // distance maxima it came from
+  double speck_size = 0.0;                // [m] used
+  std::size_t specks_filled = 0;          // empty specks that became particle
+  std::size_t specks_cleared = 0;         // particle specks that became empty
+  double profile_bin = 0.0;               // [m]
+  std::vector<double> profile_x, profile_empty;  // bin centres [m], empty fraction per bin
+};
+
+// Throws jam::IoError naming the file for an image that cannot be read.
+GreyImage read_grey_image(const std::filesystem::path& path);
+
+// Throws std::invalid_argument naming the option ("--pixel-size", "--roi", ...) for a pixel
+// size that is not finite and > 0, an ROI outside the image or empty, a speck size or bin
+// that is not > 0, and jam::IoError naming `source` for an image with no contrast (one
+// grey level, or grey levels that do not fall into two classes).
+PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, const std::string& source);
+
+// The photo (its roi) with the empty patches tinted and outlined, as PNG bytes.
+std::vector<std::uint8_t> photo_overlay_png(const GreyImage& image, const PhotoLayer& layer);
+
+const char* photo_threshold_name(PhotoThreshold t);
+
+}  // namespace jam::layer

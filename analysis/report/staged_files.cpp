@@ -1,0 +1,46 @@
+#include "analysis/report/staged_files.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <system_error>
+#include <thread>
+
+#include "sim/schema/errors.hpp"
+
+namespace jam::report {
+
+namespace fs = std::filesystem;
+
+StagedFiles::~StagedFiles() {
+  std::error_code ec;
+  for (const auto& f : files_)
+    if (!f.tmp.empty()) fs::remove(f.tmp, ec);
+}
+
+fs::path StagedFiles::add(const std::string& name, const void* data, std::size_t size) {
+  const fs::path target = dir_ / name;
+  // pid and thread: two writers of one folder (a study's cases) never share a temporary.
+  const fs::path tmp = dir_ / ("." + name + ".tmp" + std::to_string(::getpid()) + "-" +
+                               std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id())));
+  files_.push_back({tmp, target});
+  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
+  out.close();
+  if (!out) throw IoError(target.string() + ": cannot write (" + tmp.string() + ": " + std::strerror(errno) + ")");
+  return target;
+}
+
+void StagedFiles::commit() {
+  for (auto& f : files_) {
+    std::error_code ec;
+    fs::rename(f.tmp, f.target, ec);
+    if (ec) throw IoError(f.target.string() + ": cannot move into place (" + ec.message() + ")");
+    f.tmp.clear();
+  }
+}
+
+}  // namespace jam::report

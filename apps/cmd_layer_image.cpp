@@ -1,0 +1,188 @@
+// jamscope layer-image: a photo of a spread layer (or a render) measured like a simulated
+// layer: empty area, patches, profile along x, an overlay (analysis/layer/photo_layer.hpp).
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "analysis/layer/layer_outputs.hpp"
+#include "analysis/layer/photo_layer.hpp"
+#include "analysis/report/staged_files.hpp"
+#include "apps/commands.hpp"
+#include "apps/number_option.hpp"
+#include "sim/schema/errors.hpp"
+
+namespace jam::app {
+
+namespace {
+
+struct LayerImageOptions {
+  std::string photo, out, roi_text, particles = "dark", threshold = "auto";
+  double pixel_size = 0.0, speck_size = -1.0, profile_bin = -1.0;
+  bool speck_given = false, bin_given = false;
+};
+
+std::array<int, 4> parse_roi(const std::string& text) {
+  std::array<int, 4> v{};
+  std::istringstream in(text);
+  std::string part;
+  for (std::size_t k = 0; k < 4; ++k) {
+    if (!std::getline(in, part, ',')) throw Error("--roi: expected X0,Y0,X1,Y1 (four pixel indices), got '" + text + "'");
+    std::size_t used = 0;
+    try {
+      v[k] = std::stoi(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != part.size())
+      throw Error("--roi: expected X0,Y0,X1,Y1 (four whole pixel indices), got '" + text + "'");
+  }
+  if (std::getline(in, part)) throw Error("--roi: expected four numbers X0,Y0,X1,Y1, got '" + text + "'");
+  return v;
+}
+
+std::string csv_profile(const layer::PhotoLayer& l) {
+  std::string out = "x,empty_fraction\n";
+  char buf[64];
+  for (std::size_t b = 0; b < l.profile_x.size(); ++b) {
+    std::snprintf(buf, sizeof buf, "%.9g,%.9g\n", l.profile_x[b], l.profile_empty[b]);
+    out += buf;
+  }
+  return out;
+}
+
+nlohmann::json summary(const layer::PhotoLayer& l, const LayerImageOptions& o, double pixel) {
+  const auto& p = l.patches.patches;
+  std::size_t larger = 0;
+  const double disc = 0.25 * 3.14159265358979323846 * l.particle_diameter * l.particle_diameter;
+  for (const auto& patch : p) larger += patch.area > disc ? 1 : 0;
+  nlohmann::json j;
+  j["input"] = {{"photo", o.photo},
+                {"image_width", l.image_width},
+                {"image_height", l.image_height},
+                {"roi", {l.roi[0], l.roi[1], l.roi[2], l.roi[3]}},
+                {"pixel_size", pixel}};
+  j["layer"] = {{"empty_area_fraction", l.patches.empty_fraction},
+                {"patch_count", p.size()},
+                {"largest_patch_area", p.empty() ? 0.0 : p.front().area},
+                {"patches_larger_than_particle_disc", larger},
+                {"x_min", l.raster.region.x_min},
+                {"x_max", l.raster.region.x_max},
+                {"y_min", l.raster.region.y_min},
+                {"width", l.raster.region.width},
+                {"periodic_y", false},
+                {"pixel_size", pixel},
+                {"profile_bin", l.profile_bin},
+                {"particle_diameter", l.particle_diameter}};
+  j["choices"] = {
+      {"particles", o.particles},
+      {"threshold_asked", o.threshold},
+      {"threshold", layer::photo_threshold_name(l.threshold_used)},
+      {"threshold_grey", l.threshold_grey},
+      {"threshold_grey_from", "the median midpoint between the two sides of the boundary of Otsu's classes"},
+      {"otsu_grey", l.threshold_otsu},
+      {"separability_grey", l.separability_grey},
+      {"separability_flat_field", o.threshold == "otsu" ? nlohmann::json() : nlohmann::json(l.separability_flat)},
+      {"illumination_range", o.threshold == "otsu" ? nlohmann::json() : nlohmann::json(l.illumination_range)},
+      {"flat_field_iterations", l.flat_field_iterations},
+      {"particle_diameter", l.particle_diameter},
+      {"particle_diameter_from", "twice the area-weighted median inscribed radius of " + std::to_string(l.particle_maxima) +
+                                     " grains (distance-transform maxima)"},
+      {"speck_size", l.speck_size},
+      {"speck_size_from", o.speck_given ? "--speck-size" : "a quarter of particle_diameter"},
+      {"specks_filled", l.specks_filled},
+      {"specks_cleared", l.specks_cleared},
+      {"patch_connectivity", 4},
+      {"profile_bin_from", o.bin_given ? "--profile-bin" : "twice particle_diameter"}};
+  j["outputs"] = {{"patches", "patches.csv"}, {"profile", "layer_profile.csv"}, {"overlay", "overlay.png"}};
+  return j;
+}
+
+void run_layer_image(const LayerImageOptions& o) {
+  layer::PhotoParams params;
+  params.pixel_size = o.pixel_size;
+  if (!o.roi_text.empty()) params.roi = parse_roi(o.roi_text);
+  params.particles_dark = o.particles == "dark";
+  params.threshold = o.threshold == "otsu"         ? layer::PhotoThreshold::otsu
+                     : o.threshold == "flat-field" ? layer::PhotoThreshold::flat_field
+                                                   : layer::PhotoThreshold::automatic;
+  if (o.speck_given) params.speck_size = o.speck_size;
+  if (o.bin_given) params.profile_bin = o.profile_bin;
+
+  const layer::GreyImage image = layer::read_grey_image(o.photo);
+  layer::PhotoLayer l;
+  try {
+    l = layer::analyse_photo(image, params, o.photo);
+  } catch (const std::invalid_argument& e) {
+    throw Error(e.what());
+  }
+  // Everything is measured before anything is written: a bad photo leaves no output.
+  const std::string json = summary(l, o, o.pixel_size).dump(2) + "\n";
+  const std::string patches = layer::patches_csv(l.patches);
+  const std::string profile = csv_profile(l);
+  const std::vector<std::uint8_t> png = layer::photo_overlay_png(image, l);
+  const std::filesystem::path out(o.out);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) throw IoError(o.out + ": cannot create the output folder: " + ec.message());
+  report::StagedFiles staged(out);
+  staged.add("patches.csv", patches);
+  staged.add("layer_profile.csv", profile);
+  staged.add("overlay.png", png.data(), png.size());
+  staged.add("summary.json", json);
+  staged.commit();
+
+  const int w = l.roi[2] - l.roi[0], h = l.roi[3] - l.roi[1];
+  std::printf("%s: %d x %d px of %.3g um (%.3f x %.3f mm)\n", o.photo.c_str(), w, h, o.pixel_size * 1e6,
+              w * o.pixel_size * 1e3, h * o.pixel_size * 1e3);
+  std::printf("  threshold      %s at grey %.0f (separability %.3f raw", layer::photo_threshold_name(l.threshold_used),
+              l.threshold_grey, l.separability_grey);
+  if (o.threshold != "otsu")
+    std::printf(", %.3f flat-field; fitted light varies %.2fx", l.separability_flat, l.illumination_range);
+  std::printf(")\n  particles      %s, about %.0f um across; specks below %.0f um removed: %zu filled, %zu cleared\n",
+              o.particles.c_str(), l.particle_diameter * 1e6, l.speck_size * 1e6, l.specks_filled, l.specks_cleared);
+  std::printf("  empty area     %.2f %% in %zu patches (largest %.4g mm2)\n", 100.0 * l.patches.empty_fraction,
+              l.patches.patches.size(), l.patches.patches.empty() ? 0.0 : l.patches.patches.front().area * 1e6);
+  std::printf("  wrote          %s/{summary.json, patches.csv, layer_profile.csv, overlay.png}\n", o.out.c_str());
+}
+
+}  // namespace
+
+void add_layer_image_command(CLI::App& app) {
+  auto o = std::make_shared<LayerImageOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "layer-image", "Measure a photo of a spread layer (or a render) like a simulated one: empty area, empty patches "
+                     "(area, size, elongation, orientation), the empty fraction along x, an overlay");
+  cmd->footer(
+      "Thresholding is automatic: Otsu, or Otsu after a fitted flat-field correction when that separates the two "
+      "phases better (uneven light); specks smaller than a quarter of the particle size found are removed. Every "
+      "choice and its value is in summary.json (docs/layer-image.md).\n"
+      "Examples:\n"
+      "  jamscope layer-image layer.jpg --pixel-size 5e-6 --out photo1\n"
+      "  jamscope layer-image layer.tif --pixel-size 5e-6 --roi 100,50,1900,650 --particles light --out photo2\n"
+      "  jamscope layer-image run1/analysis/layer_render.png --pixel-size 4.2e-6 --out render-check");
+  cmd->add_option("photo", o->photo, "the image (PNG, JPEG, TIFF, BMP; read as grey levels)")->required();
+  add_exact_number(cmd, "--pixel-size", o->pixel_size, "edge of one pixel on the layer [m]")->required();
+  cmd->add_option("--roi", o->roi_text, "the part to measure, pixels X0,Y0,X1,Y1 (X1, Y1 excluded); default the whole image");
+  cmd->add_option("--particles", o->particles, "whether the particles are darker or lighter than the base")
+      ->check(CLI::IsMember({"dark", "light"}))
+      ->default_str("dark");
+  cmd->add_option("--threshold", o->threshold, "auto (the better separated of the two), otsu, or flat-field")
+      ->check(CLI::IsMember({"auto", "otsu", "flat-field"}))
+      ->default_str("auto");
+  add_exact_number(cmd, "--speck-size", o->speck_size,
+                   "components of either phase smaller than a disc this wide are removed [m]; default a quarter "
+                   "of the particle size found")
+      ->each([o](const std::string&) { o->speck_given = true; });
+  add_exact_number(cmd, "--profile-bin", o->profile_bin, "x bin of layer_profile.csv [m]; default twice the particle size found")
+      ->each([o](const std::string&) { o->bin_given = true; });
+  cmd->add_option("--out", o->out, "output folder (created when missing)")->required();
+  cmd->callback([o] { run_layer_image(*o); });
+}
+
+}  // namespace jam::app

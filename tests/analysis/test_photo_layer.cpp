@@ -1,0 +1,296 @@
+// Photos of layers with known truth: polydisperse discs (overlapping, as grains seen from
+// above) drawn on a base, then degraded as a camera does it (blur, uneven light, noise,
+// JPEG). The empty fraction `analyse_photo` measures must be within 1 point of the exact
+// area fraction of the drawn discs; the render of a layer (layer_render.hpp) must give back
+// the analysis' own empty fraction within 0.5 point; bad input names its option.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "analysis/layer/coverage_raster.hpp"
+#include "analysis/layer/layer_analysis.hpp"
+#include "analysis/layer/layer_render.hpp"
+#include "analysis/layer/photo_layer.hpp"
+#include "sim/schema/errors.hpp"
+
+namespace {
+
+using namespace jam::layer;
+
+struct Scene {
+  std::vector<Disc> discs;  // in pixels
+  int w = 0, h = 0;
+  double empty_truth = 0.0;
+};
+
+// Discs of radius 7-18 px at random places until about `cover` of the image is covered;
+// the truth is counted on a 4x finer grid (pixel-centre sampling, no bias).
+Scene make_scene(int w, int h, double cover, unsigned seed) {
+  Scene s;
+  s.w = w;
+  s.h = h;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> ux(0.0, w), uy(0.0, h), ur(7.0, 18.0);
+  double drawn = 0.0;
+  // Independent discs cover 1 - exp(-sum of areas / image area).
+  const double target = -std::log(1.0 - cover) * w * h;
+  while (drawn < target) {
+    const Disc d{ux(rng), uy(rng), ur(rng)};
+    s.discs.push_back(d);
+    drawn += std::numbers::pi * d.r * d.r;
+  }
+  const int f = 4;
+  std::size_t empty = 0;
+  for (int j = 0; j < h * f; ++j)
+    for (int i = 0; i < w * f; ++i) {
+      const double x = (i + 0.5) / f, y = (j + 0.5) / f;
+      bool covered = false;
+      for (const Disc& d : s.discs)
+        if ((x - d.x) * (x - d.x) + (y - d.y) * (y - d.y) < d.r * d.r) {
+          covered = true;
+          break;
+        }
+      empty += covered ? 0 : 1;
+    }
+  s.empty_truth = static_cast<double>(empty) / (static_cast<double>(w) * h * f * f);
+  return s;
+}
+
+struct Camera {
+  double blur_sigma = 0.0;       // [px]
+  double light_left = 1.0, light_right = 1.0, light_bow = 0.0;  // illumination across x, and a bow in y
+  double noise_sigma = 0.0;      // grey levels
+  int jpeg_quality = 0;          // 0: none
+  bool light_particles = false;  // light grains on a dark base
+};
+
+// Shaded grains (brightest at the top, dark at the rim) on a base, drawn at 4x and shrunk
+// with area averaging (anti-aliased edges), then the camera's faults.
+GreyImage photograph(const Scene& s, const Camera& c, unsigned seed) {
+  const int f = 4;
+  cv::Mat big(s.h * f, s.w * f, CV_32F, cv::Scalar(c.light_particles ? 55.0 : 205.0));
+  for (const Disc& d : s.discs) {
+    const int i0 = std::max(0, static_cast<int>((d.x - d.r) * f)), i1 = std::min(s.w * f - 1, static_cast<int>((d.x + d.r) * f) + 1);
+    const int j0 = std::max(0, static_cast<int>((d.y - d.r) * f)), j1 = std::min(s.h * f - 1, static_cast<int>((d.y + d.r) * f) + 1);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) {
+        const double x = (i + 0.5) / f - d.x, y = (j + 0.5) / f - d.y, q = (x * x + y * y) / (d.r * d.r);
+        if (q >= 1.0) continue;
+        const double shade = 0.35 + 0.65 * std::sqrt(1.0 - q);
+        big.at<float>(j, i) = static_cast<float>(c.light_particles ? 110.0 + 120.0 * shade : 30.0 + 80.0 * shade);
+      }
+  }
+  cv::Mat img;
+  cv::resize(big, img, cv::Size(s.w, s.h), 0, 0, cv::INTER_AREA);
+  if (c.blur_sigma > 0.0) cv::GaussianBlur(img, img, cv::Size(0, 0), c.blur_sigma);
+  for (int j = 0; j < s.h; ++j)
+    for (int i = 0; i < s.w; ++i) {
+      const double u = static_cast<double>(i) / (s.w - 1), v = 2.0 * j / (s.h - 1) - 1.0;
+      img.at<float>(j, i) *= static_cast<float>((c.light_left + (c.light_right - c.light_left) * u) * (1.0 - c.light_bow * v * v));
+    }
+  if (c.noise_sigma > 0.0) {
+    cv::Mat noise(img.size(), CV_32F);
+    cv::theRNG().state = seed;
+    cv::randn(noise, 0.0, c.noise_sigma);
+    img += noise;
+  }
+  cv::Mat out8;
+  img.convertTo(out8, CV_8U);
+  if (c.jpeg_quality > 0) {
+    std::vector<std::uint8_t> jpg;
+    cv::imencode(".jpg", out8, jpg, {cv::IMWRITE_JPEG_QUALITY, c.jpeg_quality});
+    out8 = cv::imdecode(jpg, cv::IMREAD_GRAYSCALE);
+  }
+  GreyImage g;
+  g.width = out8.cols;
+  g.height = out8.rows;
+  g.pixels.assign(out8.datastart, out8.dataend);
+  return g;
+}
+
+PhotoParams params(bool dark = true) {
+  PhotoParams p;
+  p.pixel_size = 5e-6;
+  p.particles_dark = dark;
+  return p;
+}
+
+struct PhotoCase {
+  const char* name;
+  double cover;
+  Camera camera;
+};
+
+class SyntheticPhoto : public ::testing::TestWithParam<PhotoCase> {};
+
+TEST_P(SyntheticPhoto, EmptyFractionWithinOnePoint) {
+  const PhotoCase& pc = GetParam();
+  const Scene s = make_scene(480, 320, pc.cover, 11);
+  const GreyImage img = photograph(s, pc.camera, 5);
+  const PhotoLayer l = analyse_photo(img, params(!pc.camera.light_particles), pc.name);
+  EXPECT_NEAR(l.patches.empty_fraction, s.empty_truth, 0.01)
+      << pc.name << ": truth " << s.empty_truth << ", threshold " << photo_threshold_name(l.threshold_used) << " at "
+      << l.threshold_grey << " (Otsu " << l.threshold_otsu << "), light range " << l.illumination_range
+      << ", grains " << l.particle_diameter * 1e6 << " um";
+  // The grains are 14-36 px (70-180 um) across. The size found is the inscribed disc of what
+  // looks like one grain, so where grains overlap into clumps (the dense case) it is larger.
+  EXPECT_GT(l.particle_diameter, 0.5 * 70e-6);
+  EXPECT_LT(l.particle_diameter, 1.5 * 180e-6);
+  EXPECT_EQ(l.raster.nx, 480);
+  EXPECT_EQ(l.raster.ny, 320);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Photos, SyntheticPhoto,
+    ::testing::Values(PhotoCase{"clean", 0.6, {}}, PhotoCase{"sparse", 0.25, {}}, PhotoCase{"dense", 0.9, {}},
+                      PhotoCase{"blurred", 0.6, {.blur_sigma = 1.0}},
+                      PhotoCase{"uneven_light", 0.6, {.light_left = 0.45, .light_right = 1.15, .light_bow = 0.3}},
+                      PhotoCase{"noisy", 0.6, {.noise_sigma = 12.0}}, PhotoCase{"jpeg", 0.6, {.jpeg_quality = 60}},
+                      PhotoCase{"everything", 0.6,
+                                {.blur_sigma = 1.2, .light_left = 0.5, .light_right = 1.1, .light_bow = 0.25,
+                                 .noise_sigma = 8.0, .jpeg_quality = 70}},
+                      PhotoCase{"light_grains", 0.5, {.noise_sigma = 6.0, .jpeg_quality = 80, .light_particles = true}}),
+    [](const ::testing::TestParamInfo<PhotoCase>& i) { return std::string(i.param.name); });
+
+TEST(PhotoLayer, UnevenLightNeedsTheFlatField) {
+  // Light falling to 45 % across the image: one global level misreads the dark side, and
+  // auto picks the flat field because it separates the classes better.
+  const Scene s = make_scene(480, 320, 0.5, 3);
+  const GreyImage img = photograph(s, {.light_left = 0.4, .light_right = 1.2, .light_bow = 0.3}, 2);
+  PhotoParams p = params();
+  p.threshold = PhotoThreshold::otsu;
+  const PhotoLayer global = analyse_photo(img, p, "uneven");
+  p.threshold = PhotoThreshold::automatic;
+  const PhotoLayer chosen = analyse_photo(img, p, "uneven");
+  EXPECT_EQ(chosen.threshold_used, PhotoThreshold::flat_field);
+  EXPECT_GT(chosen.separability_flat, chosen.separability_grey);
+  EXPECT_GT(chosen.illumination_range, 2.0);
+  EXPECT_NEAR(chosen.patches.empty_fraction, s.empty_truth, 0.01);
+  EXPECT_GT(std::abs(global.patches.empty_fraction - s.empty_truth), 0.02);
+}
+
+TEST(PhotoLayer, SpecksAreRemovedAndCounted) {
+  // Bright dust on the grains and dark dust on the base, each 4x4 px (the median filter alone
+  // would take 2x2): gone, and counted.
+  const Scene s = make_scene(480, 320, 0.5, 4);
+  GreyImage img = photograph(s, {}, 1);
+  std::mt19937 rng(9);
+  std::uniform_int_distribution<int> ui(0, 476), uj(0, 316);
+  int dark_on_base = 0, light_on_grain = 0;
+  for (int k = 0; k < 400; ++k) {
+    const int i = ui(rng), j = uj(rng);
+    const bool on_grain = img.pixels[static_cast<std::size_t>(j) * 480 + i] < 128;
+    for (int dj = 0; dj < 4; ++dj)
+      for (int di = 0; di < 4; ++di) img.pixels[static_cast<std::size_t>(j + dj) * 480 + i + di] = on_grain ? 250 : 10;
+    (on_grain ? light_on_grain : dark_on_base) += 1;
+  }
+  const PhotoLayer l = analyse_photo(img, params(), "specks");
+  SCOPED_TRACE("grains " + std::to_string(l.particle_diameter * 1e6) + " um, specks below " +
+               std::to_string(l.speck_size * 1e6) + " um");
+  EXPECT_NEAR(l.patches.empty_fraction, s.empty_truth, 0.01);
+  EXPECT_GT(l.specks_filled, static_cast<std::size_t>(light_on_grain / 2));
+  EXPECT_GT(l.specks_cleared, static_cast<std::size_t>(dark_on_base / 2));
+  // Without the speck filter each one would be a patch of its own.
+  PhotoParams none = params();
+  none.speck_size = 0.0;
+  EXPECT_GT(analyse_photo(img, none, "specks").patches.patches.size(), l.patches.patches.size() + 100);
+}
+
+TEST(PhotoLayer, RoiAndProfile) {
+  // Left half covered, right half empty: the profile steps from 0 to 1; the ROI's region
+  // starts at its first pixel.
+  GreyImage img;
+  img.width = 200;
+  img.height = 100;
+  img.pixels.assign(200 * 100, 220);
+  for (int j = 0; j < 100; ++j)
+    for (int i = 0; i < 100; ++i) img.pixels[static_cast<std::size_t>(j) * 200 + i] = 40;
+  PhotoParams p = params();
+  p.roi = std::array<int, 4>{50, 10, 150, 90};
+  p.profile_bin = 10 * 5e-6;
+  const PhotoLayer l = analyse_photo(img, p, "halves");
+  EXPECT_DOUBLE_EQ(l.patches.empty_fraction, 0.5);
+  EXPECT_DOUBLE_EQ(l.raster.region.x_min, 50 * 5e-6);
+  EXPECT_DOUBLE_EQ(l.raster.region.width, 80 * 5e-6);
+  ASSERT_EQ(l.profile_x.size(), 10u);
+  EXPECT_DOUBLE_EQ(l.profile_empty.front(), 0.0);
+  EXPECT_DOUBLE_EQ(l.profile_empty.back(), 1.0);
+  ASSERT_EQ(l.patches.patches.size(), 1u);
+  const Patch& patch = l.patches.patches[0];
+  EXPECT_NEAR(patch.equivalent_diameter, std::sqrt(4.0 * 50 * 80 * 25e-12 / std::numbers::pi), 1e-12);
+  EXPECT_NEAR(patch.elongation, 80.0 / 50.0, 1e-3);                    // a 50 x 80 px block: long along y
+  EXPECT_NEAR(std::abs(patch.orientation), std::numbers::pi / 2, 1e-9);
+}
+
+TEST(PhotoLayer, BadInputNamesTheOption) {
+  const Scene s = make_scene(120, 80, 0.5, 1);
+  const GreyImage img = photograph(s, {}, 1);
+  auto message = [&](PhotoParams p, const GreyImage& g) {
+    try {
+      analyse_photo(g, p, "photo.png");
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  PhotoParams p = params();
+  p.pixel_size = 0.0;
+  EXPECT_NE(message(p, img).find("--pixel-size"), std::string::npos);
+  p = params();
+  p.pixel_size = std::nan("");
+  EXPECT_NE(message(p, img).find("--pixel-size"), std::string::npos);
+  p = params();
+  p.roi = std::array<int, 4>{0, 0, 121, 80};
+  EXPECT_NE(message(p, img).find("--roi"), std::string::npos);
+  p.roi = std::array<int, 4>{10, 10, 10, 20};
+  EXPECT_NE(message(p, img).find("--roi"), std::string::npos);
+  GreyImage flat = img;
+  std::fill(flat.pixels.begin(), flat.pixels.end(), 128);
+  EXPECT_NE(message(params(), flat).find("photo.png: no contrast"), std::string::npos);
+  // Pure noise has grey levels but no two classes.
+  GreyImage noise = img;
+  std::mt19937 rng(2);
+  std::normal_distribution<double> n(128.0, 20.0);
+  for (auto& v : noise.pixels) v = static_cast<std::uint8_t>(std::clamp(n(rng), 0.0, 255.0));
+  EXPECT_NE(message(params(), noise).find("no contrast"), std::string::npos);
+  EXPECT_THROW(read_grey_image("/nonexistent/photo.png"), jam::IoError);
+}
+
+TEST(LayerRender, LayerImageOfTheRenderAgreesWithTheAnalysis) {
+  // A layer of spheres of 40-90 um on a 2 x 1 mm periodic region, rasterised as `analyse`
+  // does, rendered, and measured back as a photo.
+  LayerAnalysis a;
+  a.region = {0.0, 2e-3, 0.0, 1e-3, true};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(0.0, 2e-3), uy(0.0, 1e-3), ur(20e-6, 45e-6);
+  std::vector<Disc> discs;
+  for (int k = 0; k < 260; ++k) {
+    const LayerParticle p{k, ux(rng), uy(rng), 0.0, ur(rng)};
+    a.particles.push_back({p.id, p.x, p.y, p.r, p.r});
+    discs.push_back({p.x, p.y, p.r});
+  }
+  a.raster = rasterize(discs, a.region, 2e-6);
+  const double empty = a.raster.empty_fraction();
+  const RenderSize size = render_size(a);
+  EXPECT_EQ(size.nx, a.raster.nx);
+  const GreyImage img = render_layer(a, size);
+  PhotoParams p;
+  p.pixel_size = size.pixel_size;
+  const PhotoLayer l = analyse_photo(img, p, "render");
+  EXPECT_NEAR(l.patches.empty_fraction, empty, 0.005);
+  // A render shrunk to fit fewer pixels still agrees.
+  const RenderSize small = render_size(a, 100'000);
+  EXPECT_LE(static_cast<std::size_t>(small.nx) * small.ny, 100'000u);
+  p.pixel_size = small.pixel_size;
+  EXPECT_NEAR(analyse_photo(render_layer(a, small), p, "small render").patches.empty_fraction, empty, 0.005);
+}
+
+}  // namespace

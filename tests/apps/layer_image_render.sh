@@ -1,0 +1,30 @@
+# `jamscope analyse` of a simulated layer (the committed smoke dump of notebooks_data) and
+# `jamscope layer-image` of its own layer_render.png give the same empty area within 0.5
+# point, and a bad photo or option leaves no output folder.
+set -u
+jamscope=$1; dump=$2; dir=$3
+fail() { echo "FAIL: $*"; exit 1; }
+rm -rf "$dir" && mkdir -p "$dir" || exit 1
+"$jamscope" analyse "$dump" --out "$dir/analysis" > "$dir/analyse.txt" 2>&1 || { cat "$dir/analyse.txt"; fail "analyse"; }
+px=$(python3 -c "import json; print(json.load(open('$dir/analysis/summary.json'))['layer']['render']['pixel_size'])")
+"$jamscope" layer-image "$dir/analysis/layer_render.png" --pixel-size "$px" --out "$dir/image" > "$dir/image.txt" 2>&1 ||
+  { cat "$dir/image.txt"; fail "layer-image"; }
+cat "$dir/image.txt"
+python3 - "$dir" <<'PY' || exit 1
+import json, sys
+d = sys.argv[1]
+a = json.load(open(f"{d}/analysis/summary.json"))["layer"]["empty_area_fraction"]
+i = json.load(open(f"{d}/image/summary.json"))["layer"]["empty_area_fraction"]
+print(f"analyse {100 * a:.2f} %, layer-image of its render {100 * i:.2f} %")
+raise SystemExit(0 if abs(a - i) <= 0.005 else 1)
+PY
+# Bad input: each message names what is wrong, and nothing is written.
+printf 'not an image\n' > "$dir/text.png"
+"$jamscope" layer-image "$dir/text.png" --pixel-size 5e-6 --out "$dir/bad1" > "$dir/bad1.txt" 2>&1 && fail "a text file was read as an image"
+grep -q "text.png: not an image OpenCV can read" "$dir/bad1.txt" || { cat "$dir/bad1.txt"; fail "no clear message for a text file"; }
+"$jamscope" layer-image "$dir/analysis/layer_render.png" --pixel-size 0 --out "$dir/bad2" > "$dir/bad2.txt" 2>&1 && fail "pixel size 0 accepted"
+grep -q -- "--pixel-size: expected a finite length > 0" "$dir/bad2.txt" || { cat "$dir/bad2.txt"; fail "no clear message for --pixel-size 0"; }
+"$jamscope" layer-image "$dir/analysis/layer_render.png" --pixel-size 5e-6 --roi 0,0,5000,10 --out "$dir/bad3" > "$dir/bad3.txt" 2>&1 && fail "ROI outside accepted"
+grep -q -- "--roi: expected" "$dir/bad3.txt" || { cat "$dir/bad3.txt"; fail "no clear message for the ROI"; }
+for b in bad1 bad2 bad3; do [ -e "$dir/$b" ] && fail "$b: an output folder was written"; done
+echo "PASS: layer-image of the render agrees"
