@@ -297,7 +297,7 @@ void add_analyse_command(CLI::App& app) {
       "  jamscope analyse run1/dump.h5 --out strict --config analyse.toml --prominence-sigma 8\n"
       "  jamscope analyse run1/dump.h5 --out layer --layer-x-min 2e-3 --layer-x-max 6e-3 --pixel-size 2e-6\n"
       "Writes OUT/summary.json, events.csv, clusters.csv, patches.csv, layer_profile.csv, size_classes.csv,\n"
-      "signal.png, layer.png, patches.png and layer_strip.png (docs/analysis.md).\n"
+      "signal.png, layer.png, patches.png, layer_strip.png and layer_render.png (docs/analysis.md).\n"
       "Config (TOML) keys are those of summary.json \"parameters\": top-level signal, tables\n"
       "[events], [clusters], [layer] and [correlation], e.g.\n"
       "  signal = \"blade_force_x\"\n"

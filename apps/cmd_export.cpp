@@ -101,16 +101,18 @@ void add_export_command(CLI::App& app) {
   lmp->add_option("--out", *out, "the deck folder to write")->required();
   lmp->add_flag("--overwrite", *overwrite, "replace an existing deck folder (one that export wrote)");
   lmp->callback([=] {
-    // LAMMPS has one friction cap and one rolling cap (mu |F_ne + 2 F_pulloff|): the choice
-    // between jamscope's caps has no counterpart there.
-    for (const auto& s : *sets) {
-      const std::string key = s.substr(0, s.find('='));
-      if (key == "friction_limit" || key == "rolling_limit")
-        throw ConfigError("--set", key,
-                          "the LAMMPS export cannot express it: LAMMPS caps friction and rolling on |F_ne + 2 F_pulloff| "
-                          "whatever this is set to (README.txt of an export lists the difference)");
-    }
     const SpreadingCase c = spreading_case_from(*preset, *gap, *base, *sets);
+    // LAMMPS has one friction cap and one rolling cap, jamscope's "offset" (mu |F_ne + 2
+    // F_pulloff|). The default "net" is exported with the difference listed in README.txt;
+    // a cap asked for by name that LAMMPS does not have is refused.
+    if (c.friction_limit == FrictionLimit::hertz || c.friction_limit == FrictionLimit::net_on_walls)
+      throw ConfigError("--set", "friction_limit",
+                        std::string("the LAMMPS export cannot express \"") + friction_limit_name(c.friction_limit) +
+                            "\": LAMMPS caps friction on |F_ne + 2 F_pulloff|, which is friction_limit=offset");
+    if (c.rolling_limit == RollingLimit::hertz)
+      throw ConfigError("--set", "rolling_limit",
+                        "the LAMMPS export cannot express \"hertz\": LAMMPS caps rolling on |F_ne + 2 F_pulloff|, which "
+                        "is rolling_limit=offset");
     for (const auto& w : check_spreading_case(c)) std::fprintf(stderr, "jamscope: warning: %s\n", w.c_str());
     const std::string command =
         "jamscope export lammps " + case_option_words(*preset, *gap, *base, *sets) + " --out " + shell_word(*out);

@@ -353,14 +353,21 @@ LammpsDeck make_lammps_deck(const SpreadingCase& c, const std::string& command) 
                ""});
   m.push_back({"tangential", "S_t = 8G*a, damping sqrt(S_t/S_n) x normal, mu = " + s4(pp.friction),
                "mindlin NULL (8G*a) x_gammat = " + s4(pp.tangential_damping_scale) + ", mu = " + s4(pp.friction),
-               "friction cap: LAMMPS mu|F_ne + 2 F_pulloff| (never zero under adhesion); jamscope mu max(F_net, 0) (friction_limit = " +
-                   std::string(friction_limit_name(c.friction_limit)) + ")"});
+               c.friction_limit == FrictionLimit::offset
+                   ? ""  // the friction cap mu|F_ne + 2 F_pulloff| in both
+                   : "friction cap: LAMMPS mu|F_ne + 2 F_pulloff| (never zero under adhesion); jamscope mu max(F_net, 0) "
+                     "(friction_limit = " + std::string(friction_limit_name(c.friction_limit)) +
+                         "; offset is LAMMPS's)"});
   if (pp.rolling_friction > 0.0)
     m.push_back({"rolling", "EPSD2: k_r = 3 S_n mu_r^2 R*^2 per contact, eta = " + s4(pp.rolling_damping) + ", mu_r = " + s4(pp.rolling_friction),
                  "sds k_roll = " + s4(rr.k_roll) + " N/m, gamma_roll = " + s4(rr.gamma_roll) + " N s/m, mu_roll = " + s4(pp.rolling_friction),
                  "SDS has one k_roll: jamscope's at two median particles (r = " + s4(median) + " m) at the JKR zero-load radius a0 = " +
-                     s4(rr.a0) + " m; the cap mu_r R*|F_n + 2F_pulloff| against jamscope's mu_r R* |F_n| (rolling_limit = " +
-                     rolling_limit_name(c.rolling_limit) + "); LAMMPS's damping acts also at the cap"});
+                     s4(rr.a0) + " m; " +
+                     (c.rolling_limit == RollingLimit::offset
+                          ? std::string("the cap mu_r R*|F_n + 2F_pulloff| in both (rolling_limit = offset)")
+                          : std::string("the cap mu_r R*|F_n + 2F_pulloff| against jamscope's mu_r R* |F_n| (rolling_limit = ") +
+                                rolling_limit_name(c.rolling_limit) + "; offset is LAMMPS's)") +
+                     "; LAMMPS's damping acts also at the cap"});
   m.push_back({rough ? "rough base" : "smooth base",
                rough ? std::to_string(d.caps) + " caps of radius " + s4(c.cap_radius) + " m, pitch " + s4(c.cap_spacing) + " m, Ra " + s4(d.base_roughness_ra) + " m"
                      : "plane z = 0, sand",

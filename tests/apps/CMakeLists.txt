@@ -199,7 +199,7 @@ jamscope_cli_test(export_lammps_help ARGS export lammps --help PASS "Examples:.*
 add_test(NAME cli_export_lammps_friction_limit
   COMMAND jamscope export lammps --preset smoke --set friction_limit=hertz --out ${CMAKE_CURRENT_BINARY_DIR}/export_refused)
 set_tests_properties(cli_export_lammps_friction_limit PROPERTIES
-  PASS_REGULAR_EXPRESSION "error: --set: friction_limit: the LAMMPS export cannot express it")
+  PASS_REGULAR_EXPRESSION "error: --set: friction_limit: the LAMMPS export cannot express \"hertz\": LAMMPS caps friction on .*friction_limit=offset")
 add_test(NAME cli_export_lammps_writes_deck
   COMMAND jamscope export lammps --preset smoke --base smooth --out ${CMAKE_CURRENT_BINARY_DIR}/export_deck --overwrite)
 set_tests_properties(cli_export_lammps_writes_deck PROPERTIES

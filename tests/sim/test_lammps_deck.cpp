@@ -128,6 +128,27 @@ TEST(LammpsDeck, PairCoefficientsAreJamscopesLawInLammpsTerms) {
   EXPECT_EQ(std::stod(b[9]), c.blade_friction);
 }
 
+// LAMMPS's caps are jamscope's "offset" caps: with them the mapping table says exact; with
+// the default "net" it lists the difference.
+TEST(LammpsDeck, TheOffsetCapsAreLammpsOwn) {
+  jam::SpreadingCase c = smoke(jam::BaseType::rough);
+  auto row = [](const jam::LammpsDeck& d, const std::string& quantity) {
+    for (const auto& r : d.mapping)
+      if (r.quantity == quantity) return r.differs;
+    ADD_FAILURE() << "no row " << quantity;
+    return std::string();
+  };
+  const jam::LammpsDeck net = jam::make_lammps_deck(c, "test");
+  EXPECT_NE(row(net, "tangential").find("jamscope mu max(F_net, 0)"), std::string::npos);
+  EXPECT_NE(row(net, "rolling").find("against jamscope's"), std::string::npos);
+  c.friction_limit = jam::FrictionLimit::offset;
+  c.rolling_limit = jam::RollingLimit::offset;
+  const jam::LammpsDeck offset = jam::make_lammps_deck(c, "test");
+  EXPECT_EQ(row(offset, "tangential"), "");  // exact
+  EXPECT_NE(row(offset, "rolling").find("in both (rolling_limit = offset)"), std::string::npos);
+  EXPECT_EQ(offset.input, net.input);  // LAMMPS runs the same deck either way
+}
+
 TEST(LammpsDeck, SmoothBaseIsAWallAndTheTimelineIsJamscopes) {
   const jam::SpreadingCase c = smoke(jam::BaseType::smooth);
   const jam::LammpsDeck d = jam::make_lammps_deck(c, "test");
