@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -48,18 +49,17 @@ Scene make_scene(int w, int h, double cover, unsigned seed) {
     drawn += std::numbers::pi * d.r * d.r;
   }
   const int f = 4;
-  std::size_t empty = 0;
-  for (int j = 0; j < h * f; ++j)
-    for (int i = 0; i < w * f; ++i) {
-      const double x = (i + 0.5) / f, y = (j + 0.5) / f;
-      bool covered = false;
-      for (const Disc& d : s.discs)
-        if ((x - d.x) * (x - d.x) + (y - d.y) * (y - d.y) < d.r * d.r) {
-          covered = true;
-          break;
-        }
-      empty += covered ? 0 : 1;
-    }
+  std::vector<std::uint8_t> covered(static_cast<std::size_t>(w) * h * f * f, 0);
+  for (const Disc& d : s.discs) {
+    const int i0 = std::max(0, static_cast<int>((d.x - d.r) * f)), i1 = std::min(w * f - 1, static_cast<int>((d.x + d.r) * f) + 1);
+    const int j0 = std::max(0, static_cast<int>((d.y - d.r) * f)), j1 = std::min(h * f - 1, static_cast<int>((d.y + d.r) * f) + 1);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) {
+        const double x = (i + 0.5) / f - d.x, y = (j + 0.5) / f - d.y;
+        if (x * x + y * y < d.r * d.r) covered[static_cast<std::size_t>(j) * w * f + i] = 1;
+      }
+  }
+  const auto empty = static_cast<std::size_t>(std::count(covered.begin(), covered.end(), 0));
   s.empty_truth = static_cast<double>(empty) / (static_cast<double>(w) * h * f * f);
   return s;
 }
