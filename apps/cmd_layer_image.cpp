@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -59,7 +60,7 @@ std::string csv_profile(const layer::PhotoLayer& l) {
 nlohmann::json summary(const layer::PhotoLayer& l, const LayerImageOptions& o, double pixel) {
   const auto& p = l.patches.patches;
   std::size_t larger = 0;
-  const double disc = 0.25 * 3.14159265358979323846 * l.particle_diameter * l.particle_diameter;
+  const double disc = 0.25 * std::numbers::pi * l.particle_diameter * l.particle_diameter;
   for (const auto& patch : p) larger += patch.area > disc ? 1 : 0;
   nlohmann::json j;
   j["input"] = {{"photo", o.photo},

@@ -149,12 +149,18 @@ FlatField flat_field(const cv::Mat& grey, cv::Mat mask) {
 // and the median of those midpoints. A pixel the edge cuts in half (anti-aliasing, blur)
 // sits half-way between its two sides, so this level keeps each grain's area, where Otsu's
 // level (pulled towards the middle of the grains' grey, not their rims) shrinks the base.
-std::optional<double> edge_level(const cv::Mat& grey, const cv::Mat& mask) {
-  const cv::Mat k3 = cv::Mat::ones(3, 3, CV_8U), k5 = cv::Mat::ones(5, 5, CV_8U);
-  cv::Mat grown, shrunk, lo, hi;
+// The pixels along the class boundary: those whose 3x3 neighbourhood holds both classes.
+cv::Mat boundary_band(const cv::Mat& mask) {
+  const cv::Mat k3 = cv::Mat::ones(3, 3, CV_8U);
+  cv::Mat grown, shrunk;
   cv::dilate(mask, grown, k3);
   cv::erode(mask, shrunk, k3);
-  const cv::Mat band = grown != shrunk;
+  return grown != shrunk;
+}
+
+std::optional<double> edge_level(const cv::Mat& grey, const cv::Mat& band) {
+  const cv::Mat k5 = cv::Mat::ones(5, 5, CV_8U);
+  cv::Mat lo, hi;
   cv::erode(grey, lo, k5);
   cv::dilate(grey, hi, k5);
   std::vector<float> mids;
@@ -174,18 +180,13 @@ std::optional<double> edge_level(const cv::Mat& grey, const cv::Mat& mask) {
 // Only the pixels along the class boundary move to the edge's level: the grains' insides
 // and the open base keep Otsu's classes (a grain lit brighter at its top than its edge's
 // midpoint stays a grain).
-void refine_edges(const cv::Mat& grey, cv::Mat& mask, double level) {
-  const cv::Mat k3 = cv::Mat::ones(3, 3, CV_8U);
-  cv::Mat grown, shrunk;
-  cv::dilate(mask, grown, k3);
-  cv::erode(mask, shrunk, k3);
+void refine_edges(const cv::Mat& grey, const cv::Mat& band, cv::Mat& mask, double level) {
   for (int j = 0; j < grey.rows; ++j) {
     const auto* g = grey.ptr<std::uint8_t>(j);
-    const auto* a = grown.ptr<std::uint8_t>(j);
-    const auto* b = shrunk.ptr<std::uint8_t>(j);
+    const auto* b = band.ptr<std::uint8_t>(j);
     auto* m = mask.ptr<std::uint8_t>(j);
     for (int i = 0; i < grey.cols; ++i)
-      if (a[i] != b[i]) m[i] = g[i] <= level ? 255 : 0;
+      if (b[i]) m[i] = g[i] <= level ? 255 : 0;
   }
 }
 
@@ -344,9 +345,10 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
   {
     const cv::Mat& thresholded = out.threshold_used == PhotoThreshold::flat_field ? flat8 : grey;
     out.threshold_otsu = out.threshold_grey;
-    if (const auto edge = edge_level(thresholded, mask)) {
+    const cv::Mat band = boundary_band(mask);
+    if (const auto edge = edge_level(thresholded, band)) {
       out.threshold_grey = *edge;
-      refine_edges(thresholded, mask, *edge);
+      refine_edges(thresholded, band, mask, *edge);
     }
   }
   // Two equal classes D apart under noise sigma put D^2 / (D^2 + 4 sigma^2) of the variance

@@ -65,7 +65,7 @@ struct PhotoLayer {
   double separability_flat = 0.0;         // the same after the flat-field correction
   double illumination_range = 1.0;        // max / min of the fitted light over the roi
   int flat_field_iterations = 0;
-  double particle_diameter = 0.0;         // [m] found (twice the median distance maximum)
+  double particle_diameter = 0.0;         // [m] found (twice the area-weighted median inscribed radius)
   std::size_t particle_maxima = 0;        // distance maxima it came from
   double speck_size = 0.0;                // [m] used
   std::size_t specks_filled = 0;          // empty specks that became particle
