@@ -77,6 +77,7 @@ void add_study_command(CLI::App& app) {
   auto threads = std::make_shared<int>(0);
   auto retries = std::make_shared<int>(-1);
   auto title = std::make_shared<std::string>();
+  auto measured = std::make_shared<std::string>();
   cmd->add_option("--study", *study_file, "study file (TOML)")->check(CLI::ExistingFile);
   cmd->add_option("--preset", *preset, "spreading case preset: smoke, quick or paper (default smoke)");
   auto* g = cmd->add_option("--gaps", *gaps, "gap heights [m], comma-separated");
@@ -89,6 +90,10 @@ void add_study_command(CLI::App& app) {
   cmd->add_option("--threads", *threads, "OpenMP threads per case (default 1)")->check(CLI::PositiveNumber);
   cmd->add_option("--retries", *retries, "extra attempts for a failing case (default 1)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--title", *title, "title of the study report");
+  cmd->add_option("--measured", *measured,
+                  "CSV of empty areas measured on photos (base, gap_height or gap_over_d90, empty_area_fraction or "
+                  "layer_image; docs/layer-image.md), drawn beside the cases")
+      ->check(CLI::ExistingFile);
   cmd->callback([=] {
     StudyPlan p = study_file->empty() ? StudyPlan{} : load_study_file(*study_file);
     if (!preset->empty()) p.preset = *preset;
@@ -107,6 +112,7 @@ void add_study_command(CLI::App& app) {
     if (*threads > 0) p.threads = *threads;
     if (*retries >= 0) p.retries = *retries;
     if (!title->empty()) p.title = *title;
+    if (!measured->empty()) p.measured = *measured;
     const StudyOutcome o = run_study(p, *out, self_path());
     std::printf("jamscope study: %zu of %zu cases done, %zu failed%s\n  report: %s\n", o.done, o.cases, o.failed,
                 o.interrupted ? "; interrupted: run the same command again to continue" : "", o.report.string().c_str());

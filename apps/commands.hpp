@@ -13,5 +13,6 @@ void add_import_command(CLI::App& app);
 void add_pool_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 void add_layer_image_command(CLI::App& app);
+void add_report_command(CLI::App& app);
 
 }  // namespace jam::app

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
       "  jamscope pool study1 --out study1-pooled       (the paper's claims tested over the cases)\n"
       "  jamscope demo --out demo-output\n"
       "  jamscope layer-image layer.jpg --pixel-size 5e-6 --out photo1   (a photo measured like a layer)\n"
+      "  jamscope report jamscope-run       (rewrite a case or study report from its files)\n"
       "  jamscope simulate --config docs/examples/two_particle_collision.toml --out run1\n"
       "Run 'jamscope COMMAND --help' for the options of each command.");
   app.require_subcommand(1);
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   jam::app::add_pool_command(app);
   jam::app::add_export_command(app);
   jam::app::add_layer_image_command(app);
+  jam::app::add_report_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -220,6 +220,15 @@ StudyOutcome run_study(const StudyPlan& plan, const fs::path& dir, const std::st
     throw ConfigError("study", "gaps", "give the gap heights either in metres (gaps) or in D90 (gaps_d90)");
   if (plan.bases.empty() || plan.seeds.empty()) throw ConfigError("study", "bases", "expected at least one base and one seed");
   if (plan.jobs < 1) throw ConfigError("study", "jobs", "expected >= 1");
+  // Read before any case runs: a bad file must not wait for hours of simulation to be found.
+  // Without --measured, a resumed study keeps the measured layers of its last report.
+  std::vector<report::MeasuredLayer> measured;
+  if (!plan.measured.empty()) {
+    measured = report::read_measured_layers(plan.measured);
+  } else if (std::ifstream last(dir / "study.json"); last) {
+    const nlohmann::json j = nlohmann::json::parse(last, nullptr, false);
+    if (j.is_object() && j.contains("measured")) measured = report::measured_from_json(j["measured"], (dir / "study.json").string());
+  }
   schema::require_output_folder(dir, "write the study");
   schema::require_output_folder(dir / "cases", "write the study's cases");
   std::error_code ec;
@@ -408,7 +417,7 @@ StudyOutcome run_study(const StudyPlan& plan, const fs::path& dir, const std::st
   const std::string title = plan.title.empty() ? "jamscope study: " + plan.preset + " preset, " +
                                                      std::to_string(entries.size()) + " cases"
                                                : plan.title;
-  out.report = report::write_study_report(dir, dirs, title).html;
+  out.report = report::write_study_report(dir, dirs, title, measured).html;
   return out;
 }
 

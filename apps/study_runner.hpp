@@ -32,6 +32,7 @@ struct StudyPlan {
   int threads = 1;  // OpenMP threads per case
   int retries = 1;  // extra attempts for a failing case
   std::string title;
+  std::string measured;  // CSV of empty areas measured on photos (analysis/report/measured_layers.hpp)
 };
 
 // Reads a study file (TOML: preset, gaps or gaps_d90, bases, seeds, jobs,

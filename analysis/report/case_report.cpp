@@ -4,7 +4,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "analysis/report/case_explorer.hpp"
 #include "analysis/report/html.hpp"
+#include "analysis/report/vega_bundle.hpp"
 #include "sim/schema/errors.hpp"
 
 namespace jam::report {
@@ -41,6 +43,29 @@ const json& at(const json& j, const char* a, const char* b) {
   static const json null = nullptr;
   if (!j.contains(a) || !j[a].is_object() || !j[a].contains(b)) return null;
   return j[a][b];
+}
+
+// The interactive figure, or a note saying why the page has none: the static figures
+// below stay either way.
+void explore_section(Html& h, const fs::path& dir, const json& s) {
+  const VegaBundle vega = vega_bundle();
+  if (vega.script.empty()) {
+    h.p("No interactive figure: " + vega.missing + ". The figures below are the same data, static.");
+    return;
+  }
+  std::string figure;
+  try {
+    figure = vega_figure_html("jamscope-explore", case_explorer_spec(dir, s));
+  } catch (const Error& e) {
+    h.p(std::string("No interactive figure: ") + e.what());
+    return;
+  }
+  h.p("The signal the jams were found on, with each jam's window (orange: short, pink: long) and peak. Wheel to "
+      "zoom in time, drag to pan, double-click for the whole signal. Hover or click a jam for its numbers; below, "
+      "the layer seen from above, a mark at each jam's x_layer (the blade's rear face at its peak), and the chosen "
+      "jam's footprint. The marks on the layer choose their jams too.");
+  h.raw("<script>\n" + vega.script + "</script>");
+  h.raw(figure);
 }
 
 }  // namespace
@@ -95,6 +120,8 @@ std::string case_report_html(const fs::path& dir) {
   h.table({"quantity", "value"}, rows, {false, true});
 
   const fs::path a = dir / "analysis";
+  h.h2("Explore: the force signal, its jams and the layer", "explore");
+  explore_section(h, dir, s);
   h.h2("Spread layer (paper Fig. 2)");
   h.figure_file(a / "layer.png", "Top view of the layer coloured by particle diameter");
   h.figure_file(a / "patches.png", "Empty patches and the empty fraction along the spreading direction");

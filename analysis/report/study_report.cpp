@@ -13,6 +13,10 @@
 #include "analysis/report/case_record.hpp"
 #include "analysis/report/case_report.hpp"
 #include "analysis/report/html.hpp"
+#include "analysis/report/paper_values.hpp"
+#include "analysis/report/case_explorer.hpp"
+#include "analysis/report/study_explorer.hpp"
+#include "analysis/report/vega_bundle.hpp"
 #include "sim/schema/io_message.hpp"
 
 namespace jam::report {
@@ -94,7 +98,7 @@ double gap_x(const Group& g, bool in_d90) { return in_d90 ? g.gap / g.d90 : g.ga
 
 // Mean +- sd against the gap for each base, with the paper's values.
 Figure versus_gap(const std::vector<Group>& groups, const char* key, double scale, const std::string& ylabel,
-                  const std::string& title, bool paper_fig3) {
+                  const std::string& title, bool with_paper, const std::vector<MeasuredPoint>& measured = {}) {
   const bool in_d90 = std::all_of(groups.begin(), groups.end(), [](const Group& g) { return g.d90 > 0.0; });
   Figure fig(1100, 560);
   fig.title(title);
@@ -117,13 +121,23 @@ Figure versus_gap(const std::vector<Group>& groups, const char* key, double scal
     ax.plot(ex, ey, {c, 2, Dash::solid});
     ax.scatter(x, y, {MarkerShape::circle, c, 9, true});
   }
-  if (paper_fig3 && in_d90) {
-    // Xu, Ge & Nan, Fig. 3: rough 60 % -> 16 % from 1.5 to 3.0 D90; smooth
-    // about 100 % at 1.5 and 2.0 D90, below 50 % at 2.5 and 3.0.
-    const std::vector<double> rx{1.5, 3.0}, ry{60.0, 16.0}, sx{1.5, 2.0}, sy{100.0, 100.0}, ux{2.5, 3.0}, uy{50.0, 50.0};
+  if (with_paper && in_d90) {
+    std::vector<double> rx, ry, sx, sy, ux, uy;
+    for (const PaperEmptyArea& p : paper_fig3()) {
+      auto& x = p.base == "rough" ? rx : p.upper_bound ? ux : sx;
+      auto& y = p.base == "rough" ? ry : p.upper_bound ? uy : sy;
+      x.push_back(p.gap_over_d90);
+      y.push_back(p.empty_percent);
+    }
     ax.scatter(rx, ry, {MarkerShape::square, palette::vermillion, 11, false}, "paper, rough base");
     ax.scatter(sx, sy, {MarkerShape::square, palette::blue, 11, false}, "paper, smooth base");
     ax.scatter(ux, uy, {MarkerShape::triangle_down, palette::blue, 11, false}, "paper, smooth: below this");
+  }
+  for (const std::string base : {"rough", "smooth"}) {
+    std::vector<double> mx, my;
+    for (const MeasuredPoint& m : measured)
+      if (m.base == base) mx.push_back(m.x), my.push_back(m.empty * 100.0);
+    if (!mx.empty()) ax.scatter(mx, my, {MarkerShape::triangle_up, base_colour(base), 11, true}, "measured (photo), " + base + " base");
   }
   // Room on both sides: the gaps' markers sit on the panel's edges otherwise, half cut.
   const auto [x_lo, x_hi] = ax.x_range();
@@ -190,9 +204,76 @@ bool summary_has_study_keys(const json& s) {
   return s["correlation"].contains("p_value") && s["correlation"].contains("statistic");
 }
 
+// The measured layers at the figure's x: gap / D90 (given, or the gap over the cases' one
+// heap D90) or the gap in um. A layer that cannot be placed is named in the page.
+std::vector<MeasuredPoint> place_measured(const std::vector<MeasuredLayer>& measured, const std::vector<Case>& cases,
+                                          bool in_d90, Html& h) {
+  double d90 = 0.0;
+  bool one_d90 = true;
+  for (const Case& c : cases) {
+    if (d90 == 0.0) d90 = c.record.d90;
+    one_d90 = one_d90 && std::abs(c.record.d90 - d90) <= 1e-9 * d90;
+  }
+  if (!(d90 > 0.0)) one_d90 = false;
+  std::vector<MeasuredPoint> out;
+  for (const MeasuredLayer& m : measured) {
+    std::optional<double> x;
+    if (in_d90) {
+      if (m.gap_over_d90) x = *m.gap_over_d90;
+      else if (m.gap_height && one_d90) x = *m.gap_height / d90;
+    } else {
+      if (m.gap_height) x = *m.gap_height * 1e6;
+      else if (m.gap_over_d90 && one_d90) x = *m.gap_over_d90 * d90 * 1e6;
+    }
+    if (!x) {
+      h.p("Measured layer not drawn (" + m.source + "): its gap cannot be placed on this axis; give gap_over_d90" +
+          std::string(in_d90 ? "" : " and gap_height") + ".");
+      continue;
+    }
+    out.push_back({m.base, m.source, *x, m.empty_area_fraction});
+  }
+  return out;
+}
+
+// The interactive Fig. 3, or a line saying why there is none.
+void explore_study(Html& h, const fs::path& dir, const std::vector<Case>& cases, const std::vector<MeasuredPoint>& measured,
+                   bool in_d90) {
+  const VegaBundle vega = vega_bundle();
+  if (vega.script.empty()) {
+    h.p("No interactive figure: " + vega.missing + ".");
+    return;
+  }
+  std::vector<StudyPoint> points;
+  for (const Case& c : cases) {
+    const double e = layer_value(c, "empty_area_fraction");
+    if (!std::isfinite(e)) continue;
+    StudyPoint p;
+    p.base = c.record.spec.base;
+    p.name = case_name(c.record.spec);
+    p.href = (fs::relative(c.dir, dir) / "report.html").generic_string();
+    p.seed = static_cast<int>(c.record.spec.seed);
+    p.gap_height = c.record.spec.gap_height;
+    p.x = in_d90 ? c.record.spec.gap_height / c.record.d90 : c.record.spec.gap_height * 1e6;
+    p.empty = e;
+    p.empty_exact = layer_value(c, "empty_area_fraction_exact");
+    p.phi = layer_value(c, "phi");
+    const double n = layer_value(c, "particle_count");
+    p.particles = std::isfinite(n) ? std::lround(n) : -1;
+    const json& j = (*c.summary)["jamming"];
+    p.short_jams = j["short_count"].is_number() ? j["short_count"].get<long>() : -1;
+    p.long_jams = j["long_count"].is_number() ? j["long_count"].get<long>() : -1;
+    points.push_back(std::move(p));
+  }
+  h.p("Every analysed case (hover for its numbers, click for its report), the mean +- sd of each gap and base, the "
+      "paper's Fig. 3 values" + std::string(measured.empty() ? "" : " and the layers measured on photos") + ".");
+  h.raw("<script>\n" + vega.script + "</script>");
+  h.raw(vega_figure_html("jamscope-study", study_explorer_spec(points, measured, in_d90)));
+}
+
 }  // namespace
 
-StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& case_dirs, const std::string& title) {
+StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& case_dirs, const std::string& title,
+                              const std::vector<MeasuredLayer>& measured) {
   // One unreadable case (a damaged case.json, a deleted analysis) is listed
   // with its reason; it does not cost the report of the others.
   std::vector<Case> cases;
@@ -267,11 +348,14 @@ StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& 
            "empty [%] exact", "paper (Fig. 3)", "phi [um]"},
           rows, {false, true, true, true, true, true, true, false, true});
 
+  const bool in_d90 = std::all_of(groups.begin(), groups.end(), [](const Group& g) { return g.d90 > 0.0; });
+  const std::vector<MeasuredPoint> measured_points = place_measured(measured, cases, in_d90, h);
+  explore_study(h, dir, cases, measured_points, in_d90);
   h.figure(versus_gap(groups, "empty_area_fraction", 100.0, "empty area [%]",
-                      "Empty area of the layer against the gap (paper Fig. 3)", true)
+                      "Empty area of the layer against the gap (paper Fig. 3)", true, measured_points)
                .encode_png(),
            "Empty-area percentage against the gap height, rough and smooth base (mean +- sd over seeds), with the "
-           "paper's values (paper Fig. 3)");
+           "paper's values (paper Fig. 3)" + std::string(measured_points.empty() ? "" : " and the layers measured on photos"));
   h.figure(psd_figure(groups).encode_png(), "Number fraction per size class in the layer for each gap, against the heap (paper Fig. 4)");
   h.figure(versus_gap(groups, "phi", 1e6, "phi = V_p / (L W) [um]", "Particle volume per area of the layer (paper Fig. 5)",
                       false)
@@ -389,7 +473,7 @@ StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& 
   write_file_atomically(files.csv, csv);
   write_file_atomically(files.events_csv, events_csv);
   write_file_atomically(files.json, json{{"schema", "jamscope.study/1"}, {"title", title}, {"groups", groups_json},
-                                          {"cases", cases_json}}
+                                          {"cases", cases_json}, {"measured", measured_json(measured)}}
                                             .dump(2) +
                                         "\n");
   if (pooled) {

@@ -8,7 +8,8 @@
 //                      heap, phi vs gap; seeds of one case give mean +- sd)
 //                      and per case the force signal, the jammed clusters and
 //                      the force over the layer; the events table; failures
-//   DIR/study.json     the same numbers, per case and per (gap, base) group
+//   DIR/study.json     the same numbers, per case and per (gap, base) group, and the
+//                      measured layers given
 //   DIR/study.csv      one row per case
 //   DIR/study_events.csv  one row per event of every case
 //   DIR/pooled.json    the paper's claims tested over the analysed cases
@@ -18,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "analysis/report/measured_layers.hpp"
+
 namespace jam::report {
 
 struct StudyFiles {
@@ -26,8 +29,10 @@ struct StudyFiles {
 };
 
 // case_dirs: every case folder of the study (finished or not: unfinished
-// and failed ones are listed as such, with their error).
+// and failed ones are listed as such, with their error). measured: empty areas of real
+// layers, drawn beside the cases (kept in study.json for a later `jamscope report`).
 StudyFiles write_study_report(const std::filesystem::path& study_dir,
-                              const std::vector<std::filesystem::path>& case_dirs, const std::string& title);
+                              const std::vector<std::filesystem::path>& case_dirs, const std::string& title,
+                              const std::vector<MeasuredLayer>& measured = {});
 
 }  // namespace jam::report
