@@ -48,7 +48,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 void remove_case_files(const fs::path& dir) {
   std::error_code ec;
-  for (const char* f : {"run.h5", "run.xdmf", "run.h5.checkpoint", "report.html", "case.json"}) fs::remove(dir / f, ec);
+  for (const char* f : {"run.h5", "run.xdmf", "run.xdmf2", "run.h5.checkpoint", "report.html", "case.json"}) fs::remove(dir / f, ec);
   fs::remove_all(dir / "analysis", ec);
 }
 

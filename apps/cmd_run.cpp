@@ -16,7 +16,7 @@ void add_run_command(CLI::App& app) {
       "  jamscope run                                   (quick preset, gap 2.0 D90, rough base: minutes)\n"
       "  jamscope run --preset smoke --gap 300e-6 --base smooth --out smoke-run\n"
       "  jamscope run --preset quick --gap-d90 1.5 --seed 2 --threads 2 --out q15\n"
-      "Writes OUT/run.h5 (+ .xdmf for ParaView, .checkpoint), OUT/analysis/ (summary.json, CSVs, figures),\n"
+      "Writes OUT/run.h5 (+ .xdmf and .xdmf2 for ParaView, .checkpoint), OUT/analysis/ (summary.json, CSVs, figures),\n"
       "OUT/report.html (self-contained) and OUT/case.json. Ctrl-C stops the simulation with a checkpoint;\n"
       "the same command continues it, and a finished case is not redone. All values SI (m, s, N).");
   auto spec = std::make_shared<report::CaseSpec>();

@@ -30,7 +30,8 @@ void add_simulate_command(CLI::App& app) {
       "Presets: smoke (300 particles, seconds), quick (4000, minutes), paper (30000, the full case).\n"
       "All values SI (m, s, N).\n"
       "--out RUN.h5 writes the HDF5 dump (docs/dump-format.md: particle frames, contacts, wall signals,\n"
-      "case parameters), RUN.xdmf beside it (open that in ParaView) and RUN.h5.checkpoint, saved at\n"
+      "case parameters), RUN.xdmf beside it (open that in ParaView; RUN.xdmf2 for its legacy XDMF Reader\n"
+      "and VisIt) and RUN.h5.checkpoint, saved at\n"
       "every particle frame. Ctrl-C stops after the current step with a final frame and checkpoint;\n"
       "--resume continues from there to the same result as an uninterrupted run.\n"
       "--out DIR (no .h5) writes DIR/summary.json (run facts, wall forces per frame) and\n"
@@ -51,9 +52,9 @@ void add_simulate_command(CLI::App& app) {
   add_exact_number(cmd, "--gap", *gap, "gap height of the blade above the base [m]")->needs(preset_opt);
   cmd->add_option("--base", *base, "base type: rough or smooth")->needs(preset_opt);
   cmd->add_option("--set", *sets, "override a case value, key=value (SI); repeatable")->needs(preset_opt);
-  cmd->add_option("--out", *out, "output: a dump RUN.h5 (with RUN.xdmf, RUN.h5.checkpoint) or a directory")
+  cmd->add_option("--out", *out, "output: a dump RUN.h5 (with RUN.xdmf, RUN.xdmf2, RUN.h5.checkpoint) or a directory")
       ->capture_default_str();
-  auto* overwrite_opt = cmd->add_flag("--overwrite", *overwrite, "replace an existing dump (RUN.h5, .xdmf, .checkpoint)");
+  auto* overwrite_opt = cmd->add_flag("--overwrite", *overwrite, "replace an existing dump (RUN.h5, .xdmf, .xdmf2, .checkpoint)");
   cmd->add_flag("--resume", *resume, "continue an interrupted dump from its checkpoint (same options as that run)")
       ->excludes(overwrite_opt);
   cmd->add_option("--threads", *threads, "OpenMP threads (0: the scene's run.threads, else the default)")

@@ -239,7 +239,7 @@ double file_megabytes(const std::string& path) {
 
 bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
   const std::string& out = rq.out;
-  const std::string xdmf = xdmf_path_for(out), ckpt = checkpoint_path_for(out);
+  const std::string xdmf = xdmf_path_for(out), xdmf2 = xdmf2_path_for(out), ckpt = checkpoint_path_for(out);
   const std::string fingerprint = run_fingerprint(scene, rq.spreading);
 
   // Everything that can be told before the work starts.
@@ -257,7 +257,7 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
                     "other inputs (" + info->tags.fingerprint + "); resume with exactly the options of the run that " +
                     "wrote it");
   } else {
-    for (const std::string& p : {out, xdmf, ckpt}) {
+    for (const std::string& p : {out, xdmf, xdmf2, ckpt}) {
       std::error_code ec;
       if (fs::exists(p, ec) && !rq.overwrite)
         throw IoError(p + ": already exists (pass --overwrite to replace it, or --resume to continue that run)");
@@ -279,6 +279,7 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
       std::error_code ec;
       fs::remove(ckpt, ec);
       fs::remove(xdmf, ec);
+      fs::remove(xdmf2, ec);
       return DumpWriter::create(out, scene, w, rq.spreading ? spreading_dump_meta(*rq.spreading) : DumpMeta{});
     }
     const CheckpointTags tags = load_checkpoint(ckpt, w);
@@ -327,8 +328,9 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
               out.c_str(), file_megabytes(out), static_cast<long long>(counts.particle_frames),
               static_cast<long long>(counts.contact_frames), static_cast<long long>(counts.contact_rows),
               static_cast<long long>(counts.samples));
-  std::printf("  beside it           %s (ParaView), %s (%lld checkpoints this session)\n", xdmf.c_str(),
-              ckpt.c_str(), static_cast<long long>(res.checkpoints));
+  std::printf("  beside it           %s (ParaView), %s (its legacy XDMF Reader, VisIt), %s (%lld checkpoints this "
+              "session)\n",
+              xdmf.c_str(), xdmf2.c_str(), ckpt.c_str(), static_cast<long long>(res.checkpoints));
   const double run_s = res.stats.wall_seconds;
   std::printf("  output cost         dump %.3g s, checkpoints %.3g s (%.1f%% of the run's %.3g s)\n", write_s,
               res.checkpoint_seconds, run_s > 0 ? 100.0 * (write_s + res.checkpoint_seconds) / run_s : 0.0, run_s);

@@ -7,7 +7,7 @@ JAMSCOPE_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev libcgal-dev
   lammps openmpi-bin
-  libjs-vega chromium-headless-shell
+  libjs-vega chromium-headless-shell python3-mdanalysis
   python3-h5py python3-matplotlib python3-nbformat jupyter-nbconvert python3-ipykernel
 )
 

@@ -26,6 +26,13 @@ std::optional<double> number(const json& j, const char* key) {
   return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
 }
 
+// summary.json is read back, possibly hand-edited or from another version: a key of
+// another type reads as absent, never as an exception of the JSON library.
+std::string text(const json& j, const char* key, const std::string& fallback) {
+  return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : fallback;
+}
+bool flag(const json& j, const char* key) { return j.is_object() && j.contains(key) && j[key].is_boolean() && j[key].get<bool>(); }
+
 std::string g3(double v) {
   char b[40];
   std::snprintf(b, sizeof b, "%.3g", v);
@@ -214,7 +221,9 @@ std::vector<std::size_t> samples_to_draw(const std::vector<double>& time, const 
       out.push_back(i);
       continue;
     }
-    const auto bin = static_cast<std::size_t>((time[i] - t0) / (t1 - t0) * static_cast<double>(bins));
+    // Clamped: a time out of order or NaN (a hand-edited table) must not leave the range.
+    const double where = (time[i] - t0) / (t1 - t0) * static_cast<double>(bins);
+    const auto bin = where >= 0.0 ? static_cast<std::size_t>(std::min(where, static_cast<double>(bins - 1))) : 0;
     if (bin != bin_of_first) {
       if (bin_of_first != std::numeric_limits<std::size_t>::max()) close_bin(first);
       bin_of_first = bin;
@@ -232,7 +241,7 @@ std::vector<std::size_t> samples_to_draw(const std::vector<double>& time, const 
 
 std::vector<std::string> event_lines(const json& e, std::size_t index) {
   std::vector<std::string> l;
-  const std::string cls = e.value("class", std::string("?"));
+  const std::string cls = text(e, "class", "?");
   const auto t_start = number(e, "t_start"), t_end = number(e, "t_end"), t_peak = number(e, "t_peak");
   std::string first = "jam " + std::to_string(index) + ": " + cls;
   if (const auto pc = number(e, "peak_count")) first += ", " + f(*pc, 0) + (*pc == 1 ? " peak" : " peaks");
@@ -263,13 +272,13 @@ std::vector<std::string> event_lines(const json& e, std::size_t index) {
     if (c.contains("particle_ids") && c["particle_ids"].is_array()) {
       n = c["particle_ids"].size();
       for (std::size_t k = 0; k < n && k < 8; ++k)
-        ids += (k ? ", " : "") + (c["particle_ids"][k].is_number() ? std::to_string(c["particle_ids"][k].get<long long>()) : "?");
+        ids += (k ? ", " : "") + (c["particle_ids"][k].is_number_integer() ? std::to_string(c["particle_ids"][k].get<long long>()) : "?");
       if (n > 8) ids += ", ...";
     }
     std::string s = "primary chain: " + std::to_string(n) + " particles (ids " + ids + ")";
     if (const auto r = number(c, "size_ratio")) s += ", size ratio " + f(*r, 2);
     if (const auto g = number(c, "largest_to_gap")) s += ", d_max/gap " + f(*g, 2);
-    s += c.value("persistent", false) ? ", persistent" : ", not persistent";
+    s += flag(c, "persistent") ? ", persistent" : ", not persistent";
     if (cl.size() > 1) s += "; " + std::to_string(cl.size()) + " chains in all";
     l.push_back(s);
   } else if (const auto frames = number(e, "contact_frames"); frames && *frames > 0) {
@@ -305,7 +314,7 @@ json case_explorer_spec(const fs::path& dir, const json& s) {
     const double widen = std::max(*t1 - *t0, 0.0);
     keep.emplace_back(*t0 - widen, *t1 + widen);
     fmax = std::max(fmax, *pf);
-    json v = {{"index", k}, {"class", e.value("class", std::string("short"))}, {"t_start", *t0}, {"t_end", *t1},
+    json v = {{"index", k}, {"class", text(e, "class", "short") == "long" ? "long" : "short"}, {"t_start", *t0}, {"t_end", *t1},
               {"t_peak", *tp}, {"peak_force", *pf}, {"x_layer", nullptr}, {"fp_start", nullptr}, {"fp_end", nullptr},
               {"lines", event_lines(e, k)}};
     if (const auto x = number(e, "x_layer")) {
@@ -362,7 +371,7 @@ json case_explorer_spec(const fs::path& dir, const json& s) {
   const int layer_y = signal_height + info_gap + info_height;
   spec["width"] = plot_width;
   spec["height"] = layer_y + static_cast<int>(layer_height);
-  const std::string signal_name = jam.value("signal", std::string("force"));
+  const std::string signal_name = text(jam, "signal", "force");
   json& sg = spec["signals"];
   sg.push_back({{"name", "H1"}, {"value", signal_height}});
   sg.push_back({{"name", "LY"}, {"value", layer_y}});

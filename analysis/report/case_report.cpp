@@ -179,7 +179,7 @@ std::string case_report_html(const fs::path& dir) {
         "<a href=\"analysis/clusters.csv\">clusters.csv</a>, <a href=\"analysis/patches.csv\">patches.csv</a>, "
         "<a href=\"analysis/layer_profile.csv\">layer_profile.csv</a>, <a href=\"analysis/size_classes.csv\">"
         "size_classes.csv</a>, the dump <a href=\"run.h5\">run.h5</a> (open <a href=\"run.xdmf\">run.xdmf</a> in "
-        "ParaView).</p>");
+        "ParaView, <a href=\"run.xdmf2\">run.xdmf2</a> in its legacy XDMF Reader or VisIt).</p>");
   return h.str();
 }
 

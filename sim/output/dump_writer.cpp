@@ -130,7 +130,7 @@ DumpCounts dump_counts_from(const std::map<std::string, std::int64_t>& m, const 
 
 struct DumpWriter::State {
   h5::File file;
-  std::string path, xdmf_path;
+  std::string path, xdmf_path, xdmf2_path;
   std::size_t slots = 0;
   std::unordered_map<std::int64_t, std::size_t> slot_of;
   Vec3 box_lower = Vec3::Zero(), box_upper = Vec3::Zero();
@@ -153,7 +153,8 @@ struct DumpWriter::State {
     x.h5_file = std::filesystem::path(path).filename().string();
     x.slots = slots;
     x.times = frame_times;
-    write_xdmf(xdmf_path, x);
+    write_xdmf(xdmf_path, x, XdmfForm::xdmf3_pipe);
+    write_xdmf(xdmf2_path, x, XdmfForm::xdmf2_hyperslab);
   }
 
   void append_signals() {
@@ -277,6 +278,7 @@ DumpWriter::~DumpWriter() {
 void describe_scene(DumpWriter::State& s, const std::string& path, const Scene& scene) {
   s.path = path;
   s.xdmf_path = xdmf_path_for(path);
+  s.xdmf2_path = xdmf2_path_for(path);
   s.slots = scene.particles.size();
   s.slot_of = slots_of(scene, path);
   s.box_lower = scene.domain.lower;

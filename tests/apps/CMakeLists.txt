@@ -221,3 +221,17 @@ add_test(NAME cli_layer_image_render
           ${PROJECT_SOURCE_DIR}/notebooks_data/smoke-rough-400um/run.h5 ${CMAKE_CURRENT_BINARY_DIR}/layer_image)
 set_tests_properties(cli_layer_image_render PROPERTIES PASS_REGULAR_EXPRESSION "PASS: layer-image of the render agrees"
   TIMEOUT 120)
+
+# ParaView's XDMF readers on the sidecars of the smoke dump: the XDMF 3 readers on .xdmf,
+# the legacy XDMF Reader on .xdmf2, bit-equal to the HDF5 file. Skipped without ParaView.
+add_test(NAME paraview_xdmf_readers
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paraview_xdmf.sh ${JAMSCOPE_CLI_DUMP})
+set_tests_properties(paraview_xdmf_readers PROPERTIES FIXTURES_REQUIRED jamscope_smoke_dump
+  PASS_REGULAR_EXPRESSION "PASS: ParaView reads both sidecars" SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The MDAnalysis recipe of docs/dump-format.md on the smoke dump. Debian's Python (the one
+# with python3-h5py and python3-mdanalysis); skipped without MDAnalysis.
+add_test(NAME mdanalysis_recipe
+  COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/mdanalysis_recipe.py ${JAMSCOPE_CLI_DUMP})
+set_tests_properties(mdanalysis_recipe PROPERTIES FIXTURES_REQUIRED jamscope_smoke_dump
+  PASS_REGULAR_EXPRESSION "PASS: MDAnalysis reads the dump" SKIP_RETURN_CODE 77 TIMEOUT 120)

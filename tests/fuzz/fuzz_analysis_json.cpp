@@ -1,7 +1,8 @@
 // What the reports and `jamscope pool` read back from a case folder: the input is cut at
 // NUL bytes into analysis/summary.json, signal.csv, layer_columns.csv, layer_profile.csv
-// and the case folder's case.json. The pool's case reader, the case record reader and the
-// report's headline read them.
+// and the case folder's case.json. The pool's case reader, the case record reader, the
+// report's headline and its interactive figure's spec read them; the third part is also
+// read as a CSV of measured layers (the study report's --measured).
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -10,7 +11,9 @@
 
 #include "analysis/pool/pool_inputs.hpp"
 #include "analysis/report/case_record.hpp"
+#include "analysis/report/case_explorer.hpp"
 #include "analysis/report/case_report.hpp"
+#include "analysis/report/measured_layers.hpp"
 #include "sim/schema/errors.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
@@ -39,6 +42,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::optional<jam::report::CaseRecord> r = jam::report::read_case_record(case_dir);
     const nlohmann::json summary = jam::report::read_summary(case_dir);
     if (r) (void)jam::report::headline(*r, summary);
+    (void)jam::report::case_explorer_spec(case_dir, summary).dump();
+  } catch (const jam::Error&) {
+  }
+  try {
+    (void)jam::report::read_measured_layers(jam::fuzz::write_scratch("measured.csv", parts[2]));
   } catch (const jam::Error&) {
   }
   return 0;

@@ -338,7 +338,14 @@ TEST_F(DumpWriterTest, SmokeRunWritesAValidDumpOnSchedule) {
   EXPECT_EQ(count_of(x, "run.h5:/particles/grains/position/value"), T);
   EXPECT_EQ(count_of(x, "run.h5:/particles/grains/radius"), T);
   EXPECT_NE(x.find("TopologyType=\"Polyvertex\" NumberOfElements=\"300\""), std::string::npos);
-  EXPECT_NE(x.find("<DataItem Dimensions=\"3 3\" Format=\"XML\">6 0 0 1 1 1 1 300 3</DataItem>"), std::string::npos);
+  // Frame 6 of 7: after the pipe in run.xdmf (XDMF 3), as a HyperSlab in run.xdmf2 (XDMF 2).
+  EXPECT_NE(x.find("run.h5:/particles/grains/position/value|6 0 0:1 1 1:1 300 3:" + std::to_string(T) + " 300 3</DataItem>"),
+            std::string::npos);
+  EXPECT_NE(x.find("<Xdmf Version=\"3.0\">"), std::string::npos);
+  const std::string x2 = read_text(file("run.xdmf2"));
+  EXPECT_EQ(count_of(x2, "<Grid Name=\"frame "), T);
+  EXPECT_NE(x2.find("<DataItem Dimensions=\"3 3\" Format=\"XML\">6 0 0 1 1 1 1 300 3</DataItem>"), std::string::npos);
+  EXPECT_EQ(x2.find('|'), std::string::npos);
   // And the checkpoint is the final state's.
   EXPECT_EQ(read_checkpoint_info(r.checkpoint).step, o.schedule.end_step);
 }
@@ -530,12 +537,17 @@ TEST_F(DumpWriterTest, AKilledRunKeepsItsFlushedFramesAndResumesToTheSameDump) {
 TEST(Xdmf, PathsAndEscaping) {
   EXPECT_EQ(xdmf_path_for("out/run.h5"), "out/run.xdmf");
   EXPECT_EQ(xdmf_path_for("run.hdf5"), "run.hdf5.xdmf");
+  EXPECT_EQ(xdmf2_path_for("out/run.h5"), "out/run.xdmf2");
   XdmfFrames f;
   f.h5_file = "a&b.h5";
   f.slots = 2;
   f.times = {0.0, 1e-3};
-  const std::string x = xdmf_text(f);
-  EXPECT_EQ(count_of(x, "a&amp;b.h5:/particles/grains/id/value"), 2u);
+  const std::string x = xdmf_text(f, XdmfForm::xdmf3_pipe);
+  EXPECT_EQ(count_of(x, "a&amp;b.h5:/particles/grains/id/value|"), 2u);
   EXPECT_NE(x.find("<Time Value=\"0.001\"/>"), std::string::npos);
-  EXPECT_NE(x.find("<DataItem Dimensions=\"3 2\" Format=\"XML\">1 0 1 1 1 2</DataItem>"), std::string::npos);
+  EXPECT_NE(x.find("NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">a&amp;b.h5:/particles/grains/id/value|1 0:1 1:1 2:2 2</DataItem>"),
+            std::string::npos);
+  const std::string x2 = xdmf_text(f, XdmfForm::xdmf2_hyperslab);
+  EXPECT_EQ(count_of(x2, "a&amp;b.h5:/particles/grains/id/value<"), 2u);
+  EXPECT_NE(x2.find("<DataItem Dimensions=\"3 2\" Format=\"XML\">1 0 1 1 1 2</DataItem>"), std::string::npos);
 }
