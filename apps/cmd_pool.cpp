@@ -27,6 +27,7 @@ struct PoolOptions {
   pool::PoolParams params;
   double after_peak_window = 0.0;
   double lag_bin = 0.0;
+  std::string measured;
 };
 
 }  // namespace
@@ -39,6 +40,7 @@ void add_pool_command(CLI::App& app) {
       "  jamscope pool matrix --out matrix-pooled             (a study folder: all its cases)\n"
       "  jamscope pool run1/analysis run2 run3 --out pooled     (analysis or case folders)\n"
       "  jamscope pool matrix --window-mode after_peak --permutations 99999 --out pooled-after-peak\n"
+      "  jamscope pool matrix --measured photos.csv --out pooled   (with empty areas measured on photos)\n"
       "Each DIR is an analysis folder of 'jamscope analyse' (summary.json, signal.csv, layer_columns.csv), a case\n"
       "folder of 'jamscope run' or a study folder. Writes OUT/pooled.json (schema jamscope.pooled/1: correlation,\n"
       "lag_scan, stability, large_particles, regime, jam_rate, verdicts) and OUT/pooled.html (figures embedded).\n"
@@ -73,6 +75,10 @@ void add_pool_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--title", o->title, "title of pooled.html")->capture_default_str();
+  cmd->add_option("--measured", o->measured,
+                  "CSV of empty areas measured on photos (base, gap_height or gap_over_d90, empty_area_fraction or "
+                  "layer_image; docs/pipeline.md), drawn beside the cases in the empty-area figure")
+      ->check(CLI::ExistingFile);
   cmd->callback([o] {
     pool::PoolParams p = o->params;
     p.correlation.mode = layer::parse_window_mode(o->window_mode);
@@ -86,11 +92,13 @@ void add_pool_command(CLI::App& app) {
       throw ConfigError("command line", first.substr(0, colon), first.substr(colon + 2));
     }
     std::vector<fs::path> dirs(o->dirs.begin(), o->dirs.end());
+    const std::vector<report::MeasuredLayer> measured =
+        o->measured.empty() ? std::vector<report::MeasuredLayer>{} : report::read_measured_layers(o->measured);
     schema::require_output_folder(o->out, "write the pooled results");
     const pool::PoolInputs in = pool::read_pool_inputs(dirs);
     for (const std::string& n : in.notes) std::fprintf(stderr, "jamscope pool: note: %s\n", n.c_str());
     const pool::PooledResult r = pool::pool_cases(in, p);
-    const pool::PoolFiles f = pool::write_pool_outputs(o->out, r, o->title);
+    const pool::PoolFiles f = pool::write_pool_outputs(o->out, r, o->title, measured);
     std::printf("jamscope pool: %zu cases\n", r.cases.size());
     for (const pool::Verdict& v : r.verdicts) {
       char p_text[32] = "-";

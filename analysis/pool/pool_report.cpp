@@ -6,6 +6,8 @@
 
 #include "analysis/pool/pool_figures.hpp"
 #include "analysis/pool/pool_text.hpp"
+#include "analysis/report/study_explorer.hpp"
+#include "analysis/report/vega_bundle.hpp"
 #include "sim/schema/errors.hpp"
 
 namespace jam::pool {
@@ -85,23 +87,68 @@ void add_pool_sections(report::Html& h, const PooledResult& r) {
   }
 }
 
-std::string pooled_html(const PooledResult& r, const std::string& title) {
+namespace {
+
+// The paper's Fig. 3 over the pooled cases, with the layers measured on photos.
+void add_empty_vs_gap(report::Html& h, const PooledResult& r, const std::vector<report::MeasuredLayer>& measured,
+                      const fs::path& out) {
+  bool in_d90 = true;
+  std::optional<double> d90;  // the cases' one heap D90, when they share one
+  bool one_d90 = true;
+  for (const CaseEntry& c : r.cases) {
+    in_d90 = in_d90 && c.gap && c.d90 && *c.d90 > 0;
+    if (c.d90 && !d90) d90 = *c.d90;
+    one_d90 = one_d90 && c.d90 && d90 && std::abs(*c.d90 - *d90) <= 1e-9 * *d90;
+  }
+  if (!one_d90) d90.reset();
+  std::vector<report::StudyPoint> points;
+  for (const CaseEntry& c : r.cases) {
+    if (!c.gap) continue;
+    report::StudyPoint p;
+    p.base = c.base;
+    p.name = c.name;
+    const fs::path case_report = fs::path(c.folder).parent_path() / "report.html";
+    std::error_code ec;
+    if (fs::exists(case_report, ec)) p.href = (out.empty() ? case_report : fs::relative(case_report, out, ec)).generic_string();
+    p.seed = c.seed ? static_cast<int>(*c.seed) : 0;
+    p.gap_height = *c.gap;
+    p.x = in_d90 ? *c.gap / *c.d90 : *c.gap * 1e6;
+    p.empty = c.empty_fraction;
+    p.empty_exact = std::nan("");
+    p.phi = std::nan("");
+    points.push_back(std::move(p));
+  }
+  std::vector<std::string> unplaced;
+  const std::vector<report::MeasuredPoint> m = report::place_measured(measured, d90, in_d90, unplaced);
+  h.h2("Empty area against the gap (paper Fig. 3)", "empty-vs-gap");
+  for (const std::string& u : unplaced) h.p(u);
+  h.p("Every pooled case (hover for its numbers, click for its report where it has one), the mean +- sd of each gap "
+      "and base, the paper's Fig. 3 values" + std::string(m.empty() ? "" : " and the layers measured on photos") + ".");
+  h.raw(report::vega_page_figure("jamscope-pool", report::study_explorer_spec(points, m, in_d90)));
+}
+
+}  // namespace
+
+std::string pooled_html(const PooledResult& r, const std::string& title,
+                        const std::vector<report::MeasuredLayer>& measured, const fs::path& out) {
   report::Html h(title);
   h.h1(title);
   std::string names;
   for (const CaseEntry& c : r.cases) names += (names.empty() ? "" : ", ") + c.name;
   h.p(std::to_string(r.cases.size()) + " cases: " + names + ".");
+  add_empty_vs_gap(h, r, measured, out);
   add_pool_sections(h, r);
   return h.str();
 }
 
-PoolFiles write_pool_outputs(const fs::path& out, const PooledResult& r, const std::string& title) {
+PoolFiles write_pool_outputs(const fs::path& out, const PooledResult& r, const std::string& title,
+                             const std::vector<report::MeasuredLayer>& measured) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec || !fs::is_directory(out))
     throw IoError(out.string() + ": cannot create the output folder" + (ec ? " (" + ec.message() + ")" : ""));
   // Everything is rendered before the first byte is written.
-  const std::string html = pooled_html(r, title);
+  const std::string html = pooled_html(r, title, measured, out);
   const std::string json = pooled_json(r).dump(2) + "\n";
   PoolFiles files{out / "pooled.json", out / "pooled.html"};
   report::write_file_atomically(files.html, html);

@@ -397,12 +397,4 @@ json case_explorer_spec(const fs::path& dir, const json& s) {
   return spec;
 }
 
-std::string vega_figure_html(const std::string& id, const json& spec) {
-  return "<div class=\"vega-figure\" id=\"" + escape(id) + "\"></div>\n<script>\n(function () {\n  var spec = " +
-         script_safe(spec.dump()) +
-         ";\n  var view = new vega.View(vega.parse(spec), {renderer: 'svg', container: '#" + id +
-         "', hover: true});\n  window.jamscopeViews = window.jamscopeViews || {};\n  window.jamscopeViews['" + id +
-         "'] = view;\n  view.runAsync();\n})();\n</script>\n";
-}
-
 }  // namespace jam::report

@@ -29,9 +29,4 @@ std::vector<std::string> event_lines(const nlohmann::json& event, std::size_t in
 // image is left out (with a line in the figure) when layer_render.png is missing.
 nlohmann::json case_explorer_spec(const std::filesystem::path& case_dir, const nlohmann::json& summary);
 
-// A <div> and the <script> that draws `spec` into it with the SVG renderer; the view is
-// kept as window.jamscopeViews[id] for tests and the browser console. The Vega bundle
-// must be on the page before it.
-std::string vega_figure_html(const std::string& id, const nlohmann::json& spec);
-
 }  // namespace jam::report

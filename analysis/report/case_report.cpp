@@ -48,14 +48,9 @@ const json& at(const json& j, const char* a, const char* b) {
 // The interactive figure, or a note saying why the page has none: the static figures
 // below stay either way.
 void explore_section(Html& h, const fs::path& dir, const json& s) {
-  const VegaBundle vega = vega_bundle();
-  if (vega.script.empty()) {
-    h.p("No interactive figure: " + vega.missing + ". The figures below are the same data, static.");
-    return;
-  }
-  std::string figure;
+  json spec;
   try {
-    figure = vega_figure_html("jamscope-explore", case_explorer_spec(dir, s));
+    spec = case_explorer_spec(dir, s);
   } catch (const Error& e) {
     h.p(std::string("No interactive figure: ") + e.what());
     return;
@@ -64,8 +59,7 @@ void explore_section(Html& h, const fs::path& dir, const json& s) {
       "zoom in time, drag to pan, double-click for the whole signal. Hover or click a jam for its numbers; below, "
       "the layer seen from above, a mark at each jam's x_layer (the blade's rear face at its peak), and the chosen "
       "jam's footprint. The marks on the layer choose their jams too.");
-  h.raw("<script>\n" + vega.script + "</script>");
-  h.raw(figure);
+  h.raw(vega_page_figure("jamscope-explore", spec));
 }
 
 }  // namespace

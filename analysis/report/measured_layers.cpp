@@ -120,6 +120,29 @@ std::vector<MeasuredLayer> read_measured_layers(const fs::path& csv) {
   return out;
 }
 
+std::vector<MeasuredPoint> place_measured(const std::vector<MeasuredLayer>& measured, std::optional<double> d90,
+                                          bool in_d90, std::vector<std::string>& unplaced) {
+  std::vector<MeasuredPoint> out;
+  const bool known = d90 && *d90 > 0.0;
+  for (const MeasuredLayer& m : measured) {
+    std::optional<double> x;
+    if (in_d90) {
+      if (m.gap_over_d90) x = *m.gap_over_d90;
+      else if (m.gap_height && known) x = *m.gap_height / *d90;
+    } else {
+      if (m.gap_height) x = *m.gap_height * 1e6;
+      else if (m.gap_over_d90 && known) x = *m.gap_over_d90 * *d90 * 1e6;
+    }
+    if (!x) {
+      unplaced.push_back("measured layer " + m.source + " not drawn: its gap cannot be placed on this axis (the cases " +
+                         "share no one heap D90); give " + (in_d90 ? "gap_over_d90" : "gap_height") + " in the CSV");
+      continue;
+    }
+    out.push_back({m.base, m.source, *x, m.empty_area_fraction});
+  }
+  return out;
+}
+
 json measured_json(const std::vector<MeasuredLayer>& v) {
   json a = json::array();
   for (const MeasuredLayer& m : v)

@@ -30,6 +30,18 @@ struct MeasuredLayer {
 // Throws jam::IoError naming the file, the line and the column for anything else.
 std::vector<MeasuredLayer> read_measured_layers(const std::filesystem::path& csv);
 
+// A measured layer where a figure of empty area against the gap draws it.
+struct MeasuredPoint {
+  std::string base, source;
+  double x = 0.0, empty = 0.0;  // x: gap / D90, or the gap in um; empty: 0..1
+};
+
+// x for each layer: gap / D90 (given, or gap_height over `heap_d90`, the cases' one heap
+// D90 when they share one) when in_d90, else the gap in um. A layer that cannot be placed
+// is left out with a line in `unplaced`.
+std::vector<MeasuredPoint> place_measured(const std::vector<MeasuredLayer>& measured, std::optional<double> heap_d90,
+                                          bool in_d90, std::vector<std::string>& unplaced);
+
 // To and from study.json's "measured" array, so a rewritten report keeps them.
 nlohmann::json measured_json(const std::vector<MeasuredLayer>& m);
 std::vector<MeasuredLayer> measured_from_json(const nlohmann::json& j, const std::string& where);

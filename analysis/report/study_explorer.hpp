@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "analysis/report/measured_layers.hpp"
+
 namespace jam::report {
 
 struct StudyPoint {
@@ -17,11 +19,6 @@ struct StudyPoint {
   double empty = 0.0, empty_exact = 0.0;  // [0..1]; exact NaN when unknown
   double phi = 0.0;              // [m]; NaN when unknown
   long particles = -1, short_jams = -1, long_jams = -1;
-};
-
-struct MeasuredPoint {
-  std::string base, source;
-  double x = 0.0, empty = 0.0;  // as StudyPoint
 };
 
 nlohmann::json study_explorer_spec(const std::vector<StudyPoint>& cases, const std::vector<MeasuredPoint>& measured,

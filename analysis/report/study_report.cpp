@@ -204,45 +204,26 @@ bool summary_has_study_keys(const json& s) {
   return s["correlation"].contains("p_value") && s["correlation"].contains("statistic");
 }
 
-// The measured layers at the figure's x: gap / D90 (given, or the gap over the cases' one
-// heap D90) or the gap in um. A layer that cannot be placed is named in the page.
+// The measured layers at the figure's x, and a line in the page for each that cannot be.
 std::vector<MeasuredPoint> place_measured(const std::vector<MeasuredLayer>& measured, const std::vector<Case>& cases,
                                           bool in_d90, Html& h) {
-  double d90 = 0.0;
-  bool one_d90 = true;
+  std::optional<double> d90;  // the cases' one heap D90, when they share one
   for (const Case& c : cases) {
-    if (d90 == 0.0) d90 = c.record.d90;
-    one_d90 = one_d90 && std::abs(c.record.d90 - d90) <= 1e-9 * d90;
-  }
-  if (!(d90 > 0.0)) one_d90 = false;
-  std::vector<MeasuredPoint> out;
-  for (const MeasuredLayer& m : measured) {
-    std::optional<double> x;
-    if (in_d90) {
-      if (m.gap_over_d90) x = *m.gap_over_d90;
-      else if (m.gap_height && one_d90) x = *m.gap_height / d90;
-    } else {
-      if (m.gap_height) x = *m.gap_height * 1e6;
-      else if (m.gap_over_d90 && one_d90) x = *m.gap_over_d90 * d90 * 1e6;
+    if (!d90) d90 = c.record.d90;
+    if (std::abs(c.record.d90 - *d90) > 1e-9 * *d90) {
+      d90.reset();
+      break;
     }
-    if (!x) {
-      h.p("Measured layer not drawn (" + m.source + "): its gap cannot be placed on this axis; give gap_over_d90" +
-          std::string(in_d90 ? "" : " and gap_height") + ".");
-      continue;
-    }
-    out.push_back({m.base, m.source, *x, m.empty_area_fraction});
   }
+  std::vector<std::string> unplaced;
+  std::vector<MeasuredPoint> out = jam::report::place_measured(measured, d90, in_d90, unplaced);
+  for (const std::string& u : unplaced) h.p(u);
   return out;
 }
 
 // The interactive Fig. 3, or a line saying why there is none.
 void explore_study(Html& h, const fs::path& dir, const std::vector<Case>& cases, const std::vector<MeasuredPoint>& measured,
                    bool in_d90) {
-  const VegaBundle vega = vega_bundle();
-  if (vega.script.empty()) {
-    h.p("No interactive figure: " + vega.missing + ".");
-    return;
-  }
   std::vector<StudyPoint> points;
   for (const Case& c : cases) {
     const double e = layer_value(c, "empty_area_fraction");
@@ -266,8 +247,7 @@ void explore_study(Html& h, const fs::path& dir, const std::vector<Case>& cases,
   }
   h.p("Every analysed case (hover for its numbers, click for its report), the mean +- sd of each gap and base, the "
       "paper's Fig. 3 values" + std::string(measured.empty() ? "" : " and the layers measured on photos") + ".");
-  h.raw("<script>\n" + vega.script + "</script>");
-  h.raw(vega_figure_html("jamscope-study", study_explorer_spec(points, measured, in_d90)));
+  h.raw(vega_page_figure("jamscope-study", study_explorer_spec(points, measured, in_d90)));
 }
 
 }  // namespace

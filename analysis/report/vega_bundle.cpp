@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "analysis/report/html.hpp"
 #include "sim/schema/errors.hpp"
 
 namespace jam::report {
@@ -82,6 +83,20 @@ VegaBundle vega_bundle() {
 std::string script_safe(std::string t) {
   for (std::size_t at = 0; (at = t.find("</", at)) != std::string::npos; at += 3) t.replace(at, 2, "<\\/");
   return t;
+}
+
+std::string vega_figure_html(const std::string& id, const nlohmann::json& spec) {
+  return "<div class=\"vega-figure\" id=\"" + escape(id) + "\"></div>\n<script>\n(function () {\n  var spec = " +
+         script_safe(spec.dump()) +
+         ";\n  var view = new vega.View(vega.parse(spec), {renderer: 'svg', container: '#" + id +
+         "', hover: true});\n  window.jamscopeViews = window.jamscopeViews || {};\n  window.jamscopeViews['" + id +
+         "'] = view;\n  view.runAsync();\n})();\n</script>\n";
+}
+
+std::string vega_page_figure(const std::string& id, const nlohmann::json& spec) {
+  const VegaBundle vega = vega_bundle();
+  if (vega.script.empty()) return "<p>" + escape("No interactive figure: " + vega.missing + ".") + "</p>\n";
+  return "<script>\n" + vega.script + "</script>\n" + vega_figure_html(id, spec);
 }
 
 }  // namespace jam::report

@@ -6,6 +6,7 @@
 // wrapped as a CommonJS module with a small `require` over the ones before it, and a
 // `vega` object with the upstream bundle's `parse` and `View`, its transforms registered.
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -27,5 +28,14 @@ VegaBundle vega_bundle();
 
 // JSON text made safe inside a <script> element ("</" becomes "<\/", still valid JSON).
 std::string script_safe(std::string json_text);
+
+// A <div> and the <script> that draws `spec` into it with the SVG renderer; the view is
+// kept as window.jamscopeViews[id] for tests and the browser console. The bundle must be
+// on the page before it.
+std::string vega_figure_html(const std::string& id, const nlohmann::json& spec);
+
+// For a page with one interactive figure: the bundle and the figure, or, without
+// libjs-vega, a paragraph saying what is missing (the page's static figures stay).
+std::string vega_page_figure(const std::string& id, const nlohmann::json& spec);
 
 }  // namespace jam::report

@@ -1,5 +1,5 @@
-# The reports in a real browser (issue 15): headless Chromium opens a case report (and a
-# study report when given) inside tests/browser/report_check.html, which counts the marks
+# The reports in a real browser (issue 15): headless Chromium opens a case report, a study
+# report and a pooled page inside tests/browser/report_check.html, which counts the marks
 # of the Vega figures, hovers and clicks a jam and reads the numbers the page then shows.
 # The page must log nothing to the console and load nothing but itself. Screenshots of
 # the reports as opened, and of the case report after the clicks, go to OUT.
@@ -63,4 +63,10 @@ measured=$(python3 -c "import json,sys; print(len(json.load(open(sys.argv[1])).g
 check_page study "kind=study&points=$points&measured=$measured&report=file://$study/report.html"
 chrome --window-size=1280,1500 --screenshot="$out/study-report.png" "file://$study/report.html" > /dev/null 2>&1 ||
   fail "no screenshot of the study report"
+# The pooled page of the same cases draws the same figure, with the measured layers given.
+if [ -e "$study/measured.csv" ]; then
+  "$jamscope" pool "$study" --measured "$study/measured.csv" --out "$out/pooled" > "$out/pool.txt" 2>&1 ||
+    { cat "$out/pool.txt"; fail "pool"; }
+  check_page pooled "kind=study&points=$points&measured=$measured&report=file://$out/pooled/pooled.html"
+fi
 echo "PASS: the reports work in a browser"
