@@ -49,7 +49,8 @@ json or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 constexpr int plot_width = 960, signal_height = 300, info_gap = 48, info_height = 100;
 constexpr int max_image_width = 2 * plot_width;  // twice the plot: sharp on high-density screens
 
-// The layer render, shrunk to what the figure can show, as a data URI.
+// The layer render, shrunk to what the figure can show, as a data URI: a JPEG (quality 90),
+// a quarter of the PNG's bytes for grey spheres, with no artefact visible at this size.
 std::string layer_image_uri(const fs::path& png) {
   const cv::Mat img = cv::imread(png.string(), cv::IMREAD_GRAYSCALE);
   if (img.empty()) throw IoError(png.string() + ": not a readable image (the layer render of analyse)");
@@ -60,8 +61,8 @@ std::string layer_image_uri(const fs::path& png) {
                cv::INTER_AREA);
   }
   std::vector<std::uint8_t> bytes;
-  cv::imencode(".png", shown, bytes);
-  return "data:image/png;base64," + base64(bytes);
+  cv::imencode(".jpg", shown, bytes, {cv::IMWRITE_JPEG_QUALITY, 90});
+  return "data:image/jpeg;base64," + base64(bytes);
 }
 
 // The spec's fixed part: scales, signals, marks. The data and domains are set in

@@ -152,8 +152,17 @@ json study_explorer_spec(const std::vector<StudyPoint>& cases, const std::vector
     const std::string n = d["name"];
     d["values"] = n == "cases" ? points : n == "groups" ? groups : n == "paper" ? paper : meas;
   }
-  for (json& sc : spec["scales"])
+  for (json& sc : spec["scales"]) {
     if (sc["name"] == "x") sc["domain"] = {lo - 0.06 * span, hi + 0.06 * span};
+    // The legend names only the kinds of point drawn.
+    if (sc["name"] != "kind") continue;
+    for (const std::size_t k : {std::size_t{4}, std::size_t{3}, std::size_t{2}}) {
+      if ((k == 4 && measured.empty()) || (k < 4 && paper.empty())) {
+        sc["domain"].erase(k);
+        sc["range"].erase(k);
+      }
+    }
+  }
   return spec;
 }
 

@@ -44,12 +44,15 @@ fs::path vega_dir() {
 VegaBundle vega_bundle() {
   const fs::path dir = vega_dir();
   VegaBundle b;
+  std::size_t absent = 0;
   for (const char* m : modules) {
     const fs::path p = dir / (std::string(m) + ".min.js");
-    if (!fs::is_regular_file(p)) b.missing += (b.missing.empty() ? "" : ", ") + p.string();
+    if (fs::is_regular_file(p)) continue;
+    if (absent++ == 0) b.missing = p.string();
   }
-  if (!b.missing.empty()) {
-    b.missing += " not found (install Debian's libjs-vega, or point JAMSCOPE_VEGA_DIR at its modules)";
+  if (absent > 0) {
+    b.missing += (absent > 1 ? " and " + std::to_string(absent - 1) + " more of Vega's modules" : std::string()) +
+                 " not found (install Debian's libjs-vega, or point JAMSCOPE_VEGA_DIR at its modules)";
     return b;
   }
   std::string s =

@@ -202,11 +202,20 @@ TEST(StudyExplorer, SeedsMakeAMeanAndSdAndThePaperIsDrawnInD90) {
   EXPECT_LT(points[0]["dx"].get<double>(), 0.0);
   EXPECT_EQ(paper.size(), 6u);
   EXPECT_EQ(measured[0]["lines"][1], "source: photo 3");
-  // Gaps in um: the paper's values (in D90) cannot be placed.
+  // Gaps in um: the paper's values (in D90) cannot be placed, and the legend names only
+  // the kinds drawn.
   const json um = jam::report::study_explorer_spec(cases, {}, false);
   for (const json& d : um["data"])
     if (d["name"] == "paper") {
       EXPECT_TRUE(d["values"].empty());
+    }
+  for (const json& sc : um["scales"])
+    if (sc["name"] == "kind") {
+      EXPECT_EQ(sc["domain"].size(), 2u);
+    }
+  for (const json& sc : spec["scales"])
+    if (sc["name"] == "kind") {
+      EXPECT_EQ(sc["domain"].size(), 5u);
     }
 }
 
