@@ -4,4 +4,4 @@ add_test(NAME browser_reports
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_in_browser.sh $<TARGET_FILE:jamscope>
           ${PROJECT_SOURCE_DIR}/notebooks_data/smoke-rough-400um/run.h5 ${CMAKE_CURRENT_BINARY_DIR}/reports)
 set_tests_properties(browser_reports PROPERTIES PASS_REGULAR_EXPRESSION "PASS: the reports work in a browser"
-  TIMEOUT 300)
+  SKIP_RETURN_CODE 77 TIMEOUT 300)

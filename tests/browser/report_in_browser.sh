@@ -9,7 +9,12 @@ jamscope=$1; dump=$2; out=$3; study=${4:-}
 here=$(cd "$(dirname "$0")" && pwd)
 fail() { echo "FAIL: $*"; exit 1; }
 browser=$(command -v chromium-headless-shell || command -v chromium || true)
-[ -n "$browser" ] || fail "no chromium-headless-shell or chromium (scripts/deps.sh installs chromium-headless-shell)"
+if [ -z "$browser" ]; then
+  # scripts/deps.sh installs Debian's chromium-headless-shell: only a machine where it cannot
+  # be installed gets here.
+  echo "SKIP: no chromium-headless-shell or chromium (apt-get install chromium-headless-shell)"
+  exit 77
+fi
 rm -rf "$out" && mkdir -p "$out/case" || exit 1
 
 # A case folder from the committed smoke dump: analysed now, so every figure input is current.
