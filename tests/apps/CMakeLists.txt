@@ -235,3 +235,23 @@ add_test(NAME mdanalysis_recipe
   COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/mdanalysis_recipe.py ${JAMSCOPE_CLI_DUMP})
 set_tests_properties(mdanalysis_recipe PROPERTIES FIXTURES_REQUIRED jamscope_smoke_dump
   PASS_REGULAR_EXPRESSION "PASS: MDAnalysis reads the dump" SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# jamscope report: its help; a folder that is neither a case nor a study; --measured on a
+# case folder; a measured-layers CSV with a bad row stops `study` before any case runs.
+jamscope_cli_test(report_help ARGS report --help PASS "Examples:.*jamscope report paper-matrix --measured")
+jamscope_cli_test(report_not_a_case ARGS report docs
+  PASS "docs: neither case.json nor study.json in it")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/measured_bad.csv "base,gap_height,empty_area_fraction\nrough,3e-4,0.6\nRough,3e-4,0.5\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/study_measured_bad.sh [=[
+jamscope=$1; dir=$2
+rm -rf "$dir/s"
+"$jamscope" study --preset smoke --gaps 3e-4 --bases rough --measured "$dir/measured_bad.csv" --out "$dir/s" > "$dir/s.txt" 2>&1 &&
+  { echo "FAIL: accepted"; exit 1; }
+grep -q "measured_bad.csv:3: column 'base' holds 'Rough', expected rough or smooth" "$dir/s.txt" || { cat "$dir/s.txt"; exit 1; }
+[ -e "$dir/s" ] && { echo "FAIL: the study folder was created"; exit 1; }
+echo "PASS: a bad measured row stops the study before any case"
+]=])
+add_test(NAME cli_study_measured_bad_row
+  COMMAND bash ${CMAKE_CURRENT_BINARY_DIR}/study_measured_bad.sh $<TARGET_FILE:jamscope> ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(cli_study_measured_bad_row PROPERTIES
+  PASS_REGULAR_EXPRESSION "PASS: a bad measured row stops the study before any case")
