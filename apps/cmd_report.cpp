@@ -62,7 +62,7 @@ void add_report_command(CLI::App& app) {
   cmd->add_option("DIR", *dir, "case folder (with case.json) or study folder (with study.json)")->required();
   cmd->add_option("--measured", *measured,
                   "study folders: CSV of empty areas measured on photos, drawn beside the cases (replaces those "
-                  "of the last report; docs/layer-image.md)")
+                  "of the last report; format in docs/pipeline.md)")
       ->check(CLI::ExistingFile);
   cmd->callback([=] {
     const fs::path d(*dir);

@@ -92,7 +92,7 @@ void add_study_command(CLI::App& app) {
   cmd->add_option("--title", *title, "title of the study report");
   cmd->add_option("--measured", *measured,
                   "CSV of empty areas measured on photos (base, gap_height or gap_over_d90, empty_area_fraction or "
-                  "layer_image; docs/layer-image.md), drawn beside the cases")
+                  "layer_image; docs/pipeline.md), drawn beside the cases")
       ->check(CLI::ExistingFile);
   cmd->callback([=] {
     StudyPlan p = study_file->empty() ? StudyPlan{} : load_study_file(*study_file);
