@@ -374,6 +374,7 @@ json case_explorer_spec(const fs::path& dir, const json& s) {
   spec["height"] = layer_y + static_cast<int>(layer_height);
   const std::string signal_name = text(jam, "signal", "force");
   json& sg = spec["signals"];
+  const auto from_template = static_cast<std::ptrdiff_t>(sg.size());
   sg.push_back({{"name", "H1"}, {"value", signal_height}});
   sg.push_back({{"name", "LY"}, {"value", layer_y}});
   sg.push_back({{"name", "LH"}, {"value", std::lround(layer_height)}});
@@ -384,8 +385,8 @@ json case_explorer_spec(const fs::path& dir, const json& s) {
                 {"value", {"Hover or click a jam (its window, its peak, or its mark above the layer) for its numbers and its footprint.",
                            "Wheel: zoom in time; drag: pan; double-click: the whole signal.",
                            "The dashed line on the layer is the blade's rear face at the time under the cursor."}}});
-  // The signals that the template's signals read must come first.
-  std::rotate(sg.begin(), sg.end() - 7, sg.end());
+  // The signals that the template's signals read come first.
+  std::rotate(sg.begin(), sg.begin() + from_template, sg.end());
   for (json& d : spec["data"]) {
     if (d["name"] == "signal") d["values"] = std::move(signal);
     if (d["name"] == "events") d["values"] = std::move(events);
