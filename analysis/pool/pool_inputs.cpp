@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "analysis/report/case_record.hpp"
+#include "analysis/report/numeric_csv.hpp"
 #include "sim/schema/errors.hpp"
 
 namespace jam::pool {
@@ -62,103 +63,43 @@ struct Reader {
   }
 };
 
-// A CSV of numbers with a header; empty cells read as NaN.
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-
-  std::size_t column(const std::string& file, const std::string& name) const {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) throw IoError(file + ": expected a column '" + name + "'");
-    return static_cast<std::size_t>(it - header.begin());
-  }
-};
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t from = 0;
-  while (true) {
-    const std::size_t c = line.find(',', from);
-    out.push_back(line.substr(from, c == std::string::npos ? std::string::npos : c - from));
-    if (c == std::string::npos) return out;
-    from = c + 1;
-  }
-}
-
-Table read_csv(const fs::path& p) {
-  const std::string text = read_text(p);
-  std::istringstream in(text);
-  Table t;
-  std::string line;
-  if (!std::getline(in, line)) throw IoError(p.string() + ": empty, expected a header line");
-  t.header = split(line);
-  std::size_t number = 1;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty()) continue;
-    const std::vector<std::string> cells = split(line);
-    if (cells.size() != t.header.size()) {
-      throw IoError(p.string() + ": line " + std::to_string(number) + ": expected " +
-                    std::to_string(t.header.size()) + " cells, got " + std::to_string(cells.size()));
-    }
-    std::vector<double> row(cells.size(), nan);
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      const std::string& c = cells[i];
-      if (c.empty()) continue;
-      double v = 0.0;
-      const auto r = std::from_chars(c.data(), c.data() + c.size(), v);
-      if (r.ec != std::errc() || r.ptr != c.data() + c.size()) {
-        throw IoError(p.string() + ": line " + std::to_string(number) + ", column '" + t.header[i] +
-                      "': expected a number, got '" + c + "'");
-      }
-      row[i] = v;
-    }
-    t.rows.push_back(std::move(row));
-  }
-  return t;
-}
-
 void read_columns(PoolCase& c) {
   const fs::path p = c.dir / "layer_columns.csv";
-  const Table t = read_csv(p);
-  const std::size_t ix = t.column(p.string(), "x"), ie = t.column(p.string(), "empty_fraction");
-  if (t.rows.size() < 2) throw IoError(p.string() + ": expected at least 2 columns of the layer image");
-  c.column_first_x = t.rows[0][ix];
-  c.column_dx = t.rows[1][ix] - t.rows[0][ix];
+  const report::NumericTable t = report::read_numeric_csv(p);
+  const std::vector<double>& x = t.column("x", p);
+  const std::vector<double>& e = t.column("empty_fraction", p);
+  if (t.rows() < 2) throw IoError(p.string() + ": expected at least 2 columns of the layer image");
+  c.column_first_x = x[0];
+  c.column_dx = x[1] - x[0];
   if (!(c.column_dx > 0.0)) throw IoError(p.string() + ": x: expected increasing column centres");
-  for (const auto& r : t.rows) {
-    if (!(r[ie] >= 0.0 && r[ie] <= 1.0)) throw IoError(p.string() + ": empty_fraction: expected values in [0, 1]");
-    c.column_empty.push_back(r[ie]);
+  for (const double v : e) {
+    if (!(v >= 0.0 && v <= 1.0)) throw IoError(p.string() + ": empty_fraction: expected values in [0, 1]");
+    c.column_empty.push_back(v);
   }
 }
 
 void read_profile(PoolCase& c) {
   const fs::path p = c.dir / "layer_profile.csv";
-  const Table t = read_csv(p);
-  const std::size_t lo = t.column(p.string(), "x_lo"), hi = t.column(p.string(), "x_hi"),
-                    v = t.column(p.string(), "volume_per_area");
-  for (const auto& r : t.rows) {
-    c.bin_lo.push_back(r[lo]);
-    c.bin_hi.push_back(r[hi]);
-    c.bin_volume.push_back(r[v]);
-  }
+  const report::NumericTable t = report::read_numeric_csv(p);
+  c.bin_lo = t.column("x_lo", p);
+  c.bin_hi = t.column("x_hi", p);
+  c.bin_volume = t.column("volume_per_area", p);
 }
 
 void read_signal(PoolCase& c) {
   const fs::path p = c.dir / "signal.csv";
-  const Table t = read_csv(p);
-  const std::size_t it = t.column(p.string(), "time"), f = t.column(p.string(), "force"),
-                    b = t.column(p.string(), "baseline");
-  const bool has_x = std::find(t.header.begin(), t.header.end(), "blade_front_x") != t.header.end();
-  const std::size_t x = has_x ? t.column(p.string(), "blade_front_x") : 0;
-  for (const auto& r : t.rows) {
-    if (!std::isfinite(r[it]) || !std::isfinite(r[f]) || !std::isfinite(r[b]))
+  const report::NumericTable t = report::read_numeric_csv(p);
+  const std::vector<double>& time = t.column("time", p);
+  const std::vector<double>& force = t.column("force", p);
+  const std::vector<double>& baseline = t.column("baseline", p);
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    if (!std::isfinite(time[r]) || !std::isfinite(force[r]) || !std::isfinite(baseline[r]))
       throw IoError(p.string() + ": expected finite time, force and baseline in every row");
-    c.time.push_back(r[it]);
-    c.force.push_back(r[f]);
-    c.baseline.push_back(r[b]);
-    c.front_x.push_back(has_x ? r[x] : nan);
   }
+  c.time = time;
+  c.force = force;
+  c.baseline = baseline;
+  c.front_x = t.has("blade_front_x") ? t.column("blade_front_x", p) : std::vector<double>(t.rows(), nan);
 }
 
 PrimaryChain read_chain(const Reader& rd, const json& c, const std::string& cp);

@@ -40,16 +40,16 @@ TEST(NumericCsv, ReadsColumnsByNameWithEmptyCellsAsNaN) {
   ASSERT_EQ(t.rows(), 2u);
   EXPECT_DOUBLE_EQ(t.column("force", "x")[1], 2.5e-5);
   EXPECT_TRUE(std::isnan(t.column("blade_front_x", "x")[0]));
-  EXPECT_TRUE(contains(io_error_of([&] { (void)t.column("baseline", d.path() / "signal.csv"); }), "no column 'baseline'"));
+  EXPECT_TRUE(contains(io_error_of([&] { (void)t.column("baseline", d.path() / "signal.csv"); }), "expected a column 'baseline'"));
 }
 
 TEST(NumericCsv, BadCellsNameTheFileTheLineAndTheColumn) {
   ScratchDir d("numeric_csv_bad");
   write(d.path() / "a.csv", "time,force\n0,1\n1,abc\n");
   const std::string e = io_error_of([&] { (void)jam::report::read_numeric_csv(d.path() / "a.csv"); });
-  EXPECT_TRUE(contains(e, "a.csv:3: column 'force' holds 'abc', expected a number")) << e;
+  EXPECT_TRUE(contains(e, "a.csv: line 3, column 'force': expected a number, got 'abc'")) << e;
   write(d.path() / "b.csv", "time,force\n0,1,2\n");
-  EXPECT_TRUE(contains(io_error_of([&] { (void)jam::report::read_numeric_csv(d.path() / "b.csv"); }), "b.csv:2: 3 cells, expected 2"));
+  EXPECT_TRUE(contains(io_error_of([&] { (void)jam::report::read_numeric_csv(d.path() / "b.csv"); }), "b.csv: line 2: expected 2 cells, got 3"));
   EXPECT_TRUE(contains(io_error_of([&] { (void)jam::report::read_numeric_csv(d.path() / "none.csv"); }), "none.csv: cannot read"));
 }
 
