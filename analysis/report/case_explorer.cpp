@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <optional>
 
+#include "analysis/report/case_report.hpp"
 #include "analysis/report/html.hpp"
 #include "analysis/report/numeric_csv.hpp"
 #include "analysis/report/vega_bundle.hpp"
@@ -36,11 +37,6 @@ bool flag(const json& j, const char* key) { return j.is_object() && j.contains(k
 std::string g3(double v) {
   char b[40];
   std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
-std::string f(double v, int decimals) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
   return b;
 }
 json or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
@@ -245,9 +241,9 @@ std::vector<std::string> event_lines(const json& e, std::size_t index) {
   const std::string cls = text(e, "class", "?");
   const auto t_start = number(e, "t_start"), t_end = number(e, "t_end"), t_peak = number(e, "t_peak");
   std::string first = "jam " + std::to_string(index) + ": " + cls;
-  if (const auto pc = number(e, "peak_count")) first += ", " + f(*pc, 0) + (*pc == 1 ? " peak" : " peaks");
-  if (t_start && t_end) first += ", t = " + f(*t_start, 5) + " to " + f(*t_end, 5) + " s";
-  if (t_peak) first += " (peak at " + f(*t_peak, 5) + " s)";
+  if (const auto pc = number(e, "peak_count")) first += ", " + fixed(*pc, 0) + (*pc == 1 ? " peak" : " peaks");
+  if (t_start && t_end) first += ", t = " + fixed(*t_start, 5) + " to " + fixed(*t_end, 5) + " s";
+  if (t_peak) first += " (peak at " + fixed(*t_peak, 5) + " s)";
   l.push_back(first);
   std::string second;
   if (const auto d = number(e, "duration")) second = "duration " + g3(*d * 1e3) + " ms";
@@ -256,13 +252,13 @@ std::vector<std::string> event_lines(const json& e, std::size_t index) {
   l.push_back(second);
   std::string third = "x_layer ";
   if (const auto x = number(e, "x_layer")) {
-    third += f(*x * 1e3, 3) + " mm";
+    third += fixed(*x * 1e3, 3) + " mm";
   } else {
     third += "-: the dump has no blade path";
   }
   if (e.contains("footprint") && e["footprint"].is_object()) {
     const auto a = number(e["footprint"], "x_start"), b = number(e["footprint"], "x_end");
-    if (a && b) third += ", footprint on the layer " + f(*a * 1e3, 3) + " to " + f(*b * 1e3, 3) + " mm";
+    if (a && b) third += ", footprint on the layer " + fixed(*a * 1e3, 3) + " to " + fixed(*b * 1e3, 3) + " mm";
   }
   l.push_back(third);
   const json& cl = e.contains("clusters") ? e["clusters"] : json();
@@ -277,13 +273,13 @@ std::vector<std::string> event_lines(const json& e, std::size_t index) {
       if (n > 8) ids += ", ...";
     }
     std::string s = "primary chain: " + std::to_string(n) + " particles (ids " + ids + ")";
-    if (const auto r = number(c, "size_ratio")) s += ", size ratio " + f(*r, 2);
-    if (const auto g = number(c, "largest_to_gap")) s += ", d_max/gap " + f(*g, 2);
+    if (const auto r = number(c, "size_ratio")) s += ", size ratio " + fixed(*r, 2);
+    if (const auto g = number(c, "largest_to_gap")) s += ", d_max/gap " + fixed(*g, 2);
     s += flag(c, "persistent") ? ", persistent" : ", not persistent";
     if (cl.size() > 1) s += "; " + std::to_string(cl.size()) + " chains in all";
     l.push_back(s);
   } else if (const auto frames = number(e, "contact_frames"); frames && *frames > 0) {
-    l.push_back("no chain from blade edge to base in its " + f(*frames, 0) + " contact frames");
+    l.push_back("no chain from blade edge to base in its " + fixed(*frames, 0) + " contact frames");
   } else {
     l.push_back("no contact frame inside this jam: its chains are not known");
   }

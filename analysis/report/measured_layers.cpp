@@ -5,6 +5,7 @@
 #include <fstream>
 #include <map>
 
+#include "analysis/report/numeric_csv.hpp"
 #include "sim/schema/errors.hpp"
 
 namespace jam::report {
@@ -13,25 +14,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-std::vector<std::string> cells_of(const std::string& line) {
-  std::vector<std::string> cells{{}};
-  bool quoted = false;
-  for (char c : line) {
-    if (c == '"') {
-      quoted = !quoted;
-    } else if (c == ',' && !quoted) {
-      cells.emplace_back();
-    } else if (c != '\r') {
-      cells.back() += c;
-    }
-  }
-  for (std::string& s : cells) {
-    const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
-    s = a == std::string::npos ? "" : s.substr(a, b - a + 1);
-  }
-  return cells;
-}
 
 std::optional<double> number_cell(const std::string& cell, const std::string& where, const std::string& column) {
   if (cell.empty()) return std::nullopt;
@@ -69,7 +51,7 @@ std::vector<MeasuredLayer> read_measured_layers(const fs::path& csv) {
   std::vector<MeasuredLayer> out;
   while (std::getline(in, line)) {
     ++number;
-    const std::vector<std::string> cells = cells_of(line);
+    const std::vector<std::string> cells = csv_cells(line);
     if ((cells.size() == 1 && cells[0].empty()) || (!cells[0].empty() && cells[0][0] == '#')) continue;
     const std::string where = csv.string() + ":" + std::to_string(number);
     if (col.empty()) {

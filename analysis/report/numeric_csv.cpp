@@ -8,21 +8,24 @@
 
 namespace jam::report {
 
-namespace {
-
-std::vector<std::string> split(const std::string& line) {
+std::vector<std::string> csv_cells(const std::string& line) {
   std::vector<std::string> cells{{}};
+  bool quoted = false;
   for (char c : line) {
-    if (c == ',') {
+    if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
       cells.emplace_back();
     } else if (c != '\r') {
       cells.back() += c;
     }
   }
+  for (std::string& s : cells) {
+    const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+    s = a == std::string::npos ? "" : s.substr(a, b - a + 1);
+  }
   return cells;
 }
-
-}  // namespace
 
 bool NumericTable::has(const std::string& name) const {
   for (const std::string& n : names)
@@ -42,11 +45,11 @@ NumericTable read_numeric_csv(const std::filesystem::path& path) {
   NumericTable t;
   std::string line;
   if (!std::getline(in, line) || line.empty()) throw IoError(path.string() + ": empty, expected a header line");
-  t.names = split(line);
+  t.names = csv_cells(line);
   t.columns.resize(t.names.size());
   for (std::size_t number = 2; std::getline(in, line); ++number) {
     if (line.empty() || line == "\r") continue;
-    const std::vector<std::string> cells = split(line);
+    const std::vector<std::string> cells = csv_cells(line);
     if (cells.size() != t.names.size())
       throw IoError(path.string() + ": line " + std::to_string(number) + ": expected " + std::to_string(t.names.size()) +
                     " cells, got " + std::to_string(cells.size()));

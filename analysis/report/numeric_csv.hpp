@@ -17,6 +17,10 @@ struct NumericTable {
   bool has(const std::string& name) const;
 };
 
+// The cells of one CSV line: split at commas outside double quotes, quotes dropped,
+// spaces and a trailing CR trimmed.
+std::vector<std::string> csv_cells(const std::string& line);
+
 // Throws jam::IoError naming the file and line for an unreadable file, a row with the
 // wrong number of cells or a cell that is not a number.
 NumericTable read_numeric_csv(const std::filesystem::path& path);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 
+#include "analysis/report/case_report.hpp"
 #include "analysis/report/paper_values.hpp"
 
 namespace jam::report {
@@ -13,13 +14,8 @@ using nlohmann::json;
 
 namespace {
 
-std::string f(double v, int decimals) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
-}
 
-std::string gap_text(double x, bool in_d90) { return in_d90 ? f(x, 2) + " D90" : f(x, 0) + " um"; }
+std::string gap_text(double x, bool in_d90) { return in_d90 ? fixed(x, 2) + " D90" : fixed(x, 0) + " um"; }
 
 const char* spec_template = R"json({
   "$schema": "https://vega.github.io/schema/vega/v5.json",
@@ -93,8 +89,8 @@ json study_explorer_spec(const std::vector<StudyPoint>& cases, const std::vector
   if (in_d90) {
     for (const PaperEmptyArea& p : paper_fig3()) {
       lo = std::min(lo, p.gap_over_d90), hi = std::max(hi, p.gap_over_d90);
-      const std::string line = "paper (Xu, Ge & Nan), Fig. 3: " + p.base + " base at " + f(p.gap_over_d90, 1) + " D90: " +
-                               (p.upper_bound ? "below " : "") + f(p.empty_percent, 0) + " % empty";
+      const std::string line = "paper (Xu, Ge & Nan), Fig. 3: " + p.base + " base at " + fixed(p.gap_over_d90, 1) + " D90: " +
+                               (p.upper_bound ? "below " : "") + fixed(p.empty_percent, 0) + " % empty";
       paper.push_back({{"base", p.base}, {"x", p.gap_over_d90}, {"y", p.empty_percent}, {"bound", p.upper_bound},
                        {"lines", json::array({line})}});
     }
@@ -118,8 +114,8 @@ json study_explorer_spec(const std::vector<StudyPoint>& cases, const std::vector
     for (std::size_t k : idx) sq += (cases[k].empty * 100.0 - mean) * (cases[k].empty * 100.0 - mean);
     const double sd = idx.size() > 1 ? std::sqrt(sq / (n - 1.0)) : 0.0;
     const StudyPoint& c0 = cases[idx.front()];
-    std::string line = c0.base + " base, gap " + gap_text(c0.x, in_d90) + ": " + f(mean, 1) + " % empty";
-    line += idx.size() > 1 ? " +- " + f(sd, 1) + " (sd over " + std::to_string(idx.size()) + " seeds)" : " (one seed)";
+    std::string line = c0.base + " base, gap " + gap_text(c0.x, in_d90) + ": " + fixed(mean, 1) + " % empty";
+    line += idx.size() > 1 ? " +- " + fixed(sd, 1) + " (sd over " + std::to_string(idx.size()) + " seeds)" : " (one seed)";
     groups.push_back({{"base", c0.base}, {"x", c0.x}, {"mean", mean}, {"lo", mean - sd}, {"hi", mean + sd},
                       {"n", idx.size()}, {"lines", json::array({line})}});
   }
@@ -127,11 +123,11 @@ json study_explorer_spec(const std::vector<StudyPoint>& cases, const std::vector
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const StudyPoint& c = cases[k];
     std::string first = c.name + ": " + c.base + " base, gap " + gap_text(c.x, in_d90) + " (" +
-                        f(c.gap_height * 1e6, 1) + " um), seed " + std::to_string(c.seed);
-    std::string second = "empty " + f(c.empty * 100.0, 1) + " %";
-    if (std::isfinite(c.empty_exact)) second += " (exact " + f(c.empty_exact * 100.0, 2) + " %)";
+                        fixed(c.gap_height * 1e6, 1) + " um), seed " + std::to_string(c.seed);
+    std::string second = "empty " + fixed(c.empty * 100.0, 1) + " %";
+    if (std::isfinite(c.empty_exact)) second += " (exact " + fixed(c.empty_exact * 100.0, 2) + " %)";
     if (c.particles >= 0) second += ", " + std::to_string(c.particles) + " particles on the layer";
-    if (std::isfinite(c.phi)) second += ", phi " + f(c.phi * 1e6, 1) + " um";
+    if (std::isfinite(c.phi)) second += ", phi " + fixed(c.phi * 1e6, 1) + " um";
     std::string third = c.short_jams >= 0 ? "jams: " + std::to_string(c.short_jams) + " short, " +
                                                 std::to_string(c.long_jams) + " long; click for the case report"
                                           : "click for the case report";
@@ -142,7 +138,7 @@ json study_explorer_spec(const std::vector<StudyPoint>& cases, const std::vector
   for (const MeasuredPoint& m : measured)
     meas.push_back({{"base", m.base}, {"x", m.x}, {"y", m.empty * 100.0},
                     {"lines", json::array({"measured on a photo: " + m.base + " base, gap " + gap_text(m.x, in_d90) + ": " +
-                                               f(m.empty * 100.0, 1) + " % empty",
+                                               fixed(m.empty * 100.0, 1) + " % empty",
                                            "source: " + m.source})}});
 
   json spec = json::parse(spec_template);
