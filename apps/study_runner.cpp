@@ -227,7 +227,12 @@ StudyOutcome run_study(const StudyPlan& plan, const fs::path& dir, const std::st
     measured = report::read_measured_layers(plan.measured);
   } else if (std::ifstream last(dir / "study.json"); last) {
     const nlohmann::json j = nlohmann::json::parse(last, nullptr, false);
-    if (j.is_object() && j.contains("measured")) measured = report::measured_from_json(j["measured"], (dir / "study.json").string());
+    if (j.is_object() && j.contains("measured")) {
+      measured = report::measured_from_json(j["measured"], (dir / "study.json").string());
+    } else if (!j.is_object()) {
+      std::fprintf(stderr, "jamscope study: note: %s is not JSON: the measured layers of its last report (if any) are "
+                   "not kept; give --measured again\n", (dir / "study.json").string().c_str());
+    }
   }
   schema::require_output_folder(dir, "write the study");
   schema::require_output_folder(dir / "cases", "write the study's cases");
