@@ -388,6 +388,14 @@ struct File::Impl {
     if (H5Pget_chunk(dcpl.get(), static_cast<int>(dims.size()), chunk.data()) != static_cast<int>(dims.size())) return;
     hsize_t file_bytes = 0;
     if (H5Fget_filesize(file, &file_bytes) < 0) return;
+    // A chunk whose filters were skipped (a bit of its mask per filter) is stored raw, so it
+    // must hold a whole chunk: libhdf5 1.10 copies a whole chunk out of whatever it stored,
+    // and a damaged mask on a compressed chunk read past its buffer (test_dump_reader's
+    // CorruptedBytesAreIoErrorsNotCrashes, under ASan).
+    const int filters = H5Pget_nfilters(dcpl.get());
+    const unsigned all_filters = filters <= 0 ? 0u : filters >= 32 ? ~0u : (1u << filters) - 1u;
+    hsize_t chunk_bytes = static_cast<hsize_t>(element);
+    for (const hsize_t c : chunk) chunk_bytes *= c;
     // The chunks the selection touches, in row-major order of their grid positions.
     std::vector<hsize_t> lo(dims.size()), hi(dims.size());
     for (std::size_t k = 0; k < dims.size(); ++k) {
@@ -402,10 +410,17 @@ struct File::Impl {
       unsigned mask = 0;
       haddr_t addr = HADDR_UNDEF;
       hsize_t bytes = 0;
-      if (H5Dget_chunk_info_by_coord(d, offset.data(), &mask, &addr, &bytes) >= 0 && addr != HADDR_UNDEF &&
-          (bytes > file_bytes || addr > file_bytes - bytes)) {
-        fail(path_in, "chunks inside the file (" + std::to_string(file_bytes) + " bytes)",
-             "a chunk of " + std::to_string(bytes) + " bytes at byte " + std::to_string(addr) + " (a damaged chunk index)");
+      if (H5Dget_chunk_info_by_coord(d, offset.data(), &mask, &addr, &bytes) >= 0 && addr != HADDR_UNDEF) {
+        if (bytes > file_bytes || addr > file_bytes - bytes)
+          fail(path_in, "chunks inside the file (" + std::to_string(file_bytes) + " bytes)",
+               "a chunk of " + std::to_string(bytes) + " bytes at byte " + std::to_string(addr) + " (a damaged chunk index)");
+        if ((mask & ~all_filters) != 0)
+          fail(path_in, "chunks whose filter mask names the dataset's " + std::to_string(filters < 0 ? 0 : filters) +
+                            " filter(s)",
+               "mask " + std::to_string(mask) + " (a damaged chunk index)");
+        if ((mask & all_filters) == all_filters && bytes != chunk_bytes)
+          fail(path_in, "an unfiltered chunk of " + std::to_string(chunk_bytes) + " bytes",
+               std::to_string(bytes) + " bytes (a damaged chunk index)");
       }
       H5Eclear2(H5E_DEFAULT);
       std::size_t k = dims.size();

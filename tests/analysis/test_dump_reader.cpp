@@ -784,3 +784,39 @@ TEST(DumpReaderFuzzFindings, ChunkLargerThanTheFileIsRefusedBeforeTheRead) {
     EXPECT_NE(std::string(e.what()).find("a damaged chunk index"), std::string::npos) << e.what();
   }
 }
+
+// A chunk index record whose filter mask says "filters skipped" for a deflated chunk:
+// libhdf5 1.10 then copied a whole 64 KB chunk out of the 165 bytes it had read (a heap
+// overflow under ASan, found by CorruptedBytesAreIoErrorsNotCrashes once string attributes
+// became variable-length and moved the damage). The reader now refuses the record first,
+// both a mask naming filters the dataset lacks and a raw chunk of the wrong size.
+TEST(DumpReaderFuzzFindings, SkippedFiltersOnACompressedChunkAreRefusedBeforeTheRead) {
+  const char* root = std::getenv("JAMSCOPE_SOURCE_DIR");
+  ASSERT_NE(root, nullptr);
+  const fs::path finding = fs::path(root) / "tests/data/fuzz/fuzz_dump_bytes/skipped-filter-mask.h5";
+  auto refusal = [](const std::string& path) {
+    try {
+      (void)jam::fuzz::read_whole_dump(path);
+    } catch (const jam::IoError& e) {
+      return std::string(e.what());
+    }
+    return std::string("read without an error");
+  };
+  const std::string a = refusal(finding.string());
+  EXPECT_NE(a.find("/timeseries/base_force/step: expected chunks whose filter mask names the dataset's 2 filter(s), "
+                   "got mask 171 (a damaged chunk index)"),
+            std::string::npos)
+      << a;
+  // The same record with both filters marked skipped (mask 3, byte 19688 of the file).
+  std::vector<char> bytes(fs::file_size(finding));
+  std::ifstream(finding, std::ios::binary).read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  ASSERT_EQ(static_cast<unsigned char>(bytes[19688]), 171u);
+  bytes[19688] = 3;
+  const std::string copy = (fs::temp_directory_path() / ("jamscope_mask3_" + std::to_string(::getpid()) + ".h5")).string();
+  std::ofstream(copy, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  const std::string b = refusal(copy);
+  fs::remove(copy);
+  EXPECT_NE(b.find("/timeseries/base_force/step: expected an unfiltered chunk of 65536 bytes, got 165 bytes"),
+            std::string::npos)
+      << b;
+}
