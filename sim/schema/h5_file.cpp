@@ -582,19 +582,25 @@ struct File::Impl {
     }
   }
 
-  // Variable-length UTF-8, as h5py writes strings: h5py then reads them back as str (a
-  // fixed-length string comes back as bytes, and MDAnalysis stops at b'ps').
+  // Fixed-length UTF-8. Variable-length strings (h5py's kind, which h5py reads back as str,
+  // not bytes) were tried and taken back: they put a global heap into every dump, and
+  // libhdf5 1.10.8 copies a damaged heap object's declared size past the heap's end (a
+  // fuzz finding, docs/reliability.md). The reader takes both kinds.
   void write_strings(const std::string& object, const std::string& name,
                      const std::vector<std::string>& values, bool scalar) {
+    std::size_t width = 1;
+    for (const auto& v : values) width = std::max(width, v.size() + 1);
     Hid t(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(t.get(), H5T_VARIABLE);
+    H5Tset_size(t.get(), width);
+    H5Tset_strpad(t.get(), H5T_STR_NULLTERM);
     H5Tset_cset(t.get(), H5T_CSET_UTF8);
-    std::vector<const char*> ptrs;
-    ptrs.reserve(values.size());
-    for (const auto& v : values) ptrs.push_back(v.c_str());
+    std::vector<char> buf(width * values.size(), '\0');
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      std::memcpy(buf.data() + i * width, values[i].data(), values[i].size());
+    }
     const std::vector<hsize_t> dims =
         scalar ? std::vector<hsize_t>{} : std::vector<hsize_t>{values.size()};
-    write_attribute(object, name, t.get(), t.get(), dims, ptrs.data());
+    write_attribute(object, name, t.get(), t.get(), dims, buf.data());
   }
 
   std::vector<std::string> read_strings(const std::string& object, const std::string& name) const {

@@ -787,13 +787,13 @@ TEST(DumpReaderFuzzFindings, ChunkLargerThanTheFileIsRefusedBeforeTheRead) {
 
 // A chunk index record whose filter mask says "filters skipped" for a deflated chunk:
 // libhdf5 1.10 then copied a whole 64 KB chunk out of the 165 bytes it had read (a heap
-// overflow under ASan, found by CorruptedBytesAreIoErrorsNotCrashes once string attributes
-// became variable-length and moved the damage). The reader now refuses the record first,
+// overflow under ASan, found by CorruptedBytesAreIoErrorsNotCrashes while string attributes
+// were variable-length, which moved the damage). The reader now refuses the record first,
 // both a mask naming filters the dataset lacks and a raw chunk of the wrong size.
 TEST(DumpReaderFuzzFindings, SkippedFiltersOnACompressedChunkAreRefusedBeforeTheRead) {
   const char* root = std::getenv("JAMSCOPE_SOURCE_DIR");
   ASSERT_NE(root, nullptr);
-  const fs::path finding = fs::path(root) / "tests/data/fuzz/fuzz_dump_bytes/skipped-filter-mask.h5";
+  const fs::path finding = fs::path(root) / "tests/data/h5/skipped-filter-mask.h5";
   auto refusal = [](const std::string& path) {
     try {
       (void)jam::fuzz::read_whole_dump(path);
