@@ -93,14 +93,11 @@ namespace {
 void add_empty_vs_gap(report::Html& h, const PooledResult& r, const std::vector<report::MeasuredLayer>& measured,
                       const fs::path& out) {
   bool in_d90 = true;
-  std::optional<double> d90;  // the cases' one heap D90, when they share one
-  bool one_d90 = true;
+  std::vector<double> d90s;
   for (const CaseEntry& c : r.cases) {
     in_d90 = in_d90 && c.gap && c.d90 && *c.d90 > 0;
-    if (c.d90 && !d90) d90 = *c.d90;
-    one_d90 = one_d90 && c.d90 && d90 && std::abs(*c.d90 - *d90) <= 1e-9 * *d90;
+    d90s.push_back(c.d90.value_or(std::nan("")));
   }
-  if (!one_d90) d90.reset();
   std::vector<report::StudyPoint> points;
   for (const CaseEntry& c : r.cases) {
     if (!c.gap) continue;
@@ -119,7 +116,7 @@ void add_empty_vs_gap(report::Html& h, const PooledResult& r, const std::vector<
     points.push_back(std::move(p));
   }
   std::vector<std::string> unplaced;
-  const std::vector<report::MeasuredPoint> m = report::place_measured(measured, d90, in_d90, unplaced);
+  const std::vector<report::MeasuredPoint> m = report::place_measured(measured, report::shared_heap_d90(d90s), in_d90, unplaced);
   h.h2("Empty area against the gap (paper Fig. 3)", "empty-vs-gap");
   for (const std::string& u : unplaced) h.p(u);
   h.p("Every pooled case (hover for its numbers, click for its report where it has one), the mean +- sd of each gap "

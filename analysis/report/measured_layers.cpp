@@ -102,6 +102,13 @@ std::vector<MeasuredLayer> read_measured_layers(const fs::path& csv) {
   return out;
 }
 
+std::optional<double> shared_heap_d90(const std::vector<double>& d90s) {
+  if (d90s.empty() || !(d90s.front() > 0.0)) return std::nullopt;
+  for (const double d : d90s)
+    if (!(std::abs(d - d90s.front()) <= 1e-9 * d90s.front())) return std::nullopt;
+  return d90s.front();
+}
+
 std::vector<MeasuredPoint> place_measured(const std::vector<MeasuredLayer>& measured, std::optional<double> d90,
                                           bool in_d90, std::vector<std::string>& unplaced) {
   std::vector<MeasuredPoint> out;

@@ -36,6 +36,10 @@ struct MeasuredPoint {
   double x = 0.0, empty = 0.0;  // x: gap / D90, or the gap in um; empty: 0..1
 };
 
+// The heap D90 every case shares (within 1e-9 relative), or nothing when one is unknown
+// (NaN or <= 0), the cases disagree, or there are none.
+std::optional<double> shared_heap_d90(const std::vector<double>& case_d90s);
+
 // x for each layer: gap / D90 (given, or gap_height over `heap_d90`, the cases' one heap
 // D90 when they share one) when in_d90, else the gap in um. A layer that cannot be placed
 // is left out with a line in `unplaced`.

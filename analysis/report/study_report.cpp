@@ -207,16 +207,10 @@ bool summary_has_study_keys(const json& s) {
 // The measured layers at the figure's x, and a line in the page for each that cannot be.
 std::vector<MeasuredPoint> place_measured(const std::vector<MeasuredLayer>& measured, const std::vector<Case>& cases,
                                           bool in_d90, Html& h) {
-  std::optional<double> d90;  // the cases' one heap D90, when they share one
-  for (const Case& c : cases) {
-    if (!d90) d90 = c.record.d90;
-    if (std::abs(c.record.d90 - *d90) > 1e-9 * *d90) {
-      d90.reset();
-      break;
-    }
-  }
+  std::vector<double> d90s;
+  for (const Case& c : cases) d90s.push_back(c.record.d90);
   std::vector<std::string> unplaced;
-  std::vector<MeasuredPoint> out = jam::report::place_measured(measured, d90, in_d90, unplaced);
+  std::vector<MeasuredPoint> out = jam::report::place_measured(measured, shared_heap_d90(d90s), in_d90, unplaced);
   for (const std::string& u : unplaced) h.p(u);
   return out;
 }
