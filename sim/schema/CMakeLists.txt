@@ -8,6 +8,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 
 add_library(jamscope_schema STATIC
   h5_file.cpp
+  h5_string_heap.cpp
   output_folder.cpp
   schema_check.cpp)
 add_library(jamscope::schema ALIAS jamscope_schema)

@@ -15,6 +15,7 @@
 #include <system_error>
 #include <utility>
 
+#include "sim/schema/h5_string_heap.hpp"
 #include "sim/schema/io_message.hpp"
 
 namespace jam::h5 {
@@ -582,25 +583,46 @@ struct File::Impl {
     }
   }
 
-  // Fixed-length UTF-8. Variable-length strings (h5py's kind, which h5py reads back as str,
-  // not bytes) were tried and taken back: they put a global heap into every dump, and
-  // libhdf5 1.10.8 copies a damaged heap object's declared size past the heap's end (a
-  // fuzz finding, docs/reliability.md). The reader takes both kinds.
+  // Variable-length UTF-8, as h5py writes strings: h5py then reads them back as str (a
+  // fixed-length string comes back as bytes, and MDAnalysis stops at b'ps'). Their text
+  // lives in a global heap, which read_strings checks before libhdf5 reads it.
   void write_strings(const std::string& object, const std::string& name,
                      const std::vector<std::string>& values, bool scalar) {
-    std::size_t width = 1;
-    for (const auto& v : values) width = std::max(width, v.size() + 1);
     Hid t(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(t.get(), width);
-    H5Tset_strpad(t.get(), H5T_STR_NULLTERM);
+    H5Tset_size(t.get(), H5T_VARIABLE);
     H5Tset_cset(t.get(), H5T_CSET_UTF8);
-    std::vector<char> buf(width * values.size(), '\0');
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      std::memcpy(buf.data() + i * width, values[i].data(), values[i].size());
-    }
+    std::vector<const char*> ptrs;
+    ptrs.reserve(values.size());
+    for (const auto& v : values) ptrs.push_back(v.c_str());
     const std::vector<hsize_t> dims =
         scalar ? std::vector<hsize_t>{} : std::vector<hsize_t>{values.size()};
-    write_attribute(object, name, t.get(), t.get(), dims, buf.data());
+    write_attribute(object, name, t.get(), t.get(), dims, ptrs.data());
+  }
+
+  // Every heap reference of a variable-length string attribute, checked against the
+  // collection it names as libhdf5 1.10 would decode it (h5_string_heap.hpp): a damaged
+  // heap or reference is an IoError here instead of a crash inside H5Aread.
+  void check_string_heap(hid_t attribute, std::size_t count, const std::string& label) const {
+    Hid fcpl(H5Fget_create_plist(file), H5Pclose);
+    HeapLayout layout;
+    hsize_t userblock = 0;
+    if (!fcpl.valid() || H5Pget_sizes(fcpl.get(), &layout.sizeof_address, &layout.sizeof_length) < 0 ||
+        H5Pget_userblock(fcpl.get(), &userblock) < 0)
+      fail_hdf5(label, "a file whose superblock gives its address sizes");
+    layout.base_address = userblock;
+    // A file open for writing may hold the heap in libhdf5's cache only.
+    if (writable && H5Fflush(file, H5F_SCOPE_LOCAL) < 0) fail_hdf5(label, "a file that flushes");
+    hsize_t file_bytes = 0;
+    if (H5Fget_filesize(file, &file_bytes) < 0) fail_hdf5(label, "a file of known size");
+    std::vector<HeapReference> refs;
+    std::string why;
+    if (!read_heap_references(attribute, count, layout, refs, why))
+      fail(label, "a variable-length string attribute with readable heap references", why + "; " + hdf5_detail());
+    for (const auto& ref : refs) {
+      const std::string problem = heap_reference_problem(path, file_bytes, layout, ref);
+      if (!problem.empty())
+        fail(label, "a string whose global heap object is intact", problem + " (a damaged file)");
+    }
   }
 
   std::vector<std::string> read_strings(const std::string& object, const std::string& name) const {
@@ -618,6 +640,7 @@ struct File::Impl {
     std::vector<std::string> out;
     out.reserve(n);
     if (H5Tis_variable_str(t.get()) > 0) {
+      check_string_heap(a.get(), n, label);
       Hid mt(H5Tcopy(H5T_C_S1), H5Tclose);
       H5Tset_size(mt.get(), H5T_VARIABLE);
       H5Tset_cset(mt.get(), H5Tget_cset(t.get()));
