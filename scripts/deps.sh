@@ -3,7 +3,7 @@
 # that are missing, without prompts.
 JAMSCOPE_PACKAGES=(
   build-essential cmake pkg-config time
-  libeigen3-dev libhdf5-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
+  libeigen3-dev libhdf5-dev zlib1g-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev libcgal-dev
   lammps openmpi-bin

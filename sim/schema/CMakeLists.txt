@@ -5,8 +5,11 @@
 # FindHDF5 probes hdf5.h with the C compiler; the project itself is C++ only.
 enable_language(C)
 find_package(HDF5 REQUIRED COMPONENTS C)
+# zlib: the reader inflates a deflated chunk once itself to check its size (h5_chunk_filters).
+find_package(ZLIB REQUIRED)
 
 add_library(jamscope_schema STATIC
+  h5_chunk_filters.cpp
   h5_file.cpp
   h5_string_heap.cpp
   output_folder.cpp
@@ -14,6 +17,6 @@ add_library(jamscope_schema STATIC
 add_library(jamscope::schema ALIAS jamscope_schema)
 target_link_libraries(jamscope_schema
   PUBLIC jamscope_options
-  PRIVATE ${HDF5_C_LIBRARIES})
+  PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
 target_include_directories(jamscope_schema SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(jamscope_schema PRIVATE ${HDF5_C_DEFINITIONS})

@@ -5,6 +5,7 @@
 
 #include <fcntl.h>
 #include <hdf5.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -13,8 +14,10 @@
 #include <map>
 #include <numeric>
 #include <system_error>
+#include <unordered_set>
 #include <utility>
 
+#include "sim/schema/h5_chunk_filters.hpp"
 #include "sim/schema/h5_string_heap.hpp"
 #include "sim/schema/io_message.hpp"
 
@@ -285,6 +288,10 @@ struct File::Impl {
   // frame, or reading contact frame after frame, then touches each chunk once.
   std::map<std::string, hid_t> datasets;
   bool reserved = false;  // reserve_after_end() ran: close() gives back what was not used
+  // Chunks (by address) whose filtered size was checked, and the descriptor that reads
+  // their stored bytes: each chunk is inflated once more, the first time a read touches it.
+  mutable std::unordered_set<haddr_t> verified_chunks;
+  mutable int raw_fd = -1;
 
   ~Impl() { close_all(false); }
 
@@ -294,6 +301,24 @@ struct File::Impl {
   }
   [[noreturn]] void fail_hdf5(const std::string& object, const std::string& expected) const {
     schema::throw_io_error(path, object, expected, hdf5_detail());
+  }
+
+  // A chunk's bytes as stored (its address and size already checked to lie in the file).
+  std::vector<unsigned char> stored_bytes(haddr_t addr, hsize_t bytes, const std::string& object) const {
+    if (raw_fd < 0) raw_fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    std::vector<unsigned char> out(static_cast<std::size_t>(bytes));
+    std::size_t got = 0;
+    while (raw_fd >= 0 && got < out.size()) {
+      const ssize_t n = ::pread(raw_fd, out.data() + got, out.size() - got, static_cast<off_t>(addr + got));
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;
+      got += static_cast<std::size_t>(n);
+    }
+    if (got != out.size())
+      fail(object, "a chunk of " + std::to_string(bytes) + " bytes readable at byte " + std::to_string(addr),
+           raw_fd < 0 ? std::string("a file that cannot be opened again: ") + std::strerror(errno)
+                      : std::to_string(got) + " bytes");
+    return out;
   }
 
   void require_writable(const std::string& object) const {
@@ -395,6 +420,16 @@ struct File::Impl {
     // CorruptedBytesAreIoErrorsNotCrashes, under ASan).
     const int filters = H5Pget_nfilters(dcpl.get());
     const unsigned all_filters = filters <= 0 ? 0u : filters >= 32 ? ~0u : (1u << filters) - 1u;
+    std::vector<int> pipeline;
+    for (int k = 0; k < filters; ++k) {
+      unsigned flags = 0, config = 0;
+      std::size_t nvalues = 0;
+      pipeline.push_back(static_cast<int>(H5Pget_filter2(dcpl.get(), static_cast<unsigned>(k), &flags, &nvalues,
+                                                         nullptr, 0, nullptr, &config)));
+    }
+    // A file this process writes keeps its newest chunks in libhdf5's cache, not yet on
+    // disk: their filtered size is checked only in files opened for reading.
+    const bool check_filtered = !writable && filters > 0;
     hsize_t chunk_bytes = static_cast<hsize_t>(element);
     for (const hsize_t c : chunk) chunk_bytes *= c;
     // The chunks the selection touches, in row-major order of their grid positions.
@@ -422,6 +457,12 @@ struct File::Impl {
         if ((mask & all_filters) == all_filters && bytes != chunk_bytes)
           fail(path_in, "an unfiltered chunk of " + std::to_string(chunk_bytes) + " bytes",
                std::to_string(bytes) + " bytes (a damaged chunk index)");
+        if (check_filtered && (mask & all_filters) != all_filters && verified_chunks.insert(addr).second) {
+          const std::string problem = filtered_chunk_problem(stored_bytes(addr, bytes, path_in), pipeline, mask, chunk_bytes);
+          if (!problem.empty())
+            fail(path_in, "chunks that decompress to " + std::to_string(chunk_bytes) + " bytes",
+                 problem + " at byte " + std::to_string(addr) + " (a damaged chunk)");
+        }
       }
       H5Eclear2(H5E_DEFAULT);
       std::size_t k = dims.size();
@@ -690,6 +731,9 @@ struct File::Impl {
 
   bool close_all(bool report) {
     bool ok = true;
+    if (raw_fd >= 0) ::close(raw_fd);
+    raw_fd = -1;
+    verified_chunks.clear();
     for (auto& [name, d] : datasets) ok = H5Dclose(d) >= 0 && ok;
     datasets.clear();
     if (file >= 0) {

@@ -10,3 +10,8 @@ if(TARGET analysis_test_photo_layer)
   target_include_directories(analysis_test_photo_layer SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(analysis_test_photo_layer PRIVATE ${OpenCV_LIBS})
 endif()
+# The chunk-filter test deflates its chunks with zlib.
+if(TARGET analysis_test_chunk_filters)
+  find_package(ZLIB REQUIRED)
+  target_link_libraries(analysis_test_chunk_filters PRIVATE ZLIB::ZLIB)
+endif()
