@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <system_error>
 #include <unordered_set>
 #include <utility>
@@ -292,6 +293,7 @@ struct File::Impl {
   // their stored bytes: each chunk is inflated once more, the first time a read touches it.
   mutable std::unordered_set<haddr_t> verified_chunks;
   mutable int raw_fd = -1;
+  mutable std::optional<hsize_t> base;  // base_address(), once asked
 
   ~Impl() { close_all(false); }
 
@@ -303,19 +305,32 @@ struct File::Impl {
     schema::throw_io_error(path, object, expected, hdf5_detail());
   }
 
-  // A chunk's bytes as stored (its address and size already checked to lie in the file).
-  std::vector<unsigned char> stored_bytes(haddr_t addr, hsize_t bytes, const std::string& object) const {
+  // The file offset of address 0: HDF5 addresses count from the end of the user block.
+  hsize_t base_address() const {
+    if (!base) {
+      hsize_t userblock = 0;
+      Hid fcpl(H5Fget_create_plist(file), H5Pclose);
+      if (!fcpl.valid() || H5Pget_userblock(fcpl.get(), &userblock) < 0)
+        fail_hdf5("/", "a file whose superblock gives its user block");
+      base = userblock;
+    }
+    return *base;
+  }
+
+  // A chunk's bytes as stored, from file offset `offset` (its address and size already
+  // checked to lie in the file).
+  std::vector<unsigned char> stored_bytes(hsize_t offset, hsize_t bytes, const std::string& object) const {
     if (raw_fd < 0) raw_fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     std::vector<unsigned char> out(static_cast<std::size_t>(bytes));
     std::size_t got = 0;
     while (raw_fd >= 0 && got < out.size()) {
-      const ssize_t n = ::pread(raw_fd, out.data() + got, out.size() - got, static_cast<off_t>(addr + got));
+      const ssize_t n = ::pread(raw_fd, out.data() + got, out.size() - got, static_cast<off_t>(offset + got));
       if (n < 0 && errno == EINTR) continue;
       if (n <= 0) break;
       got += static_cast<std::size_t>(n);
     }
     if (got != out.size())
-      fail(object, "a chunk of " + std::to_string(bytes) + " bytes readable at byte " + std::to_string(addr),
+      fail(object, "a chunk of " + std::to_string(bytes) + " bytes readable at byte " + std::to_string(offset),
            raw_fd < 0 ? std::string("a file that cannot be opened again: ") + std::strerror(errno)
                       : std::to_string(got) + " bytes");
     return out;
@@ -447,7 +462,7 @@ struct File::Impl {
       haddr_t addr = HADDR_UNDEF;
       hsize_t bytes = 0;
       if (H5Dget_chunk_info_by_coord(d, offset.data(), &mask, &addr, &bytes) >= 0 && addr != HADDR_UNDEF) {
-        if (bytes > file_bytes || addr > file_bytes - bytes)
+        if (bytes > file_bytes || addr > file_bytes - bytes || base_address() > file_bytes - bytes - addr)
           fail(path_in, "chunks inside the file (" + std::to_string(file_bytes) + " bytes)",
                "a chunk of " + std::to_string(bytes) + " bytes at byte " + std::to_string(addr) + " (a damaged chunk index)");
         if ((mask & ~all_filters) != 0)
@@ -457,11 +472,13 @@ struct File::Impl {
         if ((mask & all_filters) == all_filters && bytes != chunk_bytes)
           fail(path_in, "an unfiltered chunk of " + std::to_string(chunk_bytes) + " bytes",
                std::to_string(bytes) + " bytes (a damaged chunk index)");
-        if (check_filtered && (mask & all_filters) != all_filters && verified_chunks.insert(addr).second) {
-          const std::string problem = filtered_chunk_problem(stored_bytes(addr, bytes, path_in), pipeline, mask, chunk_bytes);
+        if (check_filtered && (mask & all_filters) != all_filters && verified_chunks.count(addr) == 0) {
+          const std::string problem =
+              filtered_chunk_problem(stored_bytes(base_address() + addr, bytes, path_in), pipeline, mask, chunk_bytes);
           if (!problem.empty())
             fail(path_in, "chunks that decompress to " + std::to_string(chunk_bytes) + " bytes",
-                 problem + " at byte " + std::to_string(addr) + " (a damaged chunk)");
+                 problem + " at address " + std::to_string(addr) + " (a damaged chunk)");
+          verified_chunks.insert(addr);  // only once it passed: a refused chunk stays refused
         }
       }
       H5Eclear2(H5E_DEFAULT);
@@ -625,7 +642,7 @@ struct File::Impl {
   }
 
   // Variable-length UTF-8, as h5py writes strings: h5py then reads them back as str (a
-  // fixed-length string comes back as bytes, and MDAnalysis stops at b'ps'). Their text
+  // fixed-length string comes back as bytes, and MDAnalysis stops at the time unit b's'). Their text
   // lives in a global heap, which read_strings checks before libhdf5 reads it.
   void write_strings(const std::string& object, const std::string& name,
                      const std::vector<std::string>& values, bool scalar) {
@@ -646,11 +663,9 @@ struct File::Impl {
   void check_string_heap(hid_t attribute, std::size_t count, const std::string& label) const {
     Hid fcpl(H5Fget_create_plist(file), H5Pclose);
     HeapLayout layout;
-    hsize_t userblock = 0;
-    if (!fcpl.valid() || H5Pget_sizes(fcpl.get(), &layout.sizeof_address, &layout.sizeof_length) < 0 ||
-        H5Pget_userblock(fcpl.get(), &userblock) < 0)
+    if (!fcpl.valid() || H5Pget_sizes(fcpl.get(), &layout.sizeof_address, &layout.sizeof_length) < 0)
       fail_hdf5(label, "a file whose superblock gives its address sizes");
-    layout.base_address = userblock;
+    layout.base_address = base_address();
     // A file open for writing may hold the heap in libhdf5's cache only.
     if (writable && H5Fflush(file, H5F_SCOPE_LOCAL) < 0) fail_hdf5(label, "a file that flushes");
     hsize_t file_bytes = 0;
@@ -734,6 +749,7 @@ struct File::Impl {
     if (raw_fd >= 0) ::close(raw_fd);
     raw_fd = -1;
     verified_chunks.clear();
+    base.reset();
     for (auto& [name, d] : datasets) ok = H5Dclose(d) >= 0 && ok;
     datasets.clear();
     if (file >= 0) {

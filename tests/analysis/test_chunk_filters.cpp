@@ -75,7 +75,7 @@ TEST(DumpReaderFuzzFindings, AChunkThatInflatesShortIsRefusedBeforeTheRead) {
   const std::string path = (fs::path(root) / "tests/data/fuzz/fuzz_dump_bytes/short-inflated-chunk.h5").string();
   const std::string e = jam::testing::io_error_of([&] { (void)jam::fuzz::read_whole_dump(path); });
   EXPECT_TRUE(contains(e, path + ": /particles/grains/position/value: expected chunks that decompress to 576 bytes, "
-                              "got a chunk that its filters restore to 32 bytes at byte"))
+                              "got a chunk that its filters restore to 32 bytes at address"))
       << e;
 }
 
