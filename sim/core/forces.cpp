@@ -35,24 +35,22 @@ struct PairBatcher {
   explicit PairBatcher(World& world) : w(world) {}
   World& w;
   ContactBatch b;
-  std::uint32_t row[ContactBatch::kLanes], entry[ContactBatch::kLanes];
+  std::uint32_t row[ContactBatch::kLanes], entry[ContactBatch::kLanes], partner[ContactBatch::kLanes];
   std::size_t first_bad = std::numeric_limits<std::size_t>::max();
   std::int64_t deep_count = 0;
   DeepOverlap deep;
 
   // Writes entry k into the next lane, which it keeps only when `touching`: no branch to
-  // mispredict on whether a pair of the list touches.
+  // mispredict on whether a pair of the list touches. The pair's other inputs are read in
+  // flush, for the touching lanes only (about half the entries of a settled bed).
   void add(std::size_t i, std::uint32_t k, std::uint32_t j, const Vec3& d, double d2, double rsum, bool touching) {
-    const Particles& p = w.p;
     const std::size_t l = b.size;
     b.size += touching;
     row[l] = static_cast<std::uint32_t>(i);
     entry[l] = k;
+    partner[l] = j;
     b.dx[l] = d.x(), b.dy[l] = d.y(), b.dz[l] = d.z(), b.d2[l] = d2;
-    b.rsum[l] = rsum, b.ri[l] = p.radius[i], b.rj[l] = p.radius[j];
-    b.sr[l] = p.inv_radius[i] + p.inv_radius[j];
-    b.sm[l] = p.inv_mass[i] + p.inv_mass[j];
-    b.si_r[l] = p.inv_roll_mass[i] + p.inv_roll_mass[j];
+    b.rsum[l] = rsum;
     if (b.size == ContactBatch::kLanes) flush();
   }
 
@@ -60,18 +58,26 @@ struct PairBatcher {
     if (b.size == 0) return;
     Particles& p = w.p;
     PairList& nl = w.nl;
+    for (std::size_t l = 0; l < b.size; ++l) {
+      const std::size_t i = row[l], j = partner[l];
+      b.ri[l] = p.radius[i], b.rj[l] = p.radius[j];
+      b.sr[l] = p.inv_radius[i] + p.inv_radius[j];
+      b.sm[l] = p.inv_mass[i] + p.inv_mass[j];
+      b.si_r[l] = p.inv_roll_mass[i] + p.inv_roll_mass[j];
+    }
     contact_batch_geometry(b);
     // Necks that broke leave the batch; the others take their motion, history and constants.
     std::size_t kept = 0;
     for (std::size_t l = 0; l < b.size; ++l) {
       const std::size_t i = row[l];
       const std::uint32_t k = entry[l];
-      const std::uint32_t j = nl.j[k];
+      const std::uint32_t j = partner[l];
       const PairParams& pp = w.pairs(p.species[i], p.species[j]);
       const double overlap = b.overlap[l];
       if (overlap < 0.0 && jkr_neck_broken(overlap, b.r_eff[l], pp.detach_k3)) {
         nl.active[k] = 0;  // the neck broke: the contact and its memory end
         nl.hist[k] = ContactHistory{};
+        nl.clear_results(k);
         continue;
       }
       const double r_min = std::min(b.ri[l], b.rj[l]);
@@ -97,8 +103,9 @@ struct PairBatcher {
       const Vec3 f = b.force_i(l);
       p.f[i] += f;
       p.t[i] += b.torque_i(l);
-      nl.force[k] = f;
-      nl.torque_j[k] = b.torque_j(l);
+      const std::uint32_t q = nl.rev_slot[k];
+      nl.force[q] = f;
+      nl.torque_j[q] = b.torque_j(l);
     }
     b.size = 0;
   }
@@ -107,6 +114,7 @@ struct PairBatcher {
   void move_lane(std::size_t from, std::size_t to) {
     row[to] = row[from];
     entry[to] = entry[from];
+    partner[to] = partner[from];
     b.nx[to] = b.nx[from], b.ny[to] = b.ny[from], b.nz[to] = b.nz[from];
     b.overlap[to] = b.overlap[from], b.r_eff[to] = b.r_eff[from], b.m_eff[to] = b.m_eff[from];
     b.inertia_r[to] = b.inertia_r[from], b.arm_i[to] = b.arm_i[from], b.arm_j[to] = b.arm_j[from];
@@ -293,11 +301,8 @@ void compute_forces(World& w) {
         // Fixed order: the row side (summed in pair_forces), the partner side, gravity, walls.
         Vec3 f = p.f[i], t = p.t[i];
         for (std::uint32_t q = nl.rev_start[i]; q < nl.rev_start[i + 1]; ++q) {
-          const std::uint32_t k = nl.rev_entry[q];
-          if (nl.active[k]) {
-            f -= nl.force[k];
-            t += nl.torque_j[k];
-          }
+          f -= nl.force[q];
+          t += nl.torque_j[q];
         }
         f += p.mass[i] * w.gravity;
         for (; r < wb.results.size() && wb.results[r].i == i; ++r) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <omp.h>
 
@@ -158,8 +159,22 @@ void build_pair_list(const Particles& p, const Box& box, const CellGrid& g, doub
   const std::size_t m = out.j.size();
   out.hist.assign(m, ContactHistory{});
   out.active.assign(m, 0);
-  out.force.resize(m);
-  out.torque_j.resize(m);
+  index_reverse_slots(out);
+}
+
+bool index_reverse_slots(PairList& nl) {
+  const std::size_t m = nl.j.size();
+  if (nl.rev_entry.size() != m) return false;
+  constexpr std::uint32_t kUnset = std::numeric_limits<std::uint32_t>::max();
+  nl.rev_slot.assign(m, kUnset);
+  for (std::size_t q = 0; q < m; ++q) {
+    const std::uint32_t k = nl.rev_entry[q];
+    if (k >= m || nl.rev_slot[k] != kUnset) return false;
+    nl.rev_slot[k] = static_cast<std::uint32_t>(q);
+  }
+  nl.force.assign(m, Vec3::Zero());
+  nl.torque_j.assign(m, Vec3::Constant(-0.0));
+  return true;
 }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& p, const Box& box,

@@ -17,16 +17,28 @@ namespace jam {
 struct PairList {
   std::vector<std::uint32_t> start;  // n + 1 row offsets
   std::vector<std::uint32_t> j;      // partner of each entry (j > row)
-  // Reverse index: the entries in which particle p is the partner j, in entry order.
+  // Reverse index: the entries in which particle p is the partner j, in entry order
+  // (slots rev_start[p] .. rev_start[p + 1]); rev_slot[k] is entry k's slot.
   std::vector<std::uint32_t> rev_start;
   std::vector<std::uint32_t> rev_entry;
-  // Contact memory and this step's results, one per entry.
+  std::vector<std::uint32_t> rev_slot;
+  // Contact memory, one per entry.
   std::vector<ContactHistory> hist;
   std::vector<std::uint8_t> active;
-  // The row particle's side is summed in the pair loop itself; these carry the
-  // partner's side to the per-particle gather.
+  // This step's results for the partner's side, one per reverse slot, so that the
+  // per-particle gather reads them in order (the row particle's side is summed in the
+  // pair loop itself). An entry that is not in contact holds +0 force and -0 torque,
+  // which leave any sum's bits as they are: the gather needs no test.
   std::vector<Vec3> force;     // on the row particle (the partner gets -force)
   std::vector<Vec3> torque_j;  // on the partner
+
+  // Entry k's results, and their reset when the contact ends.
+  const Vec3& force_of(std::uint32_t k) const { return force[rev_slot[k]]; }
+  const Vec3& torque_j_of(std::uint32_t k) const { return torque_j[rev_slot[k]]; }
+  void clear_results(std::uint32_t k) {
+    force[rev_slot[k]] = Vec3::Zero();
+    torque_j[rev_slot[k]] = Vec3::Constant(-0.0);
+  }
 
   std::size_t entries() const { return j.size(); }
   // Entry of pair (i, j) with i < j, or -1.
@@ -52,6 +64,10 @@ std::vector<std::size_t> cell_order(const Particles& p, const CellGrid& grid);
 // r_i + r_j + skin. Uses OpenMP over rows; the result does not depend on the
 // thread count.
 void build_pair_list(const Particles& p, const Box& box, const CellGrid& grid, double skin, PairList& out);
+
+// rev_slot from rev_entry, and every entry's results cleared; false when rev_entry is not
+// a permutation of the entries.
+bool index_reverse_slots(PairList& nl);
 
 // O(N^2) reference for the tests: all pairs (i < j) closer than r_i + r_j + skin.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& p, const Box& box,

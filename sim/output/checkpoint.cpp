@@ -207,8 +207,13 @@ void write_checkpoint_file(const std::string& tmp, const World& w, const Checkpo
     put(f, "/pairs/rev_entry", w.nl.rev_entry);
     put(f, "/pairs", w.nl.hist);
     put(f, "/pairs/active", w.nl.active);
-    put(f, "/pairs/force", w.nl.force);
-    put(f, "/pairs/torque_j", w.nl.torque_j);
+    // In entry order, as the other per-entry arrays (the list holds them by reverse slot).
+    {
+      std::vector<Vec3> force(w.nl.j.size()), torque_j(w.nl.j.size());
+      for (std::uint32_t k = 0; k < w.nl.j.size(); ++k) force[k] = w.nl.force_of(k), torque_j[k] = w.nl.torque_j_of(k);
+      put(f, "/pairs/force", force);
+      put(f, "/pairs/torque_j", torque_j);
+    }
 
     put(f, "/caps/start", w.caps.start);
     put(f, "/caps/cap", w.caps.cap);
@@ -313,8 +318,12 @@ CheckpointTags load_checkpoint(const std::string& path, World& w) {
   s.nl.rev_entry = r.indices("/pairs/rev_entry", m, m == 0 ? 0 : m - 1);
   s.nl.hist = r.hist("/pairs", m);
   s.nl.active = r.flags("/pairs/active", m);
-  s.nl.force = r.vec3("/pairs/force", m);
-  s.nl.torque_j = r.vec3("/pairs/torque_j", m);
+  if (!index_reverse_slots(s.nl)) r.fail("/pairs/rev_entry: expected each entry of /pairs/j exactly once");
+  {
+    const std::vector<Vec3> force = r.vec3("/pairs/force", m), torque_j = r.vec3("/pairs/torque_j", m);
+    for (std::uint32_t k = 0; k < m; ++k)
+      if (s.nl.active[k]) s.nl.force[s.nl.rev_slot[k]] = force[k], s.nl.torque_j[s.nl.rev_slot[k]] = torque_j[k];
+  }
 
   const std::size_t c = r.rows("/caps/cap", 0);
   // An empty cap list (no rough base) has no row offsets at all.

@@ -40,7 +40,7 @@ std::vector<ContactRecord> collect_contacts(const World& w, const std::optional<
       const double overlap = p.radius[i] + p.radius[j] - dist;
       Vec3 point = p.x[i] - (p.radius[i] - 0.5 * overlap) * nn;
       point.y() = w.box.wrap_y(point.y());
-      push(out, region, p.id[i], p.id[j], w.nl.force[k], nn, point, overlap);
+      push(out, region, p.id[i], p.id[j], w.nl.force_of(k), nn, point, overlap);
     }
   for (std::size_t k = 0; k < w.walls.size(); ++k) {
     const Wall& wall = w.walls[k];
