@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
@@ -749,18 +750,30 @@ jam::Scene lattice_scene(int n_per_side, double radius) {
   return s;
 }
 
+// Best of three wall times of validate_scene on s, in seconds.
+double best_validate_seconds(const jam::Scene& s) {
+  double best = 1e300;
+  for (int r = 0; r < 3; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    jam::validate_scene(s);
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return best;
+}
+
 TEST(SceneValidate, HundredThousandTouchingParticlesValidateQuickly) {
   jam::Scene s = lattice_scene(47, 5e-5);  // 103823 particles, every neighbour in contact, periodic in y
   ASSERT_GT(s.particles.size(), 100000u);
-  const auto start = std::chrono::steady_clock::now();
   EXPECT_NO_THROW(jam::validate_scene(s));
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 #ifdef NDEBUG
-  // ~0.2 s when optimised; the O(N^2) all-pairs check would take ~10 s.
-  // Unoptimised (Debug) builds are too slow for a meaningful bound.
-  EXPECT_LT(seconds, 2.0);
-#else
-  (void)seconds;
+  // A wall-clock bound fails on a loaded CI machine or under a sanitizer, so
+  // the check is on how the time grows: 7.5x the particles must cost about
+  // 7.5x (cell search, O(N)), not 56x (the all-pairs check, O(N^2)).
+  // Unoptimised (Debug) builds are too slow for the timing to mean anything.
+  const jam::Scene small = lattice_scene(24, 5e-5);  // 13824 particles
+  const double t_small = best_validate_seconds(small);
+  const double t_large = best_validate_seconds(s);
+  EXPECT_LT(t_large / t_small, 25.0) << "small " << t_small << " s, large " << t_large << " s";
 #endif
 
   s.particles[70000].position.x() += 2e-6;  // 4% of the radius into its neighbour
