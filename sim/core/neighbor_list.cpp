@@ -172,8 +172,8 @@ bool index_reverse_slots(PairList& nl) {
     if (k >= m || nl.rev_slot[k] != kUnset) return false;
     nl.rev_slot[k] = static_cast<std::uint32_t>(q);
   }
-  nl.force.assign(m, Vec3::Zero());
-  nl.torque_j.assign(m, Vec3::Constant(-0.0));
+  nl.force.assign(m, PairList::no_force());
+  nl.torque_j.assign(m, PairList::no_torque());
   return true;
 }
 

@@ -35,9 +35,13 @@ struct PairList {
   // Entry k's results, and their reset when the contact ends.
   const Vec3& force_of(std::uint32_t k) const { return force[rev_slot[k]]; }
   const Vec3& torque_j_of(std::uint32_t k) const { return torque_j[rev_slot[k]]; }
+  // What an entry out of contact holds (see above): the gather subtracts the force
+  // (x - (+0) = x) and adds the torque (x + (-0) = x), for every x, -0 included.
+  static Vec3 no_force() { return Vec3::Zero(); }
+  static Vec3 no_torque() { return Vec3::Constant(-0.0); }
   void clear_results(std::uint32_t k) {
-    force[rev_slot[k]] = Vec3::Zero();
-    torque_j[rev_slot[k]] = Vec3::Constant(-0.0);
+    force[rev_slot[k]] = no_force();
+    torque_j[rev_slot[k]] = no_torque();
   }
 
   std::size_t entries() const { return j.size(); }

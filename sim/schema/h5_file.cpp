@@ -348,17 +348,17 @@ struct File::Impl {
   bool exists(const std::string& object) const {
     require_absolute(object);
     const auto parts = split_path(object);
-    std::string prefix;
-    for (const auto& part : parts) {
-      prefix += "/" + part;
-      // A failure here means a parent is not a group: the path does not exist.
-      if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0) {
-        H5Eclear2(H5E_DEFAULT);
-        return false;
-      }
-    }
     if (parts.empty()) return true;
-    const htri_t r = H5Oexists_by_name(file, object.c_str(), H5P_DEFAULT);  // dangling links
+    std::string canonical;
+    for (const auto& part : parts) canonical += "/" + part;
+    // One lookup of the whole path: libhdf5 fails it when a parent is missing or is not a
+    // group, which is "does not exist" as much as a missing last link (checking each
+    // parent in turn walked the path once per level).
+    if (H5Lexists(file, canonical.c_str(), H5P_DEFAULT) <= 0) {
+      H5Eclear2(H5E_DEFAULT);
+      return false;
+    }
+    const htri_t r = H5Oexists_by_name(file, canonical.c_str(), H5P_DEFAULT);  // dangling links
     H5Eclear2(H5E_DEFAULT);
     return r > 0;
   }
