@@ -363,11 +363,25 @@ struct File::Impl {
     return r > 0;
   }
 
+  // The object's header is read, not the object opened: opening a dataset copies its
+  // property lists and sets up a chunk cache, which made the schema check's many kind()
+  // calls the costliest part of opening a dump.
   H5I_type_t kind(const std::string& object) const {
     if (!exists(object)) return H5I_BADID;
-    Hid o(H5Oopen(file, object.c_str(), H5P_DEFAULT), H5Oclose);
-    if (!o.valid()) fail_hdf5(object, "an intact object");
-    return H5Iget_type(o.get());
+#if H5_VERSION_GE(1, 12, 0)
+    H5O_info2_t info;
+    const herr_t r = H5Oget_info_by_name3(file, object.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT);
+#else
+    H5O_info_t info;
+    const herr_t r = H5Oget_info_by_name2(file, object.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT);
+#endif
+    if (r < 0) fail_hdf5(object, "an intact object");
+    switch (info.type) {
+      case H5O_TYPE_GROUP: return H5I_GROUP;
+      case H5O_TYPE_DATASET: return H5I_DATASET;
+      case H5O_TYPE_NAMED_DATATYPE: return H5I_DATATYPE;
+      default: fail_hdf5(object, "a group, a dataset or a named datatype");
+    }
   }
 
   Hid open_object(const std::string& object) const {
