@@ -275,7 +275,7 @@ void report(const jamming::AnalyseRun& run, const std::string& dump) {
             << ", " << run.files.clusters.filename().string();
   if (!run.files.signal_table.empty()) std::cout << ", " << run.files.signal_table.filename().string();
   if (!run.files.signal_plot.empty()) std::cout << ", " << run.files.signal_plot.filename().string();
-  for (const auto* f : {&run.files.patches, &run.files.layer_profile, &run.files.layer_columns, &run.files.size_classes, &run.files.layer_plot,
+  for (const auto* f : {&run.files.patches, &run.files.layer_profile, &run.files.layer_columns, &run.files.size_classes, &run.files.layer_mask, &run.files.layer_plot,
                         &run.files.patches_plot, &run.files.strip_plot, &run.files.cluster_plot})
     if (!f->empty()) std::cout << ", " << f->filename().string();
   std::cout << " (read and analysed in " << fixed(run.read_and_analyse_seconds, 2) << " s, written in "

@@ -27,6 +27,7 @@ struct PoolOptions {
   pool::PoolParams params;
   double after_peak_window = 0.0;
   double lag_bin = 0.0;
+  double half_width = 0.0;
   std::string measured;
 };
 
@@ -41,9 +42,11 @@ void add_pool_command(CLI::App& app) {
       "  jamscope pool run1/analysis run2 run3 --out pooled     (analysis or case folders)\n"
       "  jamscope pool matrix --window-mode after_peak --permutations 99999 --out pooled-after-peak\n"
       "  jamscope pool matrix --measured photos.csv --out pooled   (with empty areas measured on photos)\n"
-      "Each DIR is an analysis folder of 'jamscope analyse' (summary.json, signal.csv, layer_columns.csv), a case\n"
-      "folder of 'jamscope run' or a study folder. Writes OUT/pooled.json (schema jamscope.pooled/1: correlation,\n"
-      "lag_scan, stability, large_particles, regime, jam_rate, verdicts) and OUT/pooled.html (figures embedded).\n"
+      "Each DIR is an analysis folder of 'jamscope analyse' (summary.json, signal.csv, layer_columns.csv,\n"
+      "layer_mask.png), a case "
+      "folder of 'jamscope run' or a study folder. Writes OUT/pooled.json (schema jamscope.pooled/1: correlation (2D),\n"
+      "correlation_width_averaged, power, lag_scan, stability, large_particles, regime, jam_rate, verdicts with raw\n"
+      "and Holm-adjusted p) and OUT/pooled.html (figures embedded).\n"
       "A case that cannot be used is left out with a note; fewer than 2 usable cases is an error. All values SI.");
   auto o = std::make_shared<PoolOptions>();
   cmd->add_option("dirs", o->dirs, "analysis, case or study folders")->required();
@@ -74,6 +77,21 @@ void add_pool_command(CLI::App& app) {
   cmd->add_option("--free-min-coverage", o->params.regime.free_min_coverage, "regime: free flow from this coverage")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  cmd->add_option("--half-width", o->half_width,
+                  "2D jam windows: half-width along y about the primary chain's base point [m] (default 1 D90 of "
+                  "the heap)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--power-depths", o->params.power.depths,
+                  "power curve: shares of the cover removed in the jam windows, each in (0, 1]")
+      ->capture_default_str();
+  cmd->add_option("--power-resamples", o->params.power.resamples, "power curve: draws of cases per point")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--power-permutations", o->params.power.permutations,
+                  "power curve: null placements per case and depth")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_flag("!--no-power", o->params.power_curve, "skip the power curve");
   cmd->add_option("--title", o->title, "title of pooled.html")->capture_default_str();
   cmd->add_option("--measured", o->measured,
                   "CSV of empty areas measured on photos (base, gap_height or gap_over_d90, empty_area_fraction or "
@@ -84,6 +102,8 @@ void add_pool_command(CLI::App& app) {
     p.correlation.mode = layer::parse_window_mode(o->window_mode);
     if (o->after_peak_window > 0.0) p.correlation.after_peak_window = o->after_peak_window;
     if (o->lag_bin > 0.0) p.lag.bin = o->lag_bin;
+    if (o->half_width > 0.0) p.half_width = o->half_width;
+    p.power.seed = p.seed + 2;
     p.correlation.seed = p.seed;
     p.lag.seed = p.seed + 1;
     if (const auto problems = pool::check_pool_params(p); !problems.empty()) {
@@ -101,9 +121,11 @@ void add_pool_command(CLI::App& app) {
     const pool::PoolFiles f = pool::write_pool_outputs(o->out, r, o->title, measured);
     std::printf("jamscope pool: %zu cases\n", r.cases.size());
     for (const pool::Verdict& v : r.verdicts) {
-      char p_text[32] = "-";
+      char p_text[32] = "-", q_text[32] = "-";
       if (v.p_value) std::snprintf(p_text, sizeof p_text, "%.3g", *v.p_value);
-      std::printf("  %-14s p %-9s %2zu cases  %s\n", v.verdict.c_str(), p_text, v.cases, v.claim.c_str());
+      if (v.p_adjusted) std::snprintf(q_text, sizeof q_text, "%.3g", *v.p_adjusted);
+      std::printf("  %-14s p %-9s Holm %-9s %2zu cases  %s\n", v.verdict.c_str(), p_text, q_text, v.cases,
+                  v.claim.c_str());
     }
     std::printf("wrote %s and %s\n", f.json.string().c_str(), f.html.string().c_str());
   });

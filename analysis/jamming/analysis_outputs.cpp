@@ -19,6 +19,7 @@
 #include <variant>
 #include <vector>
 
+#include "analysis/layer/coverage_png.hpp"
 #include "analysis/layer/layer_figures.hpp"
 #include "analysis/layer/layer_outputs.hpp"
 #include "analysis/layer/layer_render.hpp"
@@ -270,6 +271,10 @@ json event_json(const JammingAnalysis& a, std::size_t i) {
       {"contact_frames", ev.contact_frames},
       // [x_front(t_start) - th, x_front(t_end)]: the layer the blade's bottom face passed over during the jam.
       {"footprint", fp ? json{{"x_start", fp->x_start}, {"x_end", fp->x_start + fp->width}} : json(nullptr)},
+      // Started during the blade's lift or acceleration: no window on the layer.
+      {"before_constant_speed", ev.before_constant_speed},
+      // clusters[peak_chain]: the primary chain of the contact frame nearest t_peak.
+      {"peak_chain", ev.peak_chain ? json(*ev.peak_chain) : json(nullptr)},
   };
 }
 
@@ -406,6 +411,7 @@ json summary_json(const JammingAnalysis& a, const LayerResults& lr, const Output
       {"x_layer_source",
        a.blade_source ? json(std::string(to_string(*a.blade_source))) : json(nullptr)},
       {"clusters_computed", a.clusters_computed},
+      {"constant_speed_time", optional_number(a.constant_speed_time)},
   };
   if (a.signal_available) {
     jamming["short_count"] = a.count(signal::JamClass::short_jam);
@@ -413,6 +419,7 @@ json summary_json(const JammingAnalysis& a, const LayerResults& lr, const Output
     json events = json::array();
     for (std::size_t i = 0; i < a.events.size(); ++i) events.push_back(event_json(a, i));
     jamming["events"] = std::move(events);
+    jamming["events_before_constant_speed"] = a.events_before_constant_speed();
     jamming["samples"] = a.time.size();
     jamming["t_first"] = a.time.empty() ? json(nullptr) : json(a.time.front());
     jamming["t_last"] = a.time.empty() ? json(nullptr) : json(a.time.back());
@@ -635,6 +642,8 @@ OutputFiles write_outputs(const JammingAnalysis& a, const LayerResults& lr, cons
     files.layer_profile = staging.add("layer_profile.csv", layer::layer_profile_csv(*lr.layer));
     files.layer_columns = staging.add("layer_columns.csv", layer::layer_columns_csv(*lr.layer));
     files.size_classes = staging.add("size_classes.csv", layer::size_classes_csv(*lr.layer));
+    const std::vector<std::uint8_t> mask = layer::encode_coverage_png(lr.layer->raster);
+    files.layer_mask = staging.add("layer_mask.png", mask.data(), mask.size());
   }
   if (!layer_png.empty()) files.layer_plot = staging.add("layer.png", layer_png.data(), layer_png.size());
   if (!patches_png.empty()) files.patches_plot = staging.add("patches.png", patches_png.data(), patches_png.size());

@@ -12,7 +12,8 @@
 //   DIR/signal.png    the force signal with its baseline, the events shaded
 //                     by class and the peaks marked (mN, s and ms);
 //   DIR/patches.csv, DIR/layer_profile.csv, DIR/layer_columns.csv,
-//   DIR/size_classes.csv
+//   DIR/size_classes.csv, DIR/layer_mask.png (the coverage mask itself,
+//                     layer/coverage_png.hpp)
 //                     the layer's empty patches, its profile along x (bins
 //                     and image columns) and its sizes against the heap's
 //                     (analysis/layer);
@@ -69,7 +70,7 @@ struct OutputFiles {
   std::filesystem::path signal_table;  // empty without a signal
   std::filesystem::path signal_plot;  // empty when no plot was drawn (no signal)
   // Empty without a layer analysis (no particle frame, no region).
-  std::filesystem::path patches, layer_profile, layer_columns, size_classes, layer_plot, patches_plot, layer_render;
+  std::filesystem::path patches, layer_profile, layer_columns, size_classes, layer_mask, layer_plot, patches_plot, layer_render;
   std::filesystem::path strip_plot;  // also empty without a signal or blade path
   std::filesystem::path cluster_plot;  // empty without jammed clusters to draw
 };

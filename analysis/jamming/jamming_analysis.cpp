@@ -6,6 +6,7 @@
 #include <unordered_set>
 #include <utility>
 
+#include "analysis/signal/constant_speed.hpp"
 #include "sim/schema/errors.hpp"
 #include "sim/schema/io_message.hpp"
 #include "sim/schema/schema.hpp"
@@ -95,6 +96,24 @@ std::optional<BladePath> blade_path(const dump::Timeseries* ts, const dump::Para
       "ignores the acceleration after motion_start_time (x is then ahead by up to "
       "blade_speed * t_acc / 2), so x_layer of early events is approximate");
   return b;
+}
+
+std::size_t JammingAnalysis::events_before_constant_speed() const {
+  return static_cast<std::size_t>(
+      std::count_if(events.begin(), events.end(), [](const EventAnalysis& e) { return e.before_constant_speed; }));
+}
+
+std::optional<double> constant_speed_time(const BladePath& b, std::vector<std::string>& notes) {
+  if (b.source == BladePath::Source::parameters) return b.motion_start;
+  std::vector<double> x(b.position.size());
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = b.position[i][0];
+  const std::optional<signal::CruiseStart> c = signal::cruise_start(b.time, x);
+  if (!c) {
+    notes.emplace_back("blade position: the blade never runs at a steady speed: no event is judged to come before "
+                       "constant speed");
+    return std::nullopt;
+  }
+  return c->time;
 }
 
 std::size_t JammingAnalysis::count(signal::JamClass c) const {
@@ -281,6 +300,7 @@ void event_clusters(const ClusterContext& ctx, EventAnalysis& ev, SkipCounts& sk
     throw IoError(dump.path() + ": " + sc::contacts + ": jammed clusters of the event at t = " +
                   sc::number_text(ev.event.t_peak) + " s: " + e.what());
   }
+  ev.peak_chain = network::chain_nearest(jams, ev.event.t_peak);
   ev.clusters = std::move(jams.clusters);
   for (const auto& c : *ev.clusters) {
     double threshold = 0.0;
@@ -375,9 +395,11 @@ JammingAnalysis analyse_jamming(const dump::Dump& dump, const AnalysisParams& pa
   if (path && !thickness) {
     out.notes.emplace_back("/parameters lacks blade_thickness: x_layer (the blade's rear face) is null");
   }
+  if (path) out.constant_speed_time = constant_speed_time(*path, out.notes);
   for (const signal::JamEvent& e : found.events) {
     EventAnalysis ev;
     ev.event = e;
+    ev.before_constant_speed = out.constant_speed_time && e.t_start < *out.constant_speed_time;
     if (path && thickness) ev.x_layer = path->front_x(e.t_peak) - *thickness;
     out.events.push_back(std::move(ev));
   }

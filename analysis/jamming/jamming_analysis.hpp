@@ -91,6 +91,11 @@ struct BladePath {
 
 std::string_view to_string(BladePath::Source s);  // "blade_position" | "parameters"
 
+// When the blade reaches its cruising speed: signal::cruise_start on the
+// recorded front x, motion_start for the parameters' path (it has no ramp);
+// nullopt, with a note, for a recorded path that never runs steadily.
+std::optional<double> constant_speed_time(const BladePath& b, std::vector<std::string>& notes);
+
 // From the recorded samples when there are any, else from /parameters when it
 // has blade_start_x, blade_speed, motion_start_time, base_top_z and
 // gap_height; nullopt otherwise (a note says which values are missing).
@@ -107,6 +112,13 @@ struct EventAnalysis {
   // order as clusters) [N].
   std::vector<double> cluster_thresholds;
   std::size_t contact_frames = 0;  // contact frames inside [t_start, t_end] that were analysed
+  // Index into clusters of the primary chain of the contact frame nearest
+  // t_peak (of those with a chain): the jam as it stood at its peak, one
+  // sighting per event whatever its length. nullopt: no chain was seen.
+  std::optional<std::size_t> peak_chain;
+  // The event started before the blade reached its cruising speed (lift or
+  // acceleration): x = U t - th does not place it, and it gets no window.
+  bool before_constant_speed = false;
 };
 
 struct JammingAnalysis {
@@ -124,6 +136,11 @@ struct JammingAnalysis {
 
   std::optional<BladePath::Source> blade_source;  // where x_layer and the geometry came from
   std::optional<BladePath> blade;                 // the path itself (the layer strip plots on it)
+  // [s] when the blade reached its cruising speed (signal/constant_speed.hpp
+  // on the recorded path; motion_start_time for the parameters' path, which
+  // has no ramp); nullopt without a path or when it never cruises.
+  std::optional<double> constant_speed_time;
+  std::size_t events_before_constant_speed() const;
   bool clusters_computed = false;                 // every event's clusters has a value
 
   std::size_t count(signal::JamClass c) const;

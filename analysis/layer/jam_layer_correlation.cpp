@@ -18,21 +18,32 @@ WindowMode parse_window_mode(std::string_view s) {
 }
 
 WindowPlacement place_window(WindowMode mode, std::optional<double> x_layer, std::optional<JamWindow> footprint,
-                             std::optional<double> blade_thickness, double min_window, double x_min, double x_max) {
+                             std::optional<double> blade_thickness, double min_window, double x_min, double x_max,
+                             bool before_constant_speed) {
   WindowPlacement p;
+  // A window whose edge sits on a layer end within rounding still fits.
+  const double slack = 1e-9 * std::max(1.0, std::abs(x_max - x_min));
+  const auto fits = [&](double lo, double hi) { return lo >= x_min - slack && hi <= x_max + slack && hi > lo; };
   if (mode == WindowMode::footprint) {
     if (!footprint) return p;
     p.placeable = true;
-    const double lo = std::max(footprint->x_start, x_min), hi = std::min(footprint->x_start + footprint->width, x_max);
-    if (hi > lo) p.window = JamWindow{lo, hi - lo};
+    if (before_constant_speed) {
+      p.before_constant_speed = true;
+      return p;
+    }
+    if (fits(footprint->x_start, footprint->x_start + footprint->width)) p.window = footprint;
     return p;
   }
   if (!x_layer) return p;
   p.placeable = true;
-  if (*x_layer < x_min || *x_layer >= x_max) return p;
+  if (before_constant_speed) {
+    p.before_constant_speed = true;
+    return p;
+  }
   double rest = 0.0;
   if (footprint && blade_thickness) rest = footprint->x_start + footprint->width - *blade_thickness - *x_layer;
-  p.window = JamWindow{*x_layer, std::max(min_window, rest)};
+  const JamWindow w{*x_layer, std::max(min_window, rest)};
+  if (fits(w.x_start, w.x_start + w.width)) p.window = w;
   return p;
 }
 

@@ -64,14 +64,21 @@ struct JamLayerCorrelation {
 // rule of `analyse` and `pool`. x_layer: the blade's rear face at the peak;
 // footprint: [x_front(t_start) - th, x_front(t_end)] (x_start, width), which
 // also gives after_peak the rest of the event, x_rear(t_end) - x_layer.
+// A window is placed only where it fits whole: one cut at a layer end would
+// put a jam of the blade's start (or of its stop) on the deposit there.
+// An event that started before the blade's cruising speed gets no window
+// (before_constant_speed): its x = U t - th is not where its powder went.
 // placeable false: the jam lacks what the mode needs (no footprint, no
-// x_layer); window nullopt with placeable true: it lies outside the region.
+// x_layer); window nullopt with placeable true: before constant speed, or
+// not whole inside the region.
 struct WindowPlacement {
   bool placeable = false;
+  bool before_constant_speed = false;
   std::optional<JamWindow> window;
 };
 WindowPlacement place_window(WindowMode mode, std::optional<double> x_layer, std::optional<JamWindow> footprint,
-                             std::optional<double> blade_thickness, double min_window, double x_min, double x_max);
+                             std::optional<double> blade_thickness, double min_window, double x_min, double x_max,
+                             bool before_constant_speed);
 
 // The building blocks, shared with the pooled test of `jamscope pool`.
 struct ColumnSpan {

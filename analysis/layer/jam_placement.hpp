@@ -15,11 +15,12 @@ struct PlacedJam {
   JamWindow window;
 };
 
-// WindowMode::after_peak: the events with an x_layer inside [x_min, x_max),
-// each window at least min_window wide. WindowMode::footprint: the events
-// whose footprint [x_front(t_start) - th, x_front(t_end)] overlaps the
-// region, cut to it (it needs the blade path and its thickness; without
-// them no event is placed, with a note). The others are noted.
+// WindowMode::after_peak: the events whose window [x_layer, x_layer + w],
+// w >= min_window, lies whole in [x_min, x_max]. WindowMode::footprint: the
+// events whose footprint [x_front(t_start) - th, x_front(t_end)] lies whole
+// in the region (it needs the blade path and its thickness; without them no
+// event is placed, with a note). Events that started before constant speed
+// get no window in either mode. The others are noted, by reason.
 std::vector<PlacedJam> place_jams(const jamming::JammingAnalysis& a, double x_min, double x_max,
                                   WindowMode mode, double min_window, std::vector<std::string>& notes);
 

@@ -59,6 +59,8 @@ json layer_json(const std::optional<LayerAnalysis>& la) {
   j["empty_area_fraction_image_minus_exact"] = image - exact;
   j["pixel_size"] = {{"asked", a.pixel_size}, {"x", a.raster.dx}, {"y", a.raster.dy}};
   j["image_size"] = {a.raster.nx, a.raster.ny};
+  j["mask"] = {{"file", "layer_mask.png"}, {"size", {a.raster.nx, a.raster.ny}}, {"dx", a.raster.dx}, {"dy", a.raster.dy},
+               {"rows", "row j at y_min + (j + 1/2) dy; 255 covered, 0 empty"}};
   // layer_render.png (written with the figures): its pixel, for `jamscope layer-image`.
   const RenderSize render = render_size(a);
   j["render"] = {{"file", "layer_render.png"}, {"pixel_size", render.pixel_size}, {"size", {render.nx, render.ny}}};

@@ -363,6 +363,7 @@ EventJams group_event_clusters(std::vector<FrameJams> frames, const JamClusterPa
   std::vector<Group> groups;
   // Rounding must not decide whether exactly 2/3 passes a 2/3 threshold.
   constexpr double tolerance = 1e-12;
+  out.sighting.resize(out.frames.size());
   for (std::size_t f = 0; f < out.frames.size(); ++f) {
     const auto& clusters = out.frames[f].clusters;
     for (std::size_t k = 0; k < clusters.size(); ++k) {
@@ -377,6 +378,7 @@ EventJams group_event_clusters(std::vector<FrameJams> frames, const JamClusterPa
         }
       }
       if (best == groups.size()) groups.push_back({ids, {}, f, k});
+      out.sighting[f].push_back(best);
       Group& grp = groups[best];
       if (grp.frames.empty() || grp.frames.back() != f) grp.frames.push_back(f);
       // The sighting reported is the one whose weakest link bore the most:
@@ -399,8 +401,35 @@ EventJams group_event_clusters(std::vector<FrameJams> frames, const JamClusterPa
                        params.persistent_fraction * static_cast<double>(total) - tolerance;
     out.clusters.push_back(std::move(c));
   }
-  std::stable_sort(out.clusters.begin(), out.clusters.end(), primary_first);
+  std::vector<std::size_t> order(out.clusters.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return primary_first(out.clusters[a], out.clusters[b]); });
+  std::vector<std::size_t> rank(order.size());
+  std::vector<JammedCluster> sorted;
+  sorted.reserve(order.size());
+  for (std::size_t r = 0; r < order.size(); ++r) {
+    rank[order[r]] = r;
+    sorted.push_back(std::move(out.clusters[order[r]]));
+  }
+  out.clusters = std::move(sorted);
+  for (auto& seen : out.sighting)
+    for (std::size_t& jam : seen) jam = rank[jam];
   return out;
+}
+
+std::optional<std::size_t> chain_nearest(const EventJams& jams, double t) {
+  std::optional<std::size_t> best;
+  double best_d = 0.0;
+  for (std::size_t f = 0; f < jams.frames.size() && f < jams.sighting.size(); ++f) {
+    if (jams.sighting[f].empty()) continue;
+    const double d = std::abs(jams.frames[f].time - t);
+    if (!best || d < best_d) {
+      best = jams.sighting[f].front();
+      best_d = d;
+    }
+  }
+  return best;
 }
 
 }  // namespace jam::network

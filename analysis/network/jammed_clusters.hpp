@@ -129,7 +129,14 @@ struct EventJams {
   // chains after it are secondary paths of the same moment.
   std::vector<JammedCluster> clusters;
   std::vector<FrameJams> frames;        // per input frame
+  // sighting[f][k]: the index into clusters of the jam that frames[f].clusters[k] belongs to.
+  std::vector<std::vector<std::size_t>> sighting;
 };
+
+// The index into clusters of the jam seen as the primary chain
+// (clusters[0]) of the frame nearest t, among the frames that hold a chain;
+// the earlier frame on a tie. nullopt when no frame holds one.
+std::optional<std::size_t> chain_nearest(const EventJams& jams, double t);
 
 // Throws std::invalid_argument for a non-positive gap or length scale, a
 // negative threshold or margin, and std::out_of_range for a contact whose

@@ -37,6 +37,8 @@ CaseRegime case_regime(const PoolCase& c, const RegimeParams& p) {
   r.front_threshold = std::min(2.0 * u, 0.5 * (1.0 + u));
   std::size_t unplaced = 0;
   for (const PoolEvent& e : c.events) {
+    // The start of the motion is not a jam at the gap: the rate is of jams at constant speed.
+    if (e.before_constant_speed) continue;
     if (!e.footprint && !e.x_layer) {
       ++unplaced;
       continue;

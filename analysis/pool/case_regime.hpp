@@ -11,7 +11,8 @@
 //   front share f  = the layer's particle volume on its first front_length
 //                    (2 mm) over its whole volume (layer_profile.csv)
 //   uniform     u  = front_length / L, the share of a uniform layer
-//   jams        n  = events whose footprint (else x_layer) lies on the layer
+//   jams        n  = events at constant speed (not before_constant_speed)
+//                    whose footprint (else x_layer) lies on the layer
 //   full slip        c < slip_max_coverage (0.5) and f >= min(2u, (1+u)/2):
 //                    little is deposited, and what is lies at the start;
 //   free flow        otherwise, when c >= free_min_coverage (0.9) or n = 0;

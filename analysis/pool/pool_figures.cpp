@@ -153,4 +153,38 @@ Figure sizes_figure(const PooledResult& r, int width) {
   return fig;
 }
 
+Figure power_figure(const PooledResult& r, int width) {
+  Figure fig(width, 420);
+  fig.title("Power of the 2D jam -> empty-patch test: planted strips in the real jam windows");
+  Axes& ax = fig.add_axes();
+  const Color colours[] = {palette::black, palette::vermillion, palette::blue, palette::grey};
+  const Dash dashes[] = {Dash::solid, Dash::dashed, Dash::dotted};
+  std::size_t k = 0;
+  for (const PowerCurve& c : r.power.curves) {
+    const Color col = colours[std::min<std::size_t>(k++, 3)];
+    std::vector<double> x, y;
+    for (std::size_t i = 0; i < c.grid_depths.size(); ++i) {
+      x.push_back(100.0 * c.grid_depths[i]);
+      y.push_back(c.grid_detection[i]);
+    }
+    ax.plot(x, y, {col, 2, Dash::solid}, c.group + ": " + std::to_string(c.cases_given) + " cases (given)");
+    for (std::size_t n = 0; n < c.case_counts.size(); ++n) {
+      if (c.case_counts[n] == c.cases_given) continue;
+      std::vector<double> dx, dy;
+      for (std::size_t d = 0; d < c.depths.size(); ++d) {
+        dx.push_back(100.0 * c.depths[d]);
+        dy.push_back(c.detection[d][n]);
+      }
+      ax.plot(dx, dy, {col, 1, dashes[n % 3]}, c.group + ": " + std::to_string(c.case_counts[n]) + " cases");
+    }
+  }
+  const std::vector<double> tx{0.0, 100.0}, ty{r.power.target, r.power.target};
+  ax.plot(tx, ty, {palette::grey, 1, Dash::dashed}, "target power");
+  ax.xlim(0.0, 100.0).ylim(0.0, 1.05);
+  ax.xlabel("planted depth: share of the cover removed in the jam windows [%]").ylabel("detection rate");
+  ax.legend(Corner::above, 3);
+  if (r.power.curves.empty()) ax.title("no case with 2D jam windows: no power curve");
+  return fig;
+}
+
 }  // namespace jam::pool

@@ -16,5 +16,7 @@ plot::Figure effect_figure(const PooledResult& r, int width = 1100);
 plot::Figure lag_figure(const PooledResult& r, int width = 1100);
 plot::Figure stability_figure(const PooledResult& r, int width = 1100);
 plot::Figure sizes_figure(const PooledResult& r, int width = 1100);
+// Detection rate of planted strips against their depth, one line per number of cases (the power section).
+plot::Figure power_figure(const PooledResult& r, int width = 1100);
 
 }  // namespace jam::pool

@@ -7,8 +7,10 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 
 #include "analysis/report/case_record.hpp"
+#include "analysis/signal/constant_speed.hpp"
 #include "analysis/report/numeric_csv.hpp"
 #include "sim/schema/errors.hpp"
 
@@ -117,6 +119,11 @@ PoolEvent read_event(const Reader& rd, const json& e, const std::string& path) {
   ev.duration = rd.number(e, "duration", path + ".duration");
   ev.peak_force = rd.number(e, "peak_force", path + ".peak_force");
   ev.x_layer = rd.number_or_null(e, "x_layer", path + ".x_layer");
+  if (e.contains("before_constant_speed")) {
+    const json& b = e["before_constant_speed"];
+    if (!b.is_boolean()) rd.fail(path + ".before_constant_speed", "true or false", b);
+    ev.before_constant_speed = b.get<bool>();
+  }
   if (e.contains("footprint") && !e["footprint"].is_null()) {
     const json& f = rd.object(e, "footprint", path + ".footprint");
     ev.footprint = std::make_pair(rd.number(f, "x_start", path + ".footprint.x_start"),
@@ -140,6 +147,13 @@ PoolEvent read_event(const Reader& rd, const json& e, const std::string& path) {
       best = std::move(pc);
   }
   ev.primary = std::move(best);
+  if (e.contains("peak_chain") && !e["peak_chain"].is_null()) {
+    const std::size_t k = rd.count(e, "peak_chain", path + ".peak_chain");
+    if (k >= clusters.size())
+      rd.fail(path + ".peak_chain", "an index into clusters (< " + std::to_string(clusters.size()) + ")", e["peak_chain"]);
+    ev.primary = read_chain(rd, clusters[k], path + ".clusters[" + std::to_string(k) + "]");
+    ev.primary_at_peak = true;
+  }
   return ev;
 }
 
@@ -163,7 +177,35 @@ PrimaryChain read_chain(const Reader& rd, const json& c, const std::string& cp) 
                                                        : rd.number(c, "min_contact_force", cp + ".min_contact_force");
   const json& persistent = rd.at(c, "persistent", cp + ".persistent");
   pc.persistent = persistent.is_boolean() && persistent.get<bool>();
+  if (c.contains("base_point") && !c["base_point"].is_null()) {
+    const json& b = c["base_point"];
+    if (!b.is_array() || b.size() != 3 || !b[1].is_number() || !std::isfinite(b[1].get<double>()))
+      rd.fail(cp + ".base_point", "3 finite numbers [m]", b);
+    pc.base_y = b[1].get<double>();
+  }
   return pc;
+}
+
+// A summary from before constant_speed_time: the cruise read from
+// signal.csv's blade path, by the rule `analyse` uses.
+void mark_events_before_cruise(PoolCase& c) {
+  std::vector<double> t, x;
+  for (std::size_t i = 0; i < c.time.size(); ++i)
+    if (std::isfinite(c.front_x[i])) {
+      t.push_back(c.time[i]);
+      x.push_back(c.front_x[i]);
+    }
+  std::optional<signal::CruiseStart> cruise;
+  try {
+    cruise = signal::cruise_start(t, x);
+  } catch (const std::invalid_argument& e) {
+    c.table_notes.push_back(std::string("signal.csv: blade_front_x: ") + e.what() +
+                            ": no event is judged to come before constant speed");
+    return;
+  }
+  if (!cruise) return;
+  c.constant_speed_time = cruise->time;
+  for (PoolEvent& e : c.events) e.before_constant_speed = e.t_start < cruise->time;
 }
 
 // The case folder's name, from its case.json when it has one.
@@ -219,6 +261,22 @@ PoolCase read_pool_case(const fs::path& dir, const std::string& name) {
   c.width = rd.number(l, "width", "layer.width");
   if (!(c.x_max > c.x_min)) throw IoError(sp.string() + ": layer.x_max: expected > layer.x_min");
   c.particle_count = rd.count(l, "particle_count", "layer.particle_count");
+  if (l.contains("y_min") && !l["y_min"].is_null()) c.y_min = rd.number(l, "y_min", "layer.y_min");
+  if (l.contains("periodic_y") && l["periodic_y"].is_boolean()) c.periodic_y = l["periodic_y"].get<bool>();
+  if (l.contains("mask") && l["mask"].is_object() && fs::is_regular_file(dir / "layer_mask.png")) {
+    const json& m = l["mask"];
+    const json& size = rd.at(m, "size", "layer.mask.size");
+    if (!size.is_array() || size.size() != 2 || !size[0].is_number_integer() || !size[1].is_number_integer() ||
+        size[0].get<std::int64_t>() < 1 || size[1].get<std::int64_t>() < 1 ||
+        size[0].get<std::int64_t>() * size[1].get<std::int64_t>() > 400'000'000)
+      rd.fail("layer.mask.size", "[nx, ny], two integers >= 1 (at most 4e8 pixels)", size);
+    c.mask_nx = static_cast<int>(size[0].get<std::int64_t>());
+    c.mask_ny = static_cast<int>(size[1].get<std::int64_t>());
+    c.mask_dx = rd.number(m, "dx", "layer.mask.dx");
+    c.mask_dy = rd.number(m, "dy", "layer.mask.dy");
+    if (!(c.mask_dx > 0.0) || !(c.mask_dy > 0.0)) rd.fail("layer.mask.dx", "pixel sizes > 0 [m]", m["dx"]);
+    c.mask_file = dir / "layer_mask.png";
+  }
   c.heap_d50 = rd.number_or_null(l, "heap_d50", "layer.heap_d50");
   c.heap_d90 = rd.number_or_null(l, "heap_d90", "layer.heap_d90");
   if (!c.d90) c.d90 = c.heap_d90;
@@ -239,6 +297,8 @@ PoolCase read_pool_case(const fs::path& dir, const std::string& name) {
     for (std::size_t i = 0; i < events.size(); ++i)
       c.events.push_back(read_event(rd, events[i], "jamming.events[" + std::to_string(i) + "]"));
   }
+  c.constant_speed_time = rd.number_or_null(jm, "constant_speed_time", "jamming.constant_speed_time");
+  const bool flags_known = jm.contains("constant_speed_time");
 
   read_profile(c);
   // A bad column or signal table costs only the tests that need it.
@@ -261,7 +321,13 @@ PoolCase read_pool_case(const fs::path& dir, const std::string& name) {
       c.table_notes.push_back(std::string(e.what()) + ": left out of the lag scan");
     }
   }
+  if (!flags_known) mark_events_before_cruise(c);
   return c;
+}
+
+std::size_t PoolCase::events_before_constant_speed() const {
+  return static_cast<std::size_t>(
+      std::count_if(events.begin(), events.end(), [](const PoolEvent& e) { return e.before_constant_speed; }));
 }
 
 PoolInputs read_pool_inputs(const std::vector<fs::path>& dirs) {

@@ -32,6 +32,7 @@ struct PrimaryChain {
   double largest_to_gap = 0.0;
   double bottleneck_force = 0.0;  // [N]
   bool persistent = false;
+  std::optional<double> base_y;   // [m] y of its contact with the base (summaries before base_point: nullopt)
 };
 
 struct PoolEvent {
@@ -42,7 +43,13 @@ struct PoolEvent {
   std::optional<std::pair<double, double>> footprint;               // [m] x_start, x_end
   bool clusters_known = false;                                      // clusters computed
   std::size_t chains = 0;
-  std::optional<PrimaryChain> primary;  // clusters[0], when there is one
+  // clusters[peak_chain] (the primary chain of the contact frame nearest
+  // t_peak) where the summary has it; else the strongest-bottleneck chain.
+  std::optional<PrimaryChain> primary;
+  bool primary_at_peak = false;  // primary came from peak_chain
+  // Started during the blade's lift or acceleration: no window. From the
+  // summary, or for older ones from signal.csv's blade path.
+  bool before_constant_speed = false;
 };
 
 struct SizeClassCount {
@@ -58,6 +65,14 @@ struct PoolCase {
   std::optional<std::int64_t> seed;
 
   double x_min = 0.0, x_max = 0.0, width = 0.0;  // [m] the layer region
+  double y_min = 0.0;                            // [m]
+  bool periodic_y = false;
+  std::optional<double> constant_speed_time;     // [s]
+  // layer_mask.png (layer/coverage_png.hpp), read when a test needs it;
+  // mask_file empty when the analysis has none (older jamscope).
+  std::filesystem::path mask_file;
+  int mask_nx = 0, mask_ny = 0;
+  double mask_dx = 0.0, mask_dy = 0.0;  // [m]
   double empty_fraction = 0.0;                   // layer.empty_area_fraction
   std::size_t particle_count = 0;
   std::optional<double> heap_d50, heap_d90;  // [m]
@@ -71,6 +86,7 @@ struct PoolCase {
 
   bool signal_available = false;  // jamming.events not null
   std::vector<PoolEvent> events;
+  std::size_t events_before_constant_speed() const;
   // signal.csv; front_x NaN where the blade path was unknown. Empty when absent.
   std::vector<double> time, force, baseline, front_x;
   // Problems with layer_columns.csv or signal.csv: the case stays, without that table.

@@ -24,12 +24,23 @@ std::string p_text(const std::optional<double>& p) { return p ? p_number(*p) : "
 void add_pool_sections(report::Html& h, const PooledResult& r) {
   h.h2("The paper's claims, pooled over the cases", "pooled");
   std::vector<std::vector<std::string>> rows;
-  for (const Verdict& v : r.verdicts)
-    rows.push_back({v.claim, v.verdict, p_text(v.p_value), std::to_string(v.cases), v.detail});
-  h.table({"claim", "verdict", "p (one-sided)", "cases", "numbers"}, rows, {false, false, true, true, false});
-  h.p("Verdicts: supported when the one-sided p-value in the paper's direction is below " + f(r.params.alpha, 2) +
-      ", contradicted when the one in the opposite direction is, not shown otherwise. The methods are in "
-      "docs/pipeline.md (\"Pooling cases\").");
+  for (const Verdict& v : r.verdicts) {
+    const std::string effect =
+        v.effect ? f(*v.effect, 3) + (v.interval ? " (" + f(v.interval->first, 2) + " .. " + f(v.interval->second, 2) + ")" : "") +
+                       " " + v.effect_unit
+                 : "-";
+    rows.push_back({v.claim, v.verdict, v.test, std::to_string(v.n) + " " + v.n_unit, effect, p_text(v.p_value),
+                    p_text(v.p_two_sided), p_text(v.p_adjusted), v.detail});
+  }
+  h.table({"claim", "verdict", "test", "n", "effect (95 % interval)", "p (one-sided)", "p (two-sided)", "p (Holm)",
+           "numbers"},
+          rows, {false, false, false, true, false, true, true, true, false});
+  h.p("Verdicts: each claim's two-sided p (twice the smaller one-sided p) is adjusted by Holm's step-down over every "
+      "claim with a verdict; supported when the adjusted p is below " + f(r.params.alpha, 2) +
+      " and the effect lies in the paper's direction, contradicted when it lies the other way, not shown otherwise "
+      "(the power curve below says whether the jam -> defect test could have seen it). Full-slip cases are left out "
+      "of jam -> defect, and a base without a majority of jamming-limited cases gets no verdict on it (not "
+      "applicable). The methods are in docs/pipeline.md (\"Pooling cases\").");
 
   h.h3("Jams and empty patches");
   h.figure(effect_figure(r).encode_png(),
@@ -46,6 +57,21 @@ void add_pool_sections(report::Html& h, const PooledResult& r) {
            : std::string()) +
         ".");
   }
+  if (r.correlation_width_averaged.overall) {
+    const PooledContrast& c = *r.correlation_width_averaged.overall;
+    h.p("The same windows on the width-averaged columns (the earlier test): mean " + f(100 * c.mean_effect, 1) +
+        " points, pooled p = " + p_text(c.p_value) + " over " + std::to_string(c.cases) + " cases. " +
+        std::to_string(r.correlation_whole_width) + " of " + std::to_string(r.correlation_windows) +
+        " 2D windows had no chain and span the whole width.");
+  }
+  h.figure(power_figure(r).encode_png(),
+           "Detection rate at p < " + f(r.params.alpha, 2) +
+               " of strips planted in the real jam windows (a share of the particles' cover removed) against that "
+               "share, at the given number of cases (solid) and others (dashed, dotted)");
+  for (const PowerCurve& c : r.power.curves)
+    h.p(c.group + ": smallest depth detected with power " + f(r.power.target, 2) + " by " +
+        std::to_string(c.cases_given) + " cases: " +
+        (c.min_detectable_depth ? f(100 * *c.min_detectable_depth, 0) + " % of the cover removed" : "not reached at 100 %") + ".");
   h.figure(lag_figure(r).encode_png(),
            "Pooled correlation of the force laid over the layer at x = U t - th with the empty fraction at x + lag, "
            "with the band of circularly shifted profiles");

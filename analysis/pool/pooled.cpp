@@ -22,13 +22,6 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 std::string f(double v, int decimals) { return fixed_or_dash(v, decimals); }
 std::string p_text(double p) { return "p = " + p_number(p); }
 
-std::string judge(double p_claim, double p_opposite, double alpha) {
-  if (!std::isfinite(p_claim)) return "not testable";
-  if (p_claim < alpha) return "supported";
-  if (std::isfinite(p_opposite) && p_opposite < alpha) return "contradicted";
-  return "not shown";
-}
-
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 json opt(const std::optional<double>& v) { return v ? num(*v) : json(nullptr); }
 
@@ -97,17 +90,22 @@ JamRateByBase jam_rate_by_base(const std::vector<const PoolCase*>& cases, const 
   return out;
 }
 
-Verdict contrast_verdict(const std::string& claim, const std::optional<PooledContrast>& c, double alpha) {
+Verdict contrast_verdict(const std::string& claim, const std::optional<PooledContrast>& c) {
   Verdict v;
   v.claim = claim;
+  v.test = "stratified permutation test of the 2D jam windows on the coverage mask (one-sided each way)";
+  v.n_unit = "cases";
+  v.effect_unit = "points of empty fraction, inside minus outside, mean over cases";
   if (!c) {
     v.verdict = "not testable";
     v.detail = "no case with jam windows on a layer";
     return v;
   }
-  v.verdict = judge(c->p_value, c->p_opposite, alpha);
   v.p_value = c->p_value;
-  v.cases = c->cases;
+  v.p_opposite = c->p_opposite;
+  v.cases = v.n = c->cases;
+  v.effect = 100 * c->mean_effect;
+  if (c->interval) v.interval = std::make_pair(100 * c->interval->first, 100 * c->interval->second);
   v.detail = "empty fraction inside the jam windows minus elsewhere, mean over cases " + f(100 * c->mean_effect, 1) +
              " points" +
              (c->interval ? " (95 % interval " + f(100 * c->interval->first, 1) + " .. " + f(100 * c->interval->second, 1) + ")"
@@ -117,16 +115,43 @@ Verdict contrast_verdict(const std::string& claim, const std::optional<PooledCon
   return v;
 }
 
+// The share of a base's cases that are jamming-limited; a base where they
+// are not the majority has no jams to make defects (full slip, free flow).
+bool jamming_limited(const std::vector<CaseRegime>& regimes, const std::string& base, std::string& why) {
+  std::size_t n = 0, k = 0;
+  for (const CaseRegime& g : regimes) {
+    if (g.base != base) continue;
+    ++n;
+    k += g.regime == "jamming-limited" ? 1u : 0u;
+  }
+  why = std::to_string(k) + " of " + std::to_string(n) + " " + base + "-base cases are jamming-limited";
+  return n > 0 && 2 * k > n;
+}
+
 std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const PoolCase*>& cases) {
-  const double alpha = r.params.alpha;
   std::vector<Verdict> out;
-  out.push_back(contrast_verdict("The layer is emptier where the blade was jammed (all cases)", r.correlation.overall, alpha));
-  for (const auto& [base, c] : r.correlation.by_base)
-    out.push_back(contrast_verdict("The layer is emptier where the blade was jammed (" + base + " base)", c, alpha));
+  {
+    Verdict v = contrast_verdict("The layer is emptier where the blade was jammed (all cases, reported)", r.correlation.overall);
+    // Both bases pooled: a summary, not a claim; the per-base lines are the claims.
+    if (v.verdict != "not testable") v.verdict = "reported";
+    out.push_back(v);
+  }
+  for (const auto& [base, c] : r.correlation.by_base) {
+    Verdict v = contrast_verdict("The layer is emptier where the blade was jammed (" + base + " base)", c);
+    std::string why;
+    if (!jamming_limited(r.regimes, base, why)) {
+      v.verdict = "not applicable";
+      v.detail = why + ": no verdict on jam -> defect (reported: " + v.detail + ")";
+    }
+    out.push_back(v);
+  }
 
   {
     Verdict v;
     v.claim = "A jam leaves its mark where x = U t - th places it (lag scan)";
+    v.test = "pooled lag scan of force against emptiness, maximum over lags against circular-shift null (one-sided)";
+    v.n_unit = "cases";
+    v.effect_unit = "pooled Pearson r at its maximum";
     if (!r.lag.overall) {
       v.verdict = "not testable";
       v.detail = "no case with a signal, a blade path and a layer";
@@ -141,11 +166,12 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
       // Under the blade's bottom face (lags 0 .. th) give or take a large particle.
       const bool under_blade = c.lag_of_max >= -d - 1e-12 && c.lag_of_max <= t + d + 1e-12;
       v.p_value = c.p_max;
-      v.cases = c.cases;
-      v.verdict = !(c.p_max < alpha) ? "not shown" : (under_blade ? "supported" : "not shown");
+      v.cases = v.n = c.cases;
+      v.effect = c.r_max;
       v.detail = "pooled r peaks at " + f(c.r_max, 3) + " at a lag of " + f(c.lag_of_max * 1e3, 2) +
                  " mm (the blade's bottom face spans 0 .. " + f(t * 1e3, 2) + " mm, D90 " + f(d * 1e6, 0) + " um)" +
-                 (c.p_max < alpha && !under_blade ? "; significant, but not under the blade" : "");
+                 (under_blade ? "" : "; the peak is not under the blade");
+      if (!under_blade) v.verdict = "not shown";
     }
     out.push_back(v);
   }
@@ -153,16 +179,30 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
     const Stability& s = r.stability;
     Verdict v;
     v.claim = "Jammed chains with a larger size ratio last longer (Spearman, size ratio vs duration)";
-    v.verdict = judge(s.p_rho, s.p_rho_negative, alpha);
-    v.p_value = std::isfinite(s.p_rho) ? std::optional<double>(s.p_rho) : std::nullopt;
+    v.test = "Spearman rho, permutations within cases (one-sided each way)";
+    v.n_unit = "events";
+    v.effect_unit = "Spearman rho";
+    if (std::isfinite(s.p_rho)) {
+      v.p_value = s.p_rho;
+      v.p_opposite = s.p_rho_negative;
+      v.effect = s.rho;
+    }
     v.cases = s.cases;
+    v.n = s.points.size();
     v.detail = "rho = " + f(s.rho, 3) + " over " + std::to_string(s.points.size()) + " events; opposite " + p_text(s.p_rho_negative);
     out.push_back(v);
     Verdict w;
     w.claim = "Long jams have larger size ratios than short ones (paper Fig. 7: about 2 against 1.3)";
-    w.verdict = judge(s.p_long_larger, s.p_long_smaller, alpha);
-    w.p_value = std::isfinite(s.p_long_larger) ? std::optional<double>(s.p_long_larger) : std::nullopt;
+    w.test = "Mann-Whitney U, permutations within cases (one-sided each way)";
+    w.n_unit = "events";
+    w.effect_unit = "median size ratio, long minus short";
+    if (std::isfinite(s.p_long_larger)) {
+      w.p_value = s.p_long_larger;
+      w.p_opposite = s.p_long_smaller;
+      w.effect = s.median_long - s.median_short;
+    }
     w.cases = s.cases;
+    w.n = s.n_long + s.n_short;
     w.detail = "median size ratio long " + f(s.median_long, 2) + " (" + std::to_string(s.n_long) + " events), short " +
                f(s.median_short, 2) + " (" + std::to_string(s.n_short) + "); opposite " + p_text(s.p_long_smaller);
     out.push_back(w);
@@ -171,23 +211,40 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
     const LargeParticles& l = r.large;
     Verdict v;
     v.claim = "The particles that jam are larger than the heap's";
-    v.verdict = l.chain_particles == 0 ? "not testable" : judge(l.p_chains_larger, l.p_chains_smaller, alpha);
-    v.p_value = l.chain_particles ? std::optional<double>(l.p_chains_larger) : std::nullopt;
+    v.test = "Mann-Whitney U of chain particles against the heaps (one-sided each way)";
+    v.n_unit = "chain particles";
+    if (l.chain_particles) {
+      v.p_value = l.p_chains_larger;
+      v.p_opposite = l.p_chains_smaller;
+    }
     v.cases = l.cases;
+    v.n = l.chain_particles;
     v.detail = std::to_string(l.chain_particles) + " particles in primary chains against the heaps (Mann-Whitney)";
+    if (!l.chain_particles) v.verdict = "not testable";
     out.push_back(v);
     Verdict w;
     w.claim = "The size classes missing from the layer are the ones that jam (paper Fig. 4)";
-    w.verdict = l.classes_tested < 3 ? "not testable" : judge(l.p_rho_negative, l.p_rho_positive, alpha);
-    w.p_value = std::isfinite(l.p_rho_negative) ? std::optional<double>(l.p_rho_negative) : std::nullopt;
+    w.test = "Spearman rho across size classes (one-sided each way)";
+    w.n_unit = "size classes";
+    w.effect_unit = "Spearman rho (expected < 0)";
+    if (l.classes_tested >= 3 && std::isfinite(l.p_rho_negative)) {
+      w.p_value = l.p_rho_negative;
+      w.p_opposite = l.p_rho_positive;
+      w.effect = l.rho;
+    }
     w.cases = l.cases;
+    w.n = l.classes_tested;
     w.detail = "Spearman rho " + f(l.rho, 3) + " across " + std::to_string(l.classes_tested) +
                " classes between layer share / heap share and chain share / heap share (expected < 0)";
+    if (l.classes_tested < 3) w.verdict = "not testable";
     out.push_back(w);
   }
   {
     Verdict v;
     v.claim = "Full slip on the smooth base at small gaps (<= " + f(r.params.small_gap_d90, 1) + " D90), not on the rough";
+    v.test = "Fisher's exact test (one-sided each way)";
+    v.n_unit = "cases";
+    v.effect_unit = "share of full-slip cases, smooth minus rough";
     std::size_t ks = 0, ns = 0, kr = 0, nr = 0;
     for (const CaseRegime& g : r.regimes) {
       if (!(g.gap_over_d90 <= r.params.small_gap_d90 + 0.05)) continue;
@@ -200,7 +257,7 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
         kr += slip;
       }
     }
-    v.cases = ns + nr;
+    v.cases = v.n = ns + nr;
     if (ns == 0) {
       v.verdict = "not testable";
       v.detail = "no smooth-base case at a small gap";
@@ -208,10 +265,9 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
       v.verdict = "not testable";
       v.detail = std::to_string(ks) + " of " + std::to_string(ns) + " smooth small-gap cases in full slip, no rough case to compare";
     } else {
-      const double p = fisher_exact_greater(ks, ns - ks, kr, nr - kr);
-      const double q = fisher_exact_greater(kr, nr - kr, ks, ns - ks);
-      v.p_value = p;
-      v.verdict = judge(p, q, r.params.alpha);
+      v.p_value = fisher_exact_greater(ks, ns - ks, kr, nr - kr);
+      v.p_opposite = fisher_exact_greater(kr, nr - kr, ks, ns - ks);
+      v.effect = static_cast<double>(ks) / static_cast<double>(ns) - static_cast<double>(kr) / static_cast<double>(nr);
       v.detail = std::to_string(ks) + " of " + std::to_string(ns) + " smooth and " + std::to_string(kr) + " of " +
                  std::to_string(nr) + " rough small-gap cases in full slip (Fisher's exact test)";
     }
@@ -221,13 +277,41 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
     const JamRateByBase& j = r.jam_rate;
     Verdict v;
     v.claim = "A rough base jams more often than a smooth one at the same gap";
-    v.verdict = judge(j.p_rough_more, j.p_smooth_more, alpha);
-    v.p_value = std::isfinite(j.p_rough_more) ? std::optional<double>(j.p_rough_more) : std::nullopt;
-    v.cases = j.rough_cases + j.smooth_cases;
+    v.test = "Mann-Whitney U of jams per mm at constant speed, base labels permuted within gaps (one-sided each way)";
+    v.n_unit = "cases";
+    v.effect_unit = "median jams per mm, rough minus smooth";
+    if (std::isfinite(j.p_rough_more)) {
+      v.p_value = j.p_rough_more;
+      v.p_opposite = j.p_smooth_more;
+      v.effect = (j.rough_median - j.smooth_median) * 1e-3;
+    }
+    v.cases = v.n = j.rough_cases + j.smooth_cases;
     v.detail = "median jams per mm of layer rough " + f(j.rough_median * 1e-3, 2) + ", smooth " + f(j.smooth_median * 1e-3, 2) +
                " over " + std::to_string(j.strata) + " gaps; opposite " + p_text(j.p_smooth_more);
     out.push_back(v);
   }
+
+  // The family: every claim with a p that is not set aside. Holm over their two-sided p.
+  std::vector<double> family;
+  std::vector<std::size_t> member;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    Verdict& v = out[i];
+    if (!v.p_value || v.verdict == "reported" || v.verdict == "not applicable" || v.verdict == "not testable") continue;
+    // A test with one direction only (the lag scan's maximum) keeps its one-sided p.
+    v.p_two_sided = v.p_opposite ? std::min(1.0, 2.0 * std::min(*v.p_value, *v.p_opposite)) : *v.p_value;
+    family.push_back(*v.p_two_sided);
+    member.push_back(i);
+  }
+  const std::vector<double> adjusted = holm_adjust(family);
+  for (std::size_t k = 0; k < member.size(); ++k) {
+    Verdict& v = out[member[k]];
+    v.p_adjusted = adjusted[k];
+    const bool forward = !v.p_opposite || *v.p_value <= *v.p_opposite;
+    if (!v.verdict.empty()) continue;  // decided already (a lag maximum away from the blade)
+    v.verdict = adjusted[k] < r.params.alpha ? (forward ? "supported" : "contradicted") : "not shown";
+  }
+  for (Verdict& v : out)
+    if (v.verdict.empty()) v.verdict = "not testable";
   return out;
 }
 
@@ -274,6 +358,22 @@ json lag_json(const LagCurve& c) {
 
 }  // namespace
 
+std::vector<double> holm_adjust(const std::vector<double>& p) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (std::isfinite(p[i])) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  std::vector<double> out(p.size(), nan);
+  const std::size_t m = order.size();
+  double running = 0.0;
+  for (std::size_t k = 0; k < m; ++k) {
+    // Step-down: the k-th smallest times (m - k), never below the one before it.
+    running = std::max(running, std::min(1.0, static_cast<double>(m - k) * p[order[k]]));
+    out[order[k]] = running;
+  }
+  return out;
+}
+
 std::vector<std::string> check_pool_params(const PoolParams& p) {
   std::vector<std::string> out;
   const auto finite_positive = [](double v) { return std::isfinite(v) && v > 0.0; };
@@ -290,6 +390,11 @@ std::vector<std::string> check_pool_params(const PoolParams& p) {
   if (!fraction(p.regime.slip_max_coverage)) out.push_back("--slip-max-coverage: must be in [0, 1]");
   if (!fraction(p.regime.free_min_coverage)) out.push_back("--free-min-coverage: must be in [0, 1]");
   if (!std::isfinite(p.small_gap_d90)) out.push_back("small_gap_d90: must be finite");
+  if (p.half_width && !finite_positive(*p.half_width)) out.push_back("--half-width: must be a finite number > 0 [m]");
+  if (p.power.resamples == 0) out.push_back("--power-resamples: must be >= 1");
+  if (p.power.permutations == 0) out.push_back("--power-permutations: must be >= 1");
+  for (double d : p.power.depths)
+    if (!(std::isfinite(d) && d > 0.0 && d <= 1.0)) out.push_back("--power-depths: each must be in (0, 1]");
   return out;
 }
 
@@ -311,17 +416,45 @@ PooledResult pool_cases(const PoolInputs& inputs, const PoolParams& params) {
   std::vector<const PoolCase*> cases;
   for (const PoolCase& c : inputs.cases) {
     cases.push_back(&c);
-    r.cases.push_back({c.name, c.base, c.dir.string(), c.gap, c.d90, c.seed, c.events.size(), c.empty_fraction});
+    r.cases.push_back({c.name, c.base, c.dir.string(), c.gap, c.d90, c.seed, c.events.size(),
+                       c.events_before_constant_speed(), c.constant_speed_time, c.empty_fraction});
   }
-  r.correlation = pool_jam_layer(cases, params.correlation, r.notes);
-  CorrelationParams other = params.correlation;
+  for (const PoolCase* c : cases) r.regimes.push_back(case_regime(*c, params.regime));
+  // A full-slip case has no layer for a jam to mark: it stays out of jam -> defect.
+  std::vector<const PoolCase*> layered;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    if (r.regimes[i].regime == "full slip") {
+      r.correlation_left_out.push_back(cases[i]->name);
+    } else {
+      layered.push_back(cases[i]);
+    }
+  }
+  if (!r.correlation_left_out.empty())
+    r.notes.push_back(std::to_string(r.correlation_left_out.size()) +
+                      " full-slip cases left out of the jam -> defect tests (regime)");
+  Windows2DParams w2;
+  w2.mode = params.correlation.mode;
+  w2.after_peak_window = params.correlation.after_peak_window;
+  w2.half_width = params.half_width;
+  w2.permutations = params.correlation.permutations;
+  w2.seed = params.correlation.seed;
+  const JamLayerPool2D primary = pool_jam_layer_2d(layered, w2, r.notes);
+  r.correlation = primary.pool;
+  r.correlation_whole_width = primary.whole_width_windows;
+  r.correlation_windows = primary.windows;
+  std::vector<std::string> ignored;  // the primary test's notes say it already
+  r.correlation_width_averaged = pool_jam_layer(layered, params.correlation, ignored);
+  Windows2DParams other = w2;
   other.mode = other.mode == layer::WindowMode::footprint ? layer::WindowMode::after_peak : layer::WindowMode::footprint;
-  std::vector<std::string> ignored;  // the chosen window's notes say it already
-  r.correlation_other_window = pool_jam_layer(cases, other, ignored);
+  r.correlation_other_window = pool_jam_layer_2d(layered, other, ignored).pool;
+  if (params.power_curve) {
+    PowerParams pp = params.power;
+    pp.alpha = params.alpha;
+    r.power = jam_layer_power(layered, w2, pp, r.notes);
+  }
   r.lag = lag_scan(cases, params.lag, r.notes);
   r.stability = jam_stability(cases, params.permutations, params.seed);
   r.large = large_particles(cases, params.permutations, params.seed);
-  for (const PoolCase* c : cases) r.regimes.push_back(case_regime(*c, params.regime));
   r.jam_rate = jam_rate_by_base(cases, r.regimes, params.permutations, params.seed);
   r.verdicts = verdicts(r, cases);
   return r;
@@ -332,7 +465,14 @@ json pooled_json(const PooledResult& r) {
   for (const CaseEntry& c : r.cases)
     cases.push_back({{"name", c.name}, {"base", c.base}, {"folder", c.folder}, {"gap_height", opt(c.gap)},
                      {"d90", opt(c.d90)}, {"seed", c.seed ? json(*c.seed) : json(nullptr)}, {"events", c.events},
+                     {"events_before_constant_speed", c.events_before_constant_speed},
+                     {"constant_speed_time", opt(c.constant_speed_time)},
                      {"empty_area_fraction", c.empty_fraction}});
+  std::size_t early = 0, all_events = 0;
+  for (const CaseEntry& c : r.cases) {
+    early += c.events_before_constant_speed;
+    all_events += c.events;
+  }
   json lag = {{"bin", r.lag.bin}, {"max_lag", r.lag.max_lag}, {"permutations", r.lag.permutations},
               {"blade_thickness", r.lag.blade_thickness},
               {"method",
@@ -389,15 +529,48 @@ json pooled_json(const PooledResult& r) {
   const JamRateByBase& j = r.jam_rate;
   json verdicts = json::array();
   for (const Verdict& v : r.verdicts)
-    verdicts.push_back({{"claim", v.claim}, {"verdict", v.verdict}, {"p_value", opt(v.p_value)}, {"cases", v.cases},
+    verdicts.push_back({{"claim", v.claim}, {"verdict", v.verdict}, {"test", v.test}, {"p_value", opt(v.p_value)},
+                        {"p_value_opposite", opt(v.p_opposite)}, {"p_two_sided", opt(v.p_two_sided)},
+                        {"p_adjusted", opt(v.p_adjusted)}, {"cases", v.cases}, {"n", v.n}, {"n_unit", v.n_unit},
+                        {"effect", opt(v.effect)}, {"effect_unit", v.effect_unit},
+                        {"interval_95", v.interval ? json::array({v.interval->first, v.interval->second}) : json(nullptr)},
                         {"detail", v.detail}});
+  json power_curves = json::array();
+  for (const PowerCurve& c : r.power.curves) {
+    json grid = json::array();
+    for (std::size_t i = 0; i < c.grid_depths.size(); ++i)
+      grid.push_back({{"depth", c.grid_depths[i]}, {"detection_rate", c.grid_detection[i]}});
+    json depth_rows = json::array();
+    for (std::size_t d = 0; d < c.depths.size(); ++d)
+      depth_rows.push_back({{"depth", c.depths[d]}, {"mean_effect", c.mean_effect[d]}, {"detection_rate", c.detection[d]}});
+    power_curves.push_back({{"group", c.group}, {"cases_given", c.cases_given}, {"case_counts", c.case_counts},
+                            {"by_depth", std::move(depth_rows)}, {"at_given_cases", std::move(grid)},
+                            {"min_detectable_depth", opt(c.min_detectable_depth)}});
+  }
+  json power = {{"method", r.power.method.empty() ? json(nullptr) : json(r.power.method)},
+                {"alpha", r.power.alpha}, {"target_power", r.power.target},
+                {"resamples", r.power.resamples}, {"permutations", r.power.permutations},
+                {"curves", std::move(power_curves)}};
+  json correlation = jam_layer_json(r.correlation);
+  correlation["windows_whole_width"] = r.correlation_whole_width;
+  correlation["windows_2d"] = r.correlation_windows;
+  correlation["half_width"] = opt(r.params.half_width);
+  correlation["left_out_full_slip"] = r.correlation_left_out;
 
   const PoolParams& p = r.params;
   return {{"schema", "jamscope.pooled/1"},
           {"notes", r.notes},
           {"cases", std::move(cases)},
-          {"correlation", jam_layer_json(r.correlation)},
+          {"events", all_events},
+          {"events_before_constant_speed", early},
+          {"correlation", std::move(correlation)},
+          {"correlation_width_averaged", jam_layer_json(r.correlation_width_averaged)},
           {"correlation_other_window", jam_layer_json(r.correlation_other_window)},
+          {"power", std::move(power)},
+          {"multiplicity", {{"method", "Holm step-down over the two-sided p of every claim with a verdict"},
+                            {"family_size", std::count_if(r.verdicts.begin(), r.verdicts.end(),
+                                                          [](const Verdict& v) { return v.p_adjusted.has_value(); })},
+                            {"alpha", r.params.alpha}}},
           {"lag_scan", std::move(lag)},
           {"stability", std::move(stability)},
           {"large_particles", std::move(large)},
@@ -419,6 +592,10 @@ json pooled_json(const PooledResult& r) {
             {"seed", p.seed},
             {"alpha", p.alpha},
             {"small_gap_d90", p.small_gap_d90},
+            {"half_width", opt(p.half_width)},
+            {"power_depths", p.power.depths},
+            {"power_resamples", p.power.resamples},
+            {"power_permutations", p.power.permutations},
             {"regime", {{"front_length", p.regime.front_length}, {"slip_max_coverage", p.regime.slip_max_coverage},
                         {"free_min_coverage", p.regime.free_min_coverage}}}}}};
 }

@@ -15,9 +15,16 @@
 //   jam_rate        rough against smooth base, same gaps
 //   verdicts        one line per claim: verdict, p-value, cases
 //
-// Verdicts: "supported" when the one-sided p in the paper's direction is
-// below alpha (0.05), "contradicted" when the one in the opposite direction
-// is, "not shown" otherwise, "not testable" when the data cannot answer.
+// Verdicts (a family, adjusted for its size): each claim's two one-sided p
+// give a two-sided p = min(1, 2 min(p_claim, p_opposite)); Holm's step-down
+// adjusts them over every claim that has one; "supported" when the adjusted
+// p is below alpha (0.05) and the effect lies in the paper's direction,
+// "contradicted" when it lies the other way, "not shown" otherwise (with the
+// power section saying whether the main test could have seen the effect),
+// "not testable" when the data cannot answer, "not applicable" where the
+// claim's regime is absent (jam -> defect on a base without jamming-limited
+// cases; full-slip cases never enter it). Each line names its test, n, the
+// effect and its interval where it has one.
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -27,6 +34,8 @@
 #include <vector>
 
 #include "analysis/pool/case_regime.hpp"
+#include "analysis/pool/jam_layer_power.hpp"
+#include "analysis/pool/jam_windows_2d.hpp"
 #include "analysis/pool/jam_stability.hpp"
 #include "analysis/pool/large_particles.hpp"
 #include "analysis/pool/pool_inputs.hpp"
@@ -36,6 +45,9 @@ namespace jam::pool {
 
 struct PoolParams {
   CorrelationParams correlation;
+  std::optional<double> half_width;  // [m] of the 2D jam windows along y; default 1 D90 per case
+  PowerParams power;
+  bool power_curve = true;
   LagParams lag;
   RegimeParams regime;
   std::size_t permutations = 9999;  // stability, large particles, jam rate
@@ -54,8 +66,17 @@ struct JamRateByBase {
 
 struct Verdict {
   std::string claim, verdict, detail;
-  std::optional<double> p_value;
+  std::string test;                     // the test's name
+  std::optional<double> p_value;        // one-sided, the paper's direction
+  std::optional<double> p_opposite;     // one-sided, the other direction
+  std::optional<double> p_two_sided;    // min(1, 2 min(p_value, p_opposite))
+  std::optional<double> p_adjusted;     // Holm over the family
   std::size_t cases = 0;
+  std::size_t n = 0;                    // the test's units (cases, events, classes)
+  std::string n_unit;
+  std::optional<double> effect;         // in the units of effect_unit
+  std::string effect_unit;
+  std::optional<std::pair<double, double>> interval;  // 95 % of the effect, where there is one
 };
 
 struct CaseEntry {
@@ -63,6 +84,8 @@ struct CaseEntry {
   std::optional<double> gap, d90;
   std::optional<std::int64_t> seed;
   std::size_t events = 0;
+  std::size_t events_before_constant_speed = 0;
+  std::optional<double> constant_speed_time;
   double empty_fraction = 0.0;
 };
 
@@ -70,8 +93,13 @@ struct PooledResult {
   PoolParams params;
   std::vector<std::string> notes;
   std::vector<CaseEntry> cases;
-  JamLayerPool correlation;
-  JamLayerPool correlation_other_window;  // the window mode not chosen, for comparison
+  JamLayerPool correlation;                 // the primary test: 2D windows on the coverage mask
+  std::size_t correlation_whole_width = 0;  // its windows without a chain: the whole width
+  std::size_t correlation_windows = 0;
+  JamLayerPool correlation_width_averaged;  // the same windows on the width-averaged columns
+  JamLayerPool correlation_other_window;    // 2D, the window mode not chosen, for comparison
+  std::vector<std::string> correlation_left_out;  // full-slip cases: no jam -> defect test on them
+  PowerSection power;
   LagScan lag;
   Stability stability;
   LargeParticles large;
@@ -90,5 +118,9 @@ std::vector<std::string> check_pool_params(const PoolParams& params);
 PooledResult pool_cases(const PoolInputs& inputs, const PoolParams& params);
 
 nlohmann::json pooled_json(const PooledResult& r);
+
+// Holm's step-down adjustment of p (in place order kept); NaN entries are
+// left out of the family and stay NaN.
+std::vector<double> holm_adjust(const std::vector<double>& p);
 
 }  // namespace jam::pool

@@ -14,21 +14,6 @@ namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr std::size_t bootstrap_resamples = 9999;
 
-std::mt19937_64 case_rng(std::uint64_t seed, const std::string& name) {
-  // A stream per case from its name (FNV-1a), so a case's null does not
-  // depend on which others are pooled or in which order.
-  std::uint64_t h = 1469598103934665603ull;
-  for (const unsigned char ch : name) h = (h ^ ch) * 1099511628211ull;
-  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                    static_cast<std::uint32_t>(h), static_cast<std::uint32_t>(h >> 32)};
-  return std::mt19937_64(seq);
-}
-
-struct CaseNull {
-  CaseContrast contrast;
-  std::vector<double> null;  // S* per permutation
-};
-
 std::optional<CaseNull> case_null(const PoolCase& c, const CorrelationParams& p, std::vector<std::string>& notes) {
   if (c.column_empty.empty() || c.events.empty()) return std::nullopt;
   const std::vector<layer::JamWindow> windows = case_windows(c, p.mode, p.after_peak_window);
@@ -54,7 +39,7 @@ std::optional<CaseNull> case_null(const PoolCase& c, const CorrelationParams& p,
   k.empty_inside = observed->first;
   k.empty_outside = observed->second;
   k.statistic = observed->first - observed->second;
-  std::mt19937_64 rng = case_rng(p.seed, c.name + "|" + c.dir.string());
+  std::mt19937_64 rng = case_stream(p.seed, c.name + "|" + c.dir.string());
   std::vector<layer::ColumnSpan> moved = spans;
   out.null.resize(p.permutations);
   for (std::size_t i = 0; i < p.permutations; ++i) {
@@ -62,49 +47,19 @@ std::optional<CaseNull> case_null(const PoolCase& c, const CorrelationParams& p,
     const auto io = layer::inside_outside_means(prefix, moved);
     out.null[i] = io ? io->first - io->second : 0.0;
   }
-  k.p_value = permutation_p(out.null, k.statistic);
-  k.null_mean = mean(out.null);
-  double q = 0.0;
-  for (double v : out.null) q += (v - k.null_mean) * (v - k.null_mean);
-  k.null_sd = out.null.size() > 1 ? std::sqrt(q / static_cast<double>(out.null.size() - 1)) : 0.0;
-  if (!(k.null_sd > 0.0)) {
-    notes.push_back(c.name + ": the layer's empty fraction does not vary where the windows can go: left out of "
-                             "the correlation");
-    return std::nullopt;
-  }
+  if (!finish_case_null(out, notes)) return std::nullopt;
   return out;
 }
 
-std::optional<PooledContrast> combine(const std::vector<const CaseNull*>& cases, const CorrelationParams& p) {
-  if (cases.empty()) return std::nullopt;
-  PooledContrast r;
-  r.method =
-      "stratified permutation test: per case the mean empty fraction inside the jam windows (" +
-      std::string(layer::to_string(p.mode)) +
-      ") minus outside, standardised by the mean and sd of its own null (the same windows placed at random in "
-      "the same layer, " +
-      std::to_string(p.permutations) +
-      " placements), summed over the cases; one-sided p against the sum of one placement per case per "
-      "permutation";
-  r.cases = cases.size();
-  std::vector<double> total(p.permutations, 0.0), effects, ps;
-  for (const CaseNull* c : cases) {
-    const CaseContrast& k = c->contrast;
-    r.windows += k.windows;
-    r.statistic += (k.statistic - k.null_mean) / k.null_sd;
-    for (std::size_t i = 0; i < p.permutations; ++i) total[i] += (c->null[i] - k.null_mean) / k.null_sd;
-    effects.push_back(k.statistic);
-    ps.push_back(k.p_value);
-    r.per_case.push_back(k);
-  }
-  r.p_value = permutation_p(total, r.statistic);
-  std::vector<double> negated(total.size());
-  std::transform(total.begin(), total.end(), negated.begin(), [](double v) { return -v; });
-  r.p_opposite = permutation_p(negated, -r.statistic);
-  r.fisher_p = fisher_combined_p(ps);
-  r.mean_effect = mean(effects);
-  r.interval = bootstrap_mean_interval(effects, 0.95, bootstrap_resamples, p.seed);
-  return r;
+std::string width_averaged_method(const CorrelationParams& p) {
+  return "stratified permutation test: per case the mean empty fraction of the layer's columns (averaged over the "
+         "width) inside the jam windows (" +
+         std::string(layer::to_string(p.mode)) +
+         ") minus outside, standardised by the mean and sd of its own null (the same windows placed at random in "
+         "the same layer, " +
+         std::to_string(p.permutations) +
+         " placements), summed over the cases; one-sided p against the sum of one placement per case per "
+         "permutation";
 }
 
 // ------------------------------------------------------------------ lag scan
@@ -260,18 +215,77 @@ std::optional<LagCurve> lag_curve(const std::vector<const LagSeries*>& series, l
 
 }  // namespace
 
+std::mt19937_64 case_stream(std::uint64_t seed, const std::string& name) {
+  // FNV-1a of the name.
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char ch : name) h = (h ^ ch) * 1099511628211ull;
+  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                    static_cast<std::uint32_t>(h), static_cast<std::uint32_t>(h >> 32)};
+  return std::mt19937_64(seq);
+}
+
+bool finish_case_null(CaseNull& c, std::vector<std::string>& notes) {
+  CaseContrast& k = c.contrast;
+  k.p_value = permutation_p(c.null, k.statistic);
+  k.null_mean = mean(c.null);
+  double q = 0.0;
+  for (double v : c.null) q += (v - k.null_mean) * (v - k.null_mean);
+  k.null_sd = c.null.size() > 1 ? std::sqrt(q / static_cast<double>(c.null.size() - 1)) : 0.0;
+  if (!(k.null_sd > 0.0)) {
+    notes.push_back(k.name + ": the layer's empty fraction does not vary where the windows can go: left out of "
+                             "the correlation");
+    return false;
+  }
+  return true;
+}
+
+std::optional<PooledContrast> combine_case_nulls(const std::vector<const CaseNull*>& cases, std::uint64_t seed,
+                                                 const std::string& method) {
+  if (cases.empty()) return std::nullopt;
+  PooledContrast r;
+  r.method = method;
+  r.cases = cases.size();
+  const std::size_t permutations = cases.front()->null.size();
+  std::vector<double> total(permutations, 0.0), effects, ps;
+  for (const CaseNull* c : cases) {
+    const CaseContrast& k = c->contrast;
+    r.windows += k.windows;
+    r.statistic += (k.statistic - k.null_mean) / k.null_sd;
+    for (std::size_t i = 0; i < permutations; ++i) total[i] += (c->null.at(i) - k.null_mean) / k.null_sd;
+    effects.push_back(k.statistic);
+    ps.push_back(k.p_value);
+    r.per_case.push_back(k);
+  }
+  r.p_value = permutation_p(total, r.statistic);
+  std::vector<double> negated(total.size());
+  std::transform(total.begin(), total.end(), negated.begin(), [](double v) { return -v; });
+  r.p_opposite = permutation_p(negated, -r.statistic);
+  r.fisher_p = fisher_combined_p(ps);
+  r.mean_effect = mean(effects);
+  r.interval = bootstrap_mean_interval(effects, 0.95, bootstrap_resamples, seed);
+  return r;
+}
+
+std::vector<PlacedEvent> case_placed_events(const PoolCase& c, layer::WindowMode mode,
+                                            std::optional<double> after_peak_window) {
+  std::vector<PlacedEvent> out;
+  const std::optional<double> d90 = c.heap_d90 ? c.heap_d90 : c.d90;
+  const double w = after_peak_window ? *after_peak_window : (d90 ? 2.0 * *d90 : (c.x_max - c.x_min) / 20.0);
+  for (std::size_t i = 0; i < c.events.size(); ++i) {
+    const PoolEvent& e = c.events[i];
+    std::optional<layer::JamWindow> footprint;
+    if (e.footprint) footprint = layer::JamWindow{e.footprint->first, e.footprint->second - e.footprint->first};
+    const layer::WindowPlacement p = layer::place_window(mode, e.x_layer, footprint, c.blade_thickness, w, c.x_min,
+                                                         c.x_max, e.before_constant_speed);
+    if (p.window) out.push_back({i, *p.window});
+  }
+  return out;
+}
+
 std::vector<layer::JamWindow> case_windows(const PoolCase& c, layer::WindowMode mode,
                                            std::optional<double> after_peak_window) {
   std::vector<layer::JamWindow> out;
-  const std::optional<double> d90 = c.heap_d90 ? c.heap_d90 : c.d90;
-  const double w = after_peak_window ? *after_peak_window : (d90 ? 2.0 * *d90 : (c.x_max - c.x_min) / 20.0);
-  for (const PoolEvent& e : c.events) {
-    std::optional<layer::JamWindow> footprint;
-    if (e.footprint) footprint = layer::JamWindow{e.footprint->first, e.footprint->second - e.footprint->first};
-    const layer::WindowPlacement p =
-        layer::place_window(mode, e.x_layer, footprint, c.blade_thickness, w, c.x_min, c.x_max);
-    if (p.window) out.push_back(*p.window);
-  }
+  for (const PlacedEvent& e : case_placed_events(c, mode, after_peak_window)) out.push_back(e.window);
   return out;
 }
 
@@ -288,9 +302,10 @@ JamLayerPool pool_jam_layer(const std::vector<const PoolCase*>& cases, const Cor
     all.push_back(&n);
     by_base[n.contrast.base].push_back(&n);
   }
-  out.overall = combine(all, p);
+  const std::string method = width_averaged_method(p);
+  out.overall = combine_case_nulls(all, p.seed, method);
   for (const auto& [base, list] : by_base)
-    if (auto c = combine(list, p)) out.by_base.emplace(base, std::move(*c));
+    if (auto c = combine_case_nulls(list, p.seed, method)) out.by_base.emplace(base, std::move(*c));
   return out;
 }
 

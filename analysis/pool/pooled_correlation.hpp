@@ -31,6 +31,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -61,6 +62,29 @@ struct PooledContrast {
   std::vector<CaseContrast> per_case;
 };
 
+// One case's observed contrast and its permutation null (S* per placement),
+// what `combine_case_nulls` pools; shared by the width-averaged and the 2D
+// tests and the power curve.
+struct CaseNull {
+  CaseContrast contrast;
+  std::vector<double> null;
+};
+
+// The case's null mean and sd filled in from its null; false (and a note
+// naming the case) when the sd is 0: a layer whose emptiness does not vary
+// where the windows can go carries no information.
+bool finish_case_null(CaseNull& c, std::vector<std::string>& notes);
+
+// The random stream of one case: from the seed and the case's name, so a
+// case's null does not depend on which others are pooled or in which order.
+std::mt19937_64 case_stream(std::uint64_t seed, const std::string& name);
+
+// T = sum_c (S_c - m_c) / s_c against the sum of one placement per case per
+// permutation (every null of the same length); nullopt for no case. `method`
+// names the statistic and its null.
+std::optional<PooledContrast> combine_case_nulls(const std::vector<const CaseNull*>& cases, std::uint64_t seed,
+                                                 const std::string& method);
+
 struct JamLayerPool {
   layer::WindowMode mode = layer::WindowMode::footprint;
   std::optional<PooledContrast> overall;
@@ -74,7 +98,14 @@ struct CorrelationParams {
   std::uint64_t seed = 1;
 };
 
-// The jam windows of one case in its layer, as `jamscope analyse` places them.
+// The jam windows of one case in its layer, as `jamscope analyse` places them
+// (events before constant speed and windows not whole on the layer left out).
+struct PlacedEvent {
+  std::size_t event = 0;  // index into PoolCase::events
+  layer::JamWindow window;
+};
+std::vector<PlacedEvent> case_placed_events(const PoolCase& c, layer::WindowMode mode,
+                                            std::optional<double> after_peak_window);
 std::vector<layer::JamWindow> case_windows(const PoolCase& c, layer::WindowMode mode,
                                            std::optional<double> after_peak_window);
 

@@ -86,7 +86,8 @@ TEST(Pool, WeakLinkMissedByCasesFoundByThePool) {
   EXPECT_GT(c.interval->second, c.mean_effect);
   ASSERT_EQ(r.correlation.by_base.size(), 2u);
   EXPECT_EQ(r.correlation.by_base.at("rough").cases, 5u);
-  EXPECT_EQ(r.verdicts.front().verdict, "supported");
+  // Both bases pooled is reported, not a claim (the per-base lines are the claims).
+  EXPECT_EQ(r.verdicts.front().verdict, "reported");
 
   // The whole output: pooled.json with the documented keys, and the page.
   const fs::path out = scratch.path() / "pooled";
@@ -259,12 +260,32 @@ TEST(Pool, PrimaryChainReadByItsBottleneckWhateverTheOrder) {
   decoy["bottleneck_force"] = 0.5 * decoy["bottleneck_force"].get<double>();
   decoy["size_ratio"] = 9.0;
   e["clusters"].insert(e["clusters"].begin(), decoy);  // a weaker chain listed first
+  ASSERT_TRUE(e["peak_chain"].is_number_integer());
+  // A summary from before peak_chain: the strongest bottleneck is the primary chain.
+  nlohmann::json old_summary = s;
+  old_summary["jamming"]["events"][0].erase("peak_chain");
+  std::ofstream(a / "summary.json") << old_summary.dump();
+  {
+    const pool::PoolInputs in = pool::read_pool_inputs({a});
+    ASSERT_EQ(in.cases.size(), 1u);
+    ASSERT_TRUE(in.cases[0].events[0].primary);
+    EXPECT_NE(in.cases[0].events[0].primary->size_ratio, 9.0);
+    EXPECT_FALSE(in.cases[0].events[0].primary_at_peak);
+    EXPECT_EQ(in.cases[0].events[0].chains, 2u);
+  }
+  // With peak_chain the chain of the frame nearest the peak, whatever its bottleneck.
+  e["peak_chain"] = 0;
   std::ofstream(a / "summary.json") << s.dump();
-  const pool::PoolInputs in = pool::read_pool_inputs({a});
-  ASSERT_EQ(in.cases.size(), 1u);
-  ASSERT_TRUE(in.cases[0].events[0].primary);
-  EXPECT_NE(in.cases[0].events[0].primary->size_ratio, 9.0);
-  EXPECT_EQ(in.cases[0].events[0].chains, 2u);
+  {
+    const pool::PoolInputs in = pool::read_pool_inputs({a});
+    ASSERT_TRUE(in.cases[0].events[0].primary);
+    EXPECT_EQ(in.cases[0].events[0].primary->size_ratio, 9.0);
+    EXPECT_TRUE(in.cases[0].events[0].primary_at_peak);
+  }
+  // An index past the clusters is named.
+  e["peak_chain"] = 5;
+  std::ofstream(a / "summary.json") << s.dump();
+  EXPECT_TRUE(any_note(pool::read_pool_inputs({a}).notes, "peak_chain", "an index into clusters"));
 }
 
 // The regime rule on its edges: nothing deposited is full slip; jams that cannot be

@@ -1,0 +1,200 @@
+#include "analysis/pool/jam_layer_power.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "analysis/layer/coverage_png.hpp"
+#include "analysis/pool/pool_text.hpp"
+#include "analysis/pool/statistics.hpp"
+
+namespace jam::pool {
+
+namespace {
+
+// One case at one depth: its standardised contrast and null.
+struct Planted {
+  double z = 0.0;
+  std::vector<double> z_null;
+  double effect = 0.0;
+};
+
+struct CaseInput {
+  std::string base;
+  std::vector<std::uint8_t> empty;
+  int nx = 0, ny = 0;
+  bool periodic_y = false;
+  std::vector<PixelWindow> windows;
+  std::string key;
+};
+
+std::optional<Planted> planted_case(const CaseInput& c, double depth, const PowerParams& p, std::size_t depth_index) {
+  std::vector<std::uint8_t> empty = c.empty;
+  std::mt19937_64 rng = case_stream(p.seed + 7919 * depth_index, c.key);
+  plant_strips(empty, c.nx, c.ny, c.periodic_y, c.windows, depth, rng);
+  const EmptyField f = EmptyField::from_empty(c.nx, c.ny, c.periodic_y, empty);
+  std::vector<std::string> ignored;
+  const auto n = pixel_case_null(f, c.windows, p.permutations, rng, c.key, c.base, ignored);
+  if (!n) return std::nullopt;
+  Planted out;
+  const CaseContrast& k = n->contrast;
+  out.effect = k.statistic;
+  out.z = (k.statistic - k.null_mean) / k.null_sd;
+  out.z_null.resize(n->null.size());
+  for (std::size_t i = 0; i < n->null.size(); ++i) out.z_null[i] = (n->null[i] - k.null_mean) / k.null_sd;
+  return out;
+}
+
+double detection_rate(const std::vector<const Planted*>& cases, std::size_t n, const PowerParams& p,
+                      std::mt19937_64& rng) {
+  if (cases.empty() || n == 0) return 0.0;
+  const std::size_t perms = cases.front()->z_null.size();
+  std::size_t hits = 0;
+  std::vector<double> total(perms);
+  for (std::size_t r = 0; r < p.resamples; ++r) {
+    std::fill(total.begin(), total.end(), 0.0);
+    double t = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const Planted& c = *cases[index_below(rng, cases.size())];
+      t += c.z;
+      const std::size_t offset = index_below(rng, perms);
+      for (std::size_t i = 0; i < perms; ++i) total[i] += c.z_null[(i + offset) % perms];
+    }
+    hits += permutation_p(total, t) < p.alpha ? 1u : 0u;
+  }
+  return static_cast<double>(hits) / static_cast<double>(p.resamples);
+}
+
+}  // namespace
+
+void plant_strips(std::vector<std::uint8_t>& empty, int nx, int ny, bool periodic_y,
+                  const std::vector<PixelWindow>& windows, double depth, std::mt19937_64& rng) {
+  // Each pixel once, however many windows hold it.
+  std::vector<std::uint8_t> inside(empty.size(), 0);
+  for (const PixelWindow& w : windows)
+    for (int a = 0; a < std::min(w.cols, nx); ++a) {
+      const int i = (w.i0 + a) % nx;
+      for (int b = 0; b < std::min(w.rows, ny); ++b) {
+        int j = w.j0 + b;
+        if (periodic_y || w.rows >= ny) {
+          j = ((j % ny) + ny) % ny;
+        } else if (j < 0 || j >= ny) {
+          continue;
+        }
+        inside[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i)] = 1;
+      }
+    }
+  // 53 random bits as a uniform [0, 1): the same draw on every standard library.
+  for (std::size_t k = 0; k < empty.size(); ++k)
+    if (inside[k] && !empty[k] && static_cast<double>(rng() >> 11) * 0x1.0p-53 < depth) empty[k] = 1;
+}
+
+PowerSection jam_layer_power(const std::vector<const PoolCase*>& cases, const Windows2DParams& windows,
+                             const PowerParams& p, std::vector<std::string>& notes) {
+  PowerSection out;
+  out.alpha = p.alpha;
+  out.target = p.target;
+  out.resamples = p.resamples;
+  out.permutations = p.permutations;
+  out.method =
+      "planted strips: in each case's real 2D jam windows every covered pixel of the layer mask emptied with "
+      "probability depth, then the 2D test; power = share of " +
+      std::to_string(p.resamples) + " draws of n cases (with replacement) with pooled p < " + p_number(p.alpha) +
+      "; smallest detectable depth: where the power at the given cases reaches " + p_number(p.target) +
+      " (linear between depths 0.05 .. 1 in steps of 0.05)";
+
+  std::vector<CaseInput> inputs;
+  for (const PoolCase* c : cases) {
+    if (c->events.empty() || c->mask_file.empty()) continue;
+    CaseInput in;
+    const CaseWindows2D w = case_windows_2d(*c, windows);
+    if (w.windows.empty()) continue;
+    try {
+      const layer::CoverageMask m = layer::read_coverage_png(c->mask_file, c->mask_nx, c->mask_ny);
+      in.empty.resize(m.covered.size());
+      for (std::size_t i = 0; i < m.covered.size(); ++i) in.empty[i] = m.covered[i] ? 0 : 1;
+      in.nx = m.nx;
+      in.ny = m.ny;
+    } catch (const std::exception& e) {
+      notes.push_back(c->name + ": " + e.what() + ": left out of the power curve");
+      continue;
+    }
+    in.base = c->base;
+    in.periodic_y = c->periodic_y;
+    in.windows = w.windows;
+    in.key = c->name + "|" + c->dir.string() + "|power";
+    inputs.push_back(std::move(in));
+  }
+  if (inputs.empty()) return out;
+
+  // Depths: the grid of 0.05 .. 1, with the asked depths on it or added.
+  std::vector<double> grid;
+  for (int k = 1; k <= 20; ++k) grid.push_back(0.05 * k);
+  for (double d : p.depths)
+    if (std::none_of(grid.begin(), grid.end(), [&](double g) { return std::abs(g - d) < 1e-9; })) grid.push_back(d);
+  std::sort(grid.begin(), grid.end());
+  // planted[depth][case]
+  std::vector<std::vector<std::optional<Planted>>> planted(grid.size());
+  for (std::size_t d = 0; d < grid.size(); ++d)
+    for (const CaseInput& c : inputs) planted[d].push_back(planted_case(c, grid[d], p, d));
+
+  std::map<std::string, std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    groups["all"].push_back(i);
+    groups[inputs[i].base].push_back(i);
+  }
+  std::vector<std::string> order{"all"};
+  for (const auto& [g, _] : groups)
+    if (g != "all") order.push_back(g);
+  std::mt19937_64 rng(p.seed);
+  for (const std::string& g : order) {
+    const std::vector<std::size_t>& members = groups[g];
+    PowerCurve curve;
+    curve.group = g;
+    curve.cases_given = members.size();
+    curve.depths = p.depths;
+    curve.case_counts = p.case_counts;
+    if (curve.case_counts.empty()) {
+      for (std::size_t n : {members.size() / 2, members.size(), 2 * members.size(), 4 * members.size()})
+        if (n >= 2 && std::find(curve.case_counts.begin(), curve.case_counts.end(), n) == curve.case_counts.end())
+          curve.case_counts.push_back(n);
+    }
+    const auto at_depth = [&](std::size_t d) {
+      std::vector<const Planted*> v;
+      for (std::size_t i : members)
+        if (planted[d][i]) v.push_back(&*planted[d][i]);
+      return v;
+    };
+    const auto grid_index = [&](double depth) {
+      std::size_t best = 0;
+      for (std::size_t d = 1; d < grid.size(); ++d)
+        if (std::abs(grid[d] - depth) < std::abs(grid[best] - depth)) best = d;
+      return best;
+    };
+    for (double depth : p.depths) {
+      const std::vector<const Planted*> v = at_depth(grid_index(depth));
+      std::vector<double> row;
+      for (std::size_t n : curve.case_counts) row.push_back(detection_rate(v, n, p, rng));
+      curve.detection.push_back(std::move(row));
+      std::vector<double> effects;
+      for (const Planted* c : v) effects.push_back(c->effect);
+      curve.mean_effect.push_back(effects.empty() ? 0.0 : mean(effects));
+    }
+    double prev_depth = 0.0, prev_rate = 0.0;
+    for (std::size_t d = 0; d < grid.size(); ++d) {
+      const double rate = detection_rate(at_depth(d), members.size(), p, rng);
+      curve.grid_depths.push_back(grid[d]);
+      curve.grid_detection.push_back(rate);
+      if (!curve.min_detectable_depth && rate >= p.target) {
+        const double t = rate > prev_rate ? (p.target - prev_rate) / (rate - prev_rate) : 1.0;
+        curve.min_detectable_depth = prev_depth + std::clamp(t, 0.0, 1.0) * (grid[d] - prev_depth);
+      }
+      prev_depth = grid[d];
+      prev_rate = rate;
+    }
+    out.curves.push_back(std::move(curve));
+  }
+  return out;
+}
+
+}  // namespace jam::pool
