@@ -268,7 +268,7 @@ TEST(JamWindows2D, NarrowStripBehindChainsFoundAndStartPeaksGetNoWindow) {
   ASSERT_TRUE(r.correlation.overall);
   EXPECT_LT(r.correlation.overall->p_value, 0.01);
   EXPECT_GT(r.correlation.overall->mean_effect, 0.0);
-  // The width-averaged test on the same windows sees a tenth of the contrast.
+  // The width-averaged test on the same windows sees a fraction of the contrast.
   ASSERT_TRUE(r.correlation_width_averaged.overall);
   EXPECT_LT(r.correlation_width_averaged.overall->mean_effect, 0.5 * r.correlation.overall->mean_effect);
 
