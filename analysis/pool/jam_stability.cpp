@@ -20,20 +20,24 @@ std::pair<std::vector<double>, std::vector<double>> by_class(const std::vector<d
 }
 }  // namespace
 
-Stability jam_stability(const std::vector<const PoolCase*>& cases, std::size_t permutations, std::uint64_t seed) {
+Stability jam_stability(const std::vector<const PoolCase*>& cases, std::size_t permutations, std::uint64_t seed,
+                        const StabilityFilter& filter) {
   Stability s;
+  s.filter = filter;
   s.permutations = permutations;
   std::vector<double> ratio, duration;
-  std::vector<bool> is_long;
+  std::vector<bool> is_long, persistent;
   std::vector<std::vector<std::size_t>> strata;  // event indices per case
   for (const PoolCase* c : cases) {
     std::vector<std::size_t> members;
     for (const PoolEvent& e : c->events) {
-      if (!e.primary || !std::isfinite(e.primary->size_ratio)) continue;
+      if (!e.primary || !std::isfinite(e.primary->size_ratio) || e.before_constant_speed) continue;
+      if (filter.two_particle_only && e.primary->ids.size() != 2) continue;
       members.push_back(ratio.size());
       ratio.push_back(e.primary->size_ratio);
       duration.push_back(e.duration);
       is_long.push_back(e.jam_class == "long");
+      persistent.push_back(e.primary->persistent);
       s.points.push_back({c->name, c->base, e.jam_class, e.primary->size_ratio, e.duration, e.primary->largest_to_gap,
                           e.primary->ids.size()});
     }
@@ -50,10 +54,43 @@ Stability jam_stability(const std::vector<const PoolCase*>& cases, std::size_t p
   s.rho = ratio.size() >= 3 ? spearman(ratio, duration) : nan;
   s.u = (!longs.empty() && !shorts.empty()) ? mann_whitney_u(longs, shorts) : nan;
 
+  const auto [held, fleeting] = by_class(ratio, persistent);
+  s.n_persistent = held.size();
+  s.n_fleeting = fleeting.size();
+  s.median_persistent = held.empty() ? nan : median(held);
+  s.median_fleeting = fleeting.empty() ? nan : median(fleeting);
+  s.u_persistent = (!held.empty() && !fleeting.empty()) ? mann_whitney_u(held, fleeting) : nan;
+
+  // The estimates that go with the within-case tests.
+  {
+    double num = 0.0, weight = 0.0;
+    std::vector<double> diffs;
+    for (const auto& members : strata) {
+      std::vector<double> r, d, lr, sr;
+      for (std::size_t i : members) {
+        r.push_back(ratio[i]);
+        d.push_back(duration[i]);
+        (is_long[i] ? lr : sr).push_back(ratio[i]);
+      }
+      if (r.size() >= 3) {
+        const double rc = spearman(r, d);
+        if (std::isfinite(rc)) {
+          num += rc * static_cast<double>(r.size());
+          weight += static_cast<double>(r.size());
+          ++s.rho_within_cases;
+        }
+      }
+      if (!lr.empty() && !sr.empty()) diffs.push_back(median(lr) - median(sr));
+    }
+    s.rho_within = weight > 0.0 ? num / weight : nan;
+    s.long_short_cases = diffs.size();
+    s.long_minus_short_per_case = diffs.empty() ? nan : median(diffs);
+  }
+
   std::mt19937_64 rng(seed);
-  std::vector<double> null_rho, null_u;
+  std::vector<double> null_rho, null_u, null_up;
   std::vector<double> d = duration;
-  std::vector<bool> l = is_long;
+  std::vector<bool> l = is_long, q = persistent;
   for (std::size_t k = 0; k < permutations && ratio.size() >= 3; ++k) {
     for (const auto& members : strata) {
       // Fisher-Yates within the case's own events.
@@ -63,12 +100,19 @@ Stability jam_stability(const std::vector<const PoolCase*>& cases, std::size_t p
         const bool t = l[members[i - 1]];
         l[members[i - 1]] = l[members[j]];
         l[members[j]] = t;
+        const bool u = q[members[i - 1]];
+        q[members[i - 1]] = q[members[j]];
+        q[members[j]] = u;
       }
     }
     if (std::isfinite(s.rho)) null_rho.push_back(spearman(ratio, d));
     if (std::isfinite(s.u)) {
       const auto [pl, ps] = by_class(ratio, l);
       null_u.push_back(mann_whitney_u(pl, ps));
+    }
+    if (std::isfinite(s.u_persistent)) {
+      const auto [ph, pf] = by_class(ratio, q);
+      null_up.push_back(mann_whitney_u(ph, pf));
     }
   }
   auto negate = [](std::vector<double> v) {
@@ -89,6 +133,12 @@ Stability jam_stability(const std::vector<const PoolCase*>& cases, std::size_t p
     s.p_long_smaller = permutation_p(negate(null_u), -s.u);
   } else {
     s.p_long_larger = s.p_long_smaller = nan;
+  }
+  if (std::isfinite(s.u_persistent) && !null_up.empty()) {
+    s.p_persistent_larger = permutation_p(null_up, s.u_persistent);
+    s.p_persistent_smaller = permutation_p(negate(null_up), -s.u_persistent);
+  } else {
+    s.p_persistent_larger = s.p_persistent_smaller = nan;
   }
   return s;
 }

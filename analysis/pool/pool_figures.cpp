@@ -146,7 +146,7 @@ Figure sizes_figure(const PooledResult& r, int width) {
   ax.plot(d, chains, {palette::vermillion, 2, Dash::solid},
           "primary jammed chains (" + std::to_string(l.chain_particles) + " particles)");
   ax.scatter(d, chains, {MarkerShape::triangle_up, palette::vermillion, 9, true});
-  ax.title("chains larger than the heap: Mann-Whitney " + p_short(l.p_chains_larger) +
+  ax.title("sizes below the gap; chains larger than the heap (over cases): " + p_short(l.p_chains_larger) +
            "; depletion in the layer vs over-representation in chains: rho " + f(l.rho, 2) + ", " +
            p_short(l.p_rho_negative));
   ax.xlabel("particle diameter [um]").ylabel("number share [%]").legend(Corner::upper_left);

@@ -189,7 +189,11 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
     }
     v.cases = s.cases;
     v.n = s.points.size();
-    v.detail = "rho = " + f(s.rho, 3) + " over " + std::to_string(s.points.size()) + " events; opposite " + p_text(s.p_rho_negative);
+    if (std::isfinite(s.rho_within)) v.effect = s.rho_within;
+    v.effect_unit = "Spearman rho within cases (event-weighted mean)";
+    v.detail = "rho = " + f(s.rho, 3) + " over " + std::to_string(s.points.size()) + " events, within cases " +
+               f(s.rho_within, 3) + " (" + std::to_string(s.rho_within_cases) + " cases); opposite " +
+               p_text(s.p_rho_negative);
     out.push_back(v);
     Verdict w;
     w.claim = "Long jams have larger size ratios than short ones (paper Fig. 7: about 2 against 1.3)";
@@ -204,23 +208,69 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
     w.cases = s.cases;
     w.n = s.n_long + s.n_short;
     w.detail = "median size ratio long " + f(s.median_long, 2) + " (" + std::to_string(s.n_long) + " events), short " +
-               f(s.median_short, 2) + " (" + std::to_string(s.n_short) + "); opposite " + p_text(s.p_long_smaller);
+               f(s.median_short, 2) + " (" + std::to_string(s.n_short) + "); per case the median difference " +
+               f(s.long_minus_short_per_case, 2) + " over " + std::to_string(s.long_short_cases) + " cases; opposite " +
+               p_text(s.p_long_smaller);
+    if (std::isfinite(s.long_minus_short_per_case)) w.effect = s.long_minus_short_per_case;
+    w.effect_unit = "size ratio, long minus short, median over cases";
     out.push_back(w);
+    Verdict q;
+    q.claim = "Persistent chains (the paper's stable jams) have larger size ratios than chains seen once";
+    q.test = "Mann-Whitney U, persistent against not, labels permuted within cases (one-sided each way)";
+    q.n_unit = "events";
+    q.effect_unit = "median size ratio, persistent minus not";
+    if (std::isfinite(s.p_persistent_larger)) {
+      q.p_value = s.p_persistent_larger;
+      q.p_opposite = s.p_persistent_smaller;
+      q.effect = s.median_persistent - s.median_fleeting;
+    }
+    q.cases = s.cases;
+    q.n = s.n_persistent + s.n_fleeting;
+    q.detail = "median size ratio persistent " + f(s.median_persistent, 2) + " (" + std::to_string(s.n_persistent) +
+               " events), not " + f(s.median_fleeting, 2) + " (" + std::to_string(s.n_fleeting) + ")";
+    out.push_back(q);
+    // The same on 2-particle chains alone (Fig. 7's kind), reported beside: a chain's length sets d_max/d_min too.
+    const Stability& t = r.stability_two;
+    Verdict a;
+    a.claim = "2-particle chains only: larger size ratio lasts longer (reported)";
+    a.test = v.test;
+    a.n_unit = "events";
+    a.effect_unit = v.effect_unit;
+    a.verdict = "reported";
+    if (std::isfinite(t.p_rho)) {
+      a.p_value = t.p_rho;
+      a.p_opposite = t.p_rho_negative;
+      a.effect = t.rho_within;
+    }
+    a.cases = t.cases;
+    a.n = t.points.size();
+    a.detail = "rho = " + f(t.rho, 3) + " over " + std::to_string(t.points.size()) + " events, within cases " +
+               f(t.rho_within, 3) + "; long " + f(t.median_long, 2) + " (" + std::to_string(t.n_long) + "), short " +
+               f(t.median_short, 2) + " (" + std::to_string(t.n_short) + "), Mann-Whitney " + p_text(t.p_long_larger);
+    out.push_back(a);
   }
   {
     const LargeParticles& l = r.large;
     Verdict v;
-    v.claim = "The particles that jam are larger than the heap's";
-    v.test = "Mann-Whitney U of chain particles against the heaps (one-sided each way)";
-    v.n_unit = "chain particles";
-    if (l.chain_particles) {
+    v.claim = "The particles that jam are larger than the heap's (sizes below the gap)";
+    v.test = "stratified permutation test over cases: chain mean diameter minus heap mean, against draws from each "
+             "case's own heap (one-sided each way)";
+    v.n_unit = "cases";
+    v.effect_unit = "% larger than the heap's mean diameter, mean over cases";
+    if (l.chain_cases > 0 && std::isfinite(l.p_chains_larger)) {
       v.p_value = l.p_chains_larger;
       v.p_opposite = l.p_chains_smaller;
+      v.effect = 100 * l.chain_excess;
+      if (l.chain_excess_interval)
+        v.interval = std::make_pair(100 * l.chain_excess_interval->first, 100 * l.chain_excess_interval->second);
     }
-    v.cases = l.cases;
-    v.n = l.chain_particles;
-    v.detail = std::to_string(l.chain_particles) + " particles in primary chains against the heaps (Mann-Whitney)";
-    if (!l.chain_particles) v.verdict = "not testable";
+    v.cases = v.n = l.chain_cases;
+    v.detail = std::to_string(l.chain_particles) + " particles below the gap in primary chains of " +
+               std::to_string(l.chain_cases) + " cases (" + std::to_string(l.chain_particles_not_below_gap) +
+               " at or above the gap left out), " + f(100 * l.chain_excess, 1) +
+               " % larger than their heap's mean; particle-level Mann-Whitney " + p_text(l.particles_mann_whitney_p) +
+               " (treats the particles as independent)";
+    if (l.chain_cases == 0) v.verdict = "not testable";
     out.push_back(v);
     Verdict w;
     w.claim = "The size classes missing from the layer are the ones that jam (paper Fig. 4)";
@@ -454,6 +504,7 @@ PooledResult pool_cases(const PoolInputs& inputs, const PoolParams& params) {
   }
   r.lag = lag_scan(cases, params.lag, r.notes);
   r.stability = jam_stability(cases, params.permutations, params.seed);
+  r.stability_two = jam_stability(cases, params.permutations, params.seed, StabilityFilter{true});
   r.large = large_particles(cases, params.permutations, params.seed);
   r.jam_rate = jam_rate_by_base(cases, r.regimes, params.permutations, params.seed);
   r.verdicts = verdicts(r, cases);
@@ -500,7 +551,21 @@ json pooled_json(const PooledResult& r) {
                     {"long", {{"count", s.n_long}, {"median_size_ratio", num(s.median_long)}}},
                     {"mann_whitney_u", num(s.u)}, {"mann_whitney_p", num(s.p_long_larger)},
                     {"mann_whitney_p_opposite", num(s.p_long_smaller)}, {"permutations", s.permutations},
-                    {"method", "primary chain (clusters[0]) of each event; Spearman rho of size ratio and duration, "
+                    {"spearman_rho_within_cases", num(s.rho_within)},
+                    {"long_minus_short_median_over_cases", num(s.long_minus_short_per_case)},
+                    {"persistent", {{"count", s.n_persistent}, {"median_size_ratio", num(s.median_persistent)},
+                                    {"not_persistent_count", s.n_fleeting},
+                                    {"not_persistent_median_size_ratio", num(s.median_fleeting)},
+                                    {"mann_whitney_p", num(s.p_persistent_larger)},
+                                    {"mann_whitney_p_opposite", num(s.p_persistent_smaller)}}},
+                    {"two_particle_chains",
+                     {{"events", r.stability_two.points.size()}, {"spearman_rho", num(r.stability_two.rho)},
+                      {"spearman_rho_within_cases", num(r.stability_two.rho_within)},
+                      {"p_value", num(r.stability_two.p_rho)},
+                      {"p_value_opposite", num(r.stability_two.p_rho_negative)},
+                      {"mann_whitney_p", num(r.stability_two.p_long_larger)},
+                      {"mann_whitney_p_opposite", num(r.stability_two.p_long_smaller)}}},
+                    {"method", "primary chain (peak_chain: the frame nearest the peak; else the strongest bottleneck) of each event at constant speed; Spearman rho of size ratio and duration, "
                                "Mann-Whitney U of long against short size ratios; p-values from permutations within "
                                "each case, one-sided in the paper's direction"},
                     {"points", std::move(points)}};
@@ -514,7 +579,16 @@ json pooled_json(const PooledResult& r) {
                     {"chains_over_heap", num(c.chain_ratio)}});
   json large = {{"classes", std::move(rows)}, {"cases", l.cases}, {"chain_particles", l.chain_particles},
                 {"unclassed_chain_particles", l.unclassed}, {"chains_larger_p_value", num(l.p_chains_larger)},
-                {"chains_smaller_p_value", num(l.p_chains_smaller)},
+                {"chains_smaller_p_value", num(l.p_chains_smaller)}, {"chain_cases", l.chain_cases},
+                {"chain_excess", num(l.chain_excess)},
+                {"chain_excess_interval_95", l.chain_excess_interval ? json::array({l.chain_excess_interval->first,
+                                                                                   l.chain_excess_interval->second})
+                                                                     : json(nullptr)},
+                {"chain_particles_not_below_gap", l.chain_particles_not_below_gap},
+                {"particles_mann_whitney_p_value", num(l.particles_mann_whitney_p)},
+                {"method", "classes with d below each case's gap only; chains against heaps: stratified permutation "
+                           "over cases (chain mean minus heap mean against draws from the case's heap); depletion: "
+                           "Spearman across classes, classes permuted"},
                 {"depletion_spearman_rho", num(l.rho)}, {"depletion_p_value", num(l.p_rho_negative)},
                 {"depletion_p_value_opposite", num(l.p_rho_positive)},
                 {"classes_tested", l.classes_tested}};

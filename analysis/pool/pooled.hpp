@@ -102,6 +102,7 @@ struct PooledResult {
   PowerSection power;
   LagScan lag;
   Stability stability;
+  Stability stability_two;  // 2-particle chains alone
   LargeParticles large;
   std::vector<CaseRegime> regimes;
   JamRateByBase jam_rate;
