@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "apps/commands.hpp"
+#include "apps/study_reanalyse.hpp"
 #include "apps/study_runner.hpp"
 #include "sim/schema/errors.hpp"
 
@@ -51,6 +52,8 @@ void add_study_command(CLI::App& app) {
       "  jamscope study --preset smoke --gaps 300e-6,600e-6 --bases rough,smooth --out study1\n"
       "  jamscope study --preset quick --gaps-d90 1.5,2,2.5,3 --bases rough,smooth --jobs 2 --out paper-matrix\n"
       "  jamscope study --study study.toml --out study2           (the same keys in a file)\n"
+      "  jamscope study --reanalyse paper-matrix                  (analyse the finished cases again, pool, report)\n"
+      "  jamscope study --reanalyse paper-matrix --study-scale    (and once more on one noise sigma for all cases)\n"
       "Each case runs in OUT/cases/NAME (run.h5, analysis/, report.html, log.txt) as a child 'jamscope run'.\n"
       "Rerunning the same command skips finished cases and continues interrupted ones from their checkpoint;\n"
       "a failing case is retried once, then reported. OUT/report.html is the study report (figures as in the\n"
@@ -85,7 +88,16 @@ void add_study_command(CLI::App& app) {
   cmd->add_option("--bases", *bases, "bases, comma-separated: rough, smooth (default both)");
   cmd->add_option("--seeds", *seeds, "heap seeds, comma-separated (default 1); seeds give error bars");
   cmd->add_option("--set", *sets, "override a case value in every case, key=value (SI); repeatable");
-  cmd->add_option("--out", *out, "study folder")->required();
+  auto reanalyse = std::make_shared<std::string>();
+  auto study_scale = std::make_shared<bool>(false);
+  auto* out_opt = cmd->add_option("--out", *out, "study folder");
+  cmd->add_option("--reanalyse", *reanalyse,
+                  "a study folder: analyse its finished cases again with this jamscope, pool and report again "
+                  "(resumable; no simulation)")
+      ->excludes(out_opt);
+  cmd->add_flag("--study-scale", *study_scale,
+                "with --reanalyse: also analyse every case on one noise sigma (the median of the cases' own) into "
+                "CASE/analysis_study_scale and pool them into DIR/pooled_study_scale");
   cmd->add_option("--jobs", *jobs, "cases run at a time (default 1)")->check(CLI::PositiveNumber);
   cmd->add_option("--threads", *threads, "OpenMP threads per case (default 1)")->check(CLI::PositiveNumber);
   cmd->add_option("--retries", *retries, "extra attempts for a failing case (default 1)")->check(CLI::NonNegativeNumber);
@@ -95,6 +107,16 @@ void add_study_command(CLI::App& app) {
                   "layer_image; docs/pipeline.md), drawn beside the cases")
       ->check(CLI::ExistingFile);
   cmd->callback([=] {
+    if (!reanalyse->empty()) {
+      const ReanalyseOutcome o = reanalyse_study(*reanalyse, self_path(), ReanalyseOptions{*study_scale});
+      char sigma[64] = "";
+      if (o.study_noise) std::snprintf(sigma, sizeof sigma, ", study scale sigma %.4g N", *o.study_noise);
+      std::printf("jamscope study --reanalyse: %zu cases: %zu analysed, %zu done before, %zu not finished%s\n  report: %s\n",
+                  o.cases, o.analysed, o.skipped, o.left_out, sigma, o.report.string().c_str());
+      return;
+    }
+    if (*study_scale) throw ConfigError("command line", "--study-scale", "goes with --reanalyse");
+    if (out->empty()) throw ConfigError("command line", "--out", "required (the study folder)");
     StudyPlan p = study_file->empty() ? StudyPlan{} : load_study_file(*study_file);
     if (!preset->empty()) p.preset = *preset;
     if (!gaps->empty()) {

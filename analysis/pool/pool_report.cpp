@@ -42,6 +42,19 @@ void add_pool_sections(report::Html& h, const PooledResult& r) {
       "of jam -> defect, and a base without a majority of jamming-limited cases gets no verdict on it (not "
       "applicable). The methods are in docs/pipeline.md (\"Pooling cases\").");
 
+  {
+    std::size_t early = 0, events = 0;
+    for (const CaseEntry& c : r.cases) {
+      early += c.events_before_constant_speed;
+      events += c.events;
+    }
+    h.p(std::to_string(early) + " of " + std::to_string(events) +
+        " events started before the blade reached constant speed (lift or acceleration): they get no window on "
+        "the layer and do not count in the jam rates." +
+        (r.correlation_left_out.empty()
+             ? std::string()
+             : " " + std::to_string(r.correlation_left_out.size()) + " full-slip cases are left out of jam -> defect."));
+  }
   h.h3("Jams and empty patches");
   h.figure(effect_figure(r).encode_png(),
            "Empty fraction inside each case's jam windows minus elsewhere (dots), and per base the mean over cases "

@@ -236,7 +236,7 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
     a.test = v.test;
     a.n_unit = "events";
     a.effect_unit = v.effect_unit;
-    a.verdict = "reported";
+    a.verdict = std::isfinite(t.p_rho) ? "reported" : "not testable";
     if (std::isfinite(t.p_rho)) {
       a.p_value = t.p_rho;
       a.p_opposite = t.p_rho_negative;

@@ -145,12 +145,20 @@ std::string case_report_html(const fs::path& dir) {
       ev.push_back({std::to_string(i++), e["class"].get<std::string>(), fixed(e["t_peak"].get<double>(), 4),
                     fixed(e["duration"].get<double>() * 1e3, 2), fixed(e["peak_force"].get<double>() * 1e3, 2),
                     number_or_dash(e["x_layer"], 1e3, 3), e["clusters"].is_array() ? std::to_string(n) : "-",
-                    ratios.empty() ? "-" : ratios, persistent ? "yes" : "no"});
+                    ratios.empty() ? "-" : ratios, persistent ? "yes" : "no",
+                    e.value("before_constant_speed", false) ? "no (lift or acceleration)" : "yes"});
     }
   }
+  const json& jm = s.contains("jamming") ? s["jamming"] : json();
+  if (jm.is_object() && jm.contains("events_before_constant_speed") && jm["events_before_constant_speed"].is_number())
+    h.p(std::to_string(jm["events_before_constant_speed"].get<long>()) +
+        " events started before the blade reached constant speed" +
+        (jm["constant_speed_time"].is_number() ? " (at " + fixed(jm["constant_speed_time"].get<double>() * 1e3, 1) + " ms)"
+                                               : std::string()) +
+        ": they are the start of the motion, not jams at the gap, and get no window on the layer.");
   h.table({"event", "class", "t_peak [s]", "duration [ms]", "peak [mN]", "x_layer [mm]", "chains",
-           "size ratios d_max/d_min", "persistent"},
-          ev, {true, false, true, true, true, true, true, false, false});
+           "size ratios d_max/d_min", "persistent", "at constant speed"},
+          ev, {true, false, true, true, true, true, true, false, false, false});
 
   h.h2("Sizes: layer against heap (paper Figs. 4 and 5)");
   std::vector<std::vector<std::string>> sz;

@@ -81,4 +81,24 @@ images=$(grep -o 'data:image/png;base64' "$report" | wc -l)
 grep -q 'src="[^d]' "$report" && fail "the report links a file instead of embedding it"
 [ "$(wc -l < "$work/s/study.csv")" -eq 5 ] || fail "study.csv should hold a header and 4 cases"
 [ "$(grep -c '"name": "gap' "$work/s/study.json")" -eq 4 ] || fail "study.json should list 4 cases"
+
+# --reanalyse: every finished case analysed again (its dump untouched), then skipped on a rerun;
+# --study-scale: once more on one noise sigma, pooled beside.
+dump_sum=$(md5sum "$work"/s/cases/*/run.h5 | md5sum)
+"$jam" study --reanalyse "$work/s" > "$work/re1.log" 2>&1 || { cat "$work/re1.log"; fail "--reanalyse failed"; }
+grep -q "4 cases: 4 analysed, 0 done before" "$work/re1.log" || { cat "$work/re1.log"; fail "--reanalyse did not analyse 4 cases"; }
+"$jam" study --reanalyse "$work/s" > "$work/re2.log" 2>&1 || fail "the second --reanalyse failed"
+grep -q "4 cases: 0 analysed, 4 done before" "$work/re2.log" || { cat "$work/re2.log"; fail "the rerun of --reanalyse did not skip the 4 cases"; }
+[ "$(md5sum "$work"/s/cases/*/run.h5 | md5sum)" = "$dump_sum" ] || fail "--reanalyse changed a dump"
+for c in "$work"/s/cases/*/; do [ -s "$c/analysis/layer_mask.png" ] || fail "$c: no layer_mask.png after --reanalyse"; done
+"$jam" study --reanalyse "$work/s" --study-scale > "$work/re3.log" 2>&1 || { cat "$work/re3.log"; fail "--study-scale failed"; }
+grep -q "study scale sigma" "$work/re3.log" || fail "--study-scale did not say its sigma"
+grep -q "study scale: every case analysed with noise sigma" "$work/s/pooled_study_scale/pooled.json" ||
+  fail "pooled_study_scale/pooled.json lacks the study scale's note"
+for c in "$work"/s/cases/*/; do
+  grep -q '"noise"' "$c/analysis_study_scale/summary.json" || fail "$c: no study-scale analysis"
+done
+"$jam" study --reanalyse "$work/nothing" > "$work/re4.log" 2>&1 && fail "--reanalyse of a missing folder succeeded"
+grep -q "not a study folder" "$work/re4.log" || { cat "$work/re4.log"; fail "--reanalyse of a missing folder: no named error"; }
+echo "reanalysed 4 cases, skipped them on the rerun, study scale pooled"
 echo "PASS: study interrupted after $done_first case(s), resumed, $images figures in the report"
