@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <random>
+#include <utility>
 
 #include "analysis/pool/pool_text.hpp"
 #include "analysis/pool/statistics.hpp"
@@ -115,6 +116,24 @@ Verdict contrast_verdict(const std::string& claim, const std::optional<PooledCon
   return v;
 }
 
+// A claim's line with its test and units; its p-values and effect where the test could run (p finite).
+Verdict claim_line(std::string claim, std::string test, std::string n_unit, std::string effect_unit, double p,
+                   double p_opposite, double effect, std::size_t cases, std::size_t n) {
+  Verdict v;
+  v.claim = std::move(claim);
+  v.test = std::move(test);
+  v.n_unit = std::move(n_unit);
+  v.effect_unit = std::move(effect_unit);
+  v.cases = cases;
+  v.n = n;
+  if (std::isfinite(p)) {
+    v.p_value = p;
+    if (std::isfinite(p_opposite)) v.p_opposite = p_opposite;
+    if (std::isfinite(effect)) v.effect = effect;
+  }
+  return v;
+}
+
 // The share of a base's cases that are jamming-limited; a base where they
 // are not the majority has no jams to make defects (full slip, free flow).
 bool jamming_limited(const std::vector<CaseRegime>& regimes, const std::string& base, std::string& why) {
@@ -177,73 +196,36 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
   }
   {
     const Stability& s = r.stability;
-    Verdict v;
-    v.claim = "Jammed chains with a larger size ratio last longer (Spearman, size ratio vs duration)";
-    v.test = "Spearman rho, permutations within cases (one-sided each way)";
-    v.n_unit = "events";
-    v.effect_unit = "Spearman rho";
-    if (std::isfinite(s.p_rho)) {
-      v.p_value = s.p_rho;
-      v.p_opposite = s.p_rho_negative;
-      v.effect = s.rho;
-    }
-    v.cases = s.cases;
-    v.n = s.points.size();
-    if (std::isfinite(s.rho_within)) v.effect = s.rho_within;
-    v.effect_unit = "Spearman rho within cases (event-weighted mean)";
+    Verdict v = claim_line("Jammed chains with a larger size ratio last longer (Spearman, size ratio vs duration)",
+                           "Spearman rho, permutations within cases (one-sided each way)", "events",
+                           "Spearman rho within cases (event-weighted mean)", s.p_rho, s.p_rho_negative, s.rho_within,
+                           s.cases, s.points.size());
     v.detail = "rho = " + f(s.rho, 3) + " over " + std::to_string(s.points.size()) + " events, within cases " +
                f(s.rho_within, 3) + " (" + std::to_string(s.rho_within_cases) + " cases); opposite " +
                p_text(s.p_rho_negative);
     out.push_back(v);
-    Verdict w;
-    w.claim = "Long jams have larger size ratios than short ones (paper Fig. 7: about 2 against 1.3)";
-    w.test = "Mann-Whitney U, permutations within cases (one-sided each way)";
-    w.n_unit = "events";
-    w.effect_unit = "median size ratio, long minus short";
-    if (std::isfinite(s.p_long_larger)) {
-      w.p_value = s.p_long_larger;
-      w.p_opposite = s.p_long_smaller;
-      w.effect = s.median_long - s.median_short;
-    }
-    w.cases = s.cases;
-    w.n = s.n_long + s.n_short;
+    Verdict w = claim_line("Long jams have larger size ratios than short ones (paper Fig. 7: about 2 against 1.3)",
+                           "Mann-Whitney U, permutations within cases (one-sided each way)", "events",
+                           "size ratio, long minus short, median over cases", s.p_long_larger, s.p_long_smaller,
+                           s.long_minus_short_per_case, s.cases, s.n_long + s.n_short);
     w.detail = "median size ratio long " + f(s.median_long, 2) + " (" + std::to_string(s.n_long) + " events), short " +
                f(s.median_short, 2) + " (" + std::to_string(s.n_short) + "); per case the median difference " +
                f(s.long_minus_short_per_case, 2) + " over " + std::to_string(s.long_short_cases) + " cases; opposite " +
                p_text(s.p_long_smaller);
-    if (std::isfinite(s.long_minus_short_per_case)) w.effect = s.long_minus_short_per_case;
-    w.effect_unit = "size ratio, long minus short, median over cases";
     out.push_back(w);
-    Verdict q;
-    q.claim = "Persistent chains (the paper's stable jams) have larger size ratios than chains seen once";
-    q.test = "Mann-Whitney U, persistent against not, labels permuted within cases (one-sided each way)";
-    q.n_unit = "events";
-    q.effect_unit = "median size ratio, persistent minus not";
-    if (std::isfinite(s.p_persistent_larger)) {
-      q.p_value = s.p_persistent_larger;
-      q.p_opposite = s.p_persistent_smaller;
-      q.effect = s.median_persistent - s.median_fleeting;
-    }
-    q.cases = s.cases;
-    q.n = s.n_persistent + s.n_fleeting;
+    Verdict q = claim_line("Persistent chains (the paper's stable jams) have larger size ratios than chains seen once",
+                           "Mann-Whitney U, persistent against not, labels permuted within cases (one-sided each way)",
+                           "events", "median size ratio, persistent minus not", s.p_persistent_larger,
+                           s.p_persistent_smaller, s.median_persistent - s.median_fleeting, s.cases,
+                           s.n_persistent + s.n_fleeting);
     q.detail = "median size ratio persistent " + f(s.median_persistent, 2) + " (" + std::to_string(s.n_persistent) +
                " events), not " + f(s.median_fleeting, 2) + " (" + std::to_string(s.n_fleeting) + ")";
     out.push_back(q);
     // The same on 2-particle chains alone (Fig. 7's kind), reported beside: a chain's length sets d_max/d_min too.
     const Stability& t = r.stability_two;
-    Verdict a;
-    a.claim = "2-particle chains only: larger size ratio lasts longer (reported)";
-    a.test = v.test;
-    a.n_unit = "events";
-    a.effect_unit = v.effect_unit;
-    a.verdict = std::isfinite(t.p_rho) ? "reported" : "not testable";
-    if (std::isfinite(t.p_rho)) {
-      a.p_value = t.p_rho;
-      a.p_opposite = t.p_rho_negative;
-      a.effect = t.rho_within;
-    }
-    a.cases = t.cases;
-    a.n = t.points.size();
+    Verdict a = claim_line("2-particle chains only: larger size ratio lasts longer (reported)", v.test, "events",
+                           v.effect_unit, t.p_rho, t.p_rho_negative, t.rho_within, t.cases, t.points.size());
+    a.verdict = a.p_value ? "reported" : "not testable";
     a.detail = "rho = " + f(t.rho, 3) + " over " + std::to_string(t.points.size()) + " events, within cases " +
                f(t.rho_within, 3) + "; long " + f(t.median_long, 2) + " (" + std::to_string(t.n_long) + "), short " +
                f(t.median_short, 2) + " (" + std::to_string(t.n_short) + "), Mann-Whitney " + p_text(t.p_long_larger);
@@ -251,42 +233,26 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
   }
   {
     const LargeParticles& l = r.large;
-    Verdict v;
-    v.claim = "The particles that jam are larger than the heap's (sizes below the gap)";
-    v.test = "stratified permutation test over cases: chain mean diameter minus heap mean, against draws from each "
-             "case's own heap (one-sided each way)";
-    v.n_unit = "cases";
-    v.effect_unit = "% larger than the heap's mean diameter, mean over cases";
-    if (l.chain_cases > 0 && std::isfinite(l.p_chains_larger)) {
-      v.p_value = l.p_chains_larger;
-      v.p_opposite = l.p_chains_smaller;
-      v.effect = 100 * l.chain_excess;
-      if (l.chain_excess_interval)
-        v.interval = std::make_pair(100 * l.chain_excess_interval->first, 100 * l.chain_excess_interval->second);
-    }
-    v.cases = v.n = l.chain_cases;
+    const double nan_unless = l.chain_cases > 0 ? l.p_chains_larger : nan;
+    Verdict v = claim_line("The particles that jam are larger than the heap's (sizes below the gap)",
+                           "stratified permutation test over cases: chain mean diameter minus heap mean, against "
+                           "draws from each case's own heap (one-sided each way)",
+                           "cases", "% larger than the heap's mean diameter, mean over cases", nan_unless,
+                           l.p_chains_smaller, 100 * l.chain_excess, l.chain_cases, l.chain_cases);
+    if (v.p_value && l.chain_excess_interval)
+      v.interval = std::make_pair(100 * l.chain_excess_interval->first, 100 * l.chain_excess_interval->second);
     v.detail = std::to_string(l.chain_particles) + " particles below the gap in primary chains of " +
                std::to_string(l.chain_cases) + " cases (" + std::to_string(l.chain_particles_not_below_gap) +
                " at or above the gap left out), " + f(100 * l.chain_excess, 1) +
                " % larger than their heap's mean; particle-level Mann-Whitney " + p_text(l.particles_mann_whitney_p) +
                " (treats the particles as independent)";
-    if (l.chain_cases == 0) v.verdict = "not testable";
     out.push_back(v);
-    Verdict w;
-    w.claim = "The size classes missing from the layer are the ones that jam (paper Fig. 4)";
-    w.test = "Spearman rho across size classes (one-sided each way)";
-    w.n_unit = "size classes";
-    w.effect_unit = "Spearman rho (expected < 0)";
-    if (l.classes_tested >= 3 && std::isfinite(l.p_rho_negative)) {
-      w.p_value = l.p_rho_negative;
-      w.p_opposite = l.p_rho_positive;
-      w.effect = l.rho;
-    }
-    w.cases = l.cases;
-    w.n = l.classes_tested;
+    Verdict w = claim_line("The size classes missing from the layer are the ones that jam (paper Fig. 4)",
+                           "Spearman rho across size classes (one-sided each way)", "size classes",
+                           "Spearman rho (expected < 0)", l.classes_tested >= 3 ? l.p_rho_negative : nan,
+                           l.p_rho_positive, l.rho, l.cases, l.classes_tested);
     w.detail = "Spearman rho " + f(l.rho, 3) + " across " + std::to_string(l.classes_tested) +
                " classes between layer share / heap share and chain share / heap share (expected < 0)";
-    if (l.classes_tested < 3) w.verdict = "not testable";
     out.push_back(w);
   }
   {
@@ -325,17 +291,12 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
   }
   {
     const JamRateByBase& j = r.jam_rate;
-    Verdict v;
-    v.claim = "A rough base jams more often than a smooth one at the same gap";
-    v.test = "Mann-Whitney U of jams per mm at constant speed, base labels permuted within gaps (one-sided each way)";
-    v.n_unit = "cases";
-    v.effect_unit = "median jams per mm, rough minus smooth";
-    if (std::isfinite(j.p_rough_more)) {
-      v.p_value = j.p_rough_more;
-      v.p_opposite = j.p_smooth_more;
-      v.effect = (j.rough_median - j.smooth_median) * 1e-3;
-    }
-    v.cases = v.n = j.rough_cases + j.smooth_cases;
+    Verdict v = claim_line("A rough base jams more often than a smooth one at the same gap",
+                           "Mann-Whitney U of jams per mm at constant speed, base labels permuted within gaps "
+                           "(one-sided each way)",
+                           "cases", "median jams per mm, rough minus smooth", j.p_rough_more, j.p_smooth_more,
+                           (j.rough_median - j.smooth_median) * 1e-3, j.rough_cases + j.smooth_cases,
+                           j.rough_cases + j.smooth_cases);
     v.detail = "median jams per mm of layer rough " + f(j.rough_median * 1e-3, 2) + ", smooth " + f(j.smooth_median * 1e-3, 2) +
                " over " + std::to_string(j.strata) + " gaps; opposite " + p_text(j.p_smooth_more);
     out.push_back(v);
