@@ -41,6 +41,7 @@ void add_pool_command(CLI::App& app) {
       "  jamscope pool matrix --out matrix-pooled             (a study folder: all its cases)\n"
       "  jamscope pool run1/analysis run2 run3 --out pooled     (analysis or case folders)\n"
       "  jamscope pool matrix --window-mode after_peak --permutations 99999 --out pooled-after-peak\n"
+      "  jamscope pool matrix --power-cases 8,16,40 --power-depths 0.1,0.25,0.5 --out pooled-power\n"
       "  jamscope pool matrix --measured photos.csv --out pooled   (with empty areas measured on photos)\n"
       "Each DIR is an analysis folder of 'jamscope analyse' (summary.json, signal.csv, layer_columns.csv,\n"
       "layer_mask.png), a case "
@@ -82,7 +83,8 @@ void add_pool_command(CLI::App& app) {
                   "the heap)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--power-depths", o->params.power.depths,
-                  "power curve: shares of the cover removed in the jam windows, each in (0, 1]")
+                  "power curve: shares of the cover removed in the jam windows, each in (0, 1], comma-separated")
+      ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--power-resamples", o->params.power.resamples, "power curve: draws of cases per point")
       ->check(CLI::PositiveNumber)
@@ -91,6 +93,10 @@ void add_pool_command(CLI::App& app) {
                   "power curve: null placements per case and depth")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--power-cases", o->params.power.case_counts,
+                  "power curve: numbers of cases to draw, comma-separated (default half, once, twice and four times "
+                  "the given)")
+      ->delimiter(',');
   cmd->add_flag("!--no-power", o->params.power_curve, "skip the power curve");
   cmd->add_option("--title", o->title, "title of pooled.html")->capture_default_str();
   cmd->add_option("--measured", o->measured,

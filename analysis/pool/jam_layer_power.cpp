@@ -25,13 +25,14 @@ struct CaseInput {
   int nx = 0, ny = 0;
   bool periodic_y = false;
   std::vector<PixelWindow> windows;
+  int grain = 1;  // [px] the removal's block: one heap D50
   std::string key;
 };
 
 std::optional<Planted> planted_case(const CaseInput& c, double depth, const PowerParams& p, std::size_t depth_index) {
   std::vector<std::uint8_t> empty = c.empty;
   std::mt19937_64 rng = case_stream(p.seed + 7919 * depth_index, c.key);
-  plant_strips(empty, c.nx, c.ny, c.periodic_y, c.windows, depth, rng);
+  plant_strips(empty, c.nx, c.ny, c.periodic_y, c.windows, depth, c.grain, rng);
   const EmptyField f = EmptyField::from_empty(c.nx, c.ny, c.periodic_y, empty);
   std::vector<std::string> ignored;
   const auto n = pixel_case_null(f, c.windows, p.permutations, rng, c.key, c.base, ignored);
@@ -68,25 +69,30 @@ double detection_rate(const std::vector<const Planted*>& cases, std::size_t n, c
 }  // namespace
 
 void plant_strips(std::vector<std::uint8_t>& empty, int nx, int ny, bool periodic_y,
-                  const std::vector<PixelWindow>& windows, double depth, std::mt19937_64& rng) {
-  // Each pixel once, however many windows hold it.
-  std::vector<std::uint8_t> inside(empty.size(), 0);
-  for (const PixelWindow& w : windows)
-    for (int a = 0; a < std::min(w.cols, nx); ++a) {
-      const int i = (w.i0 + a) % nx;
-      for (int b = 0; b < std::min(w.rows, ny); ++b) {
-        int j = w.j0 + b;
-        if (periodic_y || w.rows >= ny) {
-          j = ((j % ny) + ny) % ny;
-        } else if (j < 0 || j >= ny) {
-          continue;
-        }
-        inside[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i)] = 1;
-      }
-    }
+                  const std::vector<PixelWindow>& windows, double depth, int grain, std::mt19937_64& rng) {
+  grain = std::max(1, grain);
   // 53 random bits as a uniform [0, 1): the same draw on every standard library.
-  for (std::size_t k = 0; k < empty.size(); ++k)
-    if (inside[k] && !empty[k] && static_cast<double>(rng() >> 11) * 0x1.0p-53 < depth) empty[k] = 1;
+  const auto uniform = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  for (const PixelWindow& w : windows) {
+    const int cols = std::min(w.cols, nx), rows = std::min(w.rows, ny);
+    // Blocks of grain x grain pixels from the window's corner: a particle's print is removed whole or not at all.
+    for (int a0 = 0; a0 < cols; a0 += grain)
+      for (int b0 = 0; b0 < rows; b0 += grain) {
+        if (!(uniform() < depth)) continue;
+        for (int a = a0; a < std::min(cols, a0 + grain); ++a) {
+          const int i = (w.i0 + a) % nx;
+          for (int b = b0; b < std::min(rows, b0 + grain); ++b) {
+            int j = w.j0 + b;
+            if (periodic_y || w.rows >= ny) {
+              j = ((j % ny) + ny) % ny;
+            } else if (j < 0 || j >= ny) {
+              continue;
+            }
+            empty[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i)] = 1;
+          }
+        }
+      }
+  }
 }
 
 PowerSection jam_layer_power(const std::vector<const PoolCase*>& cases, const Windows2DParams& windows,
@@ -97,8 +103,9 @@ PowerSection jam_layer_power(const std::vector<const PoolCase*>& cases, const Wi
   out.resamples = p.resamples;
   out.permutations = p.permutations;
   out.method =
-      "planted strips: in each case's real 2D jam windows every covered pixel of the layer mask emptied with "
-      "probability depth, then the 2D test; power = share of " +
+      "planted strips: each case's real 2D jam windows cut into blocks of one heap D50, each block's cover "
+      "removed with probability depth (a particle's print goes whole or not at all), then the 2D test; power = "
+      "share of " +
       std::to_string(p.resamples) + " draws of n cases (with replacement) with pooled p < " + p_number(p.alpha) +
       "; smallest detectable depth: where the power at the given cases reaches " + p_number(p.target) +
       " (linear between depths 0.05 .. 1 in steps of 0.05)";
@@ -121,6 +128,8 @@ PowerSection jam_layer_power(const std::vector<const PoolCase*>& cases, const Wi
     }
     in.base = c->base;
     in.periodic_y = c->periodic_y;
+    const std::optional<double> d50 = c->heap_d50 ? c->heap_d50 : (c->d90 ? std::optional<double>(0.5 * *c->d90) : std::nullopt);
+    if (d50 && c->mask_dx > 0.0) in.grain = std::max(1, static_cast<int>(std::lround(*d50 / c->mask_dx)));
     in.windows = w.windows;
     in.key = c->name + "|" + c->dir.string() + "|power";
     inputs.push_back(std::move(in));

@@ -3,11 +3,13 @@
 // this, "not shown" cannot be told from "not visible with these cases".
 //
 // Planted effect: in each real case, inside its real 2D jam windows (the
-// real jams' places, jam_windows_2d.hpp), every covered pixel of the mask is
-// emptied with probability `depth` (0.25, 0.5, 1: a quarter, half, all of
-// the particles' cover removed; the statistic is a mean over pixels, so
-// thinning pixels has the expected effect of removing that share of the
-// particles). The same test is run on the planted layers.
+// real jams' places, jam_windows_2d.hpp), the windows are cut into square
+// blocks of one heap D50 and each block's cover is removed with probability
+// `depth` (0.25, 0.5, 1: about a quarter, half, all of the particles
+// removed). A block per particle keeps the removal as lumpy as removing
+// particles: a 0.4 mm x 1 mm window holds some ten of them, and thinning
+// single pixels would make a small depth look far easier to see than it
+// is. The same test is run on the planted layers.
 // Power at n cases: n cases drawn with replacement from the given ones,
 // their standardised contrasts summed against the sum of their nulls (each
 // drawn case's null read from a random offset, so a case drawn twice
@@ -57,9 +59,9 @@ struct PowerSection {
 PowerSection jam_layer_power(const std::vector<const PoolCase*>& cases, const Windows2DParams& windows,
                              const PowerParams& p, std::vector<std::string>& notes);
 
-// The planted mask: `empty` with each covered pixel inside the windows
-// emptied with probability depth (in place).
+// The planted mask (in place): every grain x grain block of each window,
+// from its corner, emptied whole with probability depth.
 void plant_strips(std::vector<std::uint8_t>& empty, int nx, int ny, bool periodic_y,
-                  const std::vector<PixelWindow>& windows, double depth, std::mt19937_64& rng);
+                  const std::vector<PixelWindow>& windows, double depth, int grain, std::mt19937_64& rng);
 
 }  // namespace jam::pool

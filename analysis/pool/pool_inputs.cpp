@@ -210,7 +210,10 @@ void mark_events_before_cruise(PoolCase& c) {
 
 // The case folder's name, from its case.json when it has one.
 std::string name_of(const fs::path& analysis_dir, std::optional<std::int64_t>& seed) {
-  const fs::path parent = analysis_dir.filename() == "analysis" ? analysis_dir.parent_path() : fs::path();
+  // CASE/analysis, or another analysis of the same case beside it (CASE/analysis_study_scale).
+  const std::string leaf = analysis_dir.filename().string();
+  const bool of_a_case = leaf == "analysis" || leaf.rfind("analysis_", 0) == 0;
+  const fs::path parent = of_a_case ? analysis_dir.parent_path() : fs::path();
   if (!parent.empty()) {
     try {
       if (const auto r = report::read_case_record(parent)) {

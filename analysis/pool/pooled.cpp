@@ -404,6 +404,8 @@ std::vector<std::string> check_pool_params(const PoolParams& p) {
   if (p.half_width && !finite_positive(*p.half_width)) out.push_back("--half-width: must be a finite number > 0 [m]");
   if (p.power.resamples == 0) out.push_back("--power-resamples: must be >= 1");
   if (p.power.permutations == 0) out.push_back("--power-permutations: must be >= 1");
+  for (std::size_t n : p.power.case_counts)
+    if (n < 1 || n > 100000) out.push_back("--power-cases: each must be in 1 .. 100000");
   for (double d : p.power.depths)
     if (!(std::isfinite(d) && d > 0.0 && d <= 1.0)) out.push_back("--power-depths: each must be in (0, 1]");
   return out;

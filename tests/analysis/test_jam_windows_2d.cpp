@@ -175,7 +175,7 @@ TEST(JamWindows2D, PlantedStripsEmptyTheirShareOfTheCover) {
   const std::vector<pool::PixelWindow> w{{80, 40, 35, 30}};  // wraps in x and in y
   std::mt19937_64 rng(5);
   std::vector<std::uint8_t> planted = empty;
-  pool::plant_strips(planted, nx, ny, true, w, 0.5, rng);
+  pool::plant_strips(planted, nx, ny, true, w, 0.5, 1, rng);
   std::size_t covered = 0, emptied = 0, outside_changed = 0;
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
@@ -193,9 +193,24 @@ TEST(JamWindows2D, PlantedStripsEmptyTheirShareOfTheCover) {
   EXPECT_EQ(outside_changed, 0u);
   EXPECT_NEAR(static_cast<double>(emptied) / static_cast<double>(covered), 0.5, 0.06);
   std::vector<std::uint8_t> all = empty;
-  pool::plant_strips(all, nx, ny, true, w, 1.0, rng);
+  pool::plant_strips(all, nx, ny, true, w, 1.0, 7, rng);
   const pool::EmptyField f = pool::EmptyField::from_empty(nx, ny, true, all);
   EXPECT_DOUBLE_EQ(pool::inside_outside_2d(f, w)->first, 1.0);
+  // Blocks of 10 x 10 px: each emptied whole or left whole; about half of the 12 are.
+  std::vector<std::uint8_t> blocks(empty.size(), 0);
+  const std::vector<pool::PixelWindow> aligned{{0, 40, 0, 30}};
+  pool::plant_strips(blocks, nx, ny, true, aligned, 0.5, 10, rng);
+  std::size_t whole = 0;
+  for (int bi = 0; bi < 4; ++bi)
+    for (int bj = 0; bj < 3; ++bj) {
+      std::size_t n = 0;
+      for (int i = 10 * bi; i < 10 * bi + 10; ++i)
+        for (int j = 10 * bj; j < 10 * bj + 10; ++j) n += blocks[static_cast<std::size_t>(j) * nx + i];
+      EXPECT_TRUE(n == 0 || n == 100) << "block " << bi << "," << bj << " partly emptied";
+      whole += n == 100;
+    }
+  EXPECT_GE(whole, 2u);
+  EXPECT_LE(whole, 10u);
 }
 
 TEST(PoolStatistics, HolmAdjustsStepDown) {
