@@ -168,6 +168,7 @@ TEST(JamWindows2D, NullIsCalibratedOverSyntheticNullStudies) {
   std::printf("null studies: %d of %d rejected at 0.05 (%.3f), %d at 0.01\n", rejected, studies, rate, rejected_01);
 }
 
+// Planted strips: single pixels thinned to their share, or whole blocks emptied or kept.
 TEST(JamWindows2D, PlantedStripsEmptyTheirShareOfTheCover) {
   const int nx = 100, ny = 50;
   std::vector<std::uint8_t> empty(static_cast<std::size_t>(nx) * ny, 0);
