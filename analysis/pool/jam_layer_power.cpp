@@ -29,9 +29,10 @@ struct CaseInput {
   std::string key;
 };
 
-std::optional<Planted> planted_case(const CaseInput& c, double depth, const PowerParams& p, std::size_t depth_index) {
+std::optional<Planted> planted_case(const CaseInput& c, double depth, const PowerParams& p, std::size_t depth_index,
+                                    std::size_t planting) {
   std::vector<std::uint8_t> empty = c.empty;
-  std::mt19937_64 rng = case_stream(p.seed + 7919 * depth_index, c.key);
+  std::mt19937_64 rng = case_stream(p.seed + 7919 * depth_index + 104729 * planting, c.key);
   plant_strips(empty, c.nx, c.ny, c.periodic_y, c.windows, depth, c.grain, rng);
   const EmptyField f = EmptyField::from_empty(c.nx, c.ny, c.periodic_y, empty);
   std::vector<std::string> ignored;
@@ -46,17 +47,19 @@ std::optional<Planted> planted_case(const CaseInput& c, double depth, const Powe
   return out;
 }
 
-double detection_rate(const std::vector<const Planted*>& cases, std::size_t n, const PowerParams& p,
+// cases: per case its plantings (at least one each); a draw takes a case, then one of its plantings.
+double detection_rate(const std::vector<const std::vector<Planted>*>& cases, std::size_t n, const PowerParams& p,
                       std::mt19937_64& rng) {
   if (cases.empty() || n == 0) return 0.0;
-  const std::size_t perms = cases.front()->z_null.size();
+  const std::size_t perms = cases.front()->front().z_null.size();
   std::size_t hits = 0;
   std::vector<double> total(perms);
   for (std::size_t r = 0; r < p.resamples; ++r) {
     std::fill(total.begin(), total.end(), 0.0);
     double t = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
-      const Planted& c = *cases[index_below(rng, cases.size())];
+      const std::vector<Planted>& plantings = *cases[index_below(rng, cases.size())];
+      const Planted& c = plantings[index_below(rng, plantings.size())];
       t += c.z;
       const std::size_t offset = index_below(rng, perms);
       for (std::size_t i = 0; i < perms; ++i) total[i] += c.z_null[(i + offset) % perms];
@@ -107,7 +110,9 @@ PowerSection jam_layer_power(const std::vector<const PoolCase*>& cases, const Wi
       "removed with probability depth (a particle's print goes whole or not at all), then the 2D test; power = "
       "share of " +
       std::to_string(p.resamples) + " draws of n cases (with replacement) with pooled p < " + p_number(p.alpha) +
-      "; smallest detectable depth: where the power at the given cases reaches " + p_number(p.target) +
+      " (each case planted " + std::to_string(p.plantings) +
+      " times, a draw takes one); smallest detectable depth: where the power at the given cases reaches " +
+      p_number(p.target) +
       " (linear between depths 0.05 .. 1 in steps of 0.05)";
 
   std::vector<CaseInput> inputs;
@@ -142,10 +147,15 @@ PowerSection jam_layer_power(const std::vector<const PoolCase*>& cases, const Wi
   for (double d : p.depths)
     if (std::none_of(grid.begin(), grid.end(), [&](double g) { return std::abs(g - d) < 1e-9; })) grid.push_back(d);
   std::sort(grid.begin(), grid.end());
-  // planted[depth][case]
-  std::vector<std::vector<std::optional<Planted>>> planted(grid.size());
+  // planted[depth][case]: its plantings (one case's few windows make a single planting a coin toss).
+  std::vector<std::vector<std::vector<Planted>>> planted(grid.size());
   for (std::size_t d = 0; d < grid.size(); ++d)
-    for (const CaseInput& c : inputs) planted[d].push_back(planted_case(c, grid[d], p, d));
+    for (const CaseInput& c : inputs) {
+      std::vector<Planted> ways;
+      for (std::size_t k = 0; k < p.plantings; ++k)
+        if (auto one = planted_case(c, grid[d], p, d, k)) ways.push_back(std::move(*one));
+      planted[d].push_back(std::move(ways));
+    }
 
   std::map<std::string, std::vector<std::size_t>> groups;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
@@ -169,9 +179,9 @@ PowerSection jam_layer_power(const std::vector<const PoolCase*>& cases, const Wi
           curve.case_counts.push_back(n);
     }
     const auto at_depth = [&](std::size_t d) {
-      std::vector<const Planted*> v;
+      std::vector<const std::vector<Planted>*> v;
       for (std::size_t i : members)
-        if (planted[d][i]) v.push_back(&*planted[d][i]);
+        if (!planted[d][i].empty()) v.push_back(&planted[d][i]);
       return v;
     };
     const auto grid_index = [&](double depth) {
@@ -181,12 +191,13 @@ PowerSection jam_layer_power(const std::vector<const PoolCase*>& cases, const Wi
       return best;
     };
     for (double depth : p.depths) {
-      const std::vector<const Planted*> v = at_depth(grid_index(depth));
+      const std::vector<const std::vector<Planted>*> v = at_depth(grid_index(depth));
       std::vector<double> row;
       for (std::size_t n : curve.case_counts) row.push_back(detection_rate(v, n, p, rng));
       curve.detection.push_back(std::move(row));
       std::vector<double> effects;
-      for (const Planted* c : v) effects.push_back(c->effect);
+      for (const std::vector<Planted>* c : v)
+        for (const Planted& one : *c) effects.push_back(one.effect);
       curve.mean_effect.push_back(effects.empty() ? 0.0 : mean(effects));
     }
     double prev_depth = 0.0, prev_rate = 0.0;

@@ -13,7 +13,9 @@
 // Power at n cases: n cases drawn with replacement from the given ones,
 // their standardised contrasts summed against the sum of their nulls (each
 // drawn case's null read from a random offset, so a case drawn twice
-// contributes two independent null draws), `resamples` times; the share of
+// contributes two independent null draws) and from one of its `plantings`
+// (a case of three windows planted once would decide the curve by a coin
+// toss), `resamples` times; the share of
 // draws with p < alpha. The smallest detectable depth is where the power at
 // the given number of cases first reaches `target`, interpolated linearly
 // on a grid of depths 0.05 .. 1.
@@ -32,7 +34,8 @@ struct PowerParams {
   std::vector<double> depths{0.25, 0.5, 1.0};
   std::vector<std::size_t> case_counts;  // empty: given / 2, given, 2 given, 4 given
   std::size_t resamples = 200;
-  std::size_t permutations = 499;  // per case and depth
+  std::size_t permutations = 499;  // per case, depth and planting
+  std::size_t plantings = 4;       // independent plantings per case and depth
   double alpha = 0.05;
   double target = 0.8;
   std::uint64_t seed = 3;

@@ -158,7 +158,7 @@ Figure power_figure(const PooledResult& r, int width) {
   fig.title("Power of the 2D jam -> empty-patch test: planted strips in the real jam windows");
   Axes& ax = fig.add_axes();
   const Color colours[] = {palette::black, palette::vermillion, palette::blue, palette::grey};
-  const Dash dashes[] = {Dash::solid, Dash::dashed, Dash::dotted};
+  const MarkerShape shapes[] = {MarkerShape::circle, MarkerShape::square, MarkerShape::triangle_up, MarkerShape::cross};
   std::size_t k = 0;
   for (const PowerCurve& c : r.power.curves) {
     const Color col = colours[std::min<std::size_t>(k++, 3)];
@@ -175,7 +175,10 @@ Figure power_figure(const PooledResult& r, int width) {
         dx.push_back(100.0 * c.depths[d]);
         dy.push_back(c.detection[d][n]);
       }
-      ax.plot(dx, dy, {col, 1, dashes[n % 3]}, c.group + ": " + std::to_string(c.case_counts[n]) + " cases");
+      // Fewer cases than given dashed, more dotted; a marker per number of cases.
+      const bool fewer = c.case_counts[n] < c.cases_given;
+      ax.plot(dx, dy, {col, 1, fewer ? Dash::dashed : Dash::dotted});
+      ax.scatter(dx, dy, {shapes[n % 4], col, 8, !fewer}, c.group + ": " + std::to_string(c.case_counts[n]) + " cases");
     }
   }
   const std::vector<double> tx{0.0, 100.0}, ty{r.power.target, r.power.target};

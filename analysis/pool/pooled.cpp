@@ -404,6 +404,7 @@ std::vector<std::string> check_pool_params(const PoolParams& p) {
   if (p.half_width && !finite_positive(*p.half_width)) out.push_back("--half-width: must be a finite number > 0 [m]");
   if (p.power.resamples == 0) out.push_back("--power-resamples: must be >= 1");
   if (p.power.permutations == 0) out.push_back("--power-permutations: must be >= 1");
+  if (p.power.plantings == 0) out.push_back("power plantings: must be >= 1");
   for (std::size_t n : p.power.case_counts)
     if (n < 1 || n > 100000) out.push_back("--power-cases: each must be in 1 .. 100000");
   for (double d : p.power.depths)
@@ -633,6 +634,7 @@ json pooled_json(const PooledResult& r) {
             {"power_depths", p.power.depths},
             {"power_resamples", p.power.resamples},
             {"power_permutations", p.power.permutations},
+            {"power_plantings", p.power.plantings},
             {"regime", {{"front_length", p.regime.front_length}, {"slip_max_coverage", p.regime.slip_max_coverage},
                         {"free_min_coverage", p.regime.free_min_coverage}}}}}};
 }
