@@ -2,6 +2,9 @@
 // Is the layer emptier where the blade was jammed (paper Fig. 8), over many
 // cases at once? One 8 mm layer holds a handful of jams, too few for a
 // per-case test to see a modest effect; pooling the cases gives the power.
+// This is the width-averaged form (pooled.json correlation_width_averaged);
+// the primary test reads the same windows in 2D (jam_windows_2d.hpp) and
+// pools them with combine_case_nulls below.
 //
 // The pooled test is a stratified permutation test. Per case c the statistic
 // is the one of `jamscope analyse`: S_c = mean empty fraction of the layer's
