@@ -4,7 +4,6 @@
 #include <cmath>
 #include <map>
 
-#include "analysis/layer/coverage_png.hpp"
 #include "analysis/pool/pool_text.hpp"
 #include "analysis/pool/statistics.hpp"
 
@@ -122,11 +121,9 @@ PowerSection jam_layer_power(const std::vector<const PoolCase*>& cases, const Wi
     const CaseWindows2D w = case_windows_2d(*c, windows);
     if (w.windows.empty()) continue;
     try {
-      const layer::CoverageMask m = layer::read_coverage_png(c->mask_file, c->mask_nx, c->mask_ny);
-      in.empty.resize(m.covered.size());
-      for (std::size_t i = 0; i < m.covered.size(); ++i) in.empty[i] = m.covered[i] ? 0 : 1;
-      in.nx = m.nx;
-      in.ny = m.ny;
+      in.empty = case_empty_mask(*c);
+      in.nx = c->mask_nx;
+      in.ny = c->mask_ny;
     } catch (const std::exception& e) {
       notes.push_back(c->name + ": " + e.what() + ": left out of the power curve");
       continue;

@@ -204,11 +204,14 @@ CaseWindows2D case_windows_2d(const PoolCase& c, const Windows2DParams& p) {
   return out;
 }
 
+std::vector<std::uint8_t> case_empty_mask(const PoolCase& c) {
+  std::vector<std::uint8_t> empty = layer::read_coverage_png(c.mask_file, c.mask_nx, c.mask_ny).covered;
+  for (std::uint8_t& v : empty) v = v ? 0 : 1;
+  return empty;
+}
+
 EmptyField case_empty_field(const PoolCase& c) {
-  const layer::CoverageMask m = layer::read_coverage_png(c.mask_file, c.mask_nx, c.mask_ny);
-  std::vector<std::uint8_t> empty(m.covered.size());
-  for (std::size_t i = 0; i < empty.size(); ++i) empty[i] = m.covered[i] ? 0 : 1;
-  return EmptyField::from_empty(m.nx, m.ny, c.periodic_y, empty);
+  return EmptyField::from_empty(c.mask_nx, c.mask_ny, c.periodic_y, case_empty_mask(c));
 }
 
 JamLayerPool2D pool_jam_layer_2d(const std::vector<const PoolCase*>& cases, const Windows2DParams& p,

@@ -86,7 +86,9 @@ struct CaseWindows2D {
 // The case's windows on its mask (nx x ny pixels of dx x dy from x_min, y_min).
 CaseWindows2D case_windows_2d(const PoolCase& c, const Windows2DParams& p);
 
-// The case's mask as an EmptyField; throws jam::IoError naming the file.
+// The case's layer_mask.png as emptiness (1 where the base shows, ny rows
+// of mask_nx), and as an EmptyField; both throw jam::IoError naming the file.
+std::vector<std::uint8_t> case_empty_mask(const PoolCase& c);
 EmptyField case_empty_field(const PoolCase& c);
 
 struct JamLayerPool2D {

@@ -233,11 +233,11 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
   }
   {
     const LargeParticles& l = r.large;
-    const double nan_unless = l.chain_cases > 0 ? l.p_chains_larger : nan;
+    const double p_chains = l.chain_cases > 0 ? l.p_chains_larger : nan;
     Verdict v = claim_line("The particles that jam are larger than the heap's (sizes below the gap)",
                            "stratified permutation test over cases: chain mean diameter minus heap mean, against "
                            "draws from each case's own heap (one-sided each way)",
-                           "cases", "% larger than the heap's mean diameter, mean over cases", nan_unless,
+                           "cases", "% larger than the heap's mean diameter, mean over cases", p_chains,
                            l.p_chains_smaller, 100 * l.chain_excess, l.chain_cases, l.chain_cases);
     if (v.p_value && l.chain_excess_interval)
       v.interval = std::make_pair(100 * l.chain_excess_interval->first, 100 * l.chain_excess_interval->second);
