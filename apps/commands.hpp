@@ -14,5 +14,6 @@ void add_pool_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 void add_layer_image_command(CLI::App& app);
 void add_report_command(CLI::App& app);
+void add_repose_command(CLI::App& app);
 
 }  // namespace jam::app

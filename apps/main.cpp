@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
       "  jamscope demo --out demo-output\n"
       "  jamscope layer-image layer.jpg --pixel-size 5e-6 --out photo1   (a photo measured like a layer)\n"
       "  jamscope report jamscope-run       (rewrite a case or study report from its files)\n"
+      "  jamscope repose heap.h5 --out heap-repose       (the angle of repose of a dump's heap)\n"
       "  jamscope simulate --config docs/examples/two_particle_collision.toml --out run1\n"
       "Run 'jamscope COMMAND --help' for the options of each command.");
   app.require_subcommand(1);
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   jam::app::add_export_command(app);
   jam::app::add_layer_image_command(app);
   jam::app::add_report_command(app);
+  jam::app::add_repose_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -222,6 +222,14 @@ add_test(NAME cli_layer_image_render
 set_tests_properties(cli_layer_image_render PROPERTIES PASS_REGULAR_EXPRESSION "PASS: layer-image of the render agrees"
   TIMEOUT 120)
 
+# jamscope repose: help with examples; another code's heap (a LAMMPS text dump, imported)
+# measured back at its known angle; no base, a tiny heap and bad options named, nothing written.
+jamscope_cli_test(repose_help ARGS repose --help PASS "Examples:.*jamscope repose funnel1/run.h5")
+add_test(NAME cli_repose_imported_heap
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/repose_cli.sh $<TARGET_FILE:jamscope> ${CMAKE_CURRENT_BINARY_DIR}/repose)
+set_tests_properties(cli_repose_imported_heap PROPERTIES PASS_REGULAR_EXPRESSION "PASS: repose measured an imported heap"
+  TIMEOUT 120)
+
 # ParaView's XDMF readers on the sidecars of the smoke dump: the XDMF 3 readers on .xdmf,
 # the legacy XDMF Reader on .xdmf2, bit-equal to the HDF5 file. Skipped without ParaView.
 add_test(NAME paraview_xdmf_readers

@@ -1,8 +1,9 @@
 # The reports in a real browser (issue 15): headless Chromium opens a case report, a study
 # report and a pooled page inside tests/browser/report_check.html, which counts the marks
-# of the Vega figures, hovers and clicks a jam and reads the numbers the page then shows.
-# The page must log nothing to the console and load nothing but itself. Screenshots of
-# the reports as opened, and of the case report after the clicks, go to OUT.
+# of the Vega figures, hovers and clicks a jam and reads the numbers the page then shows,
+# and counts the marks of a `jamscope repose` page. The page must log nothing to the
+# console and load nothing but itself. Screenshots of the reports as opened, and of the
+# case report after the clicks, go to OUT.
 #   report_in_browser.sh JAMSCOPE DUMP OUT [STUDY_DIR]
 set -u
 jamscope=$1; dump=$2; out=$3; study=${4:-}
@@ -74,4 +75,14 @@ if [ -e "$study/measured.csv" ]; then
     { cat "$out/pool.txt"; fail "pool"; }
   check_page pooled "kind=study&points=$points&measured=$measured&report=file://$out/pooled/pooled.html"
 fi
+# The repose page of a synthetic heap (another code's dump, imported).
+python3 "$here/../apps/synthetic_heap.py" "$out/heap.dump" 38 4e-3 12000 || fail "the heap's dump"
+"$jamscope" import "$out/heap.dump" --time-step 1e-6 --base-top-z 0 --quiet --out "$out/heap.h5" > "$out/import.txt" 2>&1 ||
+  { cat "$out/import.txt"; fail "import of the heap"; }
+"$jamscope" repose "$out/heap.h5" --out "$out/repose" > "$out/repose.txt" 2>&1 || { cat "$out/repose.txt"; fail "repose"; }
+rows=$(($(wc -l < "$out/repose/repose_profile.csv") - 1))
+fits=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['directions_fitted'])" "$out/repose/repose.json")
+check_page repose "kind=repose&points=$rows&fits=$fits&report=file://$out/repose/repose.html"
+chrome --window-size=1280,1500 --screenshot="$out/repose-page.png" "file://$out/repose/repose.html" > /dev/null 2>&1 ||
+  fail "no screenshot of the repose page"
 echo "PASS: the reports work in a browser"
