@@ -281,7 +281,13 @@ json event_json(const JammingAnalysis& a, std::size_t i) {
 json resolved_json(const JammingAnalysis& a) {
   if (!a.signal_available) return nullptr;
   const signal::JamEventSettings& s = a.settings;
+  const signal::JamEventParams& e = a.params.events;
+  // The jam scale the peaks were judged on (issue 27): an absolute force, a sigma given from
+  // outside (one for all cases of a study: `study --reanalyse --study-scale`), or each
+  // signal's own noise.
+  const char* scale = e.min_height ? "absolute" : e.noise ? "given_sigma" : "signal";
   return {
+      {"threshold_scale", scale},
       {"dt", s.dt},
       {"baseline_window", s.baseline_window},
       {"baseline_span", static_cast<double>(s.baseline_window) * s.dt},

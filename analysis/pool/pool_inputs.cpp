@@ -302,6 +302,12 @@ PoolCase read_pool_case(const fs::path& dir, const std::string& name) {
   }
   c.constant_speed_time = rd.number_or_null(jm, "constant_speed_time", "jamming.constant_speed_time");
   const bool flags_known = jm.contains("constant_speed_time");
+  if (s.contains("parameters") && s["parameters"].is_object() && s["parameters"].contains("resolved") &&
+      s["parameters"]["resolved"].is_object()) {
+    const json& res = s["parameters"]["resolved"];
+    c.noise = rd.number_or_null(res, "noise", "parameters.resolved.noise");
+    if (res.contains("threshold_scale") && res["threshold_scale"].is_string()) c.threshold_scale = res["threshold_scale"];
+  }
 
   read_profile(c);
   // A bad column or signal table costs only the tests that need it.

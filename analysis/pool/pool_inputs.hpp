@@ -68,6 +68,10 @@ struct PoolCase {
   double y_min = 0.0;                            // [m]
   bool periodic_y = false;
   std::optional<double> constant_speed_time;     // [s]
+  // The jam scale of the case's analysis (summary.json parameters.resolved): its noise
+  // sigma [N] and "signal" | "given_sigma" | "absolute" ("" from an older jamscope).
+  std::optional<double> noise;
+  std::string threshold_scale;
   // layer_mask.png (layer/coverage_png.hpp), read when a test needs it;
   // mask_file empty when the analysis has none (older jamscope).
   std::filesystem::path mask_file;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <random>
+#include <set>
 #include <utility>
 
 #include "analysis/pool/pool_text.hpp"
@@ -431,7 +432,8 @@ PooledResult pool_cases(const PoolInputs& inputs, const PoolParams& params) {
   for (const PoolCase& c : inputs.cases) {
     cases.push_back(&c);
     r.cases.push_back({c.name, c.base, c.dir.string(), c.gap, c.d90, c.seed, c.events.size(),
-                       c.events_before_constant_speed(), c.constant_speed_time, c.empty_fraction});
+                       c.events_before_constant_speed(), c.constant_speed_time, c.empty_fraction, c.noise,
+                       c.threshold_scale});
   }
   for (const PoolCase* c : cases) r.regimes.push_back(case_regime(*c, params.regime));
   // A full-slip case has no layer for a jam to mark: it stays out of jam -> defect.
@@ -482,12 +484,26 @@ json pooled_json(const PooledResult& r) {
                      {"d90", opt(c.d90)}, {"seed", c.seed ? json(*c.seed) : json(nullptr)}, {"events", c.events},
                      {"events_before_constant_speed", c.events_before_constant_speed},
                      {"constant_speed_time", opt(c.constant_speed_time)},
-                     {"empty_area_fraction", c.empty_fraction}});
+                     {"empty_area_fraction", c.empty_fraction},
+                     {"noise", opt(c.noise)},
+                     {"threshold_scale", c.threshold_scale.empty() ? json(nullptr) : json(c.threshold_scale)}});
   std::size_t early = 0, all_events = 0;
+  std::vector<double> sigmas;
+  std::set<std::string> scales;
   for (const CaseEntry& c : r.cases) {
     early += c.events_before_constant_speed;
     all_events += c.events;
+    if (c.noise) sigmas.push_back(*c.noise);
+    scales.insert(c.threshold_scale.empty() ? "unknown" : c.threshold_scale);
   }
+  std::sort(sigmas.begin(), sigmas.end());
+  // Which scale the pooled jams were judged on: one given sigma for every case is the
+  // study scale (`study --reanalyse --study-scale`), each its own is the signal scale.
+  json jam_scale = {{"scales", std::vector<std::string>(scales.begin(), scales.end())},
+                    {"noise_min", sigmas.empty() ? json(nullptr) : json(sigmas.front())},
+                    {"noise_max", sigmas.empty() ? json(nullptr) : json(sigmas.back())},
+                    {"one_sigma_for_all", !sigmas.empty() && sigmas.front() == sigmas.back() &&
+                                              sigmas.size() == r.cases.size()}};
   json lag = {{"bin", r.lag.bin}, {"max_lag", r.lag.max_lag}, {"permutations", r.lag.permutations},
               {"blade_thickness", r.lag.blade_thickness},
               {"method",
@@ -601,6 +617,7 @@ json pooled_json(const PooledResult& r) {
           {"cases", std::move(cases)},
           {"events", all_events},
           {"events_before_constant_speed", early},
+          {"jam_scale", std::move(jam_scale)},
           {"correlation", std::move(correlation)},
           {"correlation_width_averaged", jam_layer_json(r.correlation_width_averaged)},
           {"correlation_other_window", jam_layer_json(r.correlation_other_window)},

@@ -87,6 +87,8 @@ struct CaseEntry {
   std::size_t events_before_constant_speed = 0;
   std::optional<double> constant_speed_time;
   double empty_fraction = 0.0;
+  std::optional<double> noise;  // [N] the sigma its jams were judged on
+  std::string threshold_scale;
 };
 
 struct PooledResult {

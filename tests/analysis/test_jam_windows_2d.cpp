@@ -296,6 +296,11 @@ TEST(JamWindows2D, NarrowStripBehindChainsFoundAndStartPeaksGetNoWindow) {
   std::ifstream js(f.json);
   const nlohmann::json j = nlohmann::json::parse(js);
   EXPECT_EQ(j["events_before_constant_speed"].get<std::size_t>(), early);
+  // Each case judged on its own signal's noise: the pool says so.
+  EXPECT_EQ(j["jam_scale"]["scales"], nlohmann::json::array({"signal"}));
+  EXPECT_FALSE(j["jam_scale"]["one_sigma_for_all"].get<bool>());
+  EXPECT_LT(j["jam_scale"]["noise_min"].get<double>(), j["jam_scale"]["noise_max"].get<double>());
+  EXPECT_EQ(j["cases"][0]["threshold_scale"], "signal");
   EXPECT_TRUE(j["correlation_width_averaged"].contains("p_value"));
   bool adjusted = false;
   for (const auto& v : j["verdicts"]) {

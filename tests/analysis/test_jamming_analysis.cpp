@@ -544,6 +544,7 @@ TEST_F(Jamming, WritesEveryKeyOfTheOutputsDocumentAndIsFast) {
   EXPECT_TRUE(par["events"]["min_height"].is_null());
   EXPECT_NEAR(par["resolved"]["noise"].get<double>(), sigma, 0.1 * sigma);
   EXPECT_EQ(par["resolved"]["baseline_window"], 1001);
+  EXPECT_EQ(par["resolved"]["threshold_scale"], "signal");
   EXPECT_EQ(par["invocation"]["test"], true);
 
   // events.csv: a header and one row per event; clusters.csv: one row per chain particle.
@@ -575,6 +576,27 @@ TEST_F(Jamming, WritesEveryKeyOfTheOutputsDocumentAndIsFast) {
     fs::copy_file(*dump_, fs::path(keep) / "case.h5", fs::copy_options::overwrite_existing);
     fs::copy_file(out / "signal.png", fs::path(keep) / "signal.png", fs::copy_options::overwrite_existing);
     jam::jamming::signal_figure(run.analysis, 960, 720).save_png((fs::path(keep) / "signal-small.png").string());
+  }
+}
+
+TEST_F(Jamming, TheJamScaleIsNamedInTheSummary) {
+  // One sigma given from outside (the study scale) and an absolute height are told apart
+  // from each signal's own noise, so a pool can say which scale its jams were judged on.
+  AnalysisParams given;
+  given.events.noise = 2e-4;
+  AnalysisParams absolute;
+  absolute.events.min_height = 3e-3;
+  for (const auto& [params, name] : {std::pair{given, "given_sigma"}, std::pair{absolute, "absolute"}}) {
+    const fs::path out = *dir_ / name;
+    jam::jamming::analyse_to_directory(*dump_, out, params, {});
+    const json s = json::parse(read_text(out / "summary.json"));
+    EXPECT_EQ(s["parameters"]["resolved"]["threshold_scale"], name);
+    if (params.events.noise) {
+      EXPECT_DOUBLE_EQ(s["parameters"]["resolved"]["noise"].get<double>(), 2e-4);
+    }
+    if (params.events.min_height) {
+      EXPECT_DOUBLE_EQ(s["parameters"]["resolved"]["min_height"].get<double>(), 3e-3);
+    }
   }
 }
 
