@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <numbers>
 #include <numeric>
+#include <unordered_map>
 
 #include "sim/schema/errors.hpp"
 
@@ -20,6 +22,11 @@ constexpr double kApexFraction = 0.1;
 // The core stays this many median diameters below the fitted surface, under the rough
 // top layer that the surface bins ride on.
 constexpr double kCoreSkin = 2.0;
+// Surfaces closer than this (median diameters) count as touching. A heap at rest has its
+// contacts overlapping; the margin keeps a heap given as loose points (a synthetic one, or
+// one sampled without its contacts) whole, while a grain half a diameter clear of
+// everything is not the heap.
+constexpr double kContactTolerance = 0.5;
 
 std::string num(double v, int digits = 3) {
   char buf[48];
@@ -99,6 +106,64 @@ void fit_direction(DirectionFit& d, double H, const ReposeParams& p) {
   d.base_radius = -l.intercept / l.slope;
 }
 
+// The particles of kept that reach the base through a chain of contacts (surfaces closer
+// than tol). The rest, grains still falling or left in a funnel above the heap, are not
+// the heap: they would set its height and its top. A hash grid of cells as wide as the
+// largest contact distance finds each particle's neighbours in the 27 cells around it.
+std::vector<std::size_t> connected_to_base(const HeapInput& heap, const std::vector<std::size_t>& kept, double base_z,
+                                           double tol) {
+  double r_max = 0.0;
+  for (std::size_t i : kept) r_max = std::max(r_max, heap.radius[i]);
+  const double cell = 2.0 * r_max + tol;
+  const bool periodic = heap.period_y > 0.0;
+  const long ny_cells = periodic ? std::max(1L, static_cast<long>(heap.period_y / cell)) : 0;
+  const double cy = periodic ? heap.period_y / static_cast<double>(ny_cells) : cell;
+  auto key = [&](long a, long b, long c) {
+    if (periodic) b = ((b % ny_cells) + ny_cells) % ny_cells;
+    return (static_cast<std::uint64_t>(a & 0x1fffff) << 42) | (static_cast<std::uint64_t>(b & 0x1fffff) << 21) |
+           static_cast<std::uint64_t>(c & 0x1fffff);
+  };
+  auto cell_of = [&](std::size_t i, int axis) {
+    const double size = axis == 1 ? cy : cell;
+    return static_cast<long>(std::floor(heap.position[i][static_cast<std::size_t>(axis)] / size));
+  };
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid;
+  for (std::size_t k = 0; k < kept.size(); ++k)
+    grid[key(cell_of(kept[k], 0), cell_of(kept[k], 1), cell_of(kept[k], 2))].push_back(k);
+  std::vector<std::size_t> parent(kept.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](std::size_t a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    const std::size_t i = kept[k];
+    const long a = cell_of(i, 0), b = cell_of(i, 1), c = cell_of(i, 2);
+    for (long da = -1; da <= 1; ++da)
+      for (long db = -1; db <= 1; ++db)
+        for (long dc = -1; dc <= 1; ++dc) {
+          const auto it = grid.find(key(a + da, b + db, c + dc));
+          if (it == grid.end()) continue;
+          for (std::size_t m : it->second) {
+            if (m <= k) continue;
+            const std::size_t j = kept[m];
+            double dy = heap.position[i][1] - heap.position[j][1];
+            if (periodic) dy -= heap.period_y * std::round(dy / heap.period_y);
+            const double dist = std::hypot(heap.position[i][0] - heap.position[j][0], dy,
+                                           heap.position[i][2] - heap.position[j][2]);
+            if (dist <= heap.radius[i] + heap.radius[j] + tol) parent[find(k)] = find(m);
+          }
+        }
+  }
+  std::vector<bool> grounded(kept.size(), false);
+  for (std::size_t k = 0; k < kept.size(); ++k)
+    if (heap.position[kept[k]][2] - heap.radius[kept[k]] <= base_z + tol) grounded[find(k)] = true;
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < kept.size(); ++k)
+    if (grounded[find(k)]) out.push_back(kept[k]);
+  return out;
+}
+
 double median_of(std::vector<double> v) {
   const std::size_t m = v.size() / 2;
   std::nth_element(v.begin(), v.begin() + m, v.end());
@@ -145,6 +210,18 @@ Repose measure_repose(const HeapInput& heap, const ReposeParams& p) {
                 num(out.base_z) + " m (" + out.base_from + "), got none of " + std::to_string(out.particle_count));
   out.median_diameter = median_of(diameters);
   const double d50 = out.median_diameter;
+  {
+    const std::size_t before = kept.size();
+    kept = connected_to_base(heap, kept, out.base_z, kContactTolerance * d50);
+    out.not_connected = before - kept.size();
+    if (out.not_connected > 0)
+      out.notes.push_back(std::to_string(out.not_connected) +
+                          " particles not connected to the base through contacts (falling, or left above the heap) "
+                          "are left out");
+    if (kept.empty())
+      throw Error(heap.source + ": /particles/grains/position: expected a heap on the base at z = " + num(out.base_z) +
+                  " m (" + out.base_from + "), got no particle touching it");
+  }
   out.bin_width = p.bin_width > 0.0 ? p.bin_width : 2.0 * d50;
   const double w = out.bin_width;
 

@@ -15,6 +15,9 @@
 // out. The angle is the mean over the directions that could be fitted; their spread is
 // their sample standard deviation.
 //
+// The heap is the particles that reach the base through a chain of contacts; grains still
+// falling, or left in a funnel above it, are left out and counted.
+//
 // Never throws for a heap that is merely irregular (a direction that cannot be fitted says
 // why); throws jam::Error naming the source for no particles, no base, or a heap too small
 // for any direction's window to hold min_bins bins.
@@ -85,6 +88,7 @@ struct Repose {
   double fit_span_diameters = 0.0;  // median window extent over directions, in median diameters
   std::size_t particle_count = 0;       // particles read
   std::size_t below_base = 0;           // left out: centre below the base
+  std::size_t not_connected = 0;        // left out: no chain of contacts to the base
   // Solid fraction of the heap's core: a cylinder (a ridge: a slab) about the axis, of
   // half the base radius, from the base to two median diameters below the fitted surface
   // there; particles counted whole by their centres (the region is many particles across,

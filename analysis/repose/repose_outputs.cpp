@@ -81,6 +81,7 @@ json repose_json(const Repose& r, const FrameInfo& frame) {
   j["median_diameter"] = r.median_diameter;
   j["particle_count"] = r.particle_count;
   j["particles_below_base"] = r.below_base;
+  j["particles_not_connected"] = r.not_connected;
   j["solid_fraction"] = r.solid_fraction ? json(*r.solid_fraction) : json(nullptr);
   j["bulk_density"] = r.bulk_density ? json(*r.bulk_density) : json(nullptr);
   j["core"] = {{"radius", r.core_radius}, {"height", r.core_height}, {"particles", r.core_particles},

@@ -156,6 +156,34 @@ TEST(Repose, FindsAnOffCentreAxisOnARaisedBase) {
   EXPECT_NEAR(deg(r.angle_mean), 42.0, 1.5);
 }
 
+TEST(Repose, GrainsNotOnTheHeapAreLeftOut) {
+  // Grains still falling above the apex, and a clump left in a funnel's throat: neither
+  // touches the heap, so neither may set its height.
+  HeapShape s;
+  s.seed = 13;
+  HeapInput h = cone(s);
+  // The synthetic heap's centres are random, not a packing: a few grains touch no other.
+  const std::size_t loose = measure_repose(h, ReposeParams{}).not_connected;
+  const double H = s.base_radius * std::tan(42 * kDeg);
+  std::size_t extra = 0;
+  for (int k = 0; k < 30; ++k, ++extra) {
+    h.position.push_back({1e-4 * k, -2e-4 * (k % 3), H + 1.5e-3 + 4e-4 * k});
+    h.radius.push_back(70e-6);
+  }
+  for (int k = 0; k < 24; ++k, ++extra) {  // a touching ring, 2 mm across, 3 mm above the apex
+    const double a = 2 * kPi * k / 24.0;
+    h.position.push_back({1e-3 * std::cos(a), 1e-3 * std::sin(a), H + 3e-3});
+    h.radius.push_back(140e-6);
+  }
+  const Repose r = measure_repose(h, ReposeParams{});
+  EXPECT_EQ(r.not_connected, loose + extra);
+  EXPECT_NEAR(deg(r.angle_mean), 42.0, 1.5);
+  EXPECT_LT(r.heap_height, H + 3.0 * 140e-6);
+  bool noted = false;
+  for (const auto& n : r.notes) noted = noted || n.find("not connected to the base") != std::string::npos;
+  EXPECT_TRUE(noted);
+}
+
 TEST(Repose, AHeapThatIsNotQuiteConicalGivesItsMeanAndItsSpread) {
   HeapShape s;
   s.wobble_deg = 5.0;  // 37 deg along y, 47 deg along x
