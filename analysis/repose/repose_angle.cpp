@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <numeric>
 #include <unordered_map>
@@ -291,29 +292,32 @@ Repose measure_repose(const HeapInput& heap, const ReposeParams& p) {
   const std::size_t ny = ridge ? std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(heap.period_y / w)))
                                : static_cast<std::size_t>((y1 - y0) / w) + 1;
   const double wy = ridge ? heap.period_y / static_cast<double>(ny) : w;
-  std::vector<double> cell_top(nx * ny, kNaN);
-  std::vector<std::size_t> cell_count(nx * ny, 0);
+  // Only the occupied cells, in cell order (the sums below then run in one fixed order): a
+  // grain rolled far out over the base must not cost a grid as large as its distance.
+  struct Cell {
+    double top = 0.0;
+    std::size_t count = 0;
+  };
+  std::map<std::size_t, Cell> occupied;
   for (std::size_t i : kept) {
     const std::size_t cx = std::min(nx - 1, static_cast<std::size_t>((heap.position[i][0] - x0) / w));
     double y = heap.position[i][1] - y0;
     if (ridge) y -= heap.period_y * std::floor(y / heap.period_y);
     const std::size_t cy = std::min(ny - 1, static_cast<std::size_t>(y / wy));
-    const std::size_t c = cy * nx + cx;
-    ++cell_count[c];
-    if (!(cell_top[c] >= top(i))) cell_top[c] = top(i);
+    Cell& c = occupied[cy * nx + cx];
+    c.top = c.count == 0 ? top(i) : std::max(c.top, top(i));
+    ++c.count;
   }
   std::vector<std::vector<double>> sum(nd, std::vector<double>(nb, 0.0));
   std::vector<std::vector<std::size_t>> cells(nd, std::vector<std::size_t>(nb, 0));
-  for (std::size_t cy = 0; cy < ny; ++cy)
-    for (std::size_t cx = 0; cx < nx; ++cx) {
-      const std::size_t c = cy * nx + cx;
-      if (cell_count[c] == 0) continue;
-      const auto [k, rho] = where_xy(x0 + (static_cast<double>(cx) + 0.5) * w, y0 + (static_cast<double>(cy) + 0.5) * wy);
-      const std::size_t b = std::min(nb - 1, static_cast<std::size_t>(rho / w));
-      sum[k][b] += cell_top[c];
-      ++cells[k][b];
-      out.directions[k].count[b] += cell_count[c];
-    }
+  for (const auto& [c, cell] : occupied) {
+    const std::size_t cx = c % nx, cy = c / nx;
+    const auto [k, rho] = where_xy(x0 + (static_cast<double>(cx) + 0.5) * w, y0 + (static_cast<double>(cy) + 0.5) * wy);
+    const std::size_t b = std::min(nb - 1, static_cast<std::size_t>(rho / w));
+    sum[k][b] += cell.top;
+    ++cells[k][b];
+    out.directions[k].count[b] += cell.count;
+  }
   for (std::size_t k = 0; k < nd; ++k)
     for (std::size_t b = 0; b < nb; ++b)
       if (cells[k][b] > 0) out.directions[k].height[b] = sum[k][b] / static_cast<double>(cells[k][b]);
