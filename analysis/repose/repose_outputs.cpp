@@ -71,8 +71,10 @@ json repose_json(const Repose& r, const FrameInfo& frame) {
        "per direction, the bins from the first at or below height_fraction_max of the heap height outward, up to "
        "the first below height_fraction_min; the apex and the toe are left out"}};
   j["surface"] =
-      "the highest particle top (z + r) per bin of distance from the axis and per direction; the axis is the "
-      "volume-weighted centroid of the particles in the top tenth of the heap";
+      "the highest particle top (z + r) in each cell of a grid of bin_width, averaged over the cells in each bin of "
+      "distance from the axis and direction; the heap is the particles connected to the base through contacts (gaps "
+      "under half a median diameter); the axis is the volume-weighted centroid of the particles in the top tenth of "
+      "the heap";
   j["axis"] = r.geometry == "ridge" ? json{{"x", r.axis_x}} : json{{"x", r.axis_x}, {"y", r.axis_y}};
   j["base_z"] = r.base_z;
   j["base_from"] = r.base_from;
