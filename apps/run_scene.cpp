@@ -190,6 +190,11 @@ std::string run_fingerprint(const Scene& s, const std::optional<SpreadingCase>& 
     f.add(w.cap_spacing);
     f.add(w.cap_jitter);
     f.add(w.cap_seed);
+    if (w.kind == WallKind::cone) {  // only then: older runs keep their fingerprints
+      f.add(w.lower_radius);
+      f.add(w.upper_radius);
+      f.add(w.height);
+    }
   }
   for (const auto& p : s.particles) {
     f.add(p.id);

@@ -25,7 +25,7 @@ Energy energy(const World& w) {
     }
     for (const Wall& wall : w.walls) {
       if (wall.kind == WallKind::rough_plane) continue;
-      const WallHit hit = wall.kind == WallKind::plane ? plane_hit(wall, p.x[i]) : block_hit(wall, p.x[i]);
+      const WallHit hit = wall_hit(wall, p.x[i]);
       e.elastic += hertz_energy(w.pairs(p.species[i], wall.material).e_star, p.radius[i], p.radius[i] - hit.dist);
     }
   }

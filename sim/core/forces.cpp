@@ -248,7 +248,7 @@ void wall_contacts_of_block(World& w, std::size_t begin, std::size_t end, WallBa
     for (std::size_t wi = 0; wi < nw; ++wi) {
       const Wall& wall = w.walls[wi];
       if (wall.kind == WallKind::rough_plane || (wi < 64 && !((near >> wi) & 1u))) continue;
-      const WallHit hit = wall.kind == WallKind::plane ? plane_hit(wall, p.x[i]) : block_hit(wall, p.x[i]);
+      const WallHit hit = wall_hit(wall, p.x[i]);
       const std::size_t slot = wi * n + i;
       const PairParams& pp = w.pairs(p.species[i], wall.material);
       const Vec3 vel = wall.kind == WallKind::block ? wall.velocity : Vec3::Zero();

@@ -104,7 +104,7 @@ void build_cap_list(const World& w, const CapList* old, const std::vector<std::s
 
 }  // namespace
 
-// A static plane farther than the skin cannot be reached before the next
+// A static wall (plane, cone) farther than the skin cannot be reached before the next
 // rebuild (particles move at most (skin - |delta_c|) / 2 until then).
 void mark_walls_near(World& w) {
   const std::size_t n = w.p.size(), nw = w.walls.size();
@@ -113,8 +113,8 @@ void mark_walls_near(World& w) {
     const std::uint64_t bit = k < 64 ? std::uint64_t{1} << k : 0;
     const Wall& wall = w.walls[k];
     for (std::size_t i = 0; i < n; ++i) {
-      const bool near = k >= 64 || wall.kind != WallKind::plane || w.wall_contacts.active[k * n + i] ||
-                        plane_hit(wall, w.x_at_build[i]).dist - w.p.radius[i] < w.skin;
+      const bool near = k >= 64 || !is_static_surface(wall) || w.wall_contacts.active[k * n + i] ||
+                        wall_hit(wall, w.x_at_build[i]).dist - w.p.radius[i] < w.skin;
       if (near) w.wall_near[i] |= bit;
     }
   }

@@ -66,6 +66,9 @@ Wall make_wall(const Scene& s, const WallSpec& ws) {
   w.lower0 = ws.lower;
   w.upper0 = ws.upper;
   w.motion = ws.motion;
+  w.lower_radius = ws.lower_radius;
+  w.upper_radius = ws.upper_radius;
+  w.height = ws.height;
   return w;
 }
 

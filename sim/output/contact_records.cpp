@@ -62,7 +62,7 @@ std::vector<ContactRecord> collect_contacts(const World& w, const std::optional<
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t slot = k * n + i;
       if (!w.wall_contacts.active[slot]) continue;
-      const WallHit hit = wall.kind == WallKind::plane ? plane_hit(wall, p.x[i]) : block_hit(wall, p.x[i]);
+      const WallHit hit = wall_hit(wall, p.x[i]);
       push(out, region, p.id[i], wid, w.wall_contacts.force[slot], hit.n, p.x[i] - hit.dist * hit.n,
            p.radius[i] - hit.dist);
     }

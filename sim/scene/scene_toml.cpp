@@ -304,12 +304,13 @@ PathSegment parse_segment(const Section& s) {
 }
 
 WallKind parse_wall_kind(const Section& s) {
-  const Keys kinds = {"plane", "block", "rough_plane"};
+  const Keys kinds = {"plane", "block", "rough_plane", "cone"};
   if (!s.find("type")) s.fail("type", "missing required key; expected one of " + join(kinds));
   const std::string type = s.string("type", "");
   if (type == "plane") return WallKind::plane;
   if (type == "block") return WallKind::block;
   if (type == "rough_plane") return WallKind::rough_plane;
+  if (type == "cone") return WallKind::cone;
   s.fail("type", "expected one of " + join(kinds) + ", got \"" + type + "\"");
 }
 
@@ -325,6 +326,7 @@ WallSpec parse_wall(const Section& s) {
     case WallKind::rough_plane:
       allowed.insert(allowed.end(), {"top_z", "cap_radius", "cap_spacing", "cap_jitter", "cap_seed"});
       break;
+    case WallKind::cone: allowed.insert(allowed.end(), {"point", "lower_radius", "upper_radius", "height"}); break;
   }
   s.allow_only(allowed);
 
@@ -349,6 +351,12 @@ WallSpec parse_wall(const Section& s) {
       w.cap_spacing = s.required_number("cap_spacing");
       w.cap_jitter = s.number("cap_jitter", w.cap_jitter);
       w.cap_seed = s.seed("cap_seed", w.cap_seed);
+      break;
+    case WallKind::cone:
+      w.point = s.required_vec3("point");
+      w.lower_radius = s.required_number("lower_radius");
+      w.upper_radius = s.required_number("upper_radius");
+      w.height = s.required_number("height");
       break;
   }
   return w;

@@ -202,6 +202,32 @@ void check_wall_geometry(const std::string& key, const WallSpec& w, const Checke
                                          num(std::sqrt(2.0) * w.cap_radius) + "), got " + num(w.cap_spacing));
       c.non_negative(key + ".cap_jitter", w.cap_jitter);
       break;
+    case WallKind::cone:
+      c.finite(key + ".point", w.point);
+      c.non_negative(key + ".lower_radius", w.lower_radius);
+      c.non_negative(key + ".upper_radius", w.upper_radius);
+      c.non_negative(key + ".height", w.height);
+      if (!(w.height > 0.0 || w.lower_radius != w.upper_radius))
+        c.fail(key + ".height", "expected > 0 (or two different radii, a flat ring); got a cone of no extent");
+      if (!w.motion.segments.empty()) c.fail(key + ".motion", "a cone is static; expected no motion");
+      break;
+  }
+}
+
+// The cone's contact is computed without the periodic image in y, so a particle
+// must never be able to touch it across the y boundary.
+void check_cones_clear_of_period(const Scene& s, const Checker& c) {
+  double d_max = 0.0;
+  for (const auto& p : s.particles) d_max = std::max(d_max, 2.0 * p.radius);
+  for (std::size_t i = 0; i < s.walls.size(); ++i) {
+    const WallSpec& w = s.walls[i];
+    if (w.kind != WallKind::cone) continue;
+    const double reach = std::max(w.lower_radius, w.upper_radius) + d_max;
+    if (!(w.point.y() - reach >= s.domain.lower.y() && w.point.y() + reach <= s.domain.upper.y()))
+      c.fail(at("walls", i) + ".point",
+             "expected the cone and one largest particle diameter around it (y in [" + num(w.point.y() - reach) +
+                 ", " + num(w.point.y() + reach) + "]) within the periodic y range [" + num(s.domain.lower.y()) +
+                 ", " + num(s.domain.upper.y()) + "]");
   }
 }
 
@@ -391,6 +417,7 @@ void validate_scene(const Scene& scene) {
   check_interactions(scene, names, c);
   check_walls(scene.walls, names, c);
   check_particles(scene, names, c);
+  check_cones_clear_of_period(scene, c);
 }
 
 }  // namespace jam

@@ -27,6 +27,22 @@ WallHit block_hit_inside(const Wall& w, const Vec3& x) {
   return hit;
 }
 
+WallHit cone_hit(const Wall& w, const Vec3& x) {
+  const double dx = x.x() - w.point.x(), dy = x.y() - w.point.y(), h = x.z() - w.point.z();
+  const double rho = std::hypot(dx, dy);
+  // Meridian from A = (lower_radius, 0) to B = (upper_radius, height).
+  const double sr = w.upper_radius - w.lower_radius, sh = w.height;
+  const double t = std::clamp(((rho - w.lower_radius) * sr + h * sh) / (sr * sr + sh * sh), 0.0, 1.0);
+  const double d_rho = rho - (w.lower_radius + t * sr), d_h = h - t * sh;
+  const double dist = std::hypot(d_rho, d_h);
+  // On the axis every azimuth is as close; any radial direction will do.
+  const Vec3 e_rho = rho > 0.0 ? Vec3(dx / rho, dy / rho, 0.0) : Vec3(1, 0, 0);
+  if (dist > 0.0) return {(d_rho * e_rho + d_h * Vec3::UnitZ()) / dist, dist};
+  // A centre on the shell itself: push it to the inner side, along the face normal.
+  const double len = std::hypot(sr, sh);
+  return {(-sh * e_rho + sr * Vec3::UnitZ()) / len, 0.0};
+}
+
 RoughBase build_rough_base(const WallSpec& spec, int wall_index, const Box& box) {
   RoughBase rb;
   rb.wall = wall_index;

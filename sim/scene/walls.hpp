@@ -1,9 +1,11 @@
 #pragma once
 // Walls at run time: infinite planes, moving blocks (the blade, with real
-// edges and corners), and the rough base made of fixed overlapping spherical
-// caps. A wall is a contact partner of infinite mass.
+// edges and corners), static conical shells (a funnel), and the rough base
+// made of fixed overlapping spherical caps. A wall is a contact partner of
+// infinite mass.
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -18,7 +20,8 @@ struct Wall {
   WallKind kind = WallKind::plane;
   std::string name;
   int material = 0;
-  Vec3 point = Vec3::Zero(), normal = Vec3(0, 0, 1);  // plane
+  Vec3 point = Vec3::Zero(), normal = Vec3(0, 0, 1);  // plane; cone: centre of the lower circle
+  double lower_radius = 0.0, upper_radius = 0.0, height = 0.0;  // cone [m]
   Vec3 lower0 = Vec3::Zero(), upper0 = Vec3::Zero();  // block at t = 0
   KinematicPath motion;
   Vec3 offset = Vec3::Zero();    // block displacement now [m]
@@ -66,6 +69,25 @@ inline WallHit block_hit(const Wall& w, const Vec3& x) {
   }
   return block_hit_inside(w, x);
 }
+
+// Closest point of the conical shell's meridian segment, found in the half-plane
+// (rho, z) through the particle and the axis; the rims are the segment's ends.
+WallHit cone_hit(const Wall& w, const Vec3& x);
+
+// Any wall but the rough plane, whose caps are contacts of their own.
+inline WallHit wall_hit(const Wall& w, const Vec3& x) {
+  switch (w.kind) {
+    case WallKind::plane: return plane_hit(w, x);
+    case WallKind::block: return block_hit(w, x);
+    case WallKind::cone: return cone_hit(w, x);
+    case WallKind::rough_plane: break;
+  }
+  return {Vec3(0, 0, 1), std::numeric_limits<double>::infinity()};
+}
+
+// A wall that never moves: a contact farther than the skin at a rebuild cannot
+// form before the next one.
+inline bool is_static_surface(const Wall& w) { return w.kind == WallKind::plane || w.kind == WallKind::cone; }
 
 RoughBase build_rough_base(const WallSpec& spec, int wall_index, const Box& box);
 // Height of the cap surface at (x, y) [m]; used for Ra and for placing particles.

@@ -524,7 +524,7 @@ const BadCase kFormatCases[] = {
     {"BadAdhesionConvention", [](SceneText& t) { t.contact = "adhesion_convention = \"jkr\"\n"; },
      "contact.adhesion_convention", "expected \"edem\" or \"work_of_adhesion\", got \"jkr\""},
     {"BadWallType", [](SceneText& t) { t.tail = "[[walls]]\ntype = \"sphere\"\nmaterial = \"sand\"\n"; },
-     "walls[0].type", "expected one of plane, block, rough_plane, got \"sphere\""},
+     "walls[0].type", "expected one of plane, block, rough_plane, cone, got \"sphere\""},
     {"InteractionMaterialsNotAPair",
      [](SceneText& t) { t.tail = "[[interactions]]\nmaterials = [\"sand\"]\nfriction = 0.3\n"; },
      "interactions[0].materials", "expected an array of 2 material names, got an array of 1"},
