@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/case_settings.hpp"
 #include "sim/scene/spreading_case.hpp"
 
 namespace jam::app {
@@ -12,8 +13,6 @@ namespace jam::app {
 // expected value. Keys are SpreadingCase's field names (SI units).
 void apply_case_setting(SpreadingCase& c, const std::string& assignment);
 std::vector<std::string> case_setting_keys();
-
-BaseType parse_base_type(const std::string& name);
 
 // The case that --preset, --gap (0: the preset's), --base (empty: the preset's) and each
 // --set give, in that order; not yet checked (check_spreading_case).

@@ -16,6 +16,8 @@
 #include "analysis/repose/repose_outputs.hpp"
 #include "analysis/report/staged_files.hpp"
 #include "apps/commands.hpp"
+#include "apps/funnel_runner.hpp"
+#include "apps/shell_text.hpp"
 #include "apps/number_option.hpp"
 #include "sim/schema/errors.hpp"
 
@@ -28,6 +30,12 @@ struct ReposeOptions {
   long frame = -1;
   repose::ReposeParams params;
   bool density_given = false;
+  // The funnel test (--preset): simulate, then measure.
+  std::string preset;
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool overwrite = false, quiet = false;
+  std::vector<std::string> argv;  // the command line, for the resume hint
 };
 
 // The particle density of the dump's own scene: every [[materials]] density in
@@ -57,7 +65,7 @@ std::optional<double> density_from_config(const dump::Parameters& p, std::string
   return *densities.begin();
 }
 
-void run_repose(ReposeOptions o) {
+nlohmann::json run_repose(ReposeOptions o) {
   const dump::Dump d = dump::open_dump(o.dump);
   const std::size_t frames = d.particle_frame_count();
   if (frames == 0) throw IoError(o.dump + ": /particles/grains/position: expected at least one particle frame, got none");
@@ -127,6 +135,37 @@ void run_repose(ReposeOptions o) {
               r.base_radius * 1e3, r.solid_fraction ? std::to_string(*r.solid_fraction).c_str() : "-");
   for (const std::string& n : r.notes) std::printf("  note: %s\n", n.c_str());
   std::printf("  wrote            %s/{repose.json, repose_profile.csv, repose_profile.png, repose.html}\n", o.out.c_str());
+  return nlohmann::json::parse(json);
+}
+
+void run_funnel_test(const ReposeOptions& o) {
+  if (!o.dump.empty()) throw ConfigError("command line", "dump", "give either a dump or --preset, not both");
+  std::string command = "jamscope repose --preset " + shell_word(o.preset);
+  for (const auto& s : o.sets) command += " --set " + shell_word(s);
+  command += " --out " + shell_word(o.out);
+  FunnelRunOptions fo;
+  fo.threads = o.threads;
+  fo.progress = !o.quiet;
+  fo.overwrite = o.overwrite;
+  fo.command = command;
+  const FunnelOutcome res = run_funnel(o.preset, o.sets, o.out, fo, [&](const std::string& dump, const std::string& dir) {
+    ReposeOptions m = o;
+    m.dump = dump;
+    m.out = dir;
+    if (!m.density_given) {  // the funnel test's sand
+      m.params.particle_density = funnel_case_from(o.preset, o.sets).particle_density;
+      m.density_given = true;
+    }
+    return run_repose(m);
+  });
+  // Interrupted: exit 130 (128 + SIGINT); the run said how to continue.
+  if (res.interrupted) throw CLI::RuntimeError(130);
+  const nlohmann::json& r = res.record;
+  std::printf("\njamscope: funnel test %s done: %s, %.0f s simulated at %.3g p-steps/s; %lld particles left in the "
+              "funnel\n  record: %s/funnel_run.json\n",
+              o.out.c_str(), r.value("end", "").c_str(), r.value("simulate_seconds", 0.0),
+              r.value("particle_steps_per_second", 0.0), static_cast<long long>(r.value("retained_in_funnel", 0)),
+              o.out.c_str());
 }
 
 }  // namespace
@@ -143,8 +182,20 @@ void add_repose_command(CLI::App& app) {
       "Examples:\n"
       "  jamscope repose funnel1/run.h5 --out funnel1/repose\n"
       "  jamscope repose heap.h5 --frame 12 --sectors 12 --base-z 0 --particle-density 2650 --out heap-repose\n"
-      "  jamscope repose imported.h5 --base-z lowest --out other-code-repose");
-  cmd->add_option("dump", o->dump, "the dump (schema v1: jamscope's, or imported from LIGGGHTS/LAMMPS)")->required();
+      "  jamscope repose imported.h5 --base-z lowest --out other-code-repose\n"
+      "  jamscope repose --preset funnel --set rolling_friction=0.6 --out funnel-mu06   (simulate, then measure)");
+  cmd->add_option("dump", o->dump, "the dump (schema v1: jamscope's, or imported from LIGGGHTS/LAMMPS)");
+  cmd->add_option("--preset", o->preset,
+                  "instead of a dump: run the funnel test (funnel, or funnel-smoke for a quick look) into --out, then "
+                  "measure its heap; rerun the same command to continue an interrupted test");
+  cmd->add_option("--set", o->sets, "funnel test override key=value (SI units), repeatable; keys: " + [] {
+    std::string k;
+    for (const auto& x : funnel_setting_keys()) k += (k.empty() ? "" : ", ") + x;
+    return k;
+  }());
+  cmd->add_option("--threads", o->threads, "OpenMP threads of the funnel test (default: all)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--overwrite", o->overwrite, "start the funnel test afresh, whatever --out holds");
+  cmd->add_flag("--quiet", o->quiet, "no progress bar");
   cmd->add_option("--out", o->out, "output folder (created when missing)")->required();
   cmd->add_option("--frame", o->frame, "the particle frame to measure; default the last")->check(CLI::NonNegativeNumber);
   cmd->add_option("--base-z", o->base_z,
@@ -158,7 +209,11 @@ void add_repose_command(CLI::App& app) {
   add_exact_number(cmd, "--particle-density", o->params.particle_density,
                    "particle density [kg m-3] for the bulk density; default the dump's scene's material density")
       ->each([o](const std::string&) { o->density_given = true; });
-  cmd->callback([o] { run_repose(*o); });
+  cmd->callback([o] {
+    if (!o->preset.empty()) return run_funnel_test(*o);
+    if (o->dump.empty()) throw ConfigError("command line", "dump", "expected a dump to measure, or --preset funnel");
+    run_repose(*o);
+  });
 }
 
 }  // namespace jam::app

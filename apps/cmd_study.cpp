@@ -1,11 +1,10 @@
 // jamscope study: the paper's matrix of cases (gaps x bases x seeds) and its report.
-#include <unistd.h>
-
 #include <charconv>
 #include <cstdio>
 #include <memory>
 #include <sstream>
 
+#include "apps/child_jobs.hpp"
 #include "apps/commands.hpp"
 #include "apps/study_reanalyse.hpp"
 #include "apps/study_runner.hpp"
@@ -34,13 +33,6 @@ std::vector<T> numbers(const std::string& text, const char* option) {
     out.push_back(v);
   }
   return out;
-}
-
-std::string self_path() {
-  char buf[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) throw IoError("/proc/self/exe: cannot find the jamscope executable to run the cases with");
-  return std::string(buf, static_cast<std::size_t>(n));
 }
 
 }  // namespace
@@ -108,7 +100,7 @@ void add_study_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->callback([=] {
     if (!reanalyse->empty()) {
-      const ReanalyseOutcome o = reanalyse_study(*reanalyse, self_path(), ReanalyseOptions{*study_scale});
+      const ReanalyseOutcome o = reanalyse_study(*reanalyse, self_executable(), ReanalyseOptions{*study_scale});
       char sigma[64] = "";
       if (o.study_noise) std::snprintf(sigma, sizeof sigma, ", study scale sigma %.4g N", *o.study_noise);
       std::printf("jamscope study --reanalyse: %zu cases: %zu analysed, %zu done before, %zu not finished%s\n  report: %s\n",
@@ -135,7 +127,7 @@ void add_study_command(CLI::App& app) {
     if (*retries >= 0) p.retries = *retries;
     if (!title->empty()) p.title = *title;
     if (!measured->empty()) p.measured = *measured;
-    const StudyOutcome o = run_study(p, *out, self_path());
+    const StudyOutcome o = run_study(p, *out, self_executable());
     std::printf("jamscope study: %zu of %zu cases done, %zu failed%s\n  report: %s\n", o.done, o.cases, o.failed,
                 o.interrupted ? "; interrupted: run the same command again to continue" : "", o.report.string().c_str());
     if (o.interrupted) throw CLI::RuntimeError(130);

@@ -15,5 +15,6 @@ void add_export_command(CLI::App& app);
 void add_layer_image_command(CLI::App& app);
 void add_report_command(CLI::App& app);
 void add_repose_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
 
 }  // namespace jam::app

@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
       "  jamscope layer-image layer.jpg --pixel-size 5e-6 --out photo1   (a photo measured like a layer)\n"
       "  jamscope report jamscope-run       (rewrite a case or study report from its files)\n"
       "  jamscope repose heap.h5 --out heap-repose       (the angle of repose of a dump's heap)\n"
+      "  jamscope repose --preset funnel --out funnel1   (the paper's funnel test, then its angle)\n"
+      "  jamscope calibrate --vary rolling_friction=0.4:1.2:5 --jobs 2 --out cal   (angle over an input)\n"
       "  jamscope simulate --config docs/examples/two_particle_collision.toml --out run1\n"
       "Run 'jamscope COMMAND --help' for the options of each command.");
   app.require_subcommand(1);
@@ -33,6 +35,7 @@ int main(int argc, char** argv) {
   jam::app::add_layer_image_command(app);
   jam::app::add_report_command(app);
   jam::app::add_repose_command(app);
+  jam::app::add_calibrate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

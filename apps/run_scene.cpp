@@ -138,7 +138,7 @@ struct Fingerprint {
   }
 };
 
-std::string run_fingerprint(const Scene& s, const std::optional<SpreadingCase>& c) {
+std::string run_fingerprint(const Scene& s, const std::optional<SpreadingCase>& c, const std::string& rule) {
   Fingerprint f;
   f.add(s.domain.lower);
   f.add(s.domain.upper);
@@ -211,6 +211,7 @@ std::string run_fingerprint(const Scene& s, const std::optional<SpreadingCase>& 
     f.add(c->full_contact_interval);
     f.add(c->signal_interval);
   }
+  if (!rule.empty()) f.add(rule);  // only then: older runs keep their fingerprints
   char buf[32];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(f.h));
   return buf;
@@ -245,7 +246,7 @@ double file_megabytes(const std::string& path) {
 bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
   const std::string& out = rq.out;
   const std::string xdmf = xdmf_path_for(out), xdmf2 = xdmf2_path_for(out), ckpt = checkpoint_path_for(out);
-  const std::string fingerprint = run_fingerprint(scene, rq.spreading);
+  const std::string fingerprint = run_fingerprint(scene, rq.spreading, rq.finished_rule);
 
   // Everything that can be told before the work starts.
   std::optional<CheckpointInfo> info;
@@ -304,6 +305,7 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
   try {
     StopSignals signals;
     o.stop = [](const World&) { return StopSignals::requested() != 0; };
+    o.finished = rq.finished_when;
     res = run_with_dump(w, dump, schedule, o);
   } catch (const IoError& e) {
     // A full disk or a file-size limit: say what is kept and how to go on, once.
@@ -321,6 +323,7 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
                   (rq.resume_command.empty() ? "jamscope simulate " + rq.inputs + " --out " + out + " --resume"
                                              : rq.resume_command));
   }
+  if (rq.stats) *rq.stats = res.stats;
   const DumpCounts counts = dump.counts();
   const double write_s = dump.write_seconds();
   dump.close();
@@ -349,6 +352,9 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
                 (rq.resume_command.empty() ? "jamscope simulate " + rq.inputs + " --out " + out + " --resume"
                                            : rq.resume_command)
                     .c_str());
+  } else if (res.finished_early) {
+    std::printf("jamscope: the run ended at t = %.6g s (step %lld): %s\n", w.time, static_cast<long long>(w.step),
+                rq.finished_rule.c_str());
   } else if (res.stats.steps == 0 && rq.resume) {
     std::printf("jamscope: %s was already complete; nothing to resume\n", out.c_str());
   }

@@ -1,7 +1,10 @@
 #pragma once
+#include <functional>
 #include <optional>
 #include <string>
 
+#include "sim/core/run_loop.hpp"
+#include "sim/core/world.hpp"
 #include "sim/scene/scene.hpp"
 #include "sim/scene/spreading_case.hpp"
 
@@ -28,6 +31,13 @@ struct DumpRunRequest {
   // The whole command that continues this run, when it is not `jamscope simulate
   // INPUTS --out OUT --resume` (e.g. `jamscope run ... --out DIR`).
   std::string resume_command;
+  // Asked at every particle frame: true ends the run there as complete (e.g. the heap is
+  // at rest). `finished_rule` describes it for the fingerprint, so a resume with another
+  // rule is refused.
+  std::function<bool(const World&)> finished_when;
+  std::string finished_rule;
+  // When set, receives this session's steps, particle-steps and wall time.
+  RunStats* stats = nullptr;
 };
 
 // Dump mode: checks the outputs before any work, runs the scene writing the dump, its XDMF

@@ -1,20 +1,10 @@
 #include "apps/study_runner.hpp"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <toml++/toml.h>
 
 #include <algorithm>
-#include <atomic>
-#include <cerrno>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -23,11 +13,10 @@
 #include "analysis/report/case_report.hpp"
 #include "analysis/report/study_report.hpp"
 #include "apps/case_runner.hpp"
+#include "apps/child_jobs.hpp"
 #include "sim/schema/errors.hpp"
 #include "sim/schema/output_folder.hpp"
 #include "sim/schema/io_message.hpp"
-
-extern char** environ;
 
 namespace jam::app {
 
@@ -60,39 +49,6 @@ std::vector<T> array_of(const toml::table& t, const char* key, const std::string
   return out;
 }
 
-// ------------------------------------------------------------------ signals
-
-std::atomic<int> g_study_stop{0};
-extern "C" void on_study_stop(int sig) { g_study_stop.store(sig); }
-
-class StudySignals {
- public:
-  StudySignals() {
-    struct sigaction sa {};
-    sa.sa_handler = on_study_stop;
-    sigemptyset(&sa.sa_mask);  // no SA_RESTART: waitpid returns EINTR at once
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
-    sigaction(SIGHUP, &sa, &old_hup_);  // the terminal closed: stop the cases at a checkpoint too
-    // An inherited "ignore SIGCHLD" would let the children vanish unreaped.
-    struct sigaction dfl {};
-    dfl.sa_handler = SIG_DFL;
-    sigemptyset(&dfl.sa_mask);
-    sigaction(SIGCHLD, &dfl, &old_chld_);
-  }
-  ~StudySignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-    sigaction(SIGHUP, &old_hup_, nullptr);
-    sigaction(SIGCHLD, &old_chld_, nullptr);
-  }
-  StudySignals(const StudySignals&) = delete;
-  StudySignals& operator=(const StudySignals&) = delete;
-
- private:
-  struct sigaction old_int_ {}, old_term_ {}, old_hup_ {}, old_chld_ {};
-};
-
 // ------------------------------------------------------------------ children
 
 std::vector<std::string> run_args(const report::CaseSpec& s, const fs::path& dir, int threads) {
@@ -106,45 +62,11 @@ std::vector<std::string> run_args(const report::CaseSpec& s, const fs::path& dir
   return a;
 }
 
-// Starts `self args` in its own process group (a Ctrl-C at the terminal
-// reaches the study only, which passes it on once), output appended to log.
-pid_t spawn_case(const std::string& self, const std::vector<std::string>& args, const fs::path& log) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  posix_spawnattr_t at;
-  posix_spawnattr_init(&at);
-  posix_spawnattr_setflags(&at, POSIX_SPAWN_SETPGROUP);
-  posix_spawnattr_setpgroup(&at, 0);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, self.c_str(), &fa, &at, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  posix_spawnattr_destroy(&at);
-  if (rc != 0) throw IoError(self + ": cannot start a case (" + std::strerror(rc) + ")");
-  return pid;
-}
-
-std::string log_tail(const fs::path& log, std::size_t lines) {
-  std::ifstream in(log);
-  std::vector<std::string> all;
-  for (std::string l; std::getline(in, l);) all.push_back(l);
-  std::string out;
-  for (std::size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i) out += all[i] + "\n";
-  return out;
-}
-
 struct Entry {
   report::CaseSpec spec;
   fs::path dir;
-  int attempts = 0;  // this session
   bool done = false, failed = false;
 };
-
-std::string fixed(double v, int d) { return report::fixed(v, d); }
 
 }  // namespace
 
@@ -304,115 +226,46 @@ StudyOutcome run_study(const StudyPlan& plan, const fs::path& dir, const std::st
               dir.string().c_str());
   std::fflush(stdout);
 
-  using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
-  std::map<pid_t, std::pair<std::size_t, clock::time_point>> running;
-  std::vector<double> durations;
-  std::size_t next = 0;
-  g_study_stop.store(0);
-  // Should anything throw while cases run, they are stopped (at a checkpoint)
-  // and reaped before the error leaves: no child outlives the study.
-  struct Reaper {
-    std::map<pid_t, std::pair<std::size_t, clock::time_point>>& running;
-    ~Reaper() {
-      for (const auto& [pid, info] : running) ::kill(pid, SIGINT);
-      for (const auto& [pid, info] : running) {
-        int st = 0;
-        while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
-        }
-      }
-    }
-  } reaper{running};
-  {
-    StudySignals signals;
-    bool forwarded = false;
-    while ((next < queue.size() && g_study_stop.load() == 0) || !running.empty()) {
-      while (g_study_stop.load() == 0 && next < queue.size() && running.size() < static_cast<std::size_t>(plan.jobs)) {
-        Entry& e = entries[queue[next++]];
-        fs::create_directories(e.dir, ec);
-        ++e.attempts;
-        const pid_t pid = spawn_case(self, run_args(e.spec, e.dir, plan.threads), e.dir / "log.txt");
-        running[pid] = {static_cast<std::size_t>(&e - entries.data()), clock::now()};
-        std::printf("  started  %-34s (attempt %d)\n", report::case_name(e.spec).c_str(), e.attempts);
-        std::fflush(stdout);
-      }
-      if (g_study_stop.load() != 0 && !forwarded) {
-        for (const auto& [pid, info] : running) ::kill(pid, SIGINT);
-        forwarded = true;
-        std::printf("jamscope study: stopping: the running cases finish their step and save a checkpoint\n");
-        std::fflush(stdout);
-      }
-      // Polled, so a stop request is seen within 50 ms whenever it lands.
-      int status = 0;
-      const pid_t pid = ::waitpid(-1, &status, WNOHANG);
-      if (pid < 0 && errno != EINTR)
-        throw IoError(std::string("jamscope study: waiting for the cases failed (") + std::strerror(errno) + ")");
-      if (pid <= 0) {
-        ::usleep(50000);
-        continue;
-      }
-      const auto it = running.find(pid);
-      if (it == running.end()) continue;
-      Entry& e = entries[it->second.first];
-      const double secs = std::chrono::duration<double>(clock::now() - it->second.second).count();
-      running.erase(it);
-      // A case counts by what it recorded: a signal that lands after its
-      // case.json says "done" (while it prints its headline) changes nothing.
-      const auto rec = report::read_case_record(e.dir);
-      const bool ok = (WIFEXITED(status) && WEXITSTATUS(status) == 0 && rec && rec->spec == e.spec) ||
-                      (rec && rec->state == "done" && rec->spec == e.spec);
-      // Stopped at a checkpoint because the study asked; a case stopped by anyone
-      // else (a batch system's SIGTERM) is a failure, retried like one.
-      const bool stopped = g_study_stop.load() != 0 && ((WIFEXITED(status) && WEXITSTATUS(status) == 130) ||
-                                                        (WIFSIGNALED(status) && WTERMSIG(status) == SIGINT));
-      if (ok) {
-        e.done = true;
-        durations.push_back(secs);
-        std::string empty;
-        try {
-          const auto s = report::read_summary(e.dir);
-          empty = ", empty " + report::number_or_dash(s["layer"]["empty_area_fraction"], 100.0, 1) + " %";
-        } catch (const std::exception&) {
-        }
-        std::printf("  done     %-34s in %.0f s%s\n", report::case_name(e.spec).c_str(), secs, empty.c_str());
-      } else if (stopped) {
-        std::printf("  stopped  %-34s (continues from its checkpoint next time)\n", report::case_name(e.spec).c_str());
-      } else {
-        const std::string why = WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status))
-                                                    : "exit status " + std::to_string(WEXITSTATUS(status));
-        if (e.attempts <= plan.retries && g_study_stop.load() == 0) {
-          std::printf("  retrying %-34s (%s; log %s)\n", report::case_name(e.spec).c_str(), why.c_str(),
-                      (e.dir / "log.txt").string().c_str());
-          queue.push_back(static_cast<std::size_t>(&e - entries.data()));
-        } else {
-          e.failed = true;
-          // A crashed child may not have said so itself.
-          report::CaseRecord r = report::read_case_record(e.dir).value_or(report::CaseRecord{});
-          if (!(r.spec == e.spec)) r = report::CaseRecord{};
-          r.spec = e.spec;
-          r.failed = true;
-          if (!r.error) r.error = why + ": " + log_tail(e.dir / "log.txt", 3);
-          report::write_case_record(e.dir, r);
-          std::printf("  FAILED   %-34s (%s): %s\n", report::case_name(e.spec).c_str(), why.c_str(), r.error->c_str());
-        }
-      }
-      const std::size_t n_done = static_cast<std::size_t>(std::count_if(entries.begin(), entries.end(), [](const Entry& x) { return x.done; }));
-      const std::size_t n_failed = static_cast<std::size_t>(std::count_if(entries.begin(), entries.end(), [](const Entry& x) { return x.failed; }));
-      const double elapsed = std::chrono::duration<double>(clock::now() - t0).count();
-      const std::size_t left = entries.size() - n_done - n_failed;
-      std::string eta = "-";
-      if (!durations.empty() && left > 0) {
-        double mean = 0.0;
-        for (double d : durations) mean += d;
-        mean /= static_cast<double>(durations.size());
-        eta = fixed(mean * std::ceil(static_cast<double>(left) / plan.jobs), 0) + " s";
-      }
-      std::printf("  [%zu/%zu done, %zu running, %zu failed] %.0f s elapsed, ETA %s\n", n_done, entries.size(),
-                  running.size(), n_failed, elapsed, eta.c_str());
-      std::fflush(stdout);
-    }
+  std::vector<ChildJob> jobs;
+  for (const Entry& e : entries) {
+    ChildJob j;
+    j.name = report::case_name(e.spec);
+    j.args = run_args(e.spec, e.dir, plan.threads);
+    j.dir = e.dir;
+    j.done = e.done;
+    j.failed = e.failed;
+    jobs.push_back(j);
   }
-  out.interrupted = g_study_stop.load() != 0;
+  ChildJobHooks hooks;
+  hooks.succeeded = [&](const ChildJob& j, bool exited_ok) {
+    const Entry& e = entries[static_cast<std::size_t>(&j - jobs.data())];
+    const auto rec = report::read_case_record(e.dir);
+    return (exited_ok && rec && rec->spec == e.spec) || (rec && rec->state == "done" && rec->spec == e.spec);
+  };
+  hooks.done_note = [&](const ChildJob& j) -> std::string {
+    try {
+      const auto s = report::read_summary(j.dir);
+      return ", empty " + report::number_or_dash(s["layer"]["empty_area_fraction"], 100.0, 1) + " %";
+    } catch (const std::exception&) {
+      return "";
+    }
+  };
+  hooks.record_failure = [&](const ChildJob& j, const std::string& why) {
+    const Entry& e = entries[static_cast<std::size_t>(&j - jobs.data())];
+    // A crashed child may not have said so itself.
+    report::CaseRecord r = report::read_case_record(e.dir).value_or(report::CaseRecord{});
+    if (!(r.spec == e.spec)) r = report::CaseRecord{};
+    r.spec = e.spec;
+    r.failed = true;
+    if (!r.error) r.error = why;
+    report::write_case_record(e.dir, r);
+    return *r.error;
+  };
+  out.interrupted = run_child_jobs(jobs, queue, self, plan.jobs, plan.retries, hooks);
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    entries[i].done = jobs[i].done;
+    entries[i].failed = jobs[i].failed;
+  }
   for (const Entry& e : entries) {
     out.done += e.done ? 1u : 0u;
     out.failed += e.failed ? 1u : 0u;

@@ -1,6 +1,7 @@
 # The DEM solver, one target per folder, each layer linking only the ones below it:
 #   scene/    what is simulated: the scene and its TOML, validation, the PSD, walls, the
-#             blade's path, the spreading case and its presets, the demo scene
+#             blade's path, the spreading case and the funnel test with their presets,
+#             the demo scene
 #   contact/  the contact model: JKR, the contact law, the per-pair parameter table
 #   core/     the stepping core: particles, neighbour list and its update, forces,
 #             integration, the run loop, the world; vectors, the box, threads, energy

@@ -47,6 +47,11 @@ double mann_whitney_p_greater(std::span<const double> a, std::span<const double>
 double quantile(std::vector<double> v, double q);
 double median(std::vector<double> v);
 double mean(std::span<const double> v);
+// Sample standard deviation (n - 1); NaN below 2 values.
+double sample_sd(std::span<const double> v);
+// The two-sided 95 % quantile of Student's t with df degrees of freedom (t_{0.975, df}):
+// the exact table for df <= 30, the Cornish-Fisher expansion beyond (error < 1e-4).
+double student_t_975(std::size_t df);
 
 // Fisher's combination of independent one-sided p-values: X = -2 sum ln p
 // is chi-square with 2k degrees of freedom under the null; its upper tail

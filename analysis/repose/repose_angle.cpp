@@ -28,6 +28,8 @@ constexpr double kCoreSkin = 2.0;
 // one sampled without its contacts) whole, while a grain half a diameter clear of
 // everything is not the heap.
 constexpr double kContactTolerance = 0.5;
+// Share of a periodic box's y strips the upper half of a ridge covers.
+constexpr double kRidgeCover = 0.9;
 
 std::string num(double v, int digits = 3) {
   char buf[48];
@@ -173,6 +175,26 @@ double median_of(std::vector<double> v) {
   return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + m));
 }
 
+// A heap in a box periodic along y is a ridge when its upper half fills the period: the
+// particles whose tops reach half the heap's height cover at least kRidgeCover of the
+// period's strips (one bin wide). The upper half of a cone covers its own base radius
+// only, well under the period of any box it fits in without touching its image.
+bool spans_the_period(const HeapInput& heap, const std::vector<std::size_t>& kept, double base_z, double height,
+                      double bin) {
+  const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(heap.period_y / bin));
+  const double strip = heap.period_y / static_cast<double>(n);
+  std::vector<char> covered(n, 0);
+  for (std::size_t i : kept) {
+    if (heap.position[i][2] + heap.radius[i] - base_z < 0.5 * height) continue;
+    const double y = heap.position[i][1], r = heap.radius[i];
+    const long a = static_cast<long>(std::floor((y - r) / strip)), b = static_cast<long>(std::floor((y + r) / strip));
+    for (long k = a; k <= b; ++k) covered[static_cast<std::size_t>(((k % static_cast<long>(n)) + static_cast<long>(n)) % static_cast<long>(n))] = 1;
+  }
+  std::size_t c = 0;
+  for (char v : covered) c += v ? 1u : 0u;
+  return static_cast<double>(c) >= kRidgeCover * static_cast<double>(n);
+}
+
 }  // namespace
 
 Repose measure_repose(const HeapInput& heap, const ReposeParams& p) {
@@ -189,7 +211,7 @@ Repose measure_repose(const HeapInput& heap, const ReposeParams& p) {
   out.source = heap.source;
   out.base_z = *heap.base_z;
   out.base_from = heap.base_from;
-  out.geometry = heap.period_y > 0.0 ? "ridge" : "cone";
+  out.geometry = "cone";
   out.particle_count = heap.position.size();
   out.fit_low = p.fit_low;
   out.fit_high = p.fit_high;
@@ -229,6 +251,7 @@ Repose measure_repose(const HeapInput& heap, const ReposeParams& p) {
   auto top = [&](std::size_t i) { return heap.position[i][2] + heap.radius[i] - out.base_z; };
   for (std::size_t i : kept) out.heap_height = std::max(out.heap_height, top(i));
   const double H = out.heap_height;
+  if (heap.period_y > 0.0 && spans_the_period(heap, kept, out.base_z, H, w)) out.geometry = "ridge";
 
   // The axis through the top.
   double sx = 0.0, sy = 0.0, sv = 0.0;

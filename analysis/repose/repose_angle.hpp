@@ -4,8 +4,8 @@
 // The free surface is the highest particle top (z + r) in each cell of a square grid (the
 // bin width), averaged per bin of distance from the heap's axis and per direction:
 // azimuthal sectors about a vertical axis for a heap on an open base (a cone), or the two
-// sides of a ridge when y is periodic (a heap that fills the box's width, as in the
-// spreading scene). The axis goes through the heap's top: the
+// sides of a ridge when y is periodic and the heap's upper half fills the box's width (as
+// in the spreading scene). The axis goes through the heap's top: the
 // volume-weighted centroid of the particles whose tops lie in the highest tenth of the heap.
 //
 // Each direction's slope is a least-squares line through the bins whose surface lies
@@ -38,7 +38,7 @@ struct HeapInput {
   std::vector<double> radius;   // [m]
   std::optional<double> base_z;  // [m] top of the base; none: an error (the caller decides)
   std::string base_from;         // where base_z came from, for the output
-  double period_y = 0.0;         // [m] > 0: y is periodic, the heap is a ridge along y
+  double period_y = 0.0;         // [m] > 0: y is periodic (a ridge along y if the heap fills it)
 };
 
 struct ReposeParams {

@@ -251,7 +251,7 @@ void wall_contacts_of_block(World& w, std::size_t begin, std::size_t end, WallBa
       const WallHit hit = wall_hit(wall, p.x[i]);
       const std::size_t slot = wi * n + i;
       const PairParams& pp = w.pairs(p.species[i], wall.material);
-      const Vec3 vel = wall.kind == WallKind::block ? wall.velocity : Vec3::Zero();
+      const Vec3 vel = wall.velocity;  // zero for a wall that never moves
       wb.add(i, static_cast<std::int32_t>(wi), pp, hit.n, ri - hit.dist, ri, 0.0, vel, w.wall_contacts.hist[slot],
              w.wall_contacts.active[slot], w.wall_contacts.force[slot]);
     }

@@ -14,7 +14,7 @@ namespace jam {
 
 void update_walls(World& w) {
   for (Wall& wall : w.walls) {
-    if (wall.kind != WallKind::block) continue;
+    if (wall.kind != WallKind::block && wall.kind != WallKind::cone) continue;
     wall.offset = wall.motion.displacement(w.time);
     wall.velocity = wall.motion.velocity(w.time);
   }

@@ -626,9 +626,10 @@ DumpRunResult run_with_dump(World& w, DumpWriter& dump, const DumpSchedule& sche
     checkpointed = w.step;
   };
   const auto outputs = [&] {
-    if (!write_due_outputs(dump, w, schedule)) return;
+    if (!write_due_outputs(dump, w, schedule)) return false;
     if (o.on_particle_frame) o.on_particle_frame(w);
     checkpoint();
+    return true;
   };
   // A resumed dump already holds the outputs of the checkpoint's step.
   if (dump.counts().particle_frames == 0) outputs();
@@ -640,7 +641,10 @@ DumpRunResult run_with_dump(World& w, DumpWriter& dump, const DumpSchedule& sche
     advance(w);
     ++res.stats.steps;
     res.stats.particle_steps += static_cast<double>(w.p.size());
-    outputs();
+    if (outputs() && o.finished && o.finished(w)) {
+      res.finished_early = true;
+      break;
+    }
     if (o.on_progress && (w.step & 63) == 0) {
       const double now = seconds_since(t0);
       if (now - last_progress >= o.progress_period) {

@@ -134,6 +134,9 @@ struct DumpRunOptions {
   std::string fingerprint;      // stored in every checkpoint (a resume compares it)
   // Asked before every step; true stops the run as Ctrl-C does.
   std::function<bool(const World&)> stop;
+  // Asked after every scheduled particle frame; true ends the run there as complete
+  // (the heap is at rest): no further outputs, and `finished_early` says so.
+  std::function<bool(const World&)> finished;
   std::function<void(const World&)> on_particle_frame;
   std::function<void(const World&, double elapsed_s)> on_progress;
   double progress_period = 1.0;  // [s] wall clock
@@ -142,6 +145,7 @@ struct DumpRunOptions {
 struct DumpRunResult {
   RunStats stats;
   bool stopped = false;            // stop() said so before the end
+  bool finished_early = false;     // finished() said so before the end
   double checkpoint_seconds = 0.0;  // wall-clock time spent writing checkpoints [s]
   std::int64_t checkpoints = 0;
 };

@@ -107,7 +107,7 @@ struct WallSpec {
   // cone: the centre of its lower circle (the axis is vertical, +z)
   Vec3 point = Vec3::Zero();
   Vec3 normal = Vec3(0, 0, 1);
-  // block: axis-aligned box at t = 0, then moved by `motion`
+  // block: axis-aligned box at t = 0, then moved by `motion` (a cone's too)
   Vec3 lower = Vec3::Zero();
   Vec3 upper = Vec3::Zero();
   KinematicPath motion;
@@ -118,9 +118,10 @@ struct WallSpec {
   double cap_spacing = 0.0;   // [m], square lattice pitch (< 2*cap_radius: caps overlap)
   double cap_jitter = 0.0;    // [m], random lateral offset of each cap (0: regular lattice)
   std::uint64_t cap_seed = 1;  // seed of the jitter
-  // cone: a static, open, thin conical shell (a funnel, or a cylinder when the radii are
-  // equal) from the circle of lower_radius at point.z to the circle of upper_radius at
-  // point.z + height. Particles touch either face and both rims.
+  // cone: an open, thin conical shell (a funnel, or a cylinder when the radii are equal)
+  // from the circle of lower_radius at point.z to the circle of upper_radius at
+  // point.z + height, moved by `motion` (none: static). Particles touch either face and
+  // both rims.
   double lower_radius = 0.0;  // [m]
   double upper_radius = 0.0;  // [m]
   double height = 0.0;        // [m]

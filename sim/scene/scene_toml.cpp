@@ -326,7 +326,9 @@ WallSpec parse_wall(const Section& s) {
     case WallKind::rough_plane:
       allowed.insert(allowed.end(), {"top_z", "cap_radius", "cap_spacing", "cap_jitter", "cap_seed"});
       break;
-    case WallKind::cone: allowed.insert(allowed.end(), {"point", "lower_radius", "upper_radius", "height"}); break;
+    case WallKind::cone:
+      allowed.insert(allowed.end(), {"point", "lower_radius", "upper_radius", "height", "motion"});
+      break;
   }
   s.allow_only(allowed);
 
@@ -357,6 +359,7 @@ WallSpec parse_wall(const Section& s) {
       w.lower_radius = s.required_number("lower_radius");
       w.upper_radius = s.required_number("upper_radius");
       w.height = s.required_number("height");
+      for (const Section& seg : s.tables("motion")) w.motion.segments.push_back(parse_segment(seg));
       break;
   }
   return w;

@@ -209,7 +209,7 @@ void check_wall_geometry(const std::string& key, const WallSpec& w, const Checke
       c.non_negative(key + ".height", w.height);
       if (!(w.height > 0.0 || w.lower_radius != w.upper_radius))
         c.fail(key + ".height", "expected > 0 (or two different radii, a flat ring); got a cone of no extent");
-      if (!w.motion.segments.empty()) c.fail(key + ".motion", "a cone is static; expected no motion");
+      check_motion(key, w.motion, c);
       break;
   }
 }

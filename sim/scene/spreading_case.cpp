@@ -138,7 +138,8 @@ std::vector<std::string> check_spreading_case(const SpreadingCase& c) {
 }
 
 std::vector<ParticleSpec> deposit_heap(const std::vector<double>& diameters, double x0, double x1, double width,
-                                       double base_top, std::uint64_t seed, const std::string& material) {
+                                       double base_top, std::uint64_t seed, const std::string& material,
+                                       const DepositionContainer* container) {
   double d_max = 0.0;
   for (double d : diameters) d_max = std::max(d_max, d);
   // Columns of one largest diameter: a falling sphere can only touch spheres in
@@ -154,11 +155,18 @@ std::vector<ParticleSpec> deposit_heap(const std::vector<double>& diameters, dou
   constexpr double kGap = 1e-7;  // a hair of clearance: no initial overlaps
   for (double d : diameters) {
     const double r = 0.5 * d;
-    const double x = x0 + r + u(rng) * std::max(0.0, x1 - x0 - d);
-    const double y = u(rng) * width;
+    double x = 0.0, y = 0.0;
+    for (int tries = 0;; ++tries) {
+      x = x0 + r + u(rng) * std::max(0.0, x1 - x0 - d);
+      y = u(rng) * width;
+      if (!container || container->accepts(x, y, r)) break;
+      if (tries > 100000)
+        throw ConfigError("deposition", "container", "no place found for a sphere of diameter " + num(d) + " m");
+    }
     const int ix = std::clamp(static_cast<int>((x - x0) / cx), 0, nx - 1);
     const int iy = std::clamp(static_cast<int>(y / cy), 0, ny - 1);
     double z = base_top + r;
+    if (container) z = std::max(z, container->lowest_z(x, y, r));
     for (int dx = -1; dx <= 1; ++dx) {
       const int gx = ix + dx;
       if (gx < 0 || gx >= nx) continue;

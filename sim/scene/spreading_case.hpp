@@ -5,6 +5,7 @@
 // smooth base. build_spreading_scene turns these inputs into a Scene; presets
 // give sizes for a smoke test, a quick look and the paper's full case.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -77,10 +78,19 @@ std::vector<std::string> check_spreading_case(const SpreadingCase& c);
 // particles deposited without overlap in front of the blade.
 Scene build_spreading_scene(const SpreadingCase& c);
 
+// Walls the deposition must respect, for a container other than the open box:
+// `accepts` says whether a sphere of radius r may fall at (x, y) (else another
+// point is drawn), `lowest_z` is the lowest centre height its walls allow there.
+struct DepositionContainer {
+  std::function<bool(double x, double y, double r)> accepts;
+  std::function<double(double x, double y, double r)> lowest_z;
+};
+
 // Heap by random sequential deposition: each sphere falls at a random (x, y) in
 // [x0, x1] x [0, width) until it rests on the base (z = r above base_top) or on
 // an earlier sphere. Fast, overlap-free, then settled by the solver.
 std::vector<ParticleSpec> deposit_heap(const std::vector<double>& diameters, double x0, double x1, double width,
-                                       double base_top, std::uint64_t seed, const std::string& material);
+                                       double base_top, std::uint64_t seed, const std::string& material,
+                                       const DepositionContainer* container = nullptr);
 
 }  // namespace jam

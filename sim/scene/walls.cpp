@@ -28,7 +28,8 @@ WallHit block_hit_inside(const Wall& w, const Vec3& x) {
 }
 
 WallHit cone_hit(const Wall& w, const Vec3& x) {
-  const double dx = x.x() - w.point.x(), dy = x.y() - w.point.y(), h = x.z() - w.point.z();
+  const Vec3 c = w.point + w.offset;
+  const double dx = x.x() - c.x(), dy = x.y() - c.y(), h = x.z() - c.z();
   const double rho = std::hypot(dx, dy);
   // Meridian from A = (lower_radius, 0) to B = (upper_radius, height).
   const double sr = w.upper_radius - w.lower_radius, sh = w.height;

@@ -24,8 +24,8 @@ struct Wall {
   double lower_radius = 0.0, upper_radius = 0.0, height = 0.0;  // cone [m]
   Vec3 lower0 = Vec3::Zero(), upper0 = Vec3::Zero();  // block at t = 0
   KinematicPath motion;
-  Vec3 offset = Vec3::Zero();    // block displacement now [m]
-  Vec3 velocity = Vec3::Zero();  // block velocity now [m s-1]
+  Vec3 offset = Vec3::Zero();    // block or cone displacement now [m]
+  Vec3 velocity = Vec3::Zero();  // block or cone velocity now [m s-1]
   Vec3 force = Vec3::Zero();     // total force of the particles on this wall, last step [N]
 
   Vec3 lower() const { return lower0 + offset; }
@@ -87,7 +87,9 @@ inline WallHit wall_hit(const Wall& w, const Vec3& x) {
 
 // A wall that never moves: a contact farther than the skin at a rebuild cannot
 // form before the next one.
-inline bool is_static_surface(const Wall& w) { return w.kind == WallKind::plane || w.kind == WallKind::cone; }
+inline bool is_static_surface(const Wall& w) {
+  return w.kind == WallKind::plane || (w.kind == WallKind::cone && w.motion.segments.empty());
+}
 
 RoughBase build_rough_base(const WallSpec& spec, int wall_index, const Box& box);
 // Height of the cap surface at (x, y) [m]; used for Ra and for placing particles.

@@ -229,6 +229,10 @@ add_test(NAME cli_repose_imported_heap
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/repose_cli.sh $<TARGET_FILE:jamscope> ${CMAKE_CURRENT_BINARY_DIR}/repose)
 set_tests_properties(cli_repose_imported_heap PROPERTIES PASS_REGULAR_EXPRESSION "PASS: repose measured an imported heap"
   TIMEOUT 120)
+add_test(NAME cli_repose_funnel_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/funnel_cli.sh $<TARGET_FILE:jamscope> ${CMAKE_CURRENT_BINARY_DIR}/funnel)
+set_tests_properties(cli_repose_funnel_test PROPERTIES PASS_REGULAR_EXPRESSION
+  "PASS: the funnel test ran, resumed and measured its heap" TIMEOUT 300)
 
 # ParaView's XDMF readers on the sidecars of the smoke dump: the XDMF 3 readers on .xdmf,
 # the legacy XDMF Reader on .xdmf2, bit-equal to the HDF5 file. Skipped without ParaView.

@@ -80,6 +80,10 @@ TEST(ConeWall, RimsAndFacesGiveTheirOwnNormals) {
   // The same point outside the shell: the normal flips.
   const WallHit out = cone_hit(w, shell_point(w, 0.0, 0.5) - 0.05 * inward);
   EXPECT_NEAR((out.n + inward).norm(), 0.0, 1e-12);
+  // A lifted cone carries its rims with it.
+  Wall lifted = w;
+  lifted.offset = Vec3(0, 0, 0.5);
+  EXPECT_NEAR(cone_hit(lifted, w.point + Vec3(w.upper_radius, 0, w.height + 0.7)).dist, 0.2, 1e-12);
 }
 
 // A frictionless grain on the inner face of a funnel whose wall makes alpha with the
@@ -150,9 +154,15 @@ TEST(ConeWall, SceneFileReadsAConeAndNamesItsBadKeys) {
     EXPECT_NE(across.find("periodic"), std::string::npos) << across;
     const std::string missing = error_of("point = [5e-3, 5e-3, 2e-3]\nlower_radius = 1e-3\nheight = 4e-3\n");
     EXPECT_NE(missing.find("upper_radius"), std::string::npos) << missing;
-    const std::string moving = error_of(
+    // A cone may be lifted; its segments are checked like a block's.
+    const Scene lifted = load_scene_string(
+        head + "point = [5e-3, 5e-3, 2e-3]\nlower_radius = 1e-3\nupper_radius = 3e-3\nheight = 4e-3\n"
+               "[[walls.motion]]\nt_begin = 0\nt_end = 0.1\nvelocity = [0, 0, 0.02]\n",
+        "cone.toml");
+    ASSERT_EQ(lifted.walls[0].motion.segments.size(), 1u);
+    const std::string backwards = error_of(
         "point = [5e-3, 5e-3, 2e-3]\nlower_radius = 1e-3\nupper_radius = 3e-3\nheight = 4e-3\n"
-        "[[walls.motion]]\nt_begin = 0\nvelocity = [0, 0, 1]\n");
-    EXPECT_NE(moving.find("motion"), std::string::npos) << moving;
+        "[[walls.motion]]\nt_begin = 0.1\nt_end = 0.05\nvelocity = [0, 0, 1]\n");
+    EXPECT_NE(backwards.find("walls[0].motion[0].t_end"), std::string::npos) << backwards;
   }
 }

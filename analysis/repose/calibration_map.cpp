@@ -1,0 +1,275 @@
+#include "analysis/repose/calibration_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <set>
+
+#include "analysis/plot/figure.hpp"
+#include "analysis/pool/statistics.hpp"
+
+namespace jam::repose {
+
+namespace {
+
+using json = nlohmann::json;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::optional<double> number_of(const std::string& s) {
+  std::size_t used = 0;
+  try {
+    const double v = std::stod(s, &used);
+    if (used == s.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
+// Whether every point's value of key k is a number.
+bool numeric_key(const CalibrationMap& m, std::size_t k) {
+  for (const auto& p : m.points)
+    if (k >= p.values.size() || !number_of(p.values[k].second)) return false;
+  return !m.points.empty();
+}
+
+json opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+std::string fmt(double v, const char* f) {
+  if (!std::isfinite(v)) return "-";
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+// The iso-target crossings along one line of points (x ascending).
+void crossings(const std::vector<const CalibrationPoint*>& line, const std::vector<double>& x, double target,
+               std::optional<double> level, std::vector<IsoTarget>& out) {
+  // The mean and the interval, linearly interpolated on a fine grid between points.
+  const int per = 200;
+  std::vector<double> xs, mean, lo, hi;
+  for (std::size_t i = 0; i + 1 < x.size(); ++i)
+    for (int s = 0; s < per || (i + 2 == x.size() && s == per); ++s) {
+      const double f = static_cast<double>(s) / per;
+      xs.push_back(x[i] + f * (x[i + 1] - x[i]));
+      mean.push_back(line[i]->angle_mean + f * (line[i + 1]->angle_mean - line[i]->angle_mean));
+      lo.push_back(line[i]->ci_low + f * (line[i + 1]->ci_low - line[i]->ci_low));
+      hi.push_back(line[i]->ci_high + f * (line[i + 1]->ci_high - line[i]->ci_high));
+    }
+  for (std::size_t i = 0; i + 1 < x.size(); ++i) {
+    const double a = line[i]->angle_mean - target, b = line[i + 1]->angle_mean - target;
+    if (!(a * b <= 0.0) || a == b) continue;
+    if (b == 0.0 && i + 2 < x.size()) continue;  // counted as the next segment's start
+    IsoTarget t;
+    t.level = level;
+    t.value = x[i] + a / (a - b) * (x[i + 1] - x[i]);
+    // Walk out from the crossing while the target stays inside the interval.
+    std::size_t c = 0;
+    while (c + 1 < xs.size() && xs[c + 1] <= t.value) ++c;
+    const auto inside = [&](std::size_t j) { return lo[j] <= target && target <= hi[j]; };
+    if (std::isfinite(lo[c]) && std::isfinite(hi[c])) {
+      std::size_t l = c, h = c;
+      while (l > 0 && inside(l - 1)) --l;
+      while (h + 1 < xs.size() && inside(h + 1)) ++h;
+      if (l > 0) t.low = xs[l];
+      if (h + 1 < xs.size()) t.high = xs[h];
+    }
+    out.push_back(t);
+  }
+}
+
+}  // namespace
+
+void summarise_calibration(CalibrationMap& m) {
+  for (CalibrationPoint& p : m.points) {
+    std::vector<double> a, d;
+    for (const CalibrationRun& r : p.runs) {
+      if (r.done && r.angle_deg) a.push_back(*r.angle_deg);
+      if (r.done && r.bulk_density) d.push_back(*r.bulk_density);
+    }
+    p.n = a.size();
+    p.angle_mean = a.empty() ? kNaN : pool::mean(a);
+    p.angle_sd = pool::sample_sd(a);
+    const double half = p.n >= 2 ? pool::student_t_975(p.n - 1) * p.angle_sd / std::sqrt(static_cast<double>(p.n)) : kNaN;
+    p.ci_low = p.angle_mean - half;
+    p.ci_high = p.angle_mean + half;
+    p.density_mean = d.empty() ? kNaN : pool::mean(d);
+    p.density_sd = pool::sample_sd(d);
+    p.reproduces.reset();
+    if (p.n >= 2) p.reproduces = p.ci_low <= m.target_angle && m.target_angle <= p.ci_high;
+    p.within_one_sd = p.n >= 2 && std::abs(p.angle_mean - m.target_angle) <= p.angle_sd;
+  }
+  m.iso.clear();
+  const bool first = m.keys.size() >= 1 && numeric_key(m, 0);
+  if (!first) {
+    m.notes.push_back("no iso-target curve: the first varied input is not numeric (a list of model choices)");
+    return;
+  }
+  const bool two = m.keys.size() == 2 && numeric_key(m, 1);
+  std::map<double, std::vector<std::pair<double, const CalibrationPoint*>>> lines;  // level -> (x, point)
+  for (const CalibrationPoint& p : m.points) {
+    if (p.n == 0) continue;
+    const double level = two ? *number_of(p.values[1].second) : 0.0;
+    lines[level].push_back({*number_of(p.values[0].second), &p});
+  }
+  for (auto& [level, pts] : lines) {
+    std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<double> x;
+    std::vector<const CalibrationPoint*> line;
+    for (const auto& [xv, p] : pts) {
+      x.push_back(xv);
+      line.push_back(p);
+    }
+    const std::size_t before = m.iso.size();
+    crossings(line, x, m.target_angle, two ? std::optional<double>(level) : std::nullopt, m.iso);
+    if (m.iso.size() == before)
+      m.notes.push_back("the mean angle does not cross " + fmt(m.target_angle, "%.1f") + " deg over " + m.keys[0] +
+                        (two ? " at " + m.keys[1] + " = " + fmt(level, "%.4g") : std::string()) +
+                        " on this grid (from " + fmt(line.front()->angle_mean, "%.1f") + " to " +
+                        fmt(line.back()->angle_mean, "%.1f") + " deg)");
+  }
+}
+
+json calibration_json(const CalibrationMap& m) {
+  json j;
+  j["format"] = "jamscope.calibration/1";
+  j["target_angle_deg"] = m.target_angle;
+  j["varied"] = m.keys;
+  j["points"] = json::array();
+  for (const CalibrationPoint& p : m.points) {
+    json pj;
+    pj["name"] = p.name;
+    pj["values"] = json::object();
+    for (const auto& [k, v] : p.values) pj["values"][k] = number_of(v) ? json(*number_of(v)) : json(v);
+    pj["runs"] = p.runs.size();
+    pj["n"] = p.n;
+    pj["angle_deg"] = {{"mean", finite_or_null(p.angle_mean)},
+                       {"sd", finite_or_null(p.angle_sd)},
+                       {"ci95", {finite_or_null(p.ci_low), finite_or_null(p.ci_high)}}};
+    pj["bulk_density"] = {{"mean", finite_or_null(p.density_mean)}, {"sd", finite_or_null(p.density_sd)}};
+    pj["reproduces_target"] = p.reproduces ? json(*p.reproduces) : json(nullptr);
+    pj["target_within_one_sd"] = p.within_one_sd;
+    pj["seeds"] = json::array();
+    for (const CalibrationRun& r : p.runs)
+      pj["seeds"].push_back({{"seed", r.seed},
+                             {"done", r.done},
+                             {"angle_deg", opt(r.angle_deg)},
+                             {"spread_deg", opt(r.spread_deg)},
+                             {"bulk_density", opt(r.bulk_density)},
+                             {"end", r.end},
+                             {"retained_in_funnel", r.retained_in_funnel},
+                             {"simulate_seconds", r.simulate_seconds},
+                             {"particle_steps_per_second", r.particle_steps_per_second},
+                             {"error", r.error}});
+    j["points"].push_back(pj);
+  }
+  j["iso_target"] = json::array();
+  for (const IsoTarget& t : m.iso)
+    j["iso_target"].push_back({{"level", opt(t.level)}, {"value", t.value}, {"low", opt(t.low)}, {"high", opt(t.high)}});
+  j["notes"] = m.notes;
+  return j;
+}
+
+std::string calibration_runs_csv(const CalibrationMap& m) {
+  std::string s;
+  for (const auto& k : m.keys) s += k + ",";
+  s += "seed,done,angle_deg,spread_deg,bulk_density,end,retained_in_funnel,simulate_seconds,particle_steps_per_second\n";
+  const auto cell = [](const std::optional<double>& v) { return v ? fmt(*v, "%.6g") : std::string(); };
+  for (const CalibrationPoint& p : m.points)
+    for (const CalibrationRun& r : p.runs) {
+      for (const auto& [k, v] : p.values) s += v + ",";
+      s += std::to_string(r.seed) + "," + (r.done ? "1" : "0") + "," + cell(r.angle_deg) + "," + cell(r.spread_deg) +
+           "," + cell(r.bulk_density) + "," + r.end + "," + std::to_string(r.retained_in_funnel) + "," +
+           fmt(r.simulate_seconds, "%.1f") + "," + fmt(r.particle_steps_per_second, "%.4g") + "\n";
+    }
+  return s;
+}
+
+std::vector<std::uint8_t> calibration_png(const CalibrationMap& m) {
+  static const plot::Color colours[] = {plot::palette::blue,   plot::palette::vermillion, plot::palette::green,
+                                        plot::palette::orange, plot::palette::purple,     plot::palette::sky_blue};
+  const bool numeric = !m.keys.empty() && numeric_key(m, 0);
+  const bool two = numeric && m.keys.size() == 2 && numeric_key(m, 1);
+  plot::Figure fig(1200, two ? 1300 : 950);
+  plot::Axes& angle = fig.add_axes(1.2);
+  plot::Axes& density = fig.add_axes(0.8);
+  // x of each point: its first input, or its place in the list.
+  std::map<std::string, std::vector<std::size_t>> groups;  // level label -> points
+  for (std::size_t i = 0; i < m.points.size(); ++i) {
+    const auto& p = m.points[i];
+    groups[two ? p.values[1].first + " = " + p.values[1].second : std::string()].push_back(i);
+  }
+  const auto x_of = [&](std::size_t i) {
+    return numeric ? *number_of(m.points[i].values[0].second) : static_cast<double>(i + 1);
+  };
+  std::size_t g = 0;
+  for (auto& [label, idx] : groups) {
+    const plot::Color c = colours[g++ % std::size(colours)];
+    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return x_of(a) < x_of(b); });
+    std::vector<double> x, a, d, sx, sa, sd;
+    for (std::size_t i : idx) {
+      const CalibrationPoint& p = m.points[i];
+      if (p.n == 0) continue;
+      x.push_back(x_of(i));
+      a.push_back(p.angle_mean);
+      d.push_back(p.density_mean);
+      for (const auto& r : p.runs) {
+        if (r.angle_deg) {
+          sx.push_back(x_of(i));
+          sa.push_back(*r.angle_deg);
+        }
+        if (r.bulk_density) sd.push_back(*r.bulk_density);
+      }
+      if (std::isfinite(p.angle_sd)) {
+        const double ex[] = {x_of(i), x_of(i)}, ey[] = {p.angle_mean - p.angle_sd, p.angle_mean + p.angle_sd};
+        angle.plot(ex, ey, {c, 2, plot::Dash::solid});
+      }
+      if (std::isfinite(p.density_sd)) {
+        const double ex[] = {x_of(i), x_of(i)}, ey[] = {p.density_mean - p.density_sd, p.density_mean + p.density_sd};
+        density.plot(ex, ey, {c, 2, plot::Dash::solid});
+      }
+    }
+    const std::string name = label.empty() ? "mean +/- sd over seeds" : label + ": mean +/- sd";
+    if (numeric) angle.plot(x, a, {c, 1, plot::Dash::dashed});
+    angle.scatter(x, a, {plot::MarkerShape::circle, c, 9, true}, name);
+    angle.scatter(sx, sa, {plot::MarkerShape::circle, c, 6, false});
+    if (numeric) density.plot(x, d, {c, 1, plot::Dash::dashed});
+    density.scatter(x, d, {plot::MarkerShape::circle, c, 9, true});
+  }
+  angle.hline(m.target_angle, {plot::palette::black, 1, plot::Dash::dotted}, "target " + fmt(m.target_angle, "%.1f") + " deg");
+  angle.ylabel("angle of repose [deg]").legend(plot::Corner::best);
+  angle.title("funnel test: angle of repose over " + (m.keys.empty() ? std::string("the points") : m.keys[0]) +
+              " (open circles: single seeds)");
+  density.ylabel("bulk density [kg/m3]");
+  const std::string xl = numeric ? m.keys[0] : "point (see calibration.json)";
+  density.xlabel(xl);
+  if (!numeric) {
+    const auto [lo, hi] = angle.y_range();
+    for (std::size_t i = 0; i < m.points.size(); ++i)
+      angle.text(static_cast<double>(i + 1) - 0.3, lo + 0.04 * (hi - lo), m.points[i].name);
+    angle.xlim(0.5, static_cast<double>(m.points.size()) + 0.5);
+    density.xlim(0.5, static_cast<double>(m.points.size()) + 0.5);
+  }
+  if (two) {
+    plot::Axes& iso = fig.add_axes(0.8);
+    std::vector<double> lv, v;
+    for (const IsoTarget& t : m.iso) {
+      if (!t.level) continue;
+      lv.push_back(*t.level);
+      v.push_back(t.value);
+      const double ex[] = {*t.level, *t.level};
+      const double ey[] = {t.low.value_or(t.value), t.high.value_or(t.value)};
+      iso.plot(ex, ey, {plot::palette::grey, 2, plot::Dash::solid});
+    }
+    iso.plot(lv, v, {plot::palette::black, 1, plot::Dash::dashed});
+    iso.scatter(lv, v, {plot::MarkerShape::square, plot::palette::black, 8, true},
+                "where the mean meets the target (bars: the target inside the 95 % interval)");
+    iso.xlabel(m.keys[1]).ylabel(m.keys[0]).legend(plot::Corner::best);
+    iso.title("iso-target curve: " + fmt(m.target_angle, "%.1f") + " deg");
+  }
+  return fig.encode_png();
+}
+
+}  // namespace jam::repose

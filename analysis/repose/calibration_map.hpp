@@ -1,0 +1,68 @@
+#pragma once
+// A calibration sweep's results (docs/calibration.md): funnel tests at points of one or
+// two varied inputs (a grid, or a list of model choices), each repeated over seeds. Per
+// point the mean angle of repose with its seed-to-seed standard deviation and the 95 %
+// interval of the mean (Student's t), the bulk density likewise, and whether the target
+// angle lies in that interval. Over a numeric input, the iso-target curve: where the mean
+// angle crosses the target (linear interpolation between grid points), with the range of
+// the input over which the target stays inside the interval as its uncertainty.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace jam::repose {
+
+struct CalibrationRun {
+  std::int64_t seed = 0;
+  bool done = false;
+  std::string error;                   // why not, when not done
+  std::optional<double> angle_deg, spread_deg, bulk_density;  // [deg], [deg], [kg m-3]
+  std::string end;                     // "at_rest" | "max_time"
+  std::int64_t retained_in_funnel = 0, particles = 0;
+  double simulate_seconds = 0.0, particle_steps_per_second = 0.0;
+};
+
+struct CalibrationPoint {
+  std::string name;  // its folder
+  std::vector<std::pair<std::string, std::string>> values;  // the varied inputs, key and value as given
+  std::vector<CalibrationRun> runs;
+  // Filled by summarise_calibration, over the runs that have an angle:
+  std::size_t n = 0;
+  double angle_mean = 0.0, angle_sd = 0.0, ci_low = 0.0, ci_high = 0.0;  // [deg]; sd and ci NaN for n < 2
+  double density_mean = 0.0, density_sd = 0.0;                           // [kg m-3]; NaN without values
+  std::optional<bool> reproduces;  // the target within the 95 % interval (n >= 2)
+  bool within_one_sd = false;      // |mean - target| <= sd
+};
+
+// One point of the iso-target curve: at `level` of the second input (none for one
+// input), the first input's value where the mean angle meets the target.
+struct IsoTarget {
+  std::optional<double> level;
+  double value = 0.0;
+  std::optional<double> low, high;  // the target inside the 95 % interval; none: beyond the grid
+};
+
+struct CalibrationMap {
+  std::vector<std::string> keys;  // the varied inputs, in the order given
+  double target_angle = 42.0;     // [deg]
+  std::vector<CalibrationPoint> points;
+  std::vector<IsoTarget> iso;
+  std::vector<std::string> notes;
+};
+
+// Fills each point's statistics and the iso-target curve (numeric inputs only).
+void summarise_calibration(CalibrationMap& m);
+
+nlohmann::json calibration_json(const CalibrationMap& m);
+// One row per run: the point's values, the seed, angle, spread, bulk density, end,
+// retained particles and cost.
+std::string calibration_runs_csv(const CalibrationMap& m);
+// The angle (mean, +/- sd, each seed) and the bulk density against the first input, a
+// line per level of the second, the target as a line; the iso-target curve below for two
+// numeric inputs. Categorical points (model choices) are spread along x in order.
+std::vector<std::uint8_t> calibration_png(const CalibrationMap& m);
+
+}  // namespace jam::repose
