@@ -1,5 +1,6 @@
 #include "apps/calibration_sweep.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -37,13 +38,17 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
-// A folder name from a point's settings: "default", or key-value pairs joined by '_'.
+// A folder name from a point's settings: "default", or key-value pairs ("key-value")
+// joined by "__"; characters a shell or a file system may mind become '+'.
 std::string point_name(const std::vector<std::string>& sets) {
   if (sets.empty()) return "default";
   std::string n;
   for (const auto& s : sets) {
-    if (!n.empty()) n += "_";
-    for (char c : s) n += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-') ? c : (c == '=' ? '-' : '+');
+    if (!n.empty()) n += "__";
+    for (char c : s) {
+      const bool plain = std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_';
+      n += plain ? c : (c == '=' ? '-' : '+');
+    }
   }
   return n;
 }

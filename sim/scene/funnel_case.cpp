@@ -76,8 +76,8 @@ void check_funnel_case(const FunnelCase& c) {
     throw ConfigError(f, "rest_quantile", "expected a fraction in (0, 1], got " + num(c.rest_quantile));
   positive("frame_interval", c.frame_interval);
   positive("rolling_stiffness_factor", c.rolling_stiffness_factor);
-  if (!(c.wall_angle_deg > 0.0 && c.wall_angle_deg < 90.0))
-    throw ConfigError(f, "wall_angle_deg", "expected an angle in (0, 90) degrees, got " + num(c.wall_angle_deg));
+  if (!(c.wall_angle_deg > 0.0 && c.wall_angle_deg <= 90.0))
+    throw ConfigError(f, "wall_angle_deg", "expected an angle in (0, 90] degrees (90: a cylinder), got " + num(c.wall_angle_deg));
   if (!(c.outlet_height >= 0.0 && std::isfinite(c.outlet_height)))
     throw ConfigError(f, "outlet_height", "expected >= 0 (0: from the heap's size), got " + num(c.outlet_height));
   if (!(c.fill_margin >= 1.0 && std::isfinite(c.fill_margin)))
@@ -109,7 +109,8 @@ FunnelLayout funnel_layout(const FunnelCase& c) {
   const double steep = cone_radius(bulk, deg(50.0)) * std::tan(deg(50.0));
   l.outlet_height = c.outlet_height > 0.0 ? c.outlet_height : 1.2 * steep + l.d_max;
   // The funnel's height holds fill_margin times the bulk volume (a truncated cone).
-  const double r0 = 0.5 * c.outlet_diameter, k = 1.0 / std::tan(deg(c.wall_angle_deg));
+  // The radius grows by k per unit height; a cylinder's not at all (tan 90 is not infinite in floating point).
+  const double r0 = 0.5 * c.outlet_diameter, k = c.wall_angle_deg == 90.0 ? 0.0 : 1.0 / std::tan(deg(c.wall_angle_deg));
   const auto volume = [&](double h) {
     const double r1 = r0 + k * h;
     return std::numbers::pi * h / 3.0 * (r0 * r0 + r0 * r1 + r1 * r1);
@@ -151,6 +152,7 @@ Scene build_funnel_scene(const FunnelCase& c) {
   s.contact.friction_limit = c.friction_limit;
   s.contact.rolling_limit = c.rolling_limit;
   s.contact.rolling_stiffness_factor = c.rolling_stiffness_factor;
+  s.contact.adhesion_convention = c.adhesion_convention;
   InteractionSpec steel = s.default_interaction;
   steel.material_a = "sand";
   steel.material_b = "steel";
@@ -211,7 +213,8 @@ Scene build_funnel_scene(const FunnelCase& c) {
     return std::hypot(x - l.centre_x, y - l.centre_y) + r / sin_b <= l.upper_radius;
   };
   inside.lowest_z = [&](double x, double y, double r) {
-    return z_out + (std::hypot(x - l.centre_x, y - l.centre_y) + r / sin_b - r0) * tan_b;
+    const double past = std::hypot(x - l.centre_x, y - l.centre_y) + r / sin_b - r0;  // beyond the outlet's reach
+    return past <= 0.0 ? z_out : z_out + past * tan_b;
   };
   s.particles = deposit_heap(diameters_of(c), l.centre_x - l.upper_radius, l.centre_x + l.upper_radius, l.box_width,
                              z_out, c.seed + 1, "sand", &inside);
@@ -229,7 +232,8 @@ Scene build_funnel_scene(const FunnelCase& c) {
        << "\nbox_width = " << l.box_width << "\nbase = \"" << (c.base == BaseType::rough ? "rough" : "smooth")
        << "\"\nfill_time = " << c.fill_time << "\ngate_speed = " << c.gate_speed << "\nmax_time = " << c.max_time
        << "\nrest_speed = " << c.rest_speed << "\nrest_quantile = " << c.rest_quantile << "\nfriction = " << c.friction << "\nwall_friction = " << c.wall_friction
-       << "\nrolling_friction = " << c.rolling_friction << "\nsurface_energy = " << c.surface_energy
+       << "\nrolling_friction = " << c.rolling_friction << "\nadhesion_convention = \""
+       << (c.adhesion_convention == AdhesionConvention::edem ? "edem" : "work_of_adhesion") << "\"" << "\nsurface_energy = " << c.surface_energy
        << "\nfriction_limit = \"" << friction_limit_name(c.friction_limit) << "\"\nrolling_limit = \""
        << rolling_limit_name(c.rolling_limit) << "\"\nrolling_stiffness_factor = " << c.rolling_stiffness_factor
        << "\nseed = " << c.seed << "\n";

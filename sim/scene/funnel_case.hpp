@@ -28,7 +28,7 @@ struct FunnelCase {
   FunnelMethod method = FunnelMethod::gate;
   // Funnel [m], [deg]: a Hall flowmeter's orifice and cone (ASTM B213) by default.
   double outlet_diameter = 2.5e-3;
-  double wall_angle_deg = 60.0;    // funnel wall to the horizontal
+  double wall_angle_deg = 60.0;    // funnel wall to the horizontal; 90: a cylinder
   double outlet_height = 0.0;      // outlet above the base top (lift: at the end); 0: above the steepest heap
   double lift_speed = 0.02;        // lift: the funnel rises at this speed [m s-1]
   double fill_margin = 1.4;        // funnel volume over the poured bulk volume (0: no funnel walls above the fill)
@@ -58,6 +58,7 @@ struct FunnelCase {
   FrictionLimit friction_limit = FrictionLimit::net;
   RollingLimit rolling_limit = RollingLimit::net;
   double rolling_stiffness_factor = 3.0;
+  AdhesionConvention adhesion_convention = AdhesionConvention::edem;
   std::uint64_t seed = 1;
 };
 

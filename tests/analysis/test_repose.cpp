@@ -209,6 +209,23 @@ TEST(Repose, RidgesInAPeriodicBoxGiveBothSides) {
   }
 }
 
+// The funnel test's heap sits in a box periodic along y, 3.2 base radii wide: it is a
+// cone, not a ridge, because its upper half covers a third of the period only.
+TEST(Repose, AConeInAPeriodicBoxIsStillACone) {
+  HeapShape s;
+  s.angle_deg = 38.0;
+  s.cx = 7.2e-3;
+  s.cy = 7.2e-3;
+  s.seed = 11;
+  HeapInput h = cone(s);
+  h.period_y = 3.2 * s.base_radius;
+  const Repose r = measure_repose(h, ReposeParams{});
+  EXPECT_EQ(r.geometry, "cone");
+  EXPECT_EQ(r.directions.size(), 8u);
+  EXPECT_NEAR(deg(r.angle_mean), 38.0, 1.5);
+  EXPECT_NEAR(r.axis_y, s.cy, 3e-4);
+}
+
 TEST(Repose, SolidFractionOfALatticeHeapIsPiOverSix) {
   // Equal spheres touching on a simple cubic lattice: solid fraction pi/6 = 0.5236.
   const double d = 150e-6, R = 5e-3, H = R * std::tan(40 * kDeg);

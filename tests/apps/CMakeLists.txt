@@ -233,6 +233,11 @@ add_test(NAME cli_repose_funnel_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/funnel_cli.sh $<TARGET_FILE:jamscope> ${CMAKE_CURRENT_BINARY_DIR}/funnel)
 set_tests_properties(cli_repose_funnel_test PROPERTIES PASS_REGULAR_EXPRESSION
   "PASS: the funnel test ran, resumed and measured its heap" TIMEOUT 300)
+jamscope_cli_test(calibrate_help ARGS calibrate --help PASS "Examples:.*jamscope calibrate --vary rolling_friction")
+add_test(NAME cli_calibrate_smoke
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_cli.sh $<TARGET_FILE:jamscope> ${CMAKE_CURRENT_BINARY_DIR}/calibrate)
+set_tests_properties(cli_calibrate_smoke PROPERTIES PASS_REGULAR_EXPRESSION
+  "PASS: calibrate swept the smoke funnel and resumed" TIMEOUT 300)
 
 # ParaView's XDMF readers on the sidecars of the smoke dump: the XDMF 3 readers on .xdmf,
 # the legacy XDMF Reader on .xdmf2, bit-equal to the HDF5 file. Skipped without ParaView.

@@ -20,7 +20,8 @@ print(f"end {r['end']} at t = {r['repose']['time']:.3f} s, {r['steps']} steps, {
       f"angle {j['angle_deg']:.1f} deg, {r['retained_in_funnel']} left in the funnel")
 ok = r["state"] == "done" and r["end"] in ("at_rest", "max_time") and r["steps"] > 0
 ok = ok and r["particle_steps_per_second"] > 0 and j["geometry"] == "cone" and len(j["angle_by_direction"]) == 8
-ok = ok and r["repose"]["angle_deg"] == j["angle_deg"] and j["bulk_density"] is not None
+# The sand's density is the funnel test's own (the smoke heap is too small for a core).
+ok = ok and r["repose"]["angle_deg"] == j["angle_deg"] and not any("density is unknown" in n for n in j["notes"])
 # The rest test's history ends below its speed when the heap came to rest.
 ok = ok and (r["end"] != "at_rest" or r["rest_history"][-1][2] < r["rest_speed"])
 raise SystemExit(0 if ok else 1)

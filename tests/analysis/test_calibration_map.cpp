@@ -1,0 +1,110 @@
+// The calibration map on synthetic sweeps with known answers: the per-point mean, sd and
+// Student-t interval, where the mean crosses the target and over which range the target
+// stays inside the interval, two inputs, and model choices that have no curve.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "analysis/pool/statistics.hpp"
+#include "analysis/repose/calibration_map.hpp"
+
+using namespace jam;
+using namespace jam::repose;
+
+namespace {
+
+CalibrationPoint point(const std::vector<std::pair<std::string, std::string>>& values, std::vector<double> angles,
+                       double density = 1500.0) {
+  CalibrationPoint p;
+  p.values = values;
+  for (const auto& [k, v] : values) p.name += k + "-" + v;
+  std::int64_t seed = 1;
+  for (double a : angles) {
+    CalibrationRun r;
+    r.seed = seed++;
+    r.done = true;
+    r.angle_deg = a;
+    r.bulk_density = density + a;
+    p.runs.push_back(r);
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST(CalibrationMap, StudentQuantilesAreTheTablesAndTheExpansion) {
+  EXPECT_DOUBLE_EQ(pool::student_t_975(2), 4.303);
+  EXPECT_DOUBLE_EQ(pool::student_t_975(30), 2.042);
+  EXPECT_NEAR(pool::student_t_975(40), 2.0211, 2e-4);
+  EXPECT_NEAR(pool::student_t_975(120), 1.9799, 2e-4);
+  EXPECT_TRUE(std::isnan(pool::student_t_975(0)));
+}
+
+TEST(CalibrationMap, OneInputCrossesTheTargetWithItsInterval) {
+  CalibrationMap m;
+  m.keys = {"rolling_friction"};
+  m.target_angle = 42.0;
+  m.points = {point({{"rolling_friction", "0.4"}}, {29, 30, 31}), point({{"rolling_friction", "0.8"}}, {39, 40, 41}),
+              point({{"rolling_friction", "1.2"}}, {49, 50, 51})};
+  summarise_calibration(m);
+  const CalibrationPoint& mid = m.points[1];
+  EXPECT_EQ(mid.n, 3u);
+  EXPECT_DOUBLE_EQ(mid.angle_mean, 40.0);
+  EXPECT_NEAR(mid.angle_sd, 1.0, 1e-12);
+  const double half = 4.303 / std::sqrt(3.0);
+  EXPECT_NEAR(mid.ci_low, 40.0 - half, 1e-12);
+  EXPECT_NEAR(mid.density_mean, 1540.0, 1e-9);
+  ASSERT_TRUE(mid.reproduces.has_value());
+  EXPECT_TRUE(*mid.reproduces);        // 42 is inside 40 +/- 2.48
+  EXPECT_FALSE(mid.within_one_sd);     // but 2 sd away
+  EXPECT_FALSE(*m.points[0].reproduces);
+  ASSERT_EQ(m.iso.size(), 1u);
+  EXPECT_NEAR(m.iso[0].value, 0.8 + 0.2 * 0.4, 1e-12);
+  // The interval of the mean reaches 42 from (42 - half) to (42 + half) on the line.
+  ASSERT_TRUE(m.iso[0].low && m.iso[0].high);
+  EXPECT_NEAR(*m.iso[0].low, 0.8 + (2.0 - half) / 10.0 * 0.4, 0.003);
+  EXPECT_NEAR(*m.iso[0].high, 0.8 + (2.0 + half) / 10.0 * 0.4, 0.003);
+  const auto j = calibration_json(m);
+  EXPECT_EQ(j["format"], "jamscope.calibration/1");
+  EXPECT_DOUBLE_EQ(j["points"][1]["values"]["rolling_friction"].get<double>(), 0.8);
+  EXPECT_EQ(j["points"][1]["reproduces_target"], true);
+  EXPECT_FALSE(calibration_png(m).empty());
+  EXPECT_NE(calibration_runs_csv(m).find("0.8,2,1,40,"), std::string::npos) << calibration_runs_csv(m);
+}
+
+TEST(CalibrationMap, TwoInputsGiveACurveAndAGridThatMissesTheTargetSaysSo) {
+  CalibrationMap m;
+  m.keys = {"rolling_friction", "surface_energy"};
+  // At Gamma = 4 mJ/m2 the angle rises 30 -> 50 over mu_r 0.4 -> 1.2; at 8 mJ/m2 it is
+  // 5 degrees higher; at 12 mJ/m2 it never comes down to 42.
+  for (const auto& [g, shift] : std::vector<std::pair<std::string, double>>{{"0.004", 0.0}, {"0.008", 5.0}, {"0.012", 20.0}})
+    for (const auto& [mu, a] : std::vector<std::pair<std::string, double>>{{"0.4", 30.0}, {"0.8", 40.0}, {"1.2", 50.0}})
+      m.points.push_back(point({{"rolling_friction", mu}, {"surface_energy", g}}, {a + shift - 1, a + shift, a + shift + 1}));
+  summarise_calibration(m);
+  ASSERT_EQ(m.iso.size(), 2u);
+  EXPECT_NEAR(*m.iso[0].level, 0.004, 1e-15);
+  EXPECT_NEAR(m.iso[0].value, 0.88, 1e-12);
+  EXPECT_NEAR(m.iso[1].value, 0.4 + 0.7 * 0.4, 1e-12);  // 35 -> 45 over 0.4 -> 0.8: 42 at 0.68
+  ASSERT_EQ(m.notes.size(), 1u);
+  EXPECT_NE(m.notes[0].find("does not cross 42.0 deg over rolling_friction at surface_energy = 0.012"), std::string::npos)
+      << m.notes[0];
+  EXPECT_FALSE(calibration_png(m).empty());
+}
+
+TEST(CalibrationMap, ModelChoicesHaveNoCurveAndTooFewSeedsNoInterval) {
+  CalibrationMap m;
+  m.keys = {"point"};
+  m.points = {point({{"point", "default"}}, {24, 26, 25}), point({{"point", "friction_limit-offset"}}, {41}),
+              point({{"point", "rolling_limit-offset"}}, {})};
+  summarise_calibration(m);
+  EXPECT_TRUE(m.iso.empty());
+  ASSERT_FALSE(m.notes.empty());
+  EXPECT_NE(m.notes[0].find("not numeric"), std::string::npos);
+  EXPECT_FALSE(*m.points[0].reproduces);
+  EXPECT_FALSE(m.points[1].reproduces.has_value());  // one seed: no interval
+  EXPECT_TRUE(std::isnan(m.points[1].angle_sd));
+  EXPECT_EQ(m.points[2].n, 0u);
+  const auto j = calibration_json(m);
+  EXPECT_TRUE(j["points"][2]["angle_deg"]["mean"].is_null());
+  EXPECT_FALSE(calibration_png(m).empty());
+}
