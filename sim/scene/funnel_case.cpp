@@ -145,32 +145,12 @@ Scene build_funnel_scene(const FunnelCase& c) {
   s.run.seed = c.seed;
   s.run.duration = c.max_time;
   s.run.output_interval = c.frame_interval;
-  s.materials.push_back({"sand", c.particle_density, 50e6, 0.3});
-  s.materials.push_back({"steel", c.wall_density, c.wall_youngs_modulus, c.wall_poisson_ratio});
-  s.default_interaction =
-      InteractionSpec{"", "", c.friction, c.restitution, c.rolling_friction, c.rolling_damping, c.surface_energy};
-  s.contact.friction_limit = c.friction_limit;
-  s.contact.rolling_limit = c.rolling_limit;
-  s.contact.rolling_stiffness_factor = c.rolling_stiffness_factor;
-  s.contact.adhesion_convention = c.adhesion_convention;
-  InteractionSpec steel = s.default_interaction;
-  steel.material_a = "sand";
-  steel.material_b = "steel";
-  steel.friction = c.wall_friction;
-  s.interactions.push_back(steel);
-
-  WallSpec base;
-  base.name = "base";
-  base.material = "sand";
-  if (c.base == BaseType::rough) {
-    base.kind = WallKind::rough_plane;
-    base.cap_radius = c.cap_radius;
-    base.cap_spacing = c.cap_spacing;
-  } else {
-    base.kind = WallKind::plane;
-    base.normal = Vec3(0, 0, 1);
-  }
-  s.walls.push_back(base);
+  const ContactModelSpec contact{c.adhesion_convention, c.friction_limit, c.rolling_limit, c.rolling_stiffness_factor};
+  add_sand_and_steel(s,
+                     {c.particle_density, c.wall_density, c.wall_youngs_modulus, c.wall_poisson_ratio, c.friction,
+                      c.wall_friction, c.restitution, c.rolling_friction, c.rolling_damping, c.surface_energy},
+                     contact);
+  s.walls.push_back(paper_base(c.base, c.cap_radius, c.cap_spacing));
 
   // A lifted funnel starts on the base's top and ends with its outlet at outlet_height.
   const bool lift = c.method == FunnelMethod::lift;

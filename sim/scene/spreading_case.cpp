@@ -196,6 +196,36 @@ std::vector<ParticleSpec> deposit_heap(const std::vector<double>& diameters, dou
   return out;
 }
 
+WallSpec paper_base(BaseType type, double cap_radius, double cap_spacing) {
+  WallSpec base;
+  base.name = "base";
+  base.material = "sand";
+  if (type == BaseType::rough) {
+    base.kind = WallKind::rough_plane;
+    base.top_z = 0.0;
+    base.cap_radius = cap_radius;
+    base.cap_spacing = cap_spacing;
+  } else {
+    base.kind = WallKind::plane;
+    base.point = Vec3::Zero();
+    base.normal = Vec3(0, 0, 1);
+  }
+  return base;
+}
+
+void add_sand_and_steel(Scene& s, const SandAndSteel& m, const ContactModelSpec& contact) {
+  s.materials.push_back({"sand", m.sand_density, 50e6, 0.3});
+  s.materials.push_back({"steel", m.steel_density, m.steel_youngs_modulus, m.steel_poisson_ratio});
+  s.default_interaction =
+      InteractionSpec{"", "", m.friction, m.restitution, m.rolling_friction, m.rolling_damping, m.surface_energy};
+  s.contact = contact;
+  InteractionSpec steel = s.default_interaction;
+  steel.material_a = "sand";
+  steel.material_b = "steel";
+  steel.friction = m.steel_friction;
+  s.interactions.push_back(steel);
+}
+
 Scene build_spreading_scene(const SpreadingCase& c) {
   check_spreading_case(c);
   const SpreadingLayout l = spreading_layout(c);
@@ -204,32 +234,14 @@ Scene build_spreading_scene(const SpreadingCase& c) {
   s.run.seed = c.seed;
   s.run.duration = l.end_time;
   s.run.output_interval = c.frame_interval;
-  s.materials.push_back({"sand", 2650.0, 50e6, 0.3});
-  s.materials.push_back({"steel", c.blade_density, c.blade_youngs_modulus, c.blade_poisson_ratio});
-  s.default_interaction =
-      InteractionSpec{"", "", c.friction, c.restitution, c.rolling_friction, c.rolling_damping, c.surface_energy};
-  s.contact.friction_limit = c.friction_limit;
-  s.contact.rolling_limit = c.rolling_limit;
-  InteractionSpec blade = s.default_interaction;
-  blade.material_a = "sand";
-  blade.material_b = "steel";
-  blade.friction = c.blade_friction;
-  s.interactions.push_back(blade);
-
-  WallSpec base;
-  base.name = "base";
-  base.material = "sand";
-  if (c.base == BaseType::rough) {
-    base.kind = WallKind::rough_plane;
-    base.top_z = 0.0;
-    base.cap_radius = c.cap_radius;
-    base.cap_spacing = c.cap_spacing;
-  } else {
-    base.kind = WallKind::plane;
-    base.point = Vec3::Zero();
-    base.normal = Vec3(0, 0, 1);
-  }
-  s.walls.push_back(base);
+  ContactModelSpec contact;
+  contact.friction_limit = c.friction_limit;
+  contact.rolling_limit = c.rolling_limit;
+  add_sand_and_steel(s,
+                     {2650.0, c.blade_density, c.blade_youngs_modulus, c.blade_poisson_ratio, c.friction,
+                      c.blade_friction, c.restitution, c.rolling_friction, c.rolling_damping, c.surface_energy},
+                     contact);
+  s.walls.push_back(paper_base(c.base, c.cap_radius, c.cap_spacing));
 
   const auto diameters = sample_diameters(c.psd, c.heap_particles, c.seed);
   s.particles = deposit_heap(diameters, l.heap_x_min + 1e-6, l.heap_x_min + l.heap_length, c.width, 0.0,

@@ -74,6 +74,19 @@ SpreadingLayout spreading_layout(const SpreadingCase& c);
 // (e.g. a gap below the largest diameter: valid physics, large particles cannot pass).
 std::vector<std::string> check_spreading_case(const SpreadingCase& c);
 
+// The paper's base, named "base", its top at z = 0: fixed caps (rough) or a plane (smooth).
+WallSpec paper_base(BaseType base, double cap_radius, double cap_spacing);
+
+// The paper's sand ("sand", density 2650 unless given, E = 50 MPa, nu = 0.3) and a steel
+// ("steel"), the sand-sand contact as the default interaction and sand-steel with its
+// own friction; the model choices of `contact`.
+struct SandAndSteel {
+  double sand_density = 2650.0;
+  double steel_density, steel_youngs_modulus, steel_poisson_ratio;
+  double friction, steel_friction, restitution, rolling_friction, rolling_damping, surface_energy;
+};
+void add_sand_and_steel(Scene& s, const SandAndSteel& m, const ContactModelSpec& contact);
+
 // The full scene: materials, walls (base, blade with its timeline), heap
 // particles deposited without overlap in front of the blade.
 Scene build_spreading_scene(const SpreadingCase& c);
