@@ -233,12 +233,13 @@ CalibrationOutcome run_calibration(const CalibrationPlan& plan, const fs::path& 
   staged.commit();
   out.json = dir / "calibration.json";
 
-  std::printf("\n%-44s %3s %18s %22s %s\n", "point", "n", "angle [deg]", "bulk density [kg/m3]", "target in 95 % CI");
+  std::printf("\n%-44s %3s %8s %18s %22s %s\n", "point", "n", "left out", "angle [deg]", "bulk density [kg/m3]",
+              "target in 95 % CI");
   for (const auto& p : map.points) {
     char a[64], d[64];
     std::snprintf(a, sizeof a, "%.1f +/- %.1f", p.angle_mean, p.angle_sd);
     std::snprintf(d, sizeof d, "%.0f +/- %.0f", p.density_mean, p.density_sd);
-    std::printf("%-44s %3zu %18s %22s %s\n", p.name.c_str(), p.n, a, d,
+    std::printf("%-44s %3zu %8zu %18s %22s %s\n", p.name.c_str(), p.n, p.clogged, a, d,
                 p.reproduces ? (*p.reproduces ? "yes" : "no") : "-");
   }
   for (const auto& t : map.iso) {

@@ -82,13 +82,25 @@ void crossings(const std::vector<const CalibrationPoint*>& line, const std::vect
 
 }  // namespace
 
+bool kept_run(const CalibrationRun& r) {
+  const bool emptied = r.particles <= 0 || static_cast<double>(r.retained_in_funnel) <= 0.05 * static_cast<double>(r.particles);
+  return r.done && r.angle_deg && r.end == "at_rest" && emptied;
+}
+
 void summarise_calibration(CalibrationMap& m) {
   for (CalibrationPoint& p : m.points) {
     std::vector<double> a, d;
+    p.clogged = 0;
     for (const CalibrationRun& r : p.runs) {
-      if (r.done && r.angle_deg) a.push_back(*r.angle_deg);
-      if (r.done && r.bulk_density) d.push_back(*r.bulk_density);
+      if (r.done && r.angle_deg && !kept_run(r)) ++p.clogged;
+      if (!kept_run(r)) continue;
+      a.push_back(*r.angle_deg);
+      if (r.bulk_density) d.push_back(*r.bulk_density);
     }
+    if (p.clogged > 0)
+      m.notes.push_back(p.name + ": " + std::to_string(p.clogged) + " of " + std::to_string(p.runs.size()) +
+                        " runs left out: the funnel held more than 5 % of the fill (an arch) or the heap never came "
+                        "to rest");
     p.n = a.size();
     p.angle_mean = a.empty() ? kNaN : pool::mean(a);
     p.angle_sd = pool::sample_sd(a);
@@ -145,6 +157,7 @@ json calibration_json(const CalibrationMap& m) {
     for (const auto& [k, v] : p.values) pj["values"][k] = number_of(v) ? json(*number_of(v)) : json(v);
     pj["runs"] = p.runs.size();
     pj["n"] = p.n;
+    pj["runs_left_out"] = p.clogged;
     pj["angle_deg"] = {{"mean", finite_or_null(p.angle_mean)},
                        {"sd", finite_or_null(p.angle_sd)},
                        {"ci95", {finite_or_null(p.ci_low), finite_or_null(p.ci_high)}}};
@@ -160,6 +173,7 @@ json calibration_json(const CalibrationMap& m) {
                              {"bulk_density", opt(r.bulk_density)},
                              {"end", r.end},
                              {"retained_in_funnel", r.retained_in_funnel},
+                             {"kept", kept_run(r)},
                              {"simulate_seconds", r.simulate_seconds},
                              {"particle_steps_per_second", r.particle_steps_per_second},
                              {"error", r.error}});

@@ -29,8 +29,9 @@ struct CalibrationPoint {
   std::string name;  // its folder
   std::vector<std::pair<std::string, std::string>> values;  // the varied inputs, key and value as given
   std::vector<CalibrationRun> runs;
-  // Filled by summarise_calibration, over the runs that have an angle:
+  // Filled by summarise_calibration, over the valid runs (see kept_run):
   std::size_t n = 0;
+  std::size_t clogged = 0;  // runs left out: the funnel held more than 5 % of the fill, or never came to rest
   double angle_mean = 0.0, angle_sd = 0.0, ci_low = 0.0, ci_high = 0.0;  // [deg]; sd and ci NaN for n < 2
   double density_mean = 0.0, density_sd = 0.0;                           // [kg m-3]; NaN without values
   std::optional<bool> reproduces;  // the target within the 95 % interval (n >= 2)
@@ -52,6 +53,11 @@ struct CalibrationMap {
   std::vector<IsoTarget> iso;
   std::vector<std::string> notes;
 };
+
+// Whether a run measures a repose angle at all: it came to rest, and its funnel let out
+// at least 95 % of the fill. A funnel that arched holds the heap back, and what fell
+// is not the heap the test is about.
+bool kept_run(const CalibrationRun& r);
 
 // Fills each point's statistics and the iso-target curve (numeric inputs only).
 void summarise_calibration(CalibrationMap& m);

@@ -25,6 +25,8 @@ CalibrationPoint point(const std::vector<std::pair<std::string, std::string>>& v
     r.done = true;
     r.angle_deg = a;
     r.bulk_density = density + a;
+    r.end = "at_rest";
+    r.particles = 5000;
     p.runs.push_back(r);
   }
   return p;
@@ -89,6 +91,24 @@ TEST(CalibrationMap, TwoInputsGiveACurveAndAGridThatMissesTheTargetSaysSo) {
   EXPECT_NE(m.notes[0].find("does not cross 42.0 deg over rolling_friction at surface_energy = 0.012"), std::string::npos)
       << m.notes[0];
   EXPECT_FALSE(calibration_png(m).empty());
+}
+
+TEST(CalibrationMap, RunsWhoseFunnelArchedAreLeftOut) {
+  CalibrationMap m;
+  m.keys = {"point"};
+  m.points = {point({{"point", "sticky"}}, {30, 8, 23, 41})};
+  m.points[0].runs[1].retained_in_funnel = 4300;  // an arch: most of the fill stayed up
+  m.points[0].runs[2].retained_in_funnel = 251;   // just over 5 %
+  m.points[0].runs[3].end = "max_time";           // never at rest
+  summarise_calibration(m);
+  EXPECT_EQ(m.points[0].n, 1u);
+  EXPECT_EQ(m.points[0].clogged, 3u);
+  EXPECT_DOUBLE_EQ(m.points[0].angle_mean, 30.0);
+  EXPECT_FALSE(m.points[0].reproduces.has_value());
+  bool noted = false;
+  for (const auto& n : m.notes) noted = noted || n.find("sticky: 3 of 4 runs left out") != std::string::npos;
+  EXPECT_TRUE(noted);
+  EXPECT_EQ(calibration_json(m)["points"][0]["runs_left_out"], 3);
 }
 
 TEST(CalibrationMap, ModelChoicesHaveNoCurveAndTooFewSeedsNoInterval) {
