@@ -240,9 +240,9 @@ FunnelOutcome run_funnel(const std::string& preset, const std::vector<std::strin
                     100.0 * c.rest_quantile, v_rest, c.rest_speed, test_from);
       Motion last;
       bool at_rest = false;
-      // This session's frames; a resumed run appends to the earlier ones.
-      nlohmann::json history = rec.value("rest_history", nlohmann::json::array());
-      if (!(fs::exists(dump, ec) && fs::exists(dir / "run.h5.checkpoint", ec))) history = nlohmann::json::array();
+      // A dump with a checkpoint is continued, and its rest history with it.
+      const bool resume = fs::exists(dump, ec) && fs::exists(dir / "run.h5.checkpoint", ec);
+      nlohmann::json history = resume ? rec.value("rest_history", nlohmann::json::array()) : nlohmann::json::array();
       DumpRunRequest rq;
       rq.out = dump.string();
       rq.progress = o.progress;
@@ -257,8 +257,8 @@ FunnelOutcome run_funnel(const std::string& preset, const std::vector<std::strin
       };
       RunStats stats;
       rq.stats = &stats;
-      rq.resume = fs::exists(dump, ec) && fs::exists(dir / "run.h5.checkpoint", ec);
-      rq.overwrite = !rq.resume;
+      rq.resume = resume;
+      rq.overwrite = !resume;
       if (!rq.resume) rec["simulate_seconds"] = 0.0, rec["particle_steps"] = 0.0, rec["steps"] = 0;
       const auto t0 = std::chrono::steady_clock::now();
       const bool finished = run_scene_to_dump(scene, rq);

@@ -54,7 +54,6 @@ FunnelCase funnel_preset(const std::string& name) {
     c.particles = 400;
     c.fill_time = 0.01;
     c.max_time = 0.15;
-    c.frame_interval = 5e-3;
   } else {
     throw ConfigError("command line", "preset", "expected funnel, funnel-lift or funnel-smoke, got '" + name + "'");
   }
