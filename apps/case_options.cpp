@@ -46,8 +46,7 @@ const SettingTable<SpreadingCase>& table() {
     s.count("heap_particles", &SpreadingCase::heap_particles);
     s.seed("seed", &SpreadingCase::seed);
     s.base("base", &SpreadingCase::base);
-    s.friction_limit("friction_limit", &SpreadingCase::friction_limit);
-    s.rolling_limit("rolling_limit", &SpreadingCase::rolling_limit);
+    s.contact_model(&SpreadingCase::contact);
     return s;
   }();
   return t;

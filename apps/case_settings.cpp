@@ -57,4 +57,10 @@ RollingLimit setting_rolling_limit(const std::string& key, const std::string& v)
   return *r;
 }
 
+AdhesionConvention setting_adhesion_convention(const std::string& key, const std::string& v) {
+  const auto a = parse_adhesion_convention(v);
+  if (!a) throw ConfigError("--set", key, "expected edem or work_of_adhesion, got '" + v + "'");
+  return *a;
+}
+
 }  // namespace jam::app

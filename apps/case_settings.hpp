@@ -27,6 +27,7 @@ std::pair<std::string, std::string> split_setting(const std::string& assignment,
 [[noreturn]] void unknown_setting(const std::string& key, const std::vector<std::string>& keys);
 FrictionLimit setting_friction_limit(const std::string& key, const std::string& value);
 RollingLimit setting_rolling_limit(const std::string& key, const std::string& value);
+AdhesionConvention setting_adhesion_convention(const std::string& key, const std::string& value);
 
 template <class Case>
 class SettingTable {
@@ -58,11 +59,21 @@ class SettingTable {
   void base(const char* key, BaseType Case::*f) {
     add(key, [f](Case& c, const std::string&, const std::string& v) { c.*f = parse_base_type(v); });
   }
-  void friction_limit(const char* key, FrictionLimit Case::*f) {
-    add(key, [f](Case& c, const std::string& k, const std::string& v) { c.*f = setting_friction_limit(k, v); });
-  }
-  void rolling_limit(const char* key, RollingLimit Case::*f) {
-    add(key, [f](Case& c, const std::string& k, const std::string& v) { c.*f = setting_rolling_limit(k, v); });
+  // The model choices' keys: adhesion_convention, friction_limit, rolling_limit,
+  // rolling_stiffness_factor.
+  void contact_model(ContactModelSpec Case::*f) {
+    add("adhesion_convention", [f](Case& c, const std::string& k, const std::string& v) {
+      (c.*f).adhesion_convention = setting_adhesion_convention(k, v);
+    });
+    add("friction_limit", [f](Case& c, const std::string& k, const std::string& v) {
+      (c.*f).friction_limit = setting_friction_limit(k, v);
+    });
+    add("rolling_limit", [f](Case& c, const std::string& k, const std::string& v) {
+      (c.*f).rolling_limit = setting_rolling_limit(k, v);
+    });
+    add("rolling_stiffness_factor", [f](Case& c, const std::string& k, const std::string& v) {
+      (c.*f).rolling_stiffness_factor = setting_number(k, v);
+    });
   }
 
   std::vector<std::string> keys() const {

@@ -103,13 +103,13 @@ void add_export_command(CLI::App& app) {
   lmp->callback([=] {
     const SpreadingCase c = spreading_case_from(*preset, *gap, *base, *sets);
     // LAMMPS has one friction cap and one rolling cap, jamscope's "offset" (mu |F_ne + 2
-    // F_pulloff|). The default "net" is exported with the difference listed in README.txt;
+    // F_pulloff|). The default friction cap "net" is exported with the difference listed in README.txt;
     // a cap asked for by name that LAMMPS does not have is refused.
-    if (c.friction_limit == FrictionLimit::hertz || c.friction_limit == FrictionLimit::net_on_walls)
+    if (c.contact.friction_limit == FrictionLimit::hertz || c.contact.friction_limit == FrictionLimit::net_on_walls)
       throw ConfigError("--set", "friction_limit",
-                        std::string("the LAMMPS export cannot express \"") + friction_limit_name(c.friction_limit) +
+                        std::string("the LAMMPS export cannot express \"") + friction_limit_name(c.contact.friction_limit) +
                             "\": LAMMPS caps friction on |F_ne + 2 F_pulloff|, which is friction_limit=offset");
-    if (c.rolling_limit == RollingLimit::hertz)
+    if (c.contact.rolling_limit == RollingLimit::hertz)
       throw ConfigError("--set", "rolling_limit",
                         "the LAMMPS export cannot express \"hertz\": LAMMPS caps rolling on |F_ne + 2 F_pulloff|, which "
                         "is rolling_limit=offset");

@@ -47,19 +47,12 @@ const SettingTable<FunnelCase>& table() {
              {"restitution", &FunnelCase::restitution},
              {"rolling_friction", &FunnelCase::rolling_friction},
              {"rolling_damping", &FunnelCase::rolling_damping},
-             {"surface_energy", &FunnelCase::surface_energy},
-             {"rolling_stiffness_factor", &FunnelCase::rolling_stiffness_factor}})
+             {"surface_energy", &FunnelCase::surface_energy}})
       s.real(key, field);
     s.count("particles", &FunnelCase::particles);
     s.seed("seed", &FunnelCase::seed);
     s.base("base", &FunnelCase::base);
-    s.friction_limit("friction_limit", &FunnelCase::friction_limit);
-    s.rolling_limit("rolling_limit", &FunnelCase::rolling_limit);
-    s.add("adhesion_convention", [](FunnelCase& c, const std::string& k, const std::string& v) {
-      if (v != "edem" && v != "work_of_adhesion")
-        throw ConfigError("--set", k, "expected edem or work_of_adhesion, got '" + v + "'");
-      c.adhesion_convention = v == "edem" ? AdhesionConvention::edem : AdhesionConvention::work_of_adhesion;
-    });
+    s.contact_model(&FunnelCase::contact);
     s.add("method", [](FunnelCase& c, const std::string& k, const std::string& v) {
       const auto m = parse_funnel_method(v);
       if (!m) throw ConfigError("--set", k, "expected gate or lift, got '" + v + "'");

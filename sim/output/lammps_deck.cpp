@@ -345,7 +345,9 @@ LammpsDeck make_lammps_deck(const SpreadingCase& c, const std::string& command) 
   m.push_back({"time step", g(dt) + " s (" + s4(scene.run.time_step_fraction) + " Rayleigh time)", "timestep " + g(dt), ""});
   m.push_back({"particles", std::to_string(d.particles) + " (ids 0..N-1)", "type 1, ids 1..N (jamscope id + 1), same positions and radii", ""});
   m.push_back({"particle E*", s4(pp.e_star) + " Pa", "jkr E = 2(1-nu^2)E* = " + s4(2.0 * (1.0 - nu * nu) * pp.e_star) + ", nu = " + s4(nu), ""});
-  m.push_back({"surface energy", "gamma = " + s4(gamma) + " J/m2, w = 2 gamma = " + s4(w) + " (edem convention)",
+  m.push_back({"surface energy", "Gamma = " + s4(c.surface_energy) + " J/m2 read as " +
+                                     (c.contact.adhesion_convention == AdhesionConvention::edem ? "EDEM's (w = 2 Gamma)" : "the work of adhesion (w = Gamma)") +
+                                     ": w = " + s4(w) + " J/m2",
                "jkr gamma = " + s4(gamma) + " (LAMMPS: F = 4E*a^3/3R - sqrt(16 pi gamma E* a^3), pull-off 3 pi gamma R)", ""});
   m.push_back({"JKR detachment", "at delta_c (dF/da = 0)", "at -a_c^2/(3R), a_c = (9 pi gamma R^2/(4E*))^(1/3): the same point", ""});
   m.push_back({"normal damping", "2 sqrt(5/6) beta sqrt(2E*a m*) v_n, e = " + s4(c.restitution),
@@ -353,20 +355,20 @@ LammpsDeck make_lammps_deck(const SpreadingCase& c, const std::string& command) 
                ""});
   m.push_back({"tangential", "S_t = 8G*a, damping sqrt(S_t/S_n) x normal, mu = " + s4(pp.friction),
                "mindlin NULL (8G*a) x_gammat = " + s4(pp.tangential_damping_scale) + ", mu = " + s4(pp.friction),
-               c.friction_limit == FrictionLimit::offset
+               c.contact.friction_limit == FrictionLimit::offset
                    ? ""  // the friction cap mu|F_ne + 2 F_pulloff| in both
                    : "friction cap: LAMMPS mu|F_ne + 2 F_pulloff| (never zero under adhesion); jamscope mu max(F_net, 0) "
-                     "(friction_limit = " + std::string(friction_limit_name(c.friction_limit)) +
+                     "(friction_limit = " + std::string(friction_limit_name(c.contact.friction_limit)) +
                          "; offset is LAMMPS's)"});
   if (pp.rolling_friction > 0.0)
-    m.push_back({"rolling", "EPSD2: k_r = 3 S_n mu_r^2 R*^2 per contact, eta = " + s4(pp.rolling_damping) + ", mu_r = " + s4(pp.rolling_friction),
+    m.push_back({"rolling", "EPSD2: k_r = " + s4(pp.rolling_stiffness_factor) + " S_n mu_r^2 R*^2 per contact, eta = " + s4(pp.rolling_damping) + ", mu_r = " + s4(pp.rolling_friction),
                  "sds k_roll = " + s4(rr.k_roll) + " N/m, gamma_roll = " + s4(rr.gamma_roll) + " N s/m, mu_roll = " + s4(pp.rolling_friction),
                  "SDS has one k_roll: jamscope's at two median particles (r = " + s4(median) + " m) at the JKR zero-load radius a0 = " +
                      s4(rr.a0) + " m; " +
-                     (c.rolling_limit == RollingLimit::offset
+                     (c.contact.rolling_limit == RollingLimit::offset
                           ? std::string("the cap mu_r R*|F_n + 2F_pulloff| in both (rolling_limit = offset)")
                           : std::string("the cap mu_r R*|F_n + 2F_pulloff| against jamscope's mu_r R* |F_n| (rolling_limit = ") +
-                                rolling_limit_name(c.rolling_limit) + "; offset is LAMMPS's)") +
+                                rolling_limit_name(c.contact.rolling_limit) + "; offset is LAMMPS's)") +
                      "; LAMMPS's damping acts also at the cap"});
   m.push_back({rough ? "rough base" : "smooth base",
                rough ? std::to_string(d.caps) + " caps of radius " + s4(c.cap_radius) + " m, pitch " + s4(c.cap_spacing) + " m, Ra " + s4(d.base_roughness_ra) + " m"

@@ -74,7 +74,7 @@ void check_funnel_case(const FunnelCase& c) {
   if (!(c.rest_quantile > 0.0 && c.rest_quantile <= 1.0))
     throw ConfigError(f, "rest_quantile", "expected a fraction in (0, 1], got " + num(c.rest_quantile));
   positive("frame_interval", c.frame_interval);
-  positive("rolling_stiffness_factor", c.rolling_stiffness_factor);
+  positive("rolling_stiffness_factor", c.contact.rolling_stiffness_factor);
   if (!(c.wall_angle_deg > 0.0 && c.wall_angle_deg <= 90.0))
     throw ConfigError(f, "wall_angle_deg", "expected an angle in (0, 90] degrees (90: a cylinder), got " + num(c.wall_angle_deg));
   if (!(c.outlet_height >= 0.0 && std::isfinite(c.outlet_height)))
@@ -144,11 +144,10 @@ Scene build_funnel_scene(const FunnelCase& c) {
   s.run.seed = c.seed;
   s.run.duration = c.max_time;
   s.run.output_interval = c.frame_interval;
-  const ContactModelSpec contact{c.adhesion_convention, c.friction_limit, c.rolling_limit, c.rolling_stiffness_factor};
   add_sand_and_steel(s,
                      {c.particle_density, c.wall_density, c.wall_youngs_modulus, c.wall_poisson_ratio, c.friction,
                       c.wall_friction, c.restitution, c.rolling_friction, c.rolling_damping, c.surface_energy},
-                     contact);
+                     c.contact);
   s.walls.push_back(paper_base(c.base, c.cap_radius, c.cap_spacing));
 
   // A lifted funnel starts on the base's top and ends with its outlet at outlet_height.
@@ -211,11 +210,9 @@ Scene build_funnel_scene(const FunnelCase& c) {
        << "\nbox_width = " << l.box_width << "\nbase = \"" << (c.base == BaseType::rough ? "rough" : "smooth")
        << "\"\nfill_time = " << c.fill_time << "\ngate_speed = " << c.gate_speed << "\nmax_time = " << c.max_time
        << "\nrest_speed = " << c.rest_speed << "\nrest_quantile = " << c.rest_quantile << "\nfriction = " << c.friction << "\nwall_friction = " << c.wall_friction
-       << "\nrolling_friction = " << c.rolling_friction << "\nadhesion_convention = \""
-       << (c.adhesion_convention == AdhesionConvention::edem ? "edem" : "work_of_adhesion") << "\"" << "\nsurface_energy = " << c.surface_energy
-       << "\nfriction_limit = \"" << friction_limit_name(c.friction_limit) << "\"\nrolling_limit = \""
-       << rolling_limit_name(c.rolling_limit) << "\"\nrolling_stiffness_factor = " << c.rolling_stiffness_factor
-       << "\nseed = " << c.seed << "\n";
+       << "\nrolling_friction = " << c.rolling_friction << "\nsurface_energy = " << c.surface_energy
+       << "\nseed = " << c.seed << "\n"
+       << contact_model_lines(c.contact);
   s.source_text = text.str();
   return s;
 }

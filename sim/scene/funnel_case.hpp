@@ -55,10 +55,7 @@ struct FunnelCase {
   double wall_youngs_modulus = 193e9, wall_poisson_ratio = 0.3, wall_density = 7980.0;
   double friction = 0.65, wall_friction = 0.44, restitution = 0.7, rolling_friction = 0.8, rolling_damping = 0.3,
          surface_energy = 8.0e-3;
-  FrictionLimit friction_limit = FrictionLimit::net;
-  RollingLimit rolling_limit = RollingLimit::net;
-  double rolling_stiffness_factor = 3.0;
-  AdhesionConvention adhesion_convention = AdhesionConvention::edem;
+  ContactModelSpec contact;  // the model choices (scene.hpp)
   std::uint64_t seed = 1;
 };
 

@@ -33,9 +33,19 @@ struct InteractionSpec {
 };
 
 enum class AdhesionConvention {
-  edem,              // work of adhesion w = 2*gamma (EDEM's JKR, the paper's Gamma)
-  work_of_adhesion,  // w = gamma: the given value is the work of adhesion itself
+  edem,              // work of adhesion w = 2*gamma (EDEM's JKR surface energy)
+  work_of_adhesion,  // w = gamma: the given value is the work of adhesion itself (default)
 };
+
+// "edem", "work_of_adhesion"; nullopt for another word.
+inline std::optional<AdhesionConvention> parse_adhesion_convention(const std::string& word) {
+  if (word == "edem") return AdhesionConvention::edem;
+  if (word == "work_of_adhesion") return AdhesionConvention::work_of_adhesion;
+  return std::nullopt;
+}
+inline const char* adhesion_convention_name(AdhesionConvention a) {
+  return a == AdhesionConvention::edem ? "edem" : "work_of_adhesion";
+}
 
 // Which normal force caps the Coulomb friction |F_t| <= mu F under adhesion.
 // The default is the positive part of the net JKR force: EDEM's help has its JKR
@@ -81,10 +91,14 @@ inline const char* rolling_limit_name(RollingLimit r) {
   return r == RollingLimit::net ? "net" : r == RollingLimit::hertz ? "hertz" : "offset";
 }
 
+// The defaults are the choices that reproduce the paper's calibration, its 42 degree
+// funnel heap, with the paper's Gamma and mu_r (docs/calibration.md): Gamma read as the
+// work of adhesion and the rolling moment capped on the offset force. EDEM's reading
+// (w = 2 Gamma) arches the sand in the funnel; the net cap gives 38 degrees.
 struct ContactModelSpec {
-  AdhesionConvention adhesion_convention = AdhesionConvention::edem;
+  AdhesionConvention adhesion_convention = AdhesionConvention::work_of_adhesion;
   FrictionLimit friction_limit = FrictionLimit::net;
-  RollingLimit rolling_limit = RollingLimit::net;
+  RollingLimit rolling_limit = RollingLimit::offset;
   double rolling_stiffness_factor = 3.0;  // k_r = factor * k_n * mu_r^2 * R_r^2 (paper Eq. 6; LIGGGHTS 2.25)
 };
 

@@ -233,20 +233,18 @@ DomainSpec parse_domain(const Section& s) {
 ContactModelSpec parse_contact(const Section& s) {
   s.allow_only({"adhesion_convention", "rolling_stiffness_factor", "friction_limit", "rolling_limit"});
   ContactModelSpec c;
-  const std::string convention = s.string("adhesion_convention", "edem");
-  if (convention == "edem")
-    c.adhesion_convention = AdhesionConvention::edem;
-  else if (convention == "work_of_adhesion")
-    c.adhesion_convention = AdhesionConvention::work_of_adhesion;
+  const std::string convention = s.string("adhesion_convention", adhesion_convention_name(c.adhesion_convention));
+  if (const auto a = parse_adhesion_convention(convention))
+    c.adhesion_convention = *a;
   else
     s.fail("adhesion_convention", "expected \"edem\" or \"work_of_adhesion\", got \"" + convention + "\"");
   c.rolling_stiffness_factor = s.number("rolling_stiffness_factor", c.rolling_stiffness_factor);
-  const std::string limit = s.string("friction_limit", "net");
+  const std::string limit = s.string("friction_limit", friction_limit_name(c.friction_limit));
   if (const auto f = parse_friction_limit(limit))
     c.friction_limit = *f;
   else
     s.fail("friction_limit", "expected \"hertz\", \"net\", \"net_on_walls\" or \"offset\", got \"" + limit + "\"");
-  const std::string rolling = s.string("rolling_limit", "net");
+  const std::string rolling = s.string("rolling_limit", rolling_limit_name(c.rolling_limit));
   if (const auto r = parse_rolling_limit(rolling))
     c.rolling_limit = *r;
   else

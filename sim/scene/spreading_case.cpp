@@ -115,6 +115,7 @@ std::vector<std::string> check_spreading_case(const SpreadingCase& c) {
   positive("frame_interval", c.frame_interval);
   positive("contact_interval", c.contact_interval);
   positive("signal_interval", c.signal_interval);
+  positive("rolling_stiffness_factor", c.contact.rolling_stiffness_factor);
   if (c.settle_time < 0.0) throw ConfigError(f, "settle_time", "expected >= 0, got " + num(c.settle_time));
   if (c.heap_particles < 1)
     throw ConfigError(f, "heap_particles", "expected at least 1, got " + std::to_string(c.heap_particles));
@@ -226,6 +227,14 @@ void add_sand_and_steel(Scene& s, const SandAndSteel& m, const ContactModelSpec&
   s.interactions.push_back(steel);
 }
 
+std::string contact_model_lines(const ContactModelSpec& c) {
+  std::ostringstream t;
+  t << "adhesion_convention = \"" << adhesion_convention_name(c.adhesion_convention) << "\"\nfriction_limit = \""
+    << friction_limit_name(c.friction_limit) << "\"\nrolling_limit = \"" << rolling_limit_name(c.rolling_limit)
+    << "\"\nrolling_stiffness_factor = " << c.rolling_stiffness_factor << "\n";
+  return t.str();
+}
+
 Scene build_spreading_scene(const SpreadingCase& c) {
   check_spreading_case(c);
   const SpreadingLayout l = spreading_layout(c);
@@ -234,13 +243,10 @@ Scene build_spreading_scene(const SpreadingCase& c) {
   s.run.seed = c.seed;
   s.run.duration = l.end_time;
   s.run.output_interval = c.frame_interval;
-  ContactModelSpec contact;
-  contact.friction_limit = c.friction_limit;
-  contact.rolling_limit = c.rolling_limit;
   add_sand_and_steel(s,
                      {2650.0, c.blade_density, c.blade_youngs_modulus, c.blade_poisson_ratio, c.friction,
                       c.blade_friction, c.restitution, c.rolling_friction, c.rolling_damping, c.surface_energy},
-                     contact);
+                     c.contact);
   s.walls.push_back(paper_base(c.base, c.cap_radius, c.cap_spacing));
 
   const auto diameters = sample_diameters(c.psd, c.heap_particles, c.seed);
@@ -274,8 +280,8 @@ Scene build_spreading_scene(const SpreadingCase& c) {
        << "\nspread_length = " << c.spread_length << "\nheap_particles = " << c.heap_particles
        << "\nheap_length = " << l.heap_length << "\nsettle_time = " << c.settle_time
        << "\nlift_time = " << c.lift_time << "\naccel_time = " << c.accel_time << "\nseed = " << c.seed
-       << "\nfriction_limit = \"" << friction_limit_name(c.friction_limit) << "\"\nrolling_limit = \""
-       << rolling_limit_name(c.rolling_limit) << "\"\n";
+       << "\nsurface_energy = " << c.surface_energy << "\nrolling_friction = " << c.rolling_friction << "\n"
+       << contact_model_lines(c.contact);
   s.source_text = text.str();
   return s;
 }

@@ -51,10 +51,9 @@ struct SpreadingCase {
   double full_contact_interval = 20e-3;   // all contacts
   double signal_interval = 1e-4;          // wall forces and blade position
   std::uint64_t seed = 1;
-  // Which normal force caps friction under adhesion (scene.hpp FrictionLimit).
-  FrictionLimit friction_limit = FrictionLimit::net;
-  // Which normal force caps the rolling moment (scene.hpp RollingLimit).
-  RollingLimit rolling_limit = RollingLimit::net;
+  // The model choices (scene.hpp ContactModelSpec): the adhesion convention, the
+  // friction and rolling caps, the rolling stiffness factor.
+  ContactModelSpec contact;
 };
 
 // The preset's values ("smoke", "quick", "paper"); throws ConfigError for another name.
@@ -86,6 +85,9 @@ struct SandAndSteel {
   double friction, steel_friction, restitution, rolling_friction, rolling_damping, surface_energy;
 };
 void add_sand_and_steel(Scene& s, const SandAndSteel& m, const ContactModelSpec& contact);
+
+// The model choices as the lines of a case record ("adhesion_convention = ..." ...).
+std::string contact_model_lines(const ContactModelSpec& c);
 
 // The full scene: materials, walls (base, blade with its timeline), heap
 // particles deposited without overlap in front of the blade.

@@ -43,6 +43,9 @@ Scene bed_scene(int copies, bool half, Law law) {
   s.domain.upper = Vec3(d.lower.x() + length, d.upper.y(), d.upper.z());
   s.materials.push_back({"sand", 2650.0, 50e6, 0.3});
   s.default_interaction = InteractionSpec{"", "", 0.65, 0.7, 0.8, 0.3, 8.0e-3};
+  // The law of ../shared/bench/lammps (jkr gamma 0.008: w = 2 gamma) and of every
+  // figure this bench has given, whatever the scene defaults become.
+  s.contact = ContactModelSpec{AdhesionConvention::edem, FrictionLimit::net, RollingLimit::net, 3.0};
   if (law == Law::hertz_friction) {
     s.default_interaction.surface_energy = 0.0;
     s.default_interaction.rolling_friction = 0.0;

@@ -292,7 +292,7 @@ TEST_F(DumpWriterTest, SmokeRunWritesAValidDumpOnSchedule) {
   for (const auto& p : scene.particles) d.push_back(2 * p.radius);
   EXPECT_EQ(par(pm::d90), number_percentile(d, 0.9));
   EXPECT_EQ(f.read_string_attribute(sc::parameters, pm::base_type), "rough");
-  EXPECT_EQ(f.read_string_attribute(sc::parameters, pm::surface_energy_convention), "edem");
+  EXPECT_EQ(f.read_string_attribute(sc::parameters, pm::surface_energy_convention), "work_of_adhesion");
   EXPECT_EQ(f.read_string_attribute(sc::parameters, pm::config), scene.source_text);
   EXPECT_EQ(f.read_int_attribute(sc::parameters, pm::seed), 1);
   EXPECT_EQ(f.read_string_attribute(sc::parameters_walls, "-1"), "base");

@@ -20,7 +20,7 @@ using namespace jam::test;
 
 namespace {
 constexpr double kR = 70e-6;   // a 140 um sand particle on a flat wall (R* = r)
-constexpr double kW = 16e-3;   // w = 2 gamma
+constexpr double kW = 8e-3;    // w = gamma (the default adhesion_convention)
 
 // A sliding contact: a tangential spring stretched far beyond any Coulomb limit.
 ContactResult sliding(const PairParams& p, double overlap, bool cap_on_net) {
@@ -117,7 +117,10 @@ TEST(FrictionLimit, OffsetCapsAddTwicePullOffToTheNetForce) {
     EXPECT_NEAR(h.m_roll.norm(), p.rolling_friction * kR * load, 1e-9 * p.rolling_friction * kR * load) << overlap;
   }
   // Where the net law has nothing at zero net load, offset keeps 2 mu pull-off forces.
-  const PairParams net = build_pair_table(sand_scene(Vec3::Zero(), Vec3::Ones()))(0, 0);
+  Scene net_scene = sand_scene(Vec3::Zero(), Vec3::Ones());
+  net_scene.contact.friction_limit = FrictionLimit::net;
+  net_scene.contact.rolling_limit = RollingLimit::net;
+  const PairParams net = build_pair_table(net_scene)(0, 0);
   EXPECT_EQ(net.friction_offset, 0.0);
   EXPECT_EQ(net.rolling_offset, 0.0);
 }

@@ -15,7 +15,7 @@ using namespace jam::test;
 
 namespace {
 constexpr double kR = 100e-6;
-constexpr double kW = 16e-3;  // EDEM convention: w = 2 * 8 mJ/m^2
+constexpr double kW = 8e-3;  // the default convention: w = gamma = 8 mJ/m^2
 
 Scene ceiling_scene() {
   Scene s = sand_scene(Vec3(-1e-3, 0, -1e-3), Vec3(1e-3, 2e-3, 1e-3));

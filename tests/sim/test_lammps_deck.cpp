@@ -107,7 +107,9 @@ TEST(LammpsDeck, PairCoefficientsAreJamscopesLawInLammpsTerms) {
   EXPECT_EQ(w[0], "jkr");
   const double nu = std::stod(w[3]);
   EXPECT_NEAR(std::stod(w[1]) / (2.0 * (1.0 - nu * nu)), p.e_star, 1e-6 * p.e_star);  // LAMMPS's E*
-  EXPECT_EQ(std::stod(w[4]), c.surface_energy);  // gamma = w / 2 in both
+  // LAMMPS's gamma is half the work of adhesion: Gamma / 2 under the default (w = Gamma)
+  EXPECT_NEAR(std::stod(w[4]), 0.5 * p.work_of_adhesion, 1e-15);
+  EXPECT_NEAR(p.work_of_adhesion, c.surface_energy, 1e-18);
   // Tsuji: alpha sqrt(4/3 E* a m*) = jamscope's 2 sqrt(5/6) |beta| sqrt(2 E* a m*).
   const double alpha = jam::tsuji_alpha(std::stod(w[2]));
   EXPECT_NEAR(alpha * std::sqrt(4.0 / 3.0), 2.0 * std::sqrt(5.0 / 6.0) * std::abs(p.beta) * std::sqrt(2.0), 1e-12);
@@ -123,15 +125,18 @@ TEST(LammpsDeck, PairCoefficientsAreJamscopesLawInLammpsTerms) {
   ASSERT_GE(b.size(), 10u);
   EXPECT_EQ(b[0], "dmt");
   EXPECT_NEAR(std::stod(b[1]) / (2.0 * (1.0 - std::stod(b[3]))), t(0, 1).e_star, 1e-6 * t(0, 1).e_star);
-  EXPECT_NEAR(std::stod(b[4]), 0.75 * c.surface_energy, 1e-18);  // DMT pull-off 4 pi g' R = JKR's 3 pi g R
+  // DMT pull-off 4 pi g' R = JKR's 3 pi g R, with LAMMPS's g half the work of adhesion
+  EXPECT_NEAR(std::stod(b[4]), 0.75 * 0.5 * t(0, 1).work_of_adhesion, 1e-18);
   EXPECT_NEAR(std::stod(b[7]), 8.0 * t(0, 1).g_star, 1e-6 * t(0, 1).g_star);
   EXPECT_EQ(std::stod(b[9]), c.blade_friction);
 }
 
 // LAMMPS's caps are jamscope's "offset" caps: with them the mapping table says exact; with
-// the default "net" it lists the difference.
+// "net" it lists the difference.
 TEST(LammpsDeck, TheOffsetCapsAreLammpsOwn) {
   jam::SpreadingCase c = smoke(jam::BaseType::rough);
+  c.contact.friction_limit = jam::FrictionLimit::net;
+  c.contact.rolling_limit = jam::RollingLimit::net;
   auto row = [](const jam::LammpsDeck& d, const std::string& quantity) {
     for (const auto& r : d.mapping)
       if (r.quantity == quantity) return r.differs;
@@ -141,8 +146,8 @@ TEST(LammpsDeck, TheOffsetCapsAreLammpsOwn) {
   const jam::LammpsDeck net = jam::make_lammps_deck(c, "test");
   EXPECT_NE(row(net, "tangential").find("jamscope mu max(F_net, 0)"), std::string::npos);
   EXPECT_NE(row(net, "rolling").find("against jamscope's"), std::string::npos);
-  c.friction_limit = jam::FrictionLimit::offset;
-  c.rolling_limit = jam::RollingLimit::offset;
+  c.contact.friction_limit = jam::FrictionLimit::offset;
+  c.contact.rolling_limit = jam::RollingLimit::offset;
   const jam::LammpsDeck offset = jam::make_lammps_deck(c, "test");
   EXPECT_EQ(row(offset, "tangential"), "");  // exact
   EXPECT_NE(row(offset, "rolling").find("in both (rolling_limit = offset)"), std::string::npos);

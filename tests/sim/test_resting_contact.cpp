@@ -23,7 +23,7 @@ using namespace jam::test;
 
 namespace {
 constexpr double kR = 60e-6;  // the smallest sand size class, as the particle that failed
-constexpr double kW = 16e-3;  // w = 2 gamma, gamma = 8 mJ/m2
+constexpr double kW = 8e-3;  // w = gamma (the default convention), gamma = 8 mJ/m2
 
 // The history of the failing contact one step before it turned non-finite
 // (smoke preset, smooth base, gap 300 um, step 74041, particle id 17).

@@ -21,7 +21,7 @@ using namespace jam::test;
 
 namespace {
 constexpr double kR = 70e-6;  // a 140 um sand particle on a flat wall (R* = r)
-constexpr double kW = 16e-3;  // w = 2 gamma
+constexpr double kW = 8e-3;  // w = gamma (the default convention)
 
 // A contact whose rolling spring is wound far beyond any cap, with no tangential
 // spring, so the torque on i is the capped rolling moment alone.
@@ -66,8 +66,9 @@ TEST(RollingLimit, CapsOnTheNetJkrForceOrOnItsHertzPart) {
 }
 
 TEST(RollingLimit, SceneKeyChoosesItAndNamesABadWord) {
-  EXPECT_EQ(load_scene_string(sand_scene_toml(""), "r.toml").contact.rolling_limit, RollingLimit::net);
-  for (const auto& [word, limit] : {std::pair{"net", RollingLimit::net}, std::pair{"hertz", RollingLimit::hertz}}) {
+  EXPECT_EQ(load_scene_string(sand_scene_toml(""), "r.toml").contact.rolling_limit, RollingLimit::offset);
+  for (const auto& [word, limit] : {std::pair{"net", RollingLimit::net}, std::pair{"hertz", RollingLimit::hertz},
+                                    std::pair{"offset", RollingLimit::offset}}) {
     const Scene s = load_scene_string(sand_scene_toml("rolling_limit = \"" + std::string(word) + "\"\n"), "r.toml");
     EXPECT_EQ(s.contact.rolling_limit, limit) << word;
     EXPECT_EQ(build_pair_table(s)(0, 0).hertz_rolling_limit, limit == RollingLimit::hertz) << word;

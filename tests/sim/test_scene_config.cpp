@@ -75,7 +75,7 @@ lower = [-1e-3, 0, -2e-4]
 upper = [4e-3, 3e-3, 2e-3]
 
 [contact]
-adhesion_convention = "work_of_adhesion"
+adhesion_convention = "edem"
 rolling_stiffness_factor = 2.25
 
 [[materials]]
@@ -178,7 +178,7 @@ TEST(SceneConfig, RoundTripRunDomainContact) {
   EXPECT_EQ(s.domain.lower, Vec3(-1e-3, 0, -2e-4));
   EXPECT_EQ(s.domain.upper, Vec3(4e-3, 3e-3, 2e-3));
 
-  EXPECT_EQ(s.contact.adhesion_convention, jam::AdhesionConvention::work_of_adhesion);
+  EXPECT_EQ(s.contact.adhesion_convention, jam::AdhesionConvention::edem);  // not the default
   EXPECT_EQ(s.contact.rolling_stiffness_factor, 2.25);
 }
 
@@ -296,7 +296,10 @@ TEST(SceneConfig, DefaultsOfAMinimalScene) {
   EXPECT_EQ(s.run.threads, run.threads);
   EXPECT_EQ(s.run.skin, run.skin);
   EXPECT_EQ(s.run.seed, run.seed);
-  EXPECT_EQ(s.contact.adhesion_convention, jam::AdhesionConvention::edem);
+  // The calibrated model (docs/calibration.md): w = Gamma, the offset rolling cap.
+  EXPECT_EQ(s.contact.adhesion_convention, jam::AdhesionConvention::work_of_adhesion);
+  EXPECT_EQ(s.contact.rolling_limit, jam::RollingLimit::offset);
+  EXPECT_EQ(s.contact.friction_limit, jam::FrictionLimit::net);
   EXPECT_EQ(s.contact.rolling_stiffness_factor, 3.0);
   const jam::InteractionSpec def;
   EXPECT_EQ(s.default_interaction.friction, def.friction);
