@@ -31,7 +31,7 @@ jamscope_build() {
   cmake --build "$build_dir" -j "$(nproc)"
 }
 
-# The sanitizer and fuzz build (scripts/test's second pass, scripts/fuzz): clang 14 with
+# The sanitizer and fuzz build (CI's second stage, scripts/test-sanitize --subset; scripts/fuzz): clang 14 with
 # libFuzzer and the sanitizer runtimes, and LLVM's OpenMP for clang.
 JAMSCOPE_SANITIZER_PACKAGES=(clang libclang-rt-14-dev libomp-dev)
 
