@@ -54,7 +54,7 @@ nlohmann::json manifest_of(const LammpsDeck& d, const SpreadingCase& c, const st
                       {"layer_x_max", l.layer_x_max},
                       {"d90", heap_d90(c)},
                       {"surface_energy", c.surface_energy},
-                      {"surface_energy_convention", "edem"},
+                      {"surface_energy_convention", adhesion_convention_name(c.contact.adhesion_convention)},
                       {"seed", c.seed}};
   if (c.base == BaseType::rough) p["base_roughness_ra"] = d.base_roughness_ra;
   return {{"format", io_import::kExportFormat},

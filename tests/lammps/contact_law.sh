@@ -2,7 +2,7 @@
 # pull-off force on one pair in both codes"):
 #  1. pull-off: two particles of the median radius in the deck's own `pair_coeff 1 1` line,
 #     one frozen, the other drawn apart slowly; the largest tensile force must be the JKR
-#     pull-off (3/2) pi w R* that jamscope's law has (w = 2 gamma, edem convention), within 1 %
+#     pull-off (3/2) pi w R* that jamscope's law has (w = 2 gamma: the deck writes LAMMPS's gamma as w / 2), within 1 %
 #     (at 10 um/s the damping force is below 1e-3 of it);
 #  2. restitution: the same line with gamma = 0 (Hertz), a head-on impact at 0.1 m/s; the
 #     restitution LAMMPS realises must be jamscope's e = 0.7 within 2 % (jamscope's own test,
