@@ -204,13 +204,13 @@ add_test(NAME cli_export_lammps_writes_deck
   COMMAND jamscope export lammps --preset smoke --base smooth --out ${CMAKE_CURRENT_BINARY_DIR}/export_deck --overwrite)
 set_tests_properties(cli_export_lammps_writes_deck PROPERTIES
   PASS_REGULAR_EXPRESSION "wrote .*export_deck/ \\(300 particles, [0-9]+ steps" FIXTURES_SETUP jamscope_export_deck)
-# The model choices are case keys: the convention reaches the deck's mapping table, and a
-# bad word is named.
+# The model choices are case keys: the convention reaches the deck's mapping table and its
+# manifest (the default's, work_of_adhesion), and a bad word is named.
 add_test(NAME cli_case_adhesion_convention
-  COMMAND bash -c "\"$1\" export lammps --preset smoke --set adhesion_convention=edem --set rolling_stiffness_factor=2.25 --out \"$2\" --overwrite >/dev/null && grep -h 'read as\\|EPSD2' \"$2\"/README.txt"
+  COMMAND bash -c "\"$1\" export lammps --preset smoke --set adhesion_convention=edem --set rolling_stiffness_factor=2.25 --out \"$2\" --overwrite >/dev/null && grep -h 'read as\\|EPSD2' \"$2\"/README.txt && \"$1\" export lammps --preset smoke --out \"$2\" --overwrite >/dev/null && grep -o '\"surface_energy_convention\": *\"[a-z_]*\"' \"$2\"/jamscope-export.json"
           _ $<TARGET_FILE:jamscope> ${CMAKE_CURRENT_BINARY_DIR}/export_edem)
 set_tests_properties(cli_case_adhesion_convention PROPERTIES
-  PASS_REGULAR_EXPRESSION "read as EDEM's \\(w = 2 Gamma\\): w = 0\\.016.*k_r = 2\\.25 S_n")
+  PASS_REGULAR_EXPRESSION "read as EDEM's \\(w = 2 Gamma\\): w = 0\\.016.*k_r = 2\\.25 S_n.*\"surface_energy_convention\": *\"work_of_adhesion\"")
 add_test(NAME cli_case_adhesion_convention_bad
   COMMAND jamscope run --preset smoke --set adhesion_convention=jkr --out ${CMAKE_CURRENT_BINARY_DIR}/convention_refused)
 set_tests_properties(cli_case_adhesion_convention_bad PROPERTIES
