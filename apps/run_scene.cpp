@@ -1,12 +1,10 @@
 #include "apps/run_scene.hpp"
 
-#include <fcntl.h>
 #include <omp.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
-#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -17,6 +15,7 @@
 #include "sim/output/checkpoint.hpp"
 #include "sim/output/dump_writer.hpp"
 #include "sim/schema/errors.hpp"
+#include "sim/schema/output_folder.hpp"
 #include "sim/core/world.hpp"
 #include "sim/output/xdmf.hpp"
 
@@ -103,11 +102,7 @@ void require_writable(const std::string& path) {
   const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
   if (!fs::is_directory(dir, ec))
     throw IoError(path + ": cannot write the dump: directory " + dir.string() + " does not exist");
-  const std::string probe = path + ".write-test";
-  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw IoError(path + ": cannot write the dump (" + std::strerror(errno) + ")");
-  ::close(fd);
-  ::unlink(probe.c_str());
+  schema::require_writable_folder(dir, "write the dump", path);
 }
 
 std::string checkpoint_path_for(const std::string& dump) { return dump + ".checkpoint"; }

@@ -10,4 +10,9 @@ namespace jam::schema {
 // Throws jam::IoError "<dir>: cannot <what> (<reason>)", e.g. what = "write the analysis".
 void require_output_folder(const std::filesystem::path& dir, const std::string& what);
 
+// The probe alone, in a folder that exists: a file of a name no other process uses is
+// created exclusively (nothing of the caller's is truncated) and removed. Throws
+// "<label>: cannot <what> (the folder is not writable: <reason>)".
+void require_writable_folder(const std::filesystem::path& dir, const std::string& what, const std::string& label);
+
 }  // namespace jam::schema
