@@ -234,18 +234,22 @@ CalibrationOutcome run_calibration(const CalibrationPlan& plan, const fs::path& 
   out.json = dir / "calibration.json";
 
   std::printf("\n%-44s %3s %8s %18s %22s %s\n", "point", "n", "left out", "angle [deg]", "bulk density [kg/m3]",
-              "target in 95 % CI");
+              "target in 95 % CI (own / pooled SD)");
   for (const auto& p : map.points) {
     char a[64], d[64];
     std::snprintf(a, sizeof a, "%.1f +/- %.1f", p.angle_mean, p.angle_sd);
     std::snprintf(d, sizeof d, "%.0f +/- %.0f", p.density_mean, p.density_sd);
-    std::printf("%-44s %3zu %8zu %18s %22s %s\n", p.name.c_str(), p.n, p.clogged, a, d,
-                p.reproduces ? (*p.reproduces ? "yes" : "no") : "-");
+    std::printf("%-44s %3zu %8zu %18s %22s %s / %s\n", p.name.c_str(), p.n, p.clogged, a, d,
+                p.reproduces ? (*p.reproduces ? "yes" : "no") : "-",
+                p.reproduces_pooled ? (*p.reproduces_pooled ? "yes" : "no") : "-");
   }
+  if (map.pooled_df > 0)
+    std::printf("  seed SD pooled over the points: %.2f deg (%zu degrees of freedom)%s\n", map.pooled_sd, map.pooled_df,
+                map.iso_bars_pooled ? "; the iso-target bars use it" : "");
   for (const auto& t : map.iso) {
-    std::printf("  iso-target %.1f deg: %s = %.4g (%s .. %s)%s\n", map.target_angle, map.keys[0].c_str(), t.value,
+    std::printf("  iso-target %.1f deg: %s = %.4g (%s .. %s)%s\n", map.target_angle, map.keys[t.along].c_str(), t.value,
                 t.low ? number_text(*t.low).c_str() : "beyond the grid", t.high ? number_text(*t.high).c_str() : "beyond the grid",
-                t.level ? (" at " + map.keys[1] + " = " + number_text(*t.level)).c_str() : "");
+                t.level ? (" at " + map.keys[1 - t.along] + " = " + number_text(*t.level)).c_str() : "");
   }
   for (const auto& n : map.notes) std::printf("  note: %s\n", n.c_str());
   std::printf("  wrote %s/{calibration.json, calibration_runs.csv, calibration.png}\n", dir.string().c_str());

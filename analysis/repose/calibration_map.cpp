@@ -46,7 +46,9 @@ std::string fmt(double v, const char* f) {
 
 // The iso-target crossings along one line of points (x ascending).
 void crossings(const std::vector<const CalibrationPoint*>& line, const std::vector<double>& x, double target,
-               std::optional<double> level, std::vector<IsoTarget>& out) {
+               bool pooled, std::size_t along, std::optional<double> level, std::vector<IsoTarget>& out) {
+  const auto low = [&](const CalibrationPoint* p) { return pooled ? p->pooled_low : p->ci_low; };
+  const auto high = [&](const CalibrationPoint* p) { return pooled ? p->pooled_high : p->ci_high; };
   // The mean and the interval, linearly interpolated on a fine grid between points.
   const int per = 200;
   std::vector<double> xs, mean, lo, hi;
@@ -55,15 +57,18 @@ void crossings(const std::vector<const CalibrationPoint*>& line, const std::vect
       const double f = static_cast<double>(s) / per;
       xs.push_back(x[i] + f * (x[i + 1] - x[i]));
       mean.push_back(line[i]->angle_mean + f * (line[i + 1]->angle_mean - line[i]->angle_mean));
-      lo.push_back(line[i]->ci_low + f * (line[i + 1]->ci_low - line[i]->ci_low));
-      hi.push_back(line[i]->ci_high + f * (line[i + 1]->ci_high - line[i]->ci_high));
+      lo.push_back(low(line[i]) + f * (low(line[i + 1]) - low(line[i])));
+      hi.push_back(high(line[i]) + f * (high(line[i + 1]) - high(line[i])));
     }
   for (std::size_t i = 0; i + 1 < x.size(); ++i) {
     const double a = line[i]->angle_mean - target, b = line[i + 1]->angle_mean - target;
     if (!(a * b <= 0.0) || a == b) continue;
     if (b == 0.0 && i + 2 < x.size()) continue;  // counted as the next segment's start
     IsoTarget t;
+    t.along = along;
     t.level = level;
+    t.line_min = x.front();
+    t.line_max = x.back();
     t.value = x[i] + a / (a - b) * (x[i + 1] - x[i]);
     // Walk out from the crossing while the target stays inside the interval.
     std::size_t c = 0;
@@ -113,6 +118,28 @@ void summarise_calibration(CalibrationMap& m) {
     if (p.n >= 2) p.reproduces = p.ci_low <= m.target_angle && m.target_angle <= p.ci_high;
     p.within_one_sd = p.n >= 2 && std::abs(p.angle_mean - m.target_angle) <= p.angle_sd;
   }
+  double sum_sq = 0.0;
+  m.pooled_df = 0;
+  for (const CalibrationPoint& p : m.points)
+    if (p.n >= 2) {
+      sum_sq += static_cast<double>(p.n - 1) * p.angle_sd * p.angle_sd;
+      m.pooled_df += p.n - 1;
+    }
+  m.pooled_sd = m.pooled_df > 0 ? std::sqrt(sum_sq / static_cast<double>(m.pooled_df)) : kNaN;
+  for (CalibrationPoint& p : m.points) {
+    const double half = m.pooled_df > 0 && p.n > 0
+                            ? pool::student_t_975(m.pooled_df) * m.pooled_sd / std::sqrt(static_cast<double>(p.n))
+                            : kNaN;
+    p.pooled_low = p.angle_mean - half;
+    p.pooled_high = p.angle_mean + half;
+    p.reproduces_pooled.reset();
+    if (std::isfinite(half)) p.reproduces_pooled = p.pooled_low <= m.target_angle && m.target_angle <= p.pooled_high;
+  }
+  // Pooling helps only when it adds degrees of freedom beyond a single point's.
+  std::size_t most = 0;
+  for (const CalibrationPoint& p : m.points) most = std::max(most, p.n >= 2 ? p.n - 1 : 0);
+  const bool pooled = m.pooled_df > most;
+  m.iso_bars_pooled = pooled;
   m.iso.clear();
   const bool first = m.keys.size() >= 1 && numeric_key(m, 0);
   if (!first) {
@@ -120,28 +147,34 @@ void summarise_calibration(CalibrationMap& m) {
     return;
   }
   const bool two = m.keys.size() == 2 && numeric_key(m, 1);
-  std::map<double, std::vector<std::pair<double, const CalibrationPoint*>>> lines;  // level -> (x, point)
-  for (const CalibrationPoint& p : m.points) {
-    if (p.n == 0) continue;
-    const double level = two ? *number_of(p.values[1].second) : 0.0;
-    lines[level].push_back({*number_of(p.values[0].second), &p});
-  }
-  for (auto& [level, pts] : lines) {
-    std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    std::vector<double> x;
-    std::vector<const CalibrationPoint*> line;
-    for (const auto& [xv, p] : pts) {
-      x.push_back(xv);
-      line.push_back(p);
+  // Along input `along`, one line per level of the other input (one line for one input).
+  const auto trace = [&](std::size_t along) {
+    const std::size_t other = 1 - along;
+    std::map<double, std::vector<std::pair<double, const CalibrationPoint*>>> lines;  // level -> (x, point)
+    for (const CalibrationPoint& p : m.points) {
+      if (p.n == 0) continue;
+      const double level = two ? *number_of(p.values[other].second) : 0.0;
+      lines[level].push_back({*number_of(p.values[along].second), &p});
     }
-    const std::size_t before = m.iso.size();
-    crossings(line, x, m.target_angle, two ? std::optional<double>(level) : std::nullopt, m.iso);
-    if (m.iso.size() == before)
-      m.notes.push_back("the mean angle does not cross " + fmt(m.target_angle, "%.1f") + " deg over " + m.keys[0] +
-                        (two ? " at " + m.keys[1] + " = " + fmt(level, "%.4g") : std::string()) +
-                        " on this grid (from " + fmt(line.front()->angle_mean, "%.1f") + " to " +
-                        fmt(line.back()->angle_mean, "%.1f") + " deg)");
-  }
+    for (auto& [level, pts] : lines) {
+      std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      std::vector<double> x;
+      std::vector<const CalibrationPoint*> line;
+      for (const auto& [xv, p] : pts) {
+        x.push_back(xv);
+        line.push_back(p);
+      }
+      const std::size_t before = m.iso.size();
+      crossings(line, x, m.target_angle, pooled, along, two ? std::optional<double>(level) : std::nullopt, m.iso);
+      if (m.iso.size() == before)
+        m.notes.push_back("the mean angle does not cross " + fmt(m.target_angle, "%.1f") + " deg over " + m.keys[along] +
+                          (two ? " at " + m.keys[other] + " = " + fmt(level, "%.4g") : std::string()) +
+                          " on this grid (from " + fmt(line.front()->angle_mean, "%.1f") + " to " +
+                          fmt(line.back()->angle_mean, "%.1f") + " deg)");
+    }
+  };
+  trace(0);
+  if (two) trace(1);
 }
 
 json calibration_json(const CalibrationMap& m) {
@@ -160,10 +193,12 @@ json calibration_json(const CalibrationMap& m) {
     pj["runs_left_out"] = p.clogged;
     pj["angle_deg"] = {{"mean", finite_or_null(p.angle_mean)},
                        {"sd", finite_or_null(p.angle_sd)},
-                       {"ci95", {finite_or_null(p.ci_low), finite_or_null(p.ci_high)}}};
+                       {"ci95", {finite_or_null(p.ci_low), finite_or_null(p.ci_high)}},
+                       {"ci95_pooled", {finite_or_null(p.pooled_low), finite_or_null(p.pooled_high)}}};
     pj["bulk_density"] = {{"mean", finite_or_null(p.density_mean)}, {"sd", finite_or_null(p.density_sd)}};
     pj["reproduces_target"] = p.reproduces ? json(*p.reproduces) : json(nullptr);
     pj["target_within_one_sd"] = p.within_one_sd;
+    pj["reproduces_target_pooled"] = p.reproduces_pooled ? json(*p.reproduces_pooled) : json(nullptr);
     pj["seeds"] = json::array();
     for (const CalibrationRun& r : p.runs)
       pj["seeds"].push_back({{"seed", r.seed},
@@ -179,9 +214,16 @@ json calibration_json(const CalibrationMap& m) {
                              {"error", r.error}});
     j["points"].push_back(pj);
   }
+  j["pooled_seed_sd"] = {{"sd_deg", finite_or_null(m.pooled_sd)}, {"df", m.pooled_df}};
+  j["iso_target_interval"] = m.iso_bars_pooled ? "the 95 % interval from the pooled seed SD" : "each point's 95 % interval";
   j["iso_target"] = json::array();
   for (const IsoTarget& t : m.iso)
-    j["iso_target"].push_back({{"level", opt(t.level)}, {"value", t.value}, {"low", opt(t.low)}, {"high", opt(t.high)}});
+    j["iso_target"].push_back({{"along", m.keys.at(t.along)},
+                               {"at", t.level && m.keys.size() == 2 ? json(m.keys[1 - t.along]) : json(nullptr)},
+                               {"level", opt(t.level)},
+                               {"value", t.value},
+                               {"low", opt(t.low)},
+                               {"high", opt(t.high)}});
   j["notes"] = m.notes;
   return j;
 }
@@ -245,7 +287,10 @@ std::vector<std::uint8_t> calibration_png(const CalibrationMap& m) {
         density.plot(ex, ey, {c, 2, plot::Dash::solid});
       }
     }
-    const std::string name = label.empty() ? "mean +/- sd over seeds" : label + ": mean +/- sd";
+    bool any = false;
+    for (std::size_t i : idx) any = any || m.points[i].n > 0;
+    const std::string name = label.empty() ? "mean +/- sd over seeds"
+                                           : label + (any ? ": mean +/- sd" : ": every run arched, no angle");
     if (numeric) angle.plot(x, a, {c, 1, plot::Dash::dashed});
     angle.scatter(x, a, {plot::MarkerShape::circle, c, 9, true}, name);
     angle.scatter(sx, sa, {plot::MarkerShape::circle, c, 6, false});
@@ -259,6 +304,21 @@ std::vector<std::uint8_t> calibration_png(const CalibrationMap& m) {
   density.ylabel("bulk density [kg/m3]");
   const std::string xl = numeric ? m.keys[0] : "point (see calibration.json)";
   density.xlabel(xl);
+  // A margin around the grid, so that its first and last points are not cut at the frame.
+  const auto padded = [&](std::size_t k, auto&& set) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const CalibrationPoint& p : m.points) {
+      const double v = *number_of(p.values[k].second);
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    const double pad = hi > lo ? 0.04 * (hi - lo) : 0.05 * std::max(std::abs(lo), 1e-12);
+    set(lo - pad, hi + pad);
+  };
+  if (numeric) {
+    padded(0, [&](double lo, double hi) { angle.xlim(lo, hi); });
+    padded(0, [&](double lo, double hi) { density.xlim(lo, hi); });
+  }
   if (!numeric) {
     const auto [lo, hi] = angle.y_range();
     for (std::size_t i = 0; i < m.points.size(); ++i)
@@ -267,20 +327,47 @@ std::vector<std::uint8_t> calibration_png(const CalibrationMap& m) {
     density.xlim(0.5, static_cast<double>(m.points.size()) + 0.5);
   }
   if (two) {
-    plot::Axes& iso = fig.add_axes(0.8);
-    std::vector<double> lv, v;
+    // The plane of both inputs: x the second, y the first.
+    plot::Axes& iso = fig.add_axes(0.9);
+    std::vector<double> gx, gy, ax, ay;
+    for (const CalibrationPoint& p : m.points) {
+      const double px = *number_of(p.values[1].second), py = *number_of(p.values[0].second);
+      if (p.n > 0) {
+        gx.push_back(px);
+        gy.push_back(py);
+        iso.text(px, py, " " + fmt(p.angle_mean, "%.1f"), plot::palette::grey);
+      } else if (p.clogged > 0) {
+        ax.push_back(px);
+        ay.push_back(py);
+      }
+    }
+    iso.scatter(gx, gy, {plot::MarkerShape::circle, plot::palette::grey, 6, true}, "grid point: mean angle [deg]");
+    if (!ax.empty()) iso.scatter(ax, ay, {plot::MarkerShape::cross, plot::palette::grey, 10, false}, "every run arched");
+    std::vector<std::pair<double, double>> curve;
     for (const IsoTarget& t : m.iso) {
       if (!t.level) continue;
-      lv.push_back(*t.level);
-      v.push_back(t.value);
-      const double ex[] = {*t.level, *t.level};
-      const double ey[] = {t.low.value_or(t.value), t.high.value_or(t.value)};
-      iso.plot(ex, ey, {plot::palette::grey, 2, plot::Dash::solid});
+      const bool along_first = t.along == 0;
+      const double px = along_first ? *t.level : t.value, py = along_first ? t.value : *t.level;
+      curve.push_back({px, py});
+      // An open end reaches the last point of its line: the target is inside there still.
+      const double lo = t.low.value_or(t.line_min), hi = t.high.value_or(t.line_max);
+      const double ex[] = {along_first ? px : lo, along_first ? px : hi};
+      const double ey[] = {along_first ? lo : py, along_first ? hi : py};
+      iso.plot(ex, ey, {plot::palette::black, 2, plot::Dash::solid});
     }
-    iso.plot(lv, v, {plot::palette::black, 1, plot::Dash::dashed});
-    iso.scatter(lv, v, {plot::MarkerShape::square, plot::palette::black, 8, true},
-                "where the mean meets the target (bars: the target inside the 95 % interval)");
-    iso.xlabel(m.keys[1]).ylabel(m.keys[0]).legend(plot::Corner::best);
+    std::sort(curve.begin(), curve.end());
+    std::vector<double> cx, cy;
+    for (const auto& [px, py] : curve) {
+      cx.push_back(px);
+      cy.push_back(py);
+    }
+    iso.plot(cx, cy, {plot::palette::black, 1, plot::Dash::dashed});
+    iso.scatter(cx, cy, {plot::MarkerShape::square, plot::palette::black, 8, true},
+                "mean = " + fmt(m.target_angle, "%.1f") + " deg (bars: the target inside the 95 % interval" +
+                    (m.iso_bars_pooled ? " of the pooled seed SD" : "") + "; to a line's last point: beyond it too)");
+    padded(1, [&](double lo, double hi) { iso.xlim(lo, hi); });
+    padded(0, [&](double lo, double hi) { iso.ylim(lo, hi); });
+    iso.xlabel(m.keys[1]).ylabel(m.keys[0]).legend(plot::Corner::above);
     iso.title("iso-target curve: " + fmt(m.target_angle, "%.1f") + " deg");
   }
   return fig.encode_png();

@@ -4,8 +4,9 @@
 // point the mean angle of repose with its seed-to-seed standard deviation and the 95 %
 // interval of the mean (Student's t), the bulk density likewise, and whether the target
 // angle lies in that interval. Over a numeric input, the iso-target curve: where the mean
-// angle crosses the target (linear interpolation between grid points), with the range of
-// the input over which the target stays inside the interval as its uncertainty.
+// angle crosses the target (linear interpolation between grid points, along each input),
+// with the range of the input over which the target stays inside the interval as its
+// uncertainty.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -36,20 +37,36 @@ struct CalibrationPoint {
   double density_mean = 0.0, density_sd = 0.0;                           // [kg m-3]; NaN without values
   std::optional<bool> reproduces;  // the target within the 95 % interval (n >= 2)
   bool within_one_sd = false;      // |mean - target| <= sd
+  // The 95 % interval of the mean from the seed SD pooled over the map's points
+  // (CalibrationMap::pooled_sd), and whether the target lies in it; NaN / none without one.
+  double pooled_low = 0.0, pooled_high = 0.0;  // [deg]
+  std::optional<bool> reproduces_pooled;
 };
 
-// One point of the iso-target curve: at `level` of the second input (none for one
-// input), the first input's value where the mean angle meets the target.
+// One point of the iso-target curve: along input `along` (an index into keys), at `level`
+// of the other input (none for one input), the value where the mean angle meets the
+// target. A grid of two inputs is crossed along both, so the curve is found where it runs
+// nearly parallel to either axis.
 struct IsoTarget {
+  std::size_t along = 0;
   std::optional<double> level;
   double value = 0.0;
   std::optional<double> low, high;  // the target inside the 95 % interval; none: beyond the grid
+  double line_min = 0.0, line_max = 0.0;  // the span of the line of points it was found on
 };
 
 struct CalibrationMap {
   std::vector<std::string> keys;  // the varied inputs, in the order given
   double target_angle = 42.0;     // [deg]
   std::vector<CalibrationPoint> points;
+  // The seed-to-seed SD of the angle pooled over the points with n >= 2, sqrt(sum (n-1) s^2 /
+  // sum (n-1)), and its degrees of freedom: the seeds' scatter is one property of the test
+  // (the same geometry and rest rule at every point), so a grid of 2 seeds a point still
+  // has a usable interval (t with 6 degrees of freedom for 6 points, not 1). The iso-target
+  // bars use it when there are more degrees of freedom than one point's.
+  double pooled_sd = 0.0;  // [deg]; NaN when no point has 2 runs
+  std::size_t pooled_df = 0;
+  bool iso_bars_pooled = false;  // whether the iso-target bars use the pooled intervals
   std::vector<IsoTarget> iso;
   std::vector<std::string> notes;
 };
@@ -67,8 +84,10 @@ nlohmann::json calibration_json(const CalibrationMap& m);
 // retained particles and cost.
 std::string calibration_runs_csv(const CalibrationMap& m);
 // The angle (mean, +/- sd, each seed) and the bulk density against the first input, a
-// line per level of the second, the target as a line; the iso-target curve below for two
-// numeric inputs. Categorical points (model choices) are spread along x in order.
+// line per level of the second, the target as a line; for two numeric inputs the plane of
+// both below: each grid point's mean angle (a cross where every run arched) and the
+// iso-target curve with its bars. Categorical points (model choices) are spread along x in
+// order.
 std::vector<std::uint8_t> calibration_png(const CalibrationMap& m);
 
 }  // namespace jam::repose
