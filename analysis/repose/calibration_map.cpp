@@ -138,8 +138,7 @@ void summarise_calibration(CalibrationMap& m) {
   // Pooling helps only when it adds degrees of freedom beyond a single point's.
   std::size_t most = 0;
   for (const CalibrationPoint& p : m.points) most = std::max(most, p.n >= 2 ? p.n - 1 : 0);
-  const bool pooled = m.pooled_df > most;
-  m.iso_bars_pooled = pooled;
+  m.iso_bars_pooled = m.pooled_df > most;
   m.iso.clear();
   const bool first = m.keys.size() >= 1 && numeric_key(m, 0);
   if (!first) {
@@ -165,7 +164,7 @@ void summarise_calibration(CalibrationMap& m) {
         line.push_back(p);
       }
       const std::size_t before = m.iso.size();
-      crossings(line, x, m.target_angle, pooled, along, two ? std::optional<double>(level) : std::nullopt, m.iso);
+      crossings(line, x, m.target_angle, m.iso_bars_pooled, along, two ? std::optional<double>(level) : std::nullopt, m.iso);
       if (m.iso.size() == before)
         m.notes.push_back("the mean angle does not cross " + fmt(m.target_angle, "%.1f") + " deg over " + m.keys[along] +
                           (two ? " at " + m.keys[other] + " = " + fmt(level, "%.4g") : std::string()) +
