@@ -29,7 +29,25 @@ target_compile_options(jamscope_options INTERFACE
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   $<$<BOOL:${JAMSCOPE_WERROR}>:-Werror>
   $<$<BOOL:${JAMSCOPE_NATIVE}>:-march=native>)
-target_include_directories(jamscope_options INTERFACE ${PROJECT_SOURCE_DIR})
+
+# The layers are enforced by the include path, not by convention: a library target does
+# not see the source root. Its folder is published at <build>/include/<target>/<folder>
+# (a link to the sources) and that is the include directory it passes on to whatever links
+# it. So a target finds the headers of its own folder and of the targets it links, and an
+# #include of any other jamscope folder fails to compile. Only the tops of the stack (apps/
+# and tests/) include from the source root.
+function(jamscope_publish_folder target folder)
+  set(root ${PROJECT_BINARY_DIR}/include/${target})
+  get_filename_component(parent ${root}/${folder} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${root}/${folder} SYMBOLIC)
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    target_include_directories(${target} INTERFACE $<BUILD_INTERFACE:${root}>)
+  else()
+    target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${root}>)
+  endif()
+endfunction()
 if(JAMSCOPE_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "JAMSCOPE_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")

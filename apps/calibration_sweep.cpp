@@ -6,7 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "analysis/report/staged_files.hpp"
+#include "analysis/formats/staged_files.hpp"
 #include "analysis/repose/calibration_map.hpp"
 #include "apps/case_settings.hpp"
 #include "apps/child_jobs.hpp"
@@ -226,7 +226,7 @@ CalibrationOutcome run_calibration(const CalibrationPlan& plan, const fs::path& 
   const std::string json = repose::calibration_json(map).dump(2) + "\n";
   const std::string csv = repose::calibration_runs_csv(map);
   const std::vector<std::uint8_t> png = repose::calibration_png(map);
-  report::StagedFiles staged(dir);
+  formats::StagedFiles staged(dir);
   staged.add("calibration_runs.csv", csv);
   staged.add("calibration.png", png.data(), png.size());
   staged.add("calibration.json", json);

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <system_error>
 
-#include "analysis/jamming/analysis_outputs.hpp"
+#include "analysis/pipeline/analysis_outputs.hpp"
 #include "analysis/report/case_report.hpp"
 #include "apps/case_options.hpp"
 #include "apps/run_scene.hpp"
@@ -18,7 +18,7 @@ namespace jam::app {
 
 namespace fs = std::filesystem;
 
-SpreadingCase spreading_case_of(const report::CaseSpec& spec) {
+SpreadingCase spreading_case_of(const formats::CaseSpec& spec) {
   SpreadingCase c = spreading_preset(spec.preset);
   c.gap_height = spec.gap_height;
   c.base = parse_base_type(spec.base);
@@ -32,7 +32,7 @@ double heap_d90(const SpreadingCase& c) {
   return number_percentile(sample_diameters(c.psd, c.heap_particles, c.seed), 0.9);
 }
 
-std::string run_command_for(const report::CaseSpec& spec, const fs::path& dir) {
+std::string run_command_for(const formats::CaseSpec& spec, const fs::path& dir) {
   std::string cmd = "jamscope run --preset " + shell_word(spec.preset) + " --gap " +
                     shell_word(schema::number_text(spec.gap_height)) + " --base " + shell_word(spec.base) +
                     " --seed " + std::to_string(spec.seed);
@@ -54,7 +54,7 @@ void remove_case_files(const fs::path& dir) {
 
 }  // namespace
 
-CaseOutcome run_case(const report::CaseSpec& spec, const fs::path& dir, const CaseRunOptions& o) {
+CaseOutcome run_case(const formats::CaseSpec& spec, const fs::path& dir, const CaseRunOptions& o) {
   // Inputs first: a bad case fails before the folder is touched.
   const SpreadingCase c = spreading_case_of(spec);
   Scene scene = build_spreading_scene(c);
@@ -63,10 +63,10 @@ CaseOutcome run_case(const report::CaseSpec& spec, const fs::path& dir, const Ca
   schema::require_output_folder(dir, "write the case");
   if (o.overwrite) remove_case_files(dir);
 
-  report::CaseRecord rec;
-  if (const auto old = report::read_case_record(dir)) {
+  formats::CaseRecord rec;
+  if (const auto old = formats::read_case_record(dir)) {
     if (!(old->spec == spec)) {
-      throw IoError((dir / "case.json").string() + ": the folder holds another case (" + report::case_name(old->spec) +
+      throw IoError((dir / "case.json").string() + ": the folder holds another case (" + formats::case_name(old->spec) +
                     ", preset " + old->spec.preset + "); pass --overwrite to replace it, or choose another --out");
     }
     rec = *old;
@@ -80,7 +80,7 @@ CaseOutcome run_case(const report::CaseSpec& spec, const fs::path& dir, const Ca
   rec.failed = false;
   rec.error.reset();
   ++rec.attempts;
-  report::write_case_record(dir, rec);
+  formats::write_case_record(dir, rec);
 
   CaseOutcome out;
   try {
@@ -99,41 +99,41 @@ CaseOutcome run_case(const report::CaseSpec& spec, const fs::path& dir, const Ca
       const bool finished = run_scene_to_dump(scene, rq);
       rec.simulate_seconds = (rq.resume ? rec.simulate_seconds : 0.0) + seconds_since(t0);
       if (!finished) {
-        report::write_case_record(dir, rec);
+        formats::write_case_record(dir, rec);
         out.record = rec;
         out.interrupted = true;
         return out;
       }
       rec.state = "simulated";
-      report::write_case_record(dir, rec);
+      formats::write_case_record(dir, rec);
     }
     if (rec.state == "simulated") {
       const auto t0 = std::chrono::steady_clock::now();
-      jamming::OutputOptions opt;
+      pipeline::OutputOptions opt;
       opt.invocation = {{"command", run_command_for(spec, dir)}};
-      jamming::analyse_to_directory(dump.string(), dir / "analysis", jamming::AnalysisParams{}, opt);
+      pipeline::analyse_to_directory(dump.string(), dir / "analysis", pipeline::AnalysisParams{}, opt);
       rec.analyse_seconds = seconds_since(t0);
       rec.state = "analysed";
-      report::write_case_record(dir, rec);
+      formats::write_case_record(dir, rec);
     }
     if (rec.state == "analysed") {
       report::write_case_report(dir);
       rec.state = "done";
-      report::write_case_record(dir, rec);
+      formats::write_case_record(dir, rec);
     }
   } catch (const std::exception& e) {
     rec.failed = true;
     rec.error = e.what();
-    report::write_case_record(dir, rec);
+    formats::write_case_record(dir, rec);
     throw;
   }
   out.record = rec;
   return out;
 }
 
-void print_case_headline(const report::CaseRecord& r, const fs::path& dir) {
+void print_case_headline(const formats::CaseRecord& r, const fs::path& dir) {
   const nlohmann::json s = report::read_summary(dir);
-  std::printf("\njamscope: case %s done\n", report::case_name(r.spec).c_str());
+  std::printf("\njamscope: case %s done\n", formats::case_name(r.spec).c_str());
   for (const auto& [k, v] : report::headline(r, s)) std::printf("  %-32s %s\n", k.c_str(), v.c_str());
   std::printf("  report: %s\n", (dir / "report.html").string().c_str());
 }

@@ -9,14 +9,14 @@
 #include <filesystem>
 #include <string>
 
-#include "analysis/report/case_record.hpp"
+#include "analysis/formats/case_record.hpp"
 #include "sim/scene/spreading_case.hpp"
 
 namespace jam::app {
 
 // The preset with the spec's gap, base, seed and overrides; checked
 // (ConfigError before any work). Warnings go to stderr.
-SpreadingCase spreading_case_of(const report::CaseSpec& spec);
+SpreadingCase spreading_case_of(const formats::CaseSpec& spec);
 
 // Number-based D90 of the heap the case samples [m].
 double heap_d90(const SpreadingCase& c);
@@ -28,18 +28,18 @@ struct CaseRunOptions {
 };
 
 struct CaseOutcome {
-  report::CaseRecord record;
+  formats::CaseRecord record;
   bool interrupted = false;  // Ctrl-C during the simulation: rerun to continue
 };
 
 // Throws what the stages throw (bad input, a failed simulation); DIR/case.json
 // then says "failed" with the message.
-CaseOutcome run_case(const report::CaseSpec& spec, const std::filesystem::path& dir, const CaseRunOptions& options);
+CaseOutcome run_case(const formats::CaseSpec& spec, const std::filesystem::path& dir, const CaseRunOptions& options);
 
 // The `jamscope run` command line that runs (or continues) this case.
-std::string run_command_for(const report::CaseSpec& spec, const std::filesystem::path& dir);
+std::string run_command_for(const formats::CaseSpec& spec, const std::filesystem::path& dir);
 
 // Prints the case's headline numbers and where its report is.
-void print_case_headline(const report::CaseRecord& r, const std::filesystem::path& dir);
+void print_case_headline(const formats::CaseRecord& r, const std::filesystem::path& dir);
 
 }  // namespace jam::app

@@ -13,7 +13,7 @@
 
 #include "analysis/layer/layer_outputs.hpp"
 #include "analysis/layer/photo_layer.hpp"
-#include "analysis/report/staged_files.hpp"
+#include "analysis/formats/staged_files.hpp"
 #include "apps/commands.hpp"
 #include "apps/number_option.hpp"
 #include "sim/schema/errors.hpp"
@@ -131,7 +131,7 @@ void run_layer_image(const LayerImageOptions& o) {
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) throw IoError(o.out + ": cannot create the output folder: " + ec.message());
-  report::StagedFiles staged(out);
+  formats::StagedFiles staged(out);
   staged.add("patches.csv", patches);
   staged.add("layer_profile.csv", profile);
   staged.add("overlay.png", png.data(), png.size());

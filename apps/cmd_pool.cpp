@@ -7,8 +7,8 @@
 #include <system_error>
 #include <vector>
 
-#include "analysis/layer/jam_layer_correlation.hpp"
-#include "analysis/pool/pool_report.hpp"
+#include "analysis/jam_layer/jam_layer_correlation.hpp"
+#include "analysis/report/pool_report.hpp"
 #include "apps/commands.hpp"
 #include "sim/schema/errors.hpp"
 #include "sim/schema/output_folder.hpp"
@@ -22,7 +22,7 @@ namespace {
 struct PoolOptions {
   std::vector<std::string> dirs;
   std::string out;
-  std::string window_mode = std::string(layer::to_string(layer::CorrelationParams{}.mode));
+  std::string window_mode = std::string(jam_layer::to_string(jam_layer::CorrelationParams{}.mode));
   std::string title = "jamscope pooled results";
   pool::PoolParams params;
   double after_peak_window = 0.0;
@@ -105,7 +105,7 @@ void add_pool_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->callback([o] {
     pool::PoolParams p = o->params;
-    p.correlation.mode = layer::parse_window_mode(o->window_mode);
+    p.correlation.mode = jam_layer::parse_window_mode(o->window_mode);
     if (o->after_peak_window > 0.0) p.correlation.after_peak_window = o->after_peak_window;
     if (o->lag_bin > 0.0) p.lag.bin = o->lag_bin;
     if (o->half_width > 0.0) p.half_width = o->half_width;
@@ -124,7 +124,7 @@ void add_pool_command(CLI::App& app) {
     const pool::PoolInputs in = pool::read_pool_inputs(dirs);
     for (const std::string& n : in.notes) std::fprintf(stderr, "jamscope pool: note: %s\n", n.c_str());
     const pool::PooledResult r = pool::pool_cases(in, p);
-    const pool::PoolFiles f = pool::write_pool_outputs(o->out, r, o->title, measured);
+    const report::PoolFiles f = report::write_pool_outputs(o->out, r, o->title, measured);
     std::printf("jamscope pool: %zu cases\n", r.cases.size());
     for (const pool::Verdict& v : r.verdicts) {
       char p_text[32] = "-", q_text[32] = "-";

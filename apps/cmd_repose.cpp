@@ -14,7 +14,7 @@
 #include "analysis/dump/dump_reader.hpp"
 #include "analysis/repose/repose_angle.hpp"
 #include "analysis/repose/repose_outputs.hpp"
-#include "analysis/report/staged_files.hpp"
+#include "analysis/formats/staged_files.hpp"
 #include "apps/commands.hpp"
 #include "apps/funnel_runner.hpp"
 #include "apps/shell_text.hpp"
@@ -119,7 +119,7 @@ nlohmann::json run_repose(ReposeOptions o) {
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   if (ec) throw IoError(o.out + ": cannot create the output folder: " + ec.message());
-  report::StagedFiles staged(o.out);
+  formats::StagedFiles staged(o.out);
   staged.add("repose_profile.csv", csv);
   staged.add("repose_profile.png", png.data(), png.size());
   staged.add("repose.html", page);

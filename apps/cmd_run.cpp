@@ -19,7 +19,7 @@ void add_run_command(CLI::App& app) {
       "Writes OUT/run.h5 (+ .xdmf and .xdmf2 for ParaView, .checkpoint), OUT/analysis/ (summary.json, CSVs, figures),\n"
       "OUT/report.html (self-contained) and OUT/case.json. Ctrl-C stops the simulation with a checkpoint;\n"
       "the same command continues it, and a finished case is not redone. All values SI (m, s, N).");
-  auto spec = std::make_shared<report::CaseSpec>();
+  auto spec = std::make_shared<formats::CaseSpec>();
   auto gap_d90 = std::make_shared<double>(2.0);
   auto out = std::make_shared<std::string>("jamscope-run");
   auto options = std::make_shared<CaseRunOptions>();
@@ -39,9 +39,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--overwrite", options->overwrite, "start afresh, replacing what OUT holds");
   cmd->add_flag("--quiet", *quiet, "no progress bar");
   cmd->callback([=] {
-    report::CaseSpec s = *spec;
+    formats::CaseSpec s = *spec;
     if (s.gap_height <= 0.0) {
-      report::CaseSpec probe = s;
+      formats::CaseSpec probe = s;
       probe.gap_height = 1.0;  // any valid gap: only the heap's D90 is wanted here
       s.gap_height = *gap_d90 * heap_d90(spreading_case_of(probe));
     }

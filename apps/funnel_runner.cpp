@@ -8,7 +8,7 @@
 #include <system_error>
 
 #include "analysis/dump/dump_reader.hpp"
-#include "analysis/report/html.hpp"
+#include "analysis/formats/html.hpp"
 #include "apps/case_settings.hpp"
 #include "apps/run_scene.hpp"
 #include "sim/core/energy.hpp"
@@ -79,7 +79,7 @@ std::optional<nlohmann::json> read_record(const fs::path& dir) {
 }
 
 void write_record(const fs::path& dir, const nlohmann::json& j) {
-  report::write_file_atomically(dir / kRecord, j.dump(2) + "\n");
+  formats::write_file_atomically(dir / kRecord, j.dump(2) + "\n");
 }
 
 // What the rest test looks at, from the particles in index order: the same state gives

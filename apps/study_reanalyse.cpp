@@ -6,13 +6,13 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "analysis/jamming/analysis_outputs.hpp"
-#include "analysis/pool/pool_report.hpp"
+#include "analysis/pipeline/analysis_outputs.hpp"
+#include "analysis/report/pool_report.hpp"
 #include "analysis/pool/pooled.hpp"
-#include "analysis/pool/statistics.hpp"
-#include "analysis/report/case_record.hpp"
+#include "analysis/stats/statistics.hpp"
+#include "analysis/formats/case_record.hpp"
 #include "analysis/report/case_report.hpp"
-#include "analysis/report/html.hpp"
+#include "analysis/formats/html.hpp"
 #include "analysis/report/measured_layers.hpp"
 #include "analysis/report/study_report.hpp"
 #include "sim/schema/errors.hpp"
@@ -51,10 +51,10 @@ bool contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
 
-void analyse_case(const fs::path& c, const fs::path& out, const jamming::AnalysisParams& params, const char* how) {
-  jamming::OutputOptions opt;
+void analyse_case(const fs::path& c, const fs::path& out, const pipeline::AnalysisParams& params, const char* how) {
+  pipeline::OutputOptions opt;
   opt.invocation = {{"command", std::string("jamscope study --reanalyse") + how}};
-  jamming::analyse_to_directory((c / "run.h5").string(), out, params, opt);
+  pipeline::analyse_to_directory((c / "run.h5").string(), out, params, opt);
 }
 
 }  // namespace
@@ -73,13 +73,13 @@ ReanalyseOutcome reanalyse_study(const fs::path& dir, const std::string& self, c
   if (!stamp.is_object() || stamp.value("schema", "") != stamp_schema || stamp.value("analysis", "") != print)
     stamp = {{"schema", stamp_schema}, {"analysis", print}, {"done", json::array()}, {"done_study_scale", json::array()},
              {"study_noise", nullptr}};
-  const auto save = [&] { report::write_file_atomically(stamp_file, stamp.dump(2) + "\n"); };
+  const auto save = [&] { formats::write_file_atomically(stamp_file, stamp.dump(2) + "\n"); };
 
   ReanalyseOutcome out;
   out.cases = all.size();
   std::vector<fs::path> ready;
   for (const fs::path& c : all) {
-    const auto rec = report::read_case_record(c);
+    const auto rec = formats::read_case_record(c);
     const std::string name = c.filename().string();
     if (!rec || (rec->state != "done" && rec->state != "analysed") || !fs::is_regular_file(c / "run.h5")) {
       std::printf("  left out  %-34s (not finished: nothing to analyse)\n", name.c_str());
@@ -91,7 +91,7 @@ ReanalyseOutcome reanalyse_study(const fs::path& dir, const std::string& self, c
       ++out.skipped;
       continue;
     }
-    analyse_case(c, c / "analysis", jamming::AnalysisParams{}, "");
+    analyse_case(c, c / "analysis", pipeline::AnalysisParams{}, "");
     report::write_case_report(c);
     stamp["done"].push_back(name);
     save();
@@ -116,14 +116,14 @@ ReanalyseOutcome reanalyse_study(const fs::path& dir, const std::string& self, c
       if (r && r->is_object() && r->contains("noise") && (*r)["noise"].is_number()) sigmas.push_back((*r)["noise"].get<double>());
     }
     if (sigmas.empty()) throw IoError(dir.string() + ": no case has a noise sigma (parameters.resolved.noise): no study scale");
-    const double sigma = pool::median(sigmas);
+    const double sigma = stats::median(sigmas);
     out.study_noise = sigma;
     if (!stamp["study_noise"].is_number() || stamp["study_noise"].get<double>() != sigma) {
       stamp["study_noise"] = sigma;
       stamp["done_study_scale"] = json::array();
       save();
     }
-    jamming::AnalysisParams p;
+    pipeline::AnalysisParams p;
     p.events.noise = sigma;
     std::vector<fs::path> scaled;
     for (const fs::path& c : ready) {
@@ -144,7 +144,7 @@ ReanalyseOutcome reanalyse_study(const fs::path& dir, const std::string& self, c
       r.notes.insert(r.notes.begin(), std::string("study scale: every case analysed with noise sigma ") + text +
                                           " N, the median of the cases' own sigma (" + std::to_string(sigmas.size()) +
                                           " cases); jams are peaks of 5 sigma on that one scale");
-      pool::write_pool_outputs(dir / "pooled_study_scale", r, title + " (one jam scale for the study)", measured);
+      report::write_pool_outputs(dir / "pooled_study_scale", r, title + " (one jam scale for the study)", measured);
     }
   }
   out.report = report::write_study_report(dir, all, title, measured).html;

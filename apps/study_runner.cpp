@@ -51,7 +51,7 @@ std::vector<T> array_of(const toml::table& t, const char* key, const std::string
 
 // ------------------------------------------------------------------ children
 
-std::vector<std::string> run_args(const report::CaseSpec& s, const fs::path& dir, int threads) {
+std::vector<std::string> run_args(const formats::CaseSpec& s, const fs::path& dir, int threads) {
   std::vector<std::string> a = {"jamscope", "run", "--preset", s.preset, "--gap", schema::number_text(s.gap_height),
                                 "--base", s.base, "--seed", std::to_string(s.seed), "--out", dir.string(),
                                 "--threads", std::to_string(threads), "--quiet"};
@@ -63,7 +63,7 @@ std::vector<std::string> run_args(const report::CaseSpec& s, const fs::path& dir
 }
 
 struct Entry {
-  report::CaseSpec spec;
+  formats::CaseSpec spec;
   fs::path dir;
   bool done = false, failed = false;
 };
@@ -170,14 +170,14 @@ StudyOutcome run_study(const StudyPlan& plan, const fs::path& dir, const std::st
         e.spec = {plan.preset, g, base, seed, plan.sets};
         if (!plan.gaps_d90.empty()) {
           try {
-            report::CaseSpec probe = e.spec;
+            formats::CaseSpec probe = e.spec;
             probe.gap_height = 1.0;
             e.spec.gap_height = g * heap_d90(spreading_case_of(probe));
           } catch (const std::exception&) {
             // Reported with the case below.
           }
         }
-        e.dir = dir / "cases" / report::case_name(e.spec);
+        e.dir = dir / "cases" / formats::case_name(e.spec);
         entries.push_back(e);
       }
     }
@@ -189,8 +189,8 @@ StudyOutcome run_study(const StudyPlan& plan, const fs::path& dir, const std::st
     for (std::size_t j = 0; j < i; ++j)
       if (entries[i].dir == entries[j].dir)
         throw ConfigError("study", "gaps, bases, seeds",
-                          "case " + report::case_name(entries[i].spec) + " appears twice (equal gaps or seeds?)");
-    const auto rec = report::read_case_record(entries[i].dir);
+                          "case " + formats::case_name(entries[i].spec) + " appears twice (equal gaps or seeds?)");
+    const auto rec = formats::read_case_record(entries[i].dir);
     if (rec && !(rec->spec == entries[i].spec)) {
       throw IoError((entries[i].dir / "case.json").string() + ": holds another case (preset " + rec->spec.preset +
                     ", " + std::to_string(rec->spec.sets.size()) +
@@ -209,13 +209,13 @@ StudyOutcome run_study(const StudyPlan& plan, const fs::path& dir, const std::st
       (void)c;
     } catch (const std::exception& ex) {
       fs::create_directories(e.dir, ec);
-      report::CaseRecord r;
+      formats::CaseRecord r;
       r.spec = e.spec;
       r.failed = true;
       r.error = std::string("impossible case: ") + ex.what();
-      report::write_case_record(e.dir, r);
+      formats::write_case_record(e.dir, r);
       e.failed = true;
-      std::printf("jamscope study: %s: %s\n", report::case_name(e.spec).c_str(), r.error->c_str());
+      std::printf("jamscope study: %s: %s\n", formats::case_name(e.spec).c_str(), r.error->c_str());
       continue;
     }
     if (!e.done) queue.push_back(i);
@@ -229,7 +229,7 @@ StudyOutcome run_study(const StudyPlan& plan, const fs::path& dir, const std::st
   std::vector<ChildJob> jobs;
   for (const Entry& e : entries) {
     ChildJob j;
-    j.name = report::case_name(e.spec);
+    j.name = formats::case_name(e.spec);
     j.args = run_args(e.spec, e.dir, plan.threads);
     j.dir = e.dir;
     j.done = e.done;
@@ -239,7 +239,7 @@ StudyOutcome run_study(const StudyPlan& plan, const fs::path& dir, const std::st
   ChildJobHooks hooks;
   hooks.succeeded = [&](const ChildJob& j, bool exited_ok) {
     const Entry& e = entries[static_cast<std::size_t>(&j - jobs.data())];
-    const auto rec = report::read_case_record(e.dir);
+    const auto rec = formats::read_case_record(e.dir);
     return (exited_ok && rec && rec->spec == e.spec) || (rec && rec->state == "done" && rec->spec == e.spec);
   };
   hooks.done_note = [&](const ChildJob& j) -> std::string {
@@ -253,12 +253,12 @@ StudyOutcome run_study(const StudyPlan& plan, const fs::path& dir, const std::st
   hooks.record_failure = [&](const ChildJob& j, const std::string& why) {
     const Entry& e = entries[static_cast<std::size_t>(&j - jobs.data())];
     // A crashed child may not have said so itself.
-    report::CaseRecord r = report::read_case_record(e.dir).value_or(report::CaseRecord{});
-    if (!(r.spec == e.spec)) r = report::CaseRecord{};
+    formats::CaseRecord r = formats::read_case_record(e.dir).value_or(formats::CaseRecord{});
+    if (!(r.spec == e.spec)) r = formats::CaseRecord{};
     r.spec = e.spec;
     r.failed = true;
     if (!r.error) r.error = why;
-    report::write_case_record(e.dir, r);
+    formats::write_case_record(e.dir, r);
     return *r.error;
   };
   out.interrupted = run_child_jobs(jobs, queue, self, plan.jobs, plan.retries, hooks);

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/report/case_record.hpp"
+#include "analysis/formats/case_record.hpp"
 
 namespace jam::app {
 

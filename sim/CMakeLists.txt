@@ -1,4 +1,6 @@
-# The DEM solver, one target per folder, each layer linking only the ones below it:
+# The DEM solver, one target per folder, each layer linking only the ones below it (and
+# seeing only their headers: jamscope_publish_folder):
+#   geometry/ the vectors and the periodic box (header-only)
 #   scene/    what is simulated: the scene and its TOML, validation, the PSD, walls, the
 #             blade's path, the spreading case and the funnel test with their presets,
 #             the demo scene
@@ -7,13 +9,20 @@
 #             integration, the run loop, the world; vectors, the box, threads, energy
 #   output/   what a run writes: the dump, its XDMF sidecar, checkpoints, contact
 #             records, LAMMPS data files
-# jamscope::sim is all four. Heavy third-party headers stay inside the .cpp files that
-# need them. vec.hpp and box.hpp (core) are header-only, so scene/ uses them unlinked.
+# jamscope::sim is all of them. Heavy third-party headers stay inside the .cpp files that
+# need them.
+add_library(jamscope_sim_geometry INTERFACE)
+add_library(jamscope::sim_geometry ALIAS jamscope_sim_geometry)
+target_link_libraries(jamscope_sim_geometry INTERFACE jamscope_options Eigen3::Eigen)
+jamscope_publish_folder(jamscope_sim_geometry sim/geometry)
+
 function(jamscope_sim_layer name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   add_library(jamscope_sim_${name} STATIC ${sources})
   add_library(jamscope::sim_${name} ALIAS jamscope_sim_${name})
-  target_link_libraries(jamscope_sim_${name} PUBLIC jamscope_options jamscope::schema Eigen3::Eigen ${ARGN})
+  target_link_libraries(jamscope_sim_${name} PUBLIC jamscope_options jamscope::schema jamscope::sim_geometry
+    Eigen3::Eigen ${ARGN})
+  jamscope_publish_folder(jamscope_sim_${name} sim/${name})
 endfunction()
 
 jamscope_sim_layer(scene)

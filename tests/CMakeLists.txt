@@ -1,3 +1,6 @@
+# The tests stand on top of the stack: they include from the source root.
+include_directories(${PROJECT_SOURCE_DIR})
+
 include(GoogleTest)
 
 # One line per test binary: jamscope_test(NAME SOURCES... LIBS lib...)

@@ -121,7 +121,7 @@ std::size_t JammingAnalysis::count(signal::JamClass c) const {
       events.begin(), events.end(), [c](const EventAnalysis& e) { return e.event.jam_class == c; }));
 }
 
-std::vector<std::string> check_params(const AnalysisParams& params) {
+std::vector<std::string> check_params(const JammingParams& params) {
   std::vector<std::string> problems;
   const auto finite = [](double v) { return std::isfinite(v); };
   auto need = [&](bool ok, const char* key, const char* rule) {
@@ -165,16 +165,6 @@ std::vector<std::string> check_params(const AnalysisParams& params) {
        "clusters.persistent_fraction", "must be in [0, 1]");
   need(c.min_persistent_frames >= 1, "clusters.min_persistent_frames", "must be >= 1");
 
-  const layer::LayerParams& l = params.layer;
-  if (l.x_min) need(finite(*l.x_min), "layer.x_min", "must be a finite number");
-  if (l.x_max) need(finite(*l.x_max), "layer.x_max", "must be a finite number");
-  if (l.x_min && l.x_max) need(*l.x_min < *l.x_max, "layer.x_max", "must be above layer.x_min");
-  if (l.height_cut) positive(*l.height_cut, "layer.height_cut");
-  if (l.pixel_size) positive(*l.pixel_size, "layer.pixel_size");
-  if (l.profile_bin) positive(*l.profile_bin, "layer.profile_bin");
-  need(l.frame >= -1, "layer.frame", "must be a frame index >= 0, or -1 for the last");
-  if (params.correlation.window) positive(*params.correlation.window, "correlation.window");
-  need(params.correlation.permutations <= 10'000'000, "correlation.permutations", "must be <= 1e7");
   return problems;
 }
 
@@ -193,7 +183,7 @@ struct ClusterContext {
 // nullopt, with a note, when clusters cannot be computed for this dump.
 std::optional<ClusterContext> cluster_context(const dump::Dump& dump,
                                               const std::optional<BladePath>& blade,
-                                              const AnalysisParams& params,
+                                              const JammingParams& params,
                                               std::vector<std::string>& notes) {
   if (!dump.has().contacts || dump.contact_frame_count() == 0) {
     notes.emplace_back(
@@ -313,7 +303,7 @@ void event_clusters(const ClusterContext& ctx, EventAnalysis& ev, SkipCounts& sk
 
 }  // namespace
 
-JammingAnalysis analyse_jamming(const dump::Dump& dump, const AnalysisParams& params) {
+JammingAnalysis analyse_jamming(const dump::Dump& dump, const JammingParams& params) {
   if (const auto problems = check_params(params); !problems.empty()) {
     throw std::invalid_argument("analysis parameter " + problems.front());
   }

@@ -36,8 +36,6 @@
 #include <vector>
 
 #include "analysis/dump/dump_reader.hpp"
-#include "analysis/layer/jam_layer_correlation.hpp"
-#include "analysis/layer/layer_analysis.hpp"
 #include "analysis/network/jammed_clusters.hpp"
 #include "analysis/signal/events.hpp"
 
@@ -52,7 +50,7 @@ Signal parse_signal(std::string_view name);
 // The dataset the signal is read from, e.g. "/timeseries/base_force/value".
 std::string signal_dataset(Signal s);
 
-struct AnalysisParams {
+struct JammingParams {
   Signal signal = Signal::base_force_z;
   // +1: the dump follows the schema (the force of the particles on the
   // wall); -1: it stores the opposite (the wall's force on the particles, as
@@ -64,10 +62,6 @@ struct AnalysisParams {
   // events.long_min_duration is the short/long boundary (default 5 ms).
   signal::JamEventParams events;
   network::JamClusterParams clusters;
-  // The layer and the jam-layer correlation (analysis/layer), run beside the
-  // jamming pipeline by analyse_to_directory.
-  layer::LayerParams layer;
-  layer::CorrelationParams correlation;
 };
 
 // The blade where the analysis needs it: recorded samples, or the
@@ -123,7 +117,7 @@ struct EventAnalysis {
 
 struct JammingAnalysis {
   std::string input;  // path of the dump
-  AnalysisParams params;
+  JammingParams params;
   dump::Parameters case_parameters;
   std::vector<std::string> notes;  // the reader's, then the pipeline's
 
@@ -151,10 +145,10 @@ struct JammingAnalysis {
 // reading (NaN/Inf in the signal or in a contact frame); std::invalid_argument
 // for out-of-range parameters (check_params). Contact frames that name a
 // particle missing from their particle table are left out, with a note.
-JammingAnalysis analyse_jamming(const dump::Dump& dump, const AnalysisParams& params);
+JammingAnalysis analyse_jamming(const dump::Dump& dump, const JammingParams& params);
 
 // What is wrong with the parameters, as "<key>: <problem>" with the keys of
 // summary.json's "parameters" section; empty when they are usable.
-std::vector<std::string> check_params(const AnalysisParams& params);
+std::vector<std::string> check_params(const JammingParams& params);
 
 }  // namespace jam::jamming

@@ -7,27 +7,16 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "sim/schema/number_text.hpp"
+
 namespace jam::layer {
 
 namespace {
 
 using namespace plot;
 
-constexpr double mm = 1e3, um = 1e6, mN = 1e3;
+constexpr double mm = 1e3, um = 1e6;
 constexpr Color base_colour{225, 225, 225};
-
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
-// Pixels of a picture of the region about `plot_width` wide, keeping the aspect.
-std::pair<int, int> picture_size(const Region& r, int plot_width) {
-  const int nx = std::max(50, plot_width);
-  const int ny = std::max(10, static_cast<int>(std::lround(nx * r.width / r.length())));
-  return {nx, ny};
-}
 
 // Viridis from OpenCV's colour map, one entry per grey level.
 std::vector<Color> viridis() {
@@ -89,15 +78,6 @@ std::vector<std::uint8_t> diameter_picture(const LayerAnalysis& a, int nx, int n
   return rgb;
 }
 
-void add_layer_picture(Axes& ax, const LayerAnalysis& a, int plot_width) {
-  const auto [d_lo, d_hi] = diameter_range(a);
-  const auto [nx, ny] = picture_size(a.region, plot_width);
-  ax.image(a.region.x_min * mm, a.region.y_min * mm, a.region.x_max * mm, (a.region.y_min + a.region.width) * mm,
-           2 * nx, 2 * ny, diameter_picture(a, 2 * nx, 2 * ny, d_lo, d_hi));
-  ax.xlim(a.region.x_min * mm, a.region.x_max * mm).ylim(a.region.y_min * mm, (a.region.y_min + a.region.width) * mm);
-  ax.grid(false).ylabel("y [mm]");
-}
-
 // relative_height: in the same units as the other panels' (their pixel heights).
 void add_colour_bar(Figure& fig, const LayerAnalysis& a, double relative_height) {
   const auto [d_lo, d_hi] = diameter_range(a);
@@ -109,7 +89,25 @@ void add_colour_bar(Figure& fig, const LayerAnalysis& a, double relative_height)
   cb.grid(false).yticks(false).xlabel("particle diameter [um]");
 }
 
-// The figure's height for panels whose plot areas are these many pixels high.
+std::string percent(double f) { return schema::fixed(100.0 * f, 1) + " %"; }
+
+}  // namespace
+
+std::pair<int, int> picture_size(const Region& r, int plot_width) {
+  const int nx = std::max(50, plot_width);
+  const int ny = std::max(10, static_cast<int>(std::lround(nx * r.width / r.length())));
+  return {nx, ny};
+}
+
+void add_layer_picture(Axes& ax, const LayerAnalysis& a, int plot_width) {
+  const auto [d_lo, d_hi] = diameter_range(a);
+  const auto [nx, ny] = picture_size(a.region, plot_width);
+  ax.image(a.region.x_min * mm, a.region.y_min * mm, a.region.x_max * mm, (a.region.y_min + a.region.width) * mm,
+           2 * nx, 2 * ny, diameter_picture(a, 2 * nx, 2 * ny, d_lo, d_hi));
+  ax.xlim(a.region.x_min * mm, a.region.x_max * mm).ylim(a.region.y_min * mm, (a.region.y_min + a.region.width) * mm);
+  ax.grid(false).ylabel("y [mm]");
+}
+
 int figure_height(std::initializer_list<int> plot_heights, bool title) {
   int h = title ? 34 : 6;
   for (int p : plot_heights) h += p + 28 + 52;
@@ -117,10 +115,6 @@ int figure_height(std::initializer_list<int> plot_heights, bool title) {
 }
 
 int plot_width_of(int width) { return width - 110; }
-
-std::string percent(double f) { return fixed(100.0 * f, 1) + " %"; }
-
-}  // namespace
 
 Figure layer_figure(const LayerAnalysis& a, const std::string& title, int width) {
   const int pw = plot_width_of(width);
@@ -132,7 +126,7 @@ Figure layer_figure(const LayerAnalysis& a, const std::string& title, int width)
   ax.xlabel("x [mm] (spreading direction)");
   ax.title(std::to_string(a.particle_count) + " particles on the layer, empty " +
            percent(a.patches.empty_fraction) + " (exact " + percent(a.exact.empty_fraction) + "), phi " +
-           fixed(a.phi * um, 1) + " um, t = " + fixed(a.time, 4) + " s");
+           schema::fixed(a.phi * um, 1) + " um, t = " + schema::fixed(a.time, 4) + " s");
   add_colour_bar(fig, a, 40.0);
   return fig;
 }
@@ -196,81 +190,10 @@ Figure patches_figure(const LayerAnalysis& a, const std::string& title, int widt
     be.insert(be.end(), {100.0 * a.profile_empty[b], 100.0 * a.profile_empty[b]});
   }
   prof.plot(cx, ce, {palette::light_grey, 1, Dash::solid}, "image column");
-  prof.plot(bx, be, {palette::blue, 2, Dash::solid}, "bin of " + fixed(a.profile_bin * um, 0) + " um");
+  prof.plot(bx, be, {palette::blue, 2, Dash::solid}, "bin of " + schema::fixed(a.profile_bin * um, 0) + " um");
   prof.hline(100.0 * a.patches.empty_fraction, {palette::vermillion, 1, Dash::dashed}, "whole layer");
   prof.xlim(a.region.x_min * mm, a.region.x_max * mm).ylim(0.0, 100.0);
   prof.xlabel("x [mm]").ylabel("empty [%]").legend(Corner::above, 3);
-  return fig;
-}
-
-Figure layer_strip_figure(const jamming::JammingAnalysis& jam, const LayerAnalysis& a,
-                          std::span<const PlacedJam> jams, const std::optional<JamLayerCorrelation>& correlation,
-                          int width) {
-  const std::optional<double> th = jam.case_parameters.blade_thickness;
-  if (!jam.blade || !th || !jam.signal_available)
-    throw std::invalid_argument("layer_strip_figure: needs the force signal, the blade path and its thickness");
-  const int pw = plot_width_of(width);
-  const int ph = picture_size(a.region, pw).second;
-  const int force_h = 260, profile_h = 150;
-  Figure fig(width, std::max(500, figure_height({force_h, ph, profile_h}, true)));
-  std::string title = "Force over the layer: x = x_front(t) - th";
-  if (correlation) {
-    title += "; after jams " + percent(correlation->empty_inside) + " empty vs " + percent(correlation->empty_outside) +
-             " elsewhere, p = " + fixed(correlation->p_value, 4);
-  }
-  fig.title(title);
-
-  const FillStyle short_fill{palette::sky_blue, 0.45, std::nullopt};
-  const FillStyle long_fill{palette::vermillion, 0.30, std::nullopt};
-  const double x0 = a.region.x_min * mm, x1 = a.region.x_max * mm;
-
-  Axes& force = fig.add_axes(force_h);
-  std::vector<double> xs, fs;
-  for (std::size_t i = 0; i < jam.time.size(); ++i) {
-    const double x = jam.blade->front_x(jam.time[i]) - *th;
-    if (x < a.region.x_min || x > a.region.x_max) continue;
-    xs.push_back(x * mm);
-    fs.push_back(jam.force[i] * mN);
-  }
-  bool short_done = false, long_done = false;
-  for (const PlacedJam& pj : jams) {
-    const auto& e = jam.events[pj.event].event;
-    const bool is_long = e.jam_class == signal::JamClass::long_jam;
-    bool& done = is_long ? long_done : short_done;
-    const double lo = std::max(a.region.x_min, jam.blade->front_x(e.t_start) - *th) * mm;
-    const double hi = std::min(a.region.x_max, jam.blade->front_x(e.t_end) - *th) * mm;
-    force.xspan(lo, std::max(hi, lo + 1e-3), is_long ? long_fill : short_fill,
-                done ? "" : (is_long ? "long jam" : "short jam"));
-    done = true;
-  }
-  force.plot(xs, fs, {palette::blue, 1, Dash::solid},
-             jam.params.signal == jamming::Signal::blade_force_x ? "-F_x on blade" : "-F_z on base");
-  force.xlim(x0, x1).ylabel("force [mN]").legend(Corner::above, 3);
-
-  Axes& pic = fig.add_axes(ph);
-  add_layer_picture(pic, a, pw);
-  for (const PlacedJam& pj : jams) {
-    const bool is_long = jam.events[pj.event].event.jam_class == signal::JamClass::long_jam;
-    const double lo = pj.window.x_start, hi = std::min(a.region.x_max, pj.window.x_start + pj.window.width);
-    pic.box(lo * mm, a.region.y_min * mm, hi * mm, (a.region.y_min + a.region.width) * mm,
-            {is_long ? palette::vermillion : palette::sky_blue, 0.0,
-             is_long ? palette::vermillion : palette::sky_blue});
-  }
-  pic.title("layer (colour: diameter, grey: empty base); boxes: [x_layer, x_layer + window] of each jam");
-
-  Axes& prof = fig.add_axes(profile_h);
-  std::vector<double> cx, ce;
-  for (int i = 0; i < a.raster.nx; ++i) {
-    cx.push_back(a.raster.x_of(i) * mm);
-    ce.push_back(100.0 * a.column_empty[static_cast<std::size_t>(i)]);
-  }
-  for (const PlacedJam& pj : jams) {
-    const bool is_long = jam.events[pj.event].event.jam_class == signal::JamClass::long_jam;
-    prof.xspan(pj.window.x_start * mm, std::min(a.region.x_max, pj.window.x_start + pj.window.width) * mm,
-               is_long ? long_fill : short_fill);
-  }
-  prof.plot(cx, ce, {palette::black, 1, Dash::solid});
-  prof.xlim(x0, x1).ylim(0.0, 100.0).xlabel("x [mm] (blade's rear face when the force was measured)").ylabel("empty [%]");
   return fig;
 }
 

@@ -89,18 +89,6 @@ json layer_json(const std::optional<LayerAnalysis>& la) {
   return j;
 }
 
-json correlation_json(const std::optional<JamLayerCorrelation>& c) {
-  if (!c) return {{"method", nullptr}, {"statistic", nullptr}, {"p_value", nullptr}};
-  return {{"method", c->method},
-          {"statistic", c->statistic},
-          {"p_value", c->p_value},
-          {"empty_fraction_after_jams", c->empty_inside},
-          {"empty_fraction_elsewhere", c->empty_outside},
-          {"windows", c->windows},
-          {"permutations", c->permutations},
-          {"seed", c->seed}};
-}
-
 std::string patches_csv(const LayerAnalysis& a) { return patches_csv(a.patches); }
 
 std::string patches_csv(const PatchMap& patches) {

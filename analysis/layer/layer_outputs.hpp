@@ -1,13 +1,12 @@
 #pragma once
 // The layer's part of `jamscope analyse`'s outputs
-// (../shared/docs/analysis-outputs.md): the "layer" and "correlation"
-// sections of summary.json, patches.csv and layer_profile.csv. SI units.
+// (../shared/docs/analysis-outputs.md): the "layer" section of
+// summary.json, patches.csv and layer_profile.csv. SI units.
 #include <nlohmann/json.hpp>
 
 #include <optional>
 #include <string>
 
-#include "analysis/layer/jam_layer_correlation.hpp"
 #include "analysis/layer/layer_analysis.hpp"
 
 namespace jam::layer {
@@ -15,7 +14,6 @@ namespace jam::layer {
 // Every key of the document's "layer" section (null where `a` is empty),
 // and more: sizes per class, image size, timings, the image-vs-exact gap.
 nlohmann::json layer_json(const std::optional<LayerAnalysis>& a);
-nlohmann::json correlation_json(const std::optional<JamLayerCorrelation>& c);
 
 // One row per empty patch, largest first: its area, centroid, box, shape (empty_patches.hpp).
 std::string patches_csv(const LayerAnalysis& a);

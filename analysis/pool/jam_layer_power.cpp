@@ -4,10 +4,15 @@
 #include <cmath>
 #include <map>
 
-#include "analysis/pool/pool_text.hpp"
-#include "analysis/pool/statistics.hpp"
+#include "sim/schema/number_text.hpp"
+#include "analysis/stats/statistics.hpp"
 
 namespace jam::pool {
+
+using schema::fixed_or_dash;
+using schema::p_number;
+
+using namespace stats;
 
 namespace {
 

@@ -4,9 +4,11 @@
 #include <limits>
 #include <random>
 
-#include "analysis/pool/statistics.hpp"
+#include "analysis/stats/statistics.hpp"
 
 namespace jam::pool {
+
+using namespace stats;
 
 namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();

@@ -5,9 +5,11 @@
 #include <stdexcept>
 
 #include "analysis/layer/coverage_png.hpp"
-#include "analysis/pool/statistics.hpp"
+#include "analysis/stats/statistics.hpp"
 
 namespace jam::pool {
+
+using namespace stats;
 
 EmptyField EmptyField::from_empty(int nx, int ny, bool periodic_y, const std::vector<std::uint8_t>& empty) {
   if (nx < 1 || ny < 1 || empty.size() != static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny))
@@ -256,7 +258,7 @@ JamLayerPool2D pool_jam_layer_2d(const std::vector<const PoolCase*>& cases, cons
   const std::string method =
       "stratified permutation test on the coverage mask: per case the mean emptiness of the pixels inside the jam "
       "windows (" +
-      std::string(layer::to_string(p.mode)) +
+      std::string(jam_layer::to_string(p.mode)) +
       " along x; the primary chain's base point -+ " +
       (p.half_width ? std::to_string(*p.half_width) + " m" : std::string("1 D90")) +
       " along y, the whole width without a chain) minus outside, standardised by its own null (the window set "

@@ -69,7 +69,7 @@ std::optional<CaseNull> pixel_case_null(const EmptyField& f, const std::vector<P
                                         const std::string& base, std::vector<std::string>& notes);
 
 struct Windows2DParams {
-  layer::WindowMode mode = layer::WindowMode::footprint;
+  jam_layer::WindowMode mode = jam_layer::WindowMode::footprint;
   std::optional<double> after_peak_window;  // [m] as CorrelationParams
   std::optional<double> half_width;         // [m] default 1 D90 of the heap (else the case's d90)
   std::size_t permutations = 9999;

@@ -6,9 +6,11 @@
 #include <random>
 
 #include "analysis/pool/pooled_correlation.hpp"
-#include "analysis/pool/statistics.hpp"
+#include "analysis/stats/statistics.hpp"
 
 namespace jam::pool {
+
+using namespace stats;
 
 namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();

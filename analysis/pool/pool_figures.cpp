@@ -5,15 +5,17 @@
 #include <cstdio>
 #include <limits>
 
-#include "analysis/pool/pool_text.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam::pool {
+
+using schema::fixed_or_dash;
+using schema::p_number;
 
 using namespace plot;
 
 namespace {
 
-std::string f(double v, int decimals) { return fixed_or_dash(v, decimals); }
 std::string p_short(double p) { return "p " + p_number(p); }
 
 Color base_colour(const std::string& base) {
@@ -29,7 +31,7 @@ Figure effect_figure(const PooledResult& r, int width) {
   std::size_t rows = 0;
   for (const auto& [base, c] : j.by_base) rows += c.per_case.size() + 2;
   Figure fig(width, std::max(360, 170 + 22 * static_cast<int>(rows)));
-  fig.title("Empty fraction inside the jam windows (" + std::string(layer::to_string(j.mode)) +
+  fig.title("Empty fraction inside the jam windows (" + std::string(jam_layer::to_string(j.mode)) +
             ") minus elsewhere, per case and pooled");
   Axes& ax = fig.add_axes();
   double lo = 0.0, hi = 0.0;
@@ -65,7 +67,7 @@ Figure effect_figure(const PooledResult& r, int width) {
     }
     const std::vector<double> mx{m}, my{y};
     ax.scatter(mx, my, {MarkerShape::square, col, 13, true}, base + " base, mean with 95 % interval");
-    ax.text(x_text, y - 0.2, "pooled " + base + ": " + f(m, 1) + " points, " + p_short(c.p_value) + ", " +
+    ax.text(x_text, y - 0.2, "pooled " + base + ": " + fixed_or_dash(m, 1) + " points, " + p_short(c.p_value) + ", " +
                                  std::to_string(c.cases) + " cases", col);
     y -= 0.7;
   }
@@ -101,7 +103,7 @@ Figure lag_figure(const PooledResult& r, int width) {
   ax.plot(lag_mm, c.r, {palette::black, 2, Dash::solid}, "all cases (" + std::to_string(c.cases) + ")");
   const std::vector<double> mx{c.lag_of_max * 1e3}, my{c.r_max};
   ax.scatter(mx, my, {MarkerShape::triangle_down, palette::black, 11, true},
-             "maximum: " + f(c.r_max, 3) + " at " + f(c.lag_of_max * 1e3, 2) + " mm, " + p_short(c.p_max));
+             "maximum: " + fixed_or_dash(c.r_max, 3) + " at " + fixed_or_dash(c.lag_of_max * 1e3, 2) + " mm, " + p_short(c.p_max));
   ax.hline(0.0, {palette::light_grey, 1, Dash::solid});
   ax.xlabel("lag: empty fraction at x + lag [mm]").ylabel("pooled Pearson r").legend(Corner::above, 2);
   return fig;
@@ -118,10 +120,10 @@ Figure stability_figure(const PooledResult& r, int width) {
     (p.jam_class == "long" ? ly : sy).push_back(p.duration * 1e3);
   }
   ax.scatter(sx, sy, {MarkerShape::circle, palette::sky_blue, 8, true},
-             "short jams (" + std::to_string(s.n_short) + ", median ratio " + f(s.median_short, 2) + ")");
+             "short jams (" + std::to_string(s.n_short) + ", median ratio " + fixed_or_dash(s.median_short, 2) + ")");
   ax.scatter(lx, ly, {MarkerShape::triangle_up, palette::vermillion, 10, true},
-             "long jams (" + std::to_string(s.n_long) + ", median ratio " + f(s.median_long, 2) + ")");
-  ax.title("Spearman rho " + f(s.rho, 3) + " (" + p_short(s.p_rho) + "), long vs short Mann-Whitney " +
+             "long jams (" + std::to_string(s.n_long) + ", median ratio " + fixed_or_dash(s.median_long, 2) + ")");
+  ax.title("Spearman rho " + fixed_or_dash(s.rho, 3) + " (" + p_short(s.p_rho) + "), long vs short Mann-Whitney " +
            p_short(s.p_long_larger) + "; the paper: about 1.3 short, 2 long");
   ax.xlabel("size ratio d_max / d_min of the primary chain").ylabel("duration [ms]").legend(Corner::best);
   return fig;
@@ -147,7 +149,7 @@ Figure sizes_figure(const PooledResult& r, int width) {
           "primary jammed chains (" + std::to_string(l.chain_particles) + " particles)");
   ax.scatter(d, chains, {MarkerShape::triangle_up, palette::vermillion, 9, true});
   ax.title("sizes below the gap; chains larger than the heap (over cases): " + p_short(l.p_chains_larger) +
-           "; depletion in the layer vs over-representation in chains: rho " + f(l.rho, 2) + ", " +
+           "; depletion in the layer vs over-representation in chains: rho " + fixed_or_dash(l.rho, 2) + ", " +
            p_short(l.p_rho_negative));
   ax.xlabel("particle diameter [um]").ylabel("number share [%]").legend(Corner::upper_left);
   return fig;

@@ -9,9 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "analysis/report/case_record.hpp"
+#include "analysis/formats/case_record.hpp"
 #include "analysis/signal/constant_speed.hpp"
-#include "analysis/report/numeric_csv.hpp"
+#include "analysis/formats/numeric_csv.hpp"
 #include "sim/schema/errors.hpp"
 
 namespace jam::pool {
@@ -67,7 +67,7 @@ struct Reader {
 
 void read_columns(PoolCase& c) {
   const fs::path p = c.dir / "layer_columns.csv";
-  const report::NumericTable t = report::read_numeric_csv(p);
+  const formats::NumericTable t = formats::read_numeric_csv(p);
   const std::vector<double>& x = t.column("x", p);
   const std::vector<double>& e = t.column("empty_fraction", p);
   if (t.rows() < 2) throw IoError(p.string() + ": expected at least 2 columns of the layer image");
@@ -82,7 +82,7 @@ void read_columns(PoolCase& c) {
 
 void read_profile(PoolCase& c) {
   const fs::path p = c.dir / "layer_profile.csv";
-  const report::NumericTable t = report::read_numeric_csv(p);
+  const formats::NumericTable t = formats::read_numeric_csv(p);
   c.bin_lo = t.column("x_lo", p);
   c.bin_hi = t.column("x_hi", p);
   c.bin_volume = t.column("volume_per_area", p);
@@ -90,7 +90,7 @@ void read_profile(PoolCase& c) {
 
 void read_signal(PoolCase& c) {
   const fs::path p = c.dir / "signal.csv";
-  const report::NumericTable t = report::read_numeric_csv(p);
+  const formats::NumericTable t = formats::read_numeric_csv(p);
   const std::vector<double>& time = t.column("time", p);
   const std::vector<double>& force = t.column("force", p);
   const std::vector<double>& baseline = t.column("baseline", p);
@@ -216,9 +216,9 @@ std::string name_of(const fs::path& analysis_dir, std::optional<std::int64_t>& s
   const fs::path parent = of_a_case ? analysis_dir.parent_path() : fs::path();
   if (!parent.empty()) {
     try {
-      if (const auto r = report::read_case_record(parent)) {
+      if (const auto r = formats::read_case_record(parent)) {
         seed = r->spec.seed;
-        return report::case_name(r->spec);
+        return formats::case_name(r->spec);
       }
     } catch (const std::exception&) {
       // A damaged case.json costs the name only; the folder's name serves.

@@ -9,11 +9,16 @@
 #include <set>
 #include <utility>
 
-#include "analysis/pool/pool_text.hpp"
-#include "analysis/pool/statistics.hpp"
+#include "sim/schema/number_text.hpp"
+#include "analysis/stats/statistics.hpp"
 #include "sim/schema/errors.hpp"
 
 namespace jam::pool {
+
+using schema::fixed_or_dash;
+using schema::p_number;
+
+using namespace stats;
 
 using nlohmann::json;
 
@@ -21,8 +26,7 @@ namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-std::string f(double v, int decimals) { return fixed_or_dash(v, decimals); }
-std::string p_text(double p) { return "p = " + p_number(p); }
+std::string p_clause(double p) { return "p = " + p_number(p); }
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 json opt(const std::optional<double>& v) { return v ? num(*v) : json(nullptr); }
@@ -108,12 +112,12 @@ Verdict contrast_verdict(const std::string& claim, const std::optional<PooledCon
   v.cases = v.n = c->cases;
   v.effect = 100 * c->mean_effect;
   if (c->interval) v.interval = std::make_pair(100 * c->interval->first, 100 * c->interval->second);
-  v.detail = "empty fraction inside the jam windows minus elsewhere, mean over cases " + f(100 * c->mean_effect, 1) +
+  v.detail = "empty fraction inside the jam windows minus elsewhere, mean over cases " + fixed_or_dash(100 * c->mean_effect, 1) +
              " points" +
-             (c->interval ? " (95 % interval " + f(100 * c->interval->first, 1) + " .. " + f(100 * c->interval->second, 1) + ")"
+             (c->interval ? " (95 % interval " + fixed_or_dash(100 * c->interval->first, 1) + " .. " + fixed_or_dash(100 * c->interval->second, 1) + ")"
                           : "") +
-             ", " + std::to_string(c->windows) + " windows; opposite direction " + p_text(c->p_opposite) +
-             "; Fisher combination " + p_text(c->fisher_p);
+             ", " + std::to_string(c->windows) + " windows; opposite direction " + p_clause(c->p_opposite) +
+             "; Fisher combination " + p_clause(c->fisher_p);
   return v;
 }
 
@@ -188,8 +192,8 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
       v.p_value = c.p_max;
       v.cases = v.n = c.cases;
       v.effect = c.r_max;
-      v.detail = "pooled r peaks at " + f(c.r_max, 3) + " at a lag of " + f(c.lag_of_max * 1e3, 2) +
-                 " mm (the blade's bottom face spans 0 .. " + f(t * 1e3, 2) + " mm, D90 " + f(d * 1e6, 0) + " um)" +
+      v.detail = "pooled r peaks at " + fixed_or_dash(c.r_max, 3) + " at a lag of " + fixed_or_dash(c.lag_of_max * 1e3, 2) +
+                 " mm (the blade's bottom face spans 0 .. " + fixed_or_dash(t * 1e3, 2) + " mm, D90 " + fixed_or_dash(d * 1e6, 0) + " um)" +
                  (under_blade ? "" : "; the peak is not under the blade");
       if (!under_blade) v.verdict = "not shown";
     }
@@ -201,35 +205,35 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
                            "Spearman rho, permutations within cases (one-sided each way)", "events",
                            "Spearman rho within cases (event-weighted mean)", s.p_rho, s.p_rho_negative, s.rho_within,
                            s.cases, s.points.size());
-    v.detail = "rho = " + f(s.rho, 3) + " over " + std::to_string(s.points.size()) + " events, within cases " +
-               f(s.rho_within, 3) + " (" + std::to_string(s.rho_within_cases) + " cases); opposite " +
-               p_text(s.p_rho_negative);
+    v.detail = "rho = " + fixed_or_dash(s.rho, 3) + " over " + std::to_string(s.points.size()) + " events, within cases " +
+               fixed_or_dash(s.rho_within, 3) + " (" + std::to_string(s.rho_within_cases) + " cases); opposite " +
+               p_clause(s.p_rho_negative);
     out.push_back(v);
     Verdict w = claim_line("Long jams have larger size ratios than short ones (paper Fig. 7: about 2 against 1.3)",
                            "Mann-Whitney U, permutations within cases (one-sided each way)", "events",
                            "size ratio, long minus short, median over cases", s.p_long_larger, s.p_long_smaller,
                            s.long_minus_short_per_case, s.cases, s.n_long + s.n_short);
-    w.detail = "median size ratio long " + f(s.median_long, 2) + " (" + std::to_string(s.n_long) + " events), short " +
-               f(s.median_short, 2) + " (" + std::to_string(s.n_short) + "); per case the median difference " +
-               f(s.long_minus_short_per_case, 2) + " over " + std::to_string(s.long_short_cases) + " cases; opposite " +
-               p_text(s.p_long_smaller);
+    w.detail = "median size ratio long " + fixed_or_dash(s.median_long, 2) + " (" + std::to_string(s.n_long) + " events), short " +
+               fixed_or_dash(s.median_short, 2) + " (" + std::to_string(s.n_short) + "); per case the median difference " +
+               fixed_or_dash(s.long_minus_short_per_case, 2) + " over " + std::to_string(s.long_short_cases) + " cases; opposite " +
+               p_clause(s.p_long_smaller);
     out.push_back(w);
     Verdict q = claim_line("Persistent chains (the paper's stable jams) have larger size ratios than chains seen once",
                            "Mann-Whitney U, persistent against not, labels permuted within cases (one-sided each way)",
                            "events", "median size ratio, persistent minus not", s.p_persistent_larger,
                            s.p_persistent_smaller, s.median_persistent - s.median_fleeting, s.cases,
                            s.n_persistent + s.n_fleeting);
-    q.detail = "median size ratio persistent " + f(s.median_persistent, 2) + " (" + std::to_string(s.n_persistent) +
-               " events), not " + f(s.median_fleeting, 2) + " (" + std::to_string(s.n_fleeting) + ")";
+    q.detail = "median size ratio persistent " + fixed_or_dash(s.median_persistent, 2) + " (" + std::to_string(s.n_persistent) +
+               " events), not " + fixed_or_dash(s.median_fleeting, 2) + " (" + std::to_string(s.n_fleeting) + ")";
     out.push_back(q);
     // The same on 2-particle chains alone (Fig. 7's kind), reported beside: a chain's length sets d_max/d_min too.
     const Stability& t = r.stability_two;
     Verdict a = claim_line("2-particle chains only: larger size ratio lasts longer (reported)", v.test, "events",
                            v.effect_unit, t.p_rho, t.p_rho_negative, t.rho_within, t.cases, t.points.size());
     a.verdict = a.p_value ? "reported" : "not testable";
-    a.detail = "rho = " + f(t.rho, 3) + " over " + std::to_string(t.points.size()) + " events, within cases " +
-               f(t.rho_within, 3) + "; long " + f(t.median_long, 2) + " (" + std::to_string(t.n_long) + "), short " +
-               f(t.median_short, 2) + " (" + std::to_string(t.n_short) + "), Mann-Whitney " + p_text(t.p_long_larger);
+    a.detail = "rho = " + fixed_or_dash(t.rho, 3) + " over " + std::to_string(t.points.size()) + " events, within cases " +
+               fixed_or_dash(t.rho_within, 3) + "; long " + fixed_or_dash(t.median_long, 2) + " (" + std::to_string(t.n_long) + "), short " +
+               fixed_or_dash(t.median_short, 2) + " (" + std::to_string(t.n_short) + "), Mann-Whitney " + p_clause(t.p_long_larger);
     out.push_back(a);
   }
   {
@@ -244,21 +248,21 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
       v.interval = std::make_pair(100 * l.chain_excess_interval->first, 100 * l.chain_excess_interval->second);
     v.detail = std::to_string(l.chain_particles) + " particles below the gap in primary chains of " +
                std::to_string(l.chain_cases) + " cases (" + std::to_string(l.chain_particles_not_below_gap) +
-               " at or above the gap left out), " + f(100 * l.chain_excess, 1) +
-               " % larger than their heap's mean; particle-level Mann-Whitney " + p_text(l.particles_mann_whitney_p) +
+               " at or above the gap left out), " + fixed_or_dash(100 * l.chain_excess, 1) +
+               " % larger than their heap's mean; particle-level Mann-Whitney " + p_clause(l.particles_mann_whitney_p) +
                " (treats the particles as independent)";
     out.push_back(v);
     Verdict w = claim_line("The size classes missing from the layer are the ones that jam (paper Fig. 4)",
                            "Spearman rho across size classes (one-sided each way)", "size classes",
                            "Spearman rho (expected < 0)", l.classes_tested >= 3 ? l.p_rho_negative : nan,
                            l.p_rho_positive, l.rho, l.cases, l.classes_tested);
-    w.detail = "Spearman rho " + f(l.rho, 3) + " across " + std::to_string(l.classes_tested) +
+    w.detail = "Spearman rho " + fixed_or_dash(l.rho, 3) + " across " + std::to_string(l.classes_tested) +
                " classes between layer share / heap share and chain share / heap share (expected < 0)";
     out.push_back(w);
   }
   {
     Verdict v;
-    v.claim = "Full slip on the smooth base at small gaps (<= " + f(r.params.small_gap_d90, 1) + " D90), not on the rough";
+    v.claim = "Full slip on the smooth base at small gaps (<= " + fixed_or_dash(r.params.small_gap_d90, 1) + " D90), not on the rough";
     v.test = "Fisher's exact test (one-sided each way)";
     v.n_unit = "cases";
     v.effect_unit = "share of full-slip cases, smooth minus rough";
@@ -298,8 +302,8 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
                            "cases", "median jams per mm, rough minus smooth", j.p_rough_more, j.p_smooth_more,
                            (j.rough_median - j.smooth_median) * 1e-3, j.rough_cases + j.smooth_cases,
                            j.rough_cases + j.smooth_cases);
-    v.detail = "median jams per mm of layer rough " + f(j.rough_median * 1e-3, 2) + ", smooth " + f(j.smooth_median * 1e-3, 2) +
-               " over " + std::to_string(j.strata) + " gaps; opposite " + p_text(j.p_smooth_more);
+    v.detail = "median jams per mm of layer rough " + fixed_or_dash(j.rough_median * 1e-3, 2) + ", smooth " + fixed_or_dash(j.smooth_median * 1e-3, 2) +
+               " over " + std::to_string(j.strata) + " gaps; opposite " + p_clause(j.p_smooth_more);
     out.push_back(v);
   }
 
@@ -350,7 +354,7 @@ json jam_layer_json(const JamLayerPool& j) {
                        : json{{"p_value", nullptr}, {"statistic", nullptr}, {"method", nullptr}, {"cases", 0},
                               {"windows", 0}, {"p_value_opposite", nullptr}, {"fisher_p_value", nullptr},
                               {"mean_effect", nullptr}, {"interval_95", nullptr}, {"per_case", json::array()}};
-  out["window_mode"] = std::string(layer::to_string(j.mode));
+  out["window_mode"] = std::string(jam_layer::to_string(j.mode));
   json by = json::object();
   for (const auto& [base, c] : j.by_base) by[base] = contrast_json(c);
   out["by_base"] = std::move(by);
@@ -461,7 +465,7 @@ PooledResult pool_cases(const PoolInputs& inputs, const PoolParams& params) {
   std::vector<std::string> ignored;  // the primary test's notes say it already
   r.correlation_width_averaged = pool_jam_layer(layered, params.correlation, ignored);
   Windows2DParams other = w2;
-  other.mode = other.mode == layer::WindowMode::footprint ? layer::WindowMode::after_peak : layer::WindowMode::footprint;
+  other.mode = other.mode == jam_layer::WindowMode::footprint ? jam_layer::WindowMode::after_peak : jam_layer::WindowMode::footprint;
   r.correlation_other_window = pool_jam_layer_2d(layered, other, ignored).pool;
   if (params.power_curve) {
     PowerParams pp = params.power;
@@ -637,7 +641,7 @@ json pooled_json(const PooledResult& r) {
             {"unit", "jams per metre of layer"}}},
           {"verdicts", std::move(verdicts)},
           {"parameters",
-           {{"window_mode", std::string(layer::to_string(p.correlation.mode))},
+           {{"window_mode", std::string(jam_layer::to_string(p.correlation.mode))},
             {"after_peak_window", opt(p.correlation.after_peak_window)},
             {"correlation_permutations", p.correlation.permutations},
             {"lag_bin", r.lag.bin},

@@ -5,9 +5,11 @@
 #include <limits>
 #include <random>
 
-#include "analysis/pool/statistics.hpp"
+#include "analysis/stats/statistics.hpp"
 
 namespace jam::pool {
+
+using namespace stats;
 
 namespace {
 
@@ -16,17 +18,17 @@ constexpr std::size_t bootstrap_resamples = 9999;
 
 std::optional<CaseNull> case_null(const PoolCase& c, const CorrelationParams& p, std::vector<std::string>& notes) {
   if (c.column_empty.empty() || c.events.empty()) return std::nullopt;
-  const std::vector<layer::JamWindow> windows = case_windows(c, p.mode, p.after_peak_window);
+  const std::vector<jam_layer::JamWindow> windows = case_windows(c, p.mode, p.after_peak_window);
   const std::size_t n = c.column_empty.size();
   const double x0 = c.column_first_x - 0.5 * c.column_dx;
-  const std::vector<layer::ColumnSpan> spans = layer::column_spans(n, x0, c.column_dx, windows);
+  const std::vector<jam_layer::ColumnSpan> spans = jam_layer::column_spans(n, x0, c.column_dx, windows);
   if (spans.empty()) {
     notes.push_back(c.name + ": no jam window lies on the layer: left out of the correlation");
     return std::nullopt;
   }
   std::vector<double> prefix(n + 1, 0.0);
   for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + c.column_empty[i];
-  const auto observed = layer::inside_outside_means(prefix, spans);
+  const auto observed = jam_layer::inside_outside_means(prefix, spans);
   if (!observed) {
     notes.push_back(c.name + ": the jam windows cover the whole layer: left out of the correlation");
     return std::nullopt;
@@ -40,11 +42,11 @@ std::optional<CaseNull> case_null(const PoolCase& c, const CorrelationParams& p,
   k.empty_outside = observed->second;
   k.statistic = observed->first - observed->second;
   std::mt19937_64 rng = case_stream(p.seed, c.name + "|" + c.dir.string());
-  std::vector<layer::ColumnSpan> moved = spans;
+  std::vector<jam_layer::ColumnSpan> moved = spans;
   out.null.resize(p.permutations);
   for (std::size_t i = 0; i < p.permutations; ++i) {
-    layer::place_at_random(moved, n, rng);
-    const auto io = layer::inside_outside_means(prefix, moved);
+    jam_layer::place_at_random(moved, n, rng);
+    const auto io = jam_layer::inside_outside_means(prefix, moved);
     out.null[i] = io ? io->first - io->second : 0.0;
   }
   if (!finish_case_null(out, notes)) return std::nullopt;
@@ -54,7 +56,7 @@ std::optional<CaseNull> case_null(const PoolCase& c, const CorrelationParams& p,
 std::string width_averaged_method(const CorrelationParams& p) {
   return "stratified permutation test: per case the mean empty fraction of the layer's columns (averaged over the "
          "width) inside the jam windows (" +
-         std::string(layer::to_string(p.mode)) +
+         std::string(jam_layer::to_string(p.mode)) +
          ") minus outside, standardised by the mean and sd of its own null (the same windows placed at random in "
          "the same layer, " +
          std::to_string(p.permutations) +
@@ -266,25 +268,25 @@ std::optional<PooledContrast> combine_case_nulls(const std::vector<const CaseNul
   return r;
 }
 
-std::vector<PlacedEvent> case_placed_events(const PoolCase& c, layer::WindowMode mode,
+std::vector<PlacedEvent> case_placed_events(const PoolCase& c, jam_layer::WindowMode mode,
                                             std::optional<double> after_peak_window) {
   std::vector<PlacedEvent> out;
   const std::optional<double> d90 = c.heap_d90 ? c.heap_d90 : c.d90;
   const double w = after_peak_window ? *after_peak_window : (d90 ? 2.0 * *d90 : (c.x_max - c.x_min) / 20.0);
   for (std::size_t i = 0; i < c.events.size(); ++i) {
     const PoolEvent& e = c.events[i];
-    std::optional<layer::JamWindow> footprint;
-    if (e.footprint) footprint = layer::JamWindow{e.footprint->first, e.footprint->second - e.footprint->first};
-    const layer::WindowPlacement p = layer::place_window(mode, e.x_layer, footprint, c.blade_thickness, w, c.x_min,
+    std::optional<jam_layer::JamWindow> footprint;
+    if (e.footprint) footprint = jam_layer::JamWindow{e.footprint->first, e.footprint->second - e.footprint->first};
+    const jam_layer::WindowPlacement p = jam_layer::place_window(mode, e.x_layer, footprint, c.blade_thickness, w, c.x_min,
                                                          c.x_max, e.before_constant_speed);
     if (p.window) out.push_back({i, *p.window});
   }
   return out;
 }
 
-std::vector<layer::JamWindow> case_windows(const PoolCase& c, layer::WindowMode mode,
+std::vector<jam_layer::JamWindow> case_windows(const PoolCase& c, jam_layer::WindowMode mode,
                                            std::optional<double> after_peak_window) {
-  std::vector<layer::JamWindow> out;
+  std::vector<jam_layer::JamWindow> out;
   for (const PlacedEvent& e : case_placed_events(c, mode, after_peak_window)) out.push_back(e.window);
   return out;
 }

@@ -39,7 +39,7 @@
 #include <utility>
 #include <vector>
 
-#include "analysis/layer/jam_layer_correlation.hpp"
+#include "analysis/jam_layer/jam_layer_correlation.hpp"
 #include "analysis/pool/pool_inputs.hpp"
 
 namespace jam::pool {
@@ -89,13 +89,13 @@ std::optional<PooledContrast> combine_case_nulls(const std::vector<const CaseNul
                                                  const std::string& method);
 
 struct JamLayerPool {
-  layer::WindowMode mode = layer::WindowMode::footprint;
+  jam_layer::WindowMode mode = jam_layer::WindowMode::footprint;
   std::optional<PooledContrast> overall;
   std::map<std::string, PooledContrast> by_base;
 };
 
 struct CorrelationParams {
-  layer::WindowMode mode = layer::CorrelationParams{}.mode;
+  jam_layer::WindowMode mode = jam_layer::CorrelationParams{}.mode;
   std::optional<double> after_peak_window;  // [m] default 2 heap D90, as analyse
   std::size_t permutations = 9999;
   std::uint64_t seed = 1;
@@ -105,11 +105,11 @@ struct CorrelationParams {
 // (events before constant speed and windows not whole on the layer left out).
 struct PlacedEvent {
   std::size_t event = 0;  // index into PoolCase::events
-  layer::JamWindow window;
+  jam_layer::JamWindow window;
 };
-std::vector<PlacedEvent> case_placed_events(const PoolCase& c, layer::WindowMode mode,
+std::vector<PlacedEvent> case_placed_events(const PoolCase& c, jam_layer::WindowMode mode,
                                             std::optional<double> after_peak_window);
-std::vector<layer::JamWindow> case_windows(const PoolCase& c, layer::WindowMode mode,
+std::vector<jam_layer::JamWindow> case_windows(const PoolCase& c, jam_layer::WindowMode mode,
                                            std::optional<double> after_peak_window);
 
 JamLayerPool pool_jam_layer(const std::vector<const PoolCase*>& cases, const CorrelationParams& p,

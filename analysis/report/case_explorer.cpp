@@ -9,12 +9,14 @@
 #include <optional>
 
 #include "analysis/report/case_report.hpp"
-#include "analysis/report/html.hpp"
-#include "analysis/report/numeric_csv.hpp"
-#include "analysis/report/vega_bundle.hpp"
+#include "analysis/formats/html.hpp"
+#include "analysis/formats/numeric_csv.hpp"
+#include "analysis/formats/vega_bundle.hpp"
 #include "sim/schema/errors.hpp"
 
 namespace jam::report {
+
+using namespace formats;
 
 namespace fs = std::filesystem;
 using nlohmann::json;

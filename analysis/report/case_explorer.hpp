@@ -4,7 +4,7 @@
 // its class, duration, peak, x_layer and primary chain), above the layer's top view linked
 // to it by x = U·t − th: a chosen jam shows its footprint on the layer, a cursor on the
 // signal shows where the blade's rear face was then, and clicking a footprint on the layer
-// chooses its jam. A Vega spec (analysis/report/vega_bundle.hpp draws it), built from
+// chooses its jam. A Vega spec (analysis/formats/vega_bundle.hpp draws it), built from
 // DIR/analysis only: summary.json, signal.csv and layer_render.png.
 #include <cstddef>
 #include <filesystem>

@@ -5,11 +5,13 @@
 #include <sstream>
 
 #include "analysis/report/case_explorer.hpp"
-#include "analysis/report/html.hpp"
-#include "analysis/report/vega_bundle.hpp"
+#include "analysis/formats/html.hpp"
+#include "analysis/formats/vega_bundle.hpp"
 #include "sim/schema/errors.hpp"
 
 namespace jam::report {
+
+using namespace formats;
 
 namespace fs = std::filesystem;
 using nlohmann::json;

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/report/case_record.hpp"
+#include "analysis/formats/case_record.hpp"
 
 namespace jam::report {
 
@@ -17,7 +17,7 @@ namespace jam::report {
 nlohmann::json read_summary(const std::filesystem::path& case_dir);
 
 // The headline of a case as label/value pairs (SI in the JSON, µm/% here).
-std::vector<std::pair<std::string, std::string>> headline(const CaseRecord& r, const nlohmann::json& summary);
+std::vector<std::pair<std::string, std::string>> headline(const formats::CaseRecord& r, const nlohmann::json& summary);
 
 std::string case_report_html(const std::filesystem::path& case_dir);
 // Writes DIR/report.html; returns its path.

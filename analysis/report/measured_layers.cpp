@@ -5,10 +5,12 @@
 #include <fstream>
 #include <map>
 
-#include "analysis/report/numeric_csv.hpp"
+#include "analysis/formats/numeric_csv.hpp"
 #include "sim/schema/errors.hpp"
 
 namespace jam::report {
+
+using namespace formats;
 
 namespace fs = std::filesystem;
 using nlohmann::json;

@@ -10,6 +10,8 @@
 
 namespace jam::report {
 
+using namespace formats;
+
 using nlohmann::json;
 
 namespace {

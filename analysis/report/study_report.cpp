@@ -9,17 +9,19 @@
 #include <system_error>
 
 #include "analysis/plot/figure.hpp"
-#include "analysis/pool/pool_report.hpp"
-#include "analysis/report/case_record.hpp"
+#include "analysis/report/pool_report.hpp"
+#include "analysis/formats/case_record.hpp"
 #include "analysis/report/case_report.hpp"
-#include "analysis/report/html.hpp"
+#include "analysis/formats/html.hpp"
 #include "analysis/report/paper_values.hpp"
 #include "analysis/report/case_explorer.hpp"
 #include "analysis/report/study_explorer.hpp"
-#include "analysis/report/vega_bundle.hpp"
+#include "analysis/formats/vega_bundle.hpp"
 #include "sim/schema/io_message.hpp"
 
 namespace jam::report {
+
+using namespace formats;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -349,7 +351,7 @@ StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& 
       const pool::PoolInputs in = pool::read_pool_inputs(analysed);
       if (in.cases.size() >= 2) {
         pooled = pool::pool_cases(in, pool::PoolParams{});
-        pool::add_pool_sections(h, *pooled);
+        report::add_pool_sections(h, *pooled);
       } else {
         h.p("Pooled claims: fewer than 2 analysed cases with a layer, nothing to pool yet.");
       }

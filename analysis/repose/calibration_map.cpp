@@ -8,7 +8,7 @@
 #include <set>
 
 #include "analysis/plot/figure.hpp"
-#include "analysis/pool/statistics.hpp"
+#include "analysis/stats/statistics.hpp"
 
 namespace jam::repose {
 
@@ -107,13 +107,13 @@ void summarise_calibration(CalibrationMap& m) {
                         " runs left out: the funnel held more than 5 % of the fill (an arch) or the heap never came "
                         "to rest");
     p.n = a.size();
-    p.angle_mean = a.empty() ? kNaN : pool::mean(a);
-    p.angle_sd = pool::sample_sd(a);
-    const double half = p.n >= 2 ? pool::student_t_975(p.n - 1) * p.angle_sd / std::sqrt(static_cast<double>(p.n)) : kNaN;
+    p.angle_mean = a.empty() ? kNaN : stats::mean(a);
+    p.angle_sd = stats::sample_sd(a);
+    const double half = p.n >= 2 ? stats::student_t_975(p.n - 1) * p.angle_sd / std::sqrt(static_cast<double>(p.n)) : kNaN;
     p.ci_low = p.angle_mean - half;
     p.ci_high = p.angle_mean + half;
-    p.density_mean = d.empty() ? kNaN : pool::mean(d);
-    p.density_sd = pool::sample_sd(d);
+    p.density_mean = d.empty() ? kNaN : stats::mean(d);
+    p.density_sd = stats::sample_sd(d);
     p.reproduces.reset();
     if (p.n >= 2) p.reproduces = p.ci_low <= m.target_angle && m.target_angle <= p.ci_high;
     p.within_one_sd = p.n >= 2 && std::abs(p.angle_mean - m.target_angle) <= p.angle_sd;
@@ -128,7 +128,7 @@ void summarise_calibration(CalibrationMap& m) {
   m.pooled_sd = m.pooled_df > 0 ? std::sqrt(sum_sq / static_cast<double>(m.pooled_df)) : kNaN;
   for (CalibrationPoint& p : m.points) {
     const double half = m.pooled_df > 0 && p.n > 0
-                            ? pool::student_t_975(m.pooled_df) * m.pooled_sd / std::sqrt(static_cast<double>(p.n))
+                            ? stats::student_t_975(m.pooled_df) * m.pooled_sd / std::sqrt(static_cast<double>(p.n))
                             : kNaN;
     p.pooled_low = p.angle_mean - half;
     p.pooled_high = p.angle_mean + half;

@@ -5,8 +5,8 @@
 #include <numbers>
 
 #include "analysis/plot/figure.hpp"
-#include "analysis/report/html.hpp"
-#include "analysis/report/vega_bundle.hpp"
+#include "analysis/formats/html.hpp"
+#include "analysis/formats/vega_bundle.hpp"
 
 namespace jam::repose {
 
@@ -193,7 +193,7 @@ json vega_spec(const Repose& r) {
 }  // namespace
 
 std::string repose_page(const Repose& r, const FrameInfo& frame, const std::vector<std::uint8_t>& png) {
-  report::Html h("jamscope repose: " + r.source);
+  formats::Html h("jamscope repose: " + r.source);
   h.h1("Angle of repose");
   h.p(r.source + ", particle frame " + std::to_string(frame.index) + " of " + std::to_string(frame.frames) + " (t = " +
       fmt(frame.time * 1e3, "%.4g") + " ms), a " + r.geometry + ".");
@@ -218,7 +218,7 @@ std::string repose_page(const Repose& r, const FrameInfo& frame, const std::vect
   h.h2("By direction");
   h.table({"direction", "angle [deg]", "r squared", "bins", "not fitted because"}, rows, {false, true, true, true, false});
   h.h2("Profile");
-  h.raw(report::vega_page_figure("jamscope-repose", vega_spec(r)));
+  h.raw(formats::vega_page_figure("jamscope-repose", vega_spec(r)));
   h.figure(png, "The surface per direction (filled: inside the fit window) and the fitted lines.");
   if (!r.notes.empty()) {
     h.h2("Notes");

@@ -18,7 +18,7 @@
 
 #include "sim/contact/jkr.hpp"
 #include "sim/contact/pair_table.hpp"
-#include "sim/core/vec.hpp"
+#include "sim/geometry/vec.hpp"
 
 namespace jam {
 

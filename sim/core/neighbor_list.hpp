@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "sim/core/box.hpp"
+#include "sim/geometry/box.hpp"
 #include "sim/contact/contact_law.hpp"
 #include "sim/core/particles.hpp"
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/core/box.hpp"
+#include "sim/geometry/box.hpp"
 #include "sim/contact/contact_law.hpp"
 #include "sim/core/neighbor_list.hpp"
 #include "sim/contact/pair_table.hpp"

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "sim/scene/scene.hpp"
-#include "sim/core/vec.hpp"
+#include "sim/geometry/vec.hpp"
 
 namespace jam {
 

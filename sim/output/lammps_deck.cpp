@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "sim/contact/pair_table.hpp"
-#include "sim/core/box.hpp"
+#include "sim/geometry/box.hpp"
 #include "sim/core/world.hpp"
 #include "sim/scene/walls.hpp"
 #include "sim/schema/errors.hpp"

@@ -7,7 +7,7 @@
 #include <limits>
 #include <vector>
 
-#include "sim/core/vec.hpp"
+#include "sim/geometry/vec.hpp"
 
 namespace jam {
 

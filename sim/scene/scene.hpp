@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "sim/scene/kinematic_path.hpp"
-#include "sim/core/vec.hpp"
+#include "sim/geometry/vec.hpp"
 
 namespace jam {
 

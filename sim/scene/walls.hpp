@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "sim/core/box.hpp"
+#include "sim/geometry/box.hpp"
 #include "sim/scene/kinematic_path.hpp"
 #include "sim/scene/scene.hpp"
-#include "sim/core/vec.hpp"
+#include "sim/geometry/vec.hpp"
 
 namespace jam {
 

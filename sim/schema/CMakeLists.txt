@@ -19,4 +19,5 @@ target_link_libraries(jamscope_schema
   PUBLIC jamscope_options
   PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
 target_include_directories(jamscope_schema SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+jamscope_publish_folder(jamscope_schema sim/schema)
 target_compile_definitions(jamscope_schema PRIVATE ${HDF5_C_DEFINITIONS})

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "analysis/pool/statistics.hpp"
+#include "analysis/stats/statistics.hpp"
 #include "analysis/repose/calibration_map.hpp"
 
 using namespace jam;
@@ -35,11 +35,11 @@ CalibrationPoint point(const std::vector<std::pair<std::string, std::string>>& v
 }  // namespace
 
 TEST(CalibrationMap, StudentQuantilesAreTheTablesAndTheExpansion) {
-  EXPECT_DOUBLE_EQ(pool::student_t_975(2), 4.303);
-  EXPECT_DOUBLE_EQ(pool::student_t_975(30), 2.042);
-  EXPECT_NEAR(pool::student_t_975(40), 2.0211, 2e-4);
-  EXPECT_NEAR(pool::student_t_975(120), 1.9799, 2e-4);
-  EXPECT_TRUE(std::isnan(pool::student_t_975(0)));
+  EXPECT_DOUBLE_EQ(stats::student_t_975(2), 4.303);
+  EXPECT_DOUBLE_EQ(stats::student_t_975(30), 2.042);
+  EXPECT_NEAR(stats::student_t_975(40), 2.0211, 2e-4);
+  EXPECT_NEAR(stats::student_t_975(120), 1.9799, 2e-4);
+  EXPECT_TRUE(std::isnan(stats::student_t_975(0)));
 }
 
 TEST(CalibrationMap, OneInputCrossesTheTargetWithItsInterval) {

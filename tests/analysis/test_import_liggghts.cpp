@@ -33,7 +33,7 @@
 #include "analysis/dump/dump_reader.hpp"
 #include "analysis/io_import/import_dump.hpp"
 #include "analysis/io_import/liggghts_text.hpp"
-#include "analysis/jamming/analysis_outputs.hpp"
+#include "analysis/pipeline/analysis_outputs.hpp"
 #include "sim/schema/h5_file.hpp"
 #include "sim/schema/schema.hpp"
 #include "sim/schema/schema_check.hpp"
@@ -564,10 +564,10 @@ TEST_F(ImportLiggghts, TheDumpPassesTheSchemaCheckAndHoldsEveryValue) {
 TEST_F(ImportLiggghts, AnalysisOfTheImportEqualsAnalysisOfTheNativeDump) {
   const fs::path native = *dir_ / "native.h5";
   jam::testdump::Writer(native.string(), case_->truth).write_all();
-  jam::jamming::OutputOptions opt;
+  jam::pipeline::OutputOptions opt;
   opt.plot = false;
-  const auto a = jam::jamming::analyse_to_directory(native.string(), *dir_ / "native-out", {}, opt);
-  const auto b = jam::jamming::analyse_to_directory(report_->output, *dir_ / "import-out", {}, opt);
+  const auto a = jam::pipeline::analyse_to_directory(native.string(), *dir_ / "native-out", {}, opt);
+  const auto b = jam::pipeline::analyse_to_directory(report_->output, *dir_ / "import-out", {}, opt);
   json sa = json::parse(read_text(*dir_ / "native-out" / "summary.json"));
   json sb = json::parse(read_text(*dir_ / "import-out" / "summary.json"));
 

@@ -16,12 +16,12 @@
 #include <string>
 #include <vector>
 
-#include "analysis/jamming/analysis_outputs.hpp"
+#include "analysis/pipeline/analysis_outputs.hpp"
 #include "analysis/pool/jam_layer_power.hpp"
 #include "analysis/pool/jam_windows_2d.hpp"
-#include "analysis/pool/pool_report.hpp"
+#include "analysis/report/pool_report.hpp"
 #include "analysis/pool/pooled.hpp"
-#include "analysis/pool/statistics.hpp"
+#include "analysis/stats/statistics.hpp"
 #include "analysis/signal/constant_speed.hpp"
 #include "tests/analysis/synthetic_case.hpp"
 #include "tests/analysis/test_helpers.hpp"
@@ -64,9 +64,9 @@ std::vector<std::uint8_t> random_holes(int nx, int ny, double empty_share, std::
   std::size_t count = 0;
   const auto target = static_cast<std::size_t>(empty_share * static_cast<double>(e.size()));
   while (count < target) {
-    const int cx = full + static_cast<int>(pool::index_below(rng, static_cast<std::size_t>(nx - full)));
-    const int cy = static_cast<int>(pool::index_below(rng, static_cast<std::size_t>(ny)));
-    const int r = 1 + static_cast<int>(pool::index_below(rng, 4));
+    const int cx = full + static_cast<int>(stats::index_below(rng, static_cast<std::size_t>(nx - full)));
+    const int cy = static_cast<int>(stats::index_below(rng, static_cast<std::size_t>(ny)));
+    const int r = 1 + static_cast<int>(stats::index_below(rng, 4));
     for (int dx = -r; dx <= r; ++dx)
       for (int dy = -r; dy <= r; ++dy) {
         if (dx * dx + dy * dy > r * r) continue;
@@ -84,11 +84,11 @@ std::vector<pool::PixelWindow> random_windows(int nx, int ny, std::size_t n, std
   std::vector<pool::PixelWindow> w;
   for (std::size_t k = 0; k < n; ++k) {
     pool::PixelWindow p;
-    p.cols = 20 + static_cast<int>(pool::index_below(rng, 21));
-    p.i0 = static_cast<int>(pool::index_below(rng, static_cast<std::size_t>(nx - p.cols + 1)));
-    const bool whole = pool::index_below(rng, 5) == 0;
+    p.cols = 20 + static_cast<int>(stats::index_below(rng, 21));
+    p.i0 = static_cast<int>(stats::index_below(rng, static_cast<std::size_t>(nx - p.cols + 1)));
+    const bool whole = stats::index_below(rng, 5) == 0;
     p.rows = whole ? ny : 9;
-    p.j0 = whole ? 0 : static_cast<int>(pool::index_below(rng, static_cast<std::size_t>(ny)));
+    p.j0 = whole ? 0 : static_cast<int>(stats::index_below(rng, static_cast<std::size_t>(ny)));
     w.push_back(p);
   }
   return w;
@@ -97,17 +97,17 @@ std::vector<pool::PixelWindow> random_windows(int nx, int ny, std::size_t n, std
 TEST(JamWindows2D, UnionOnTheTorusMatchesABruteForceCount) {
   std::mt19937_64 rng(11);
   for (int trial = 0; trial < 200; ++trial) {
-    const int nx = 40 + static_cast<int>(pool::index_below(rng, 40)), ny = 10 + static_cast<int>(pool::index_below(rng, 20));
+    const int nx = 40 + static_cast<int>(stats::index_below(rng, 40)), ny = 10 + static_cast<int>(stats::index_below(rng, 20));
     const bool periodic = trial % 2 == 0;
     const std::vector<std::uint8_t> empty = random_holes(nx, ny, 0.3, rng);
     const pool::EmptyField f = pool::EmptyField::from_empty(nx, ny, periodic, empty);
     std::vector<pool::PixelWindow> w;
     for (int k = 0; k < 1 + trial % 5; ++k) {
       pool::PixelWindow p;
-      p.cols = 1 + static_cast<int>(pool::index_below(rng, static_cast<std::size_t>(nx / 2)));
-      p.i0 = static_cast<int>(pool::index_below(rng, static_cast<std::size_t>(nx)));  // may wrap
-      p.rows = 1 + static_cast<int>(pool::index_below(rng, static_cast<std::size_t>(ny)));
-      p.j0 = static_cast<int>(pool::index_below(rng, static_cast<std::size_t>(ny))) - (periodic ? 0 : p.rows / 2);
+      p.cols = 1 + static_cast<int>(stats::index_below(rng, static_cast<std::size_t>(nx / 2)));
+      p.i0 = static_cast<int>(stats::index_below(rng, static_cast<std::size_t>(nx)));  // may wrap
+      p.rows = 1 + static_cast<int>(stats::index_below(rng, static_cast<std::size_t>(ny)));
+      p.j0 = static_cast<int>(stats::index_below(rng, static_cast<std::size_t>(ny))) - (periodic ? 0 : p.rows / 2);
       w.push_back(p);
     }
     std::vector<std::uint8_t> inside(empty.size(), 0);
@@ -148,9 +148,9 @@ TEST(JamWindows2D, NullIsCalibratedOverSyntheticNullStudies) {
     std::vector<pool::CaseNull> nulls;
     std::vector<std::string> notes;
     for (int c = 0; c < cases; ++c) {
-      const double share = 0.2 + 0.3 * static_cast<double>(pool::index_below(rng, 1000)) / 1000.0;
+      const double share = 0.2 + 0.3 * static_cast<double>(stats::index_below(rng, 1000)) / 1000.0;
       const pool::EmptyField f = pool::EmptyField::from_empty(nx, ny, true, random_holes(nx, ny, share, rng, nx / 10));
-      const std::vector<pool::PixelWindow> w = random_windows(nx, ny, 3 + pool::index_below(rng, 5), rng);
+      const std::vector<pool::PixelWindow> w = random_windows(nx, ny, 3 + stats::index_below(rng, 5), rng);
       if (auto n = pool::pixel_case_null(f, w, permutations, rng, "c" + std::to_string(c), "rough", notes))
         nulls.push_back(std::move(*n));
     }
@@ -228,11 +228,11 @@ fs::path analysed(const fs::path& dir, const std::string& name, const testcase::
   const testcase::SyntheticCase c = testcase::make_case(o);
   fs::create_directories(dir / name);
   const std::string dump = testcase::write_case(c, (dir / name / "run.h5").string());
-  jamming::OutputOptions opt;
+  pipeline::OutputOptions opt;
   opt.plot = false;
-  jamming::AnalysisParams params;
+  pipeline::AnalysisParams params;
   params.layer.pixel_size = 10e-6;
-  jamming::analyse_to_directory(dump, dir / name / "analysis", params, opt);
+  pipeline::analyse_to_directory(dump, dir / name / "analysis", params, opt);
   return dir / name / "analysis";
 }
 
@@ -274,7 +274,7 @@ TEST(JamWindows2D, NarrowStripBehindChainsFoundAndStartPeaksGetNoWindow) {
     EXPECT_GE(c.events_before_constant_speed(), 1u) << c.name << ": the start peaks are found";
     early += c.events_before_constant_speed();
     // No window is left on the start deposit.
-    for (const pool::PlacedEvent& e : pool::case_placed_events(c, layer::WindowMode::footprint, std::nullopt))
+    for (const pool::PlacedEvent& e : pool::case_placed_events(c, jam_layer::WindowMode::footprint, std::nullopt))
       EXPECT_FALSE(c.events[e.event].before_constant_speed);
     const pool::CaseWindows2D w = pool::case_windows_2d(c, pool::Windows2DParams{});
     EXPECT_FALSE(w.windows.empty());
@@ -292,7 +292,7 @@ TEST(JamWindows2D, NarrowStripBehindChainsFoundAndStartPeaksGetNoWindow) {
               r.correlation.overall->p_value, 100 * r.correlation.overall->mean_effect,
               r.correlation_width_averaged.overall->p_value, 100 * r.correlation_width_averaged.overall->mean_effect,
               early);
-  const pool::PoolFiles f = pool::write_pool_outputs(scratch.path() / "pooled", r, "strip test");
+  const report::PoolFiles f = report::write_pool_outputs(scratch.path() / "pooled", r, "strip test");
   std::ifstream js(f.json);
   const nlohmann::json j = nlohmann::json::parse(js);
   EXPECT_EQ(j["events_before_constant_speed"].get<std::size_t>(), early);

@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "analysis/dump/dump_reader.hpp"
-#include "analysis/jamming/analysis_outputs.hpp"
+#include "analysis/pipeline/analysis_outputs.hpp"
 #include "analysis/jamming/jamming_analysis.hpp"
 #include "analysis/plot/figure.hpp"
 #include "analysis/plot/ticks.hpp"
@@ -41,7 +41,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using jam::jamming::AnalysisParams;
+using jam::pipeline::AnalysisParams;
 using jam::jamming::JammingAnalysis;
 using jam::jamming::Signal;
 using jam::signal::JamClass;
@@ -447,10 +447,10 @@ TEST_F(Jamming, ShortLongBoundaryIsAParameter) {
 
 TEST_F(Jamming, WritesEveryKeyOfTheOutputsDocumentAndIsFast) {
   const fs::path out = *dir_ / "out";
-  jam::jamming::OutputOptions opt;
+  jam::pipeline::OutputOptions opt;
   opt.invocation = {{"test", true}};
   const auto t0 = std::chrono::steady_clock::now();
-  const jam::jamming::AnalyseRun run = jam::jamming::analyse_to_directory(*dump_, out, AnalysisParams{}, opt);
+  const jam::pipeline::AnalyseRun run = jam::pipeline::analyse_to_directory(*dump_, out, AnalysisParams{}, opt);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   {
     const jam::dump::Dump d = jam::dump::open_dump(*dump_);
@@ -575,7 +575,7 @@ TEST_F(Jamming, WritesEveryKeyOfTheOutputsDocumentAndIsFast) {
     fs::create_directories(keep);
     fs::copy_file(*dump_, fs::path(keep) / "case.h5", fs::copy_options::overwrite_existing);
     fs::copy_file(out / "signal.png", fs::path(keep) / "signal.png", fs::copy_options::overwrite_existing);
-    jam::jamming::signal_figure(run.analysis, 960, 720).save_png((fs::path(keep) / "signal-small.png").string());
+    jam::pipeline::signal_figure(run.analysis, 960, 720).save_png((fs::path(keep) / "signal-small.png").string());
   }
 }
 
@@ -588,7 +588,7 @@ TEST_F(Jamming, TheJamScaleIsNamedInTheSummary) {
   absolute.events.min_height = 3e-3;
   for (const auto& [params, name] : {std::pair{given, "given_sigma"}, std::pair{absolute, "absolute"}}) {
     const fs::path out = *dir_ / name;
-    jam::jamming::analyse_to_directory(*dump_, out, params, {});
+    jam::pipeline::analyse_to_directory(*dump_, out, params, {});
     const json s = json::parse(read_text(out / "summary.json"));
     EXPECT_EQ(s["parameters"]["resolved"]["threshold_scale"], name);
     if (params.events.noise) {
@@ -602,10 +602,10 @@ TEST_F(Jamming, TheJamScaleIsNamedInTheSummary) {
 
 TEST_F(Jamming, RerunReplacesTheOutputs) {
   const fs::path out = *dir_ / "rerun";
-  jam::jamming::analyse_to_directory(*dump_, out, AnalysisParams{});
+  jam::pipeline::analyse_to_directory(*dump_, out, AnalysisParams{});
   AnalysisParams p;
   p.signal = Signal::blade_force_x;
-  jam::jamming::analyse_to_directory(*dump_, out, p);
+  jam::pipeline::analyse_to_directory(*dump_, out, p);
   const json s = json::parse(read_text(out / "summary.json"));
   EXPECT_EQ(s["jamming"]["signal"], "blade_force_x");
   EXPECT_EQ(lines_of(read_text(out / "events.csv")).size(), 1u + 2u);
@@ -619,7 +619,7 @@ TEST(JammingMissing, NoContactsGivesNullClustersAndANote) {
   const std::string path = (dir / "nc.h5").string();
   jam::testdump::Truth t = make_case({.contacts = false});
   jam::testdump::Writer(path, t).write_all();
-  const jam::jamming::AnalyseRun run = jam::jamming::analyse_to_directory(path, dir / "out", AnalysisParams{});
+  const jam::pipeline::AnalyseRun run = jam::pipeline::analyse_to_directory(path, dir / "out", AnalysisParams{});
   const JammingAnalysis& a = run.analysis;
   ASSERT_EQ(a.events.size(), 4u);
   EXPECT_FALSE(a.clusters_computed);
@@ -640,7 +640,7 @@ TEST(JammingMissing, NoTimeseriesGivesNullJammingOrAnErrorWhenAskedFor) {
   jam::testdump::Truth t = make_case({.contacts = false, .timeseries = false});
   jam::testdump::Writer(path, t).write_all();
 
-  const jam::jamming::AnalyseRun run = jam::jamming::analyse_to_directory(path, dir / "out", AnalysisParams{});
+  const jam::pipeline::AnalyseRun run = jam::pipeline::analyse_to_directory(path, dir / "out", AnalysisParams{});
   EXPECT_FALSE(run.analysis.signal_available);
   EXPECT_TRUE(any_note(run.analysis.notes, "no /timeseries group"));
   const json s = json::parse(read_text(dir / "out" / "summary.json"));
@@ -651,7 +651,7 @@ TEST(JammingMissing, NoTimeseriesGivesNullJammingOrAnErrorWhenAskedFor) {
 
   AnalysisParams p;
   p.require_signal = true;
-  const std::string msg = io_error_of([&] { jam::jamming::analyse_to_directory(path, dir / "asked", p); });
+  const std::string msg = io_error_of([&] { jam::pipeline::analyse_to_directory(path, dir / "asked", p); });
   EXPECT_TRUE(contains(msg, path)) << msg;
   EXPECT_TRUE(contains(msg, "/timeseries/base_force/value")) << msg;
   EXPECT_FALSE(fs::exists(dir / "asked" / "summary.json"));
@@ -664,7 +664,7 @@ TEST(JammingBadInput, NotHdf5NamesTheFileAndWritesNothing) {
   const fs::path& dir = scratch.path();
   const std::string path = (dir / "notes.txt").string();
   std::ofstream(path) << "this is not a dump\n";
-  const std::string msg = io_error_of([&] { jam::jamming::analyse_to_directory(path, dir / "out", AnalysisParams{}); });
+  const std::string msg = io_error_of([&] { jam::pipeline::analyse_to_directory(path, dir / "out", AnalysisParams{}); });
   EXPECT_TRUE(contains(msg, path)) << msg;
   EXPECT_TRUE(contains(msg, "HDF5")) << msg;
   EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
@@ -676,7 +676,7 @@ TEST(JammingBadInput, NanInTheSignalNamesTheFileAndDatasetAndWritesNothing) {
   const std::string path = (dir / "nan.h5").string();
   jam::testdump::Truth t = make_case({.contacts = false, .nan_in_base_force = true});
   jam::testdump::Writer(path, t).write_all();
-  const std::string msg = io_error_of([&] { jam::jamming::analyse_to_directory(path, dir / "out", AnalysisParams{}); });
+  const std::string msg = io_error_of([&] { jam::pipeline::analyse_to_directory(path, dir / "out", AnalysisParams{}); });
   EXPECT_TRUE(contains(msg, path)) << msg;
   EXPECT_TRUE(contains(msg, "/timeseries/base_force/value")) << msg;
   EXPECT_TRUE(contains(msg, "row 1234")) << msg;
@@ -707,7 +707,7 @@ TEST(JammingBadInput, SignalOfTheOtherSignIsNamedAndCanBeFlipped) {
   // The option takes 1 or -1 only.
   AnalysisParams bad;
   bad.signal_sign = 2;
-  EXPECT_FALSE(jam::jamming::check_params(bad).empty());
+  EXPECT_FALSE(jam::pipeline::check_params(bad).empty());
 }
 
 TEST(JammingBadInput, UnwritableOutputFolderIsAnIoError) {
@@ -715,7 +715,7 @@ TEST(JammingBadInput, UnwritableOutputFolderIsAnIoError) {
   const fs::path& dir = scratch.path();
   std::ofstream(dir / "taken") << "a file, not a folder\n";
   JammingAnalysis a;  // an empty analysis is enough to write
-  const std::string msg = io_error_of([&] { jam::jamming::write_outputs(a, {}, dir / "taken"); });
+  const std::string msg = io_error_of([&] { jam::pipeline::write_outputs(a, {}, dir / "taken"); });
   EXPECT_TRUE(contains(msg, (dir / "taken").string())) << msg;
 }
 
@@ -730,20 +730,20 @@ TEST(JammingParameters, EchoReadsBackAndLaterSourcesWin) {
   p.events.long_min_duration = 8e-3;
   p.clusters.min_persistent_frames = 3;
   p.clusters.strong_force = 1e-3;
-  const json echo = jam::jamming::parameters_json(p);
+  const json echo = jam::pipeline::parameters_json(p);
   AnalysisParams back;
-  jam::jamming::apply_parameters(back, echo, "echo");
-  EXPECT_EQ(jam::jamming::parameters_json(back), echo);
+  jam::pipeline::apply_parameters(back, echo, "echo");
+  EXPECT_EQ(jam::pipeline::parameters_json(back), echo);
 
   // A config, then the command line over it.
   AnalysisParams q;
-  jam::jamming::apply_parameters(q, json::parse(R"({"events": {"short_long_boundary": 0.01, "prominence_sigmas": 6}})"),
+  jam::pipeline::apply_parameters(q, json::parse(R"({"events": {"short_long_boundary": 0.01, "prominence_sigmas": 6}})"),
                                  "analyse.toml");
-  jam::jamming::apply_parameters(q, json::parse(R"({"events": {"short_long_boundary": 0.007}})"), "command line");
+  jam::pipeline::apply_parameters(q, json::parse(R"({"events": {"short_long_boundary": 0.007}})"), "command line");
   EXPECT_DOUBLE_EQ(q.events.long_min_duration, 0.007);
   EXPECT_DOUBLE_EQ(q.events.prominence_sigmas, 6.0);
   // null restores the data-derived default.
-  jam::jamming::apply_parameters(back, json::parse(R"({"events": {"min_prominence": null}})"), "x");
+  jam::pipeline::apply_parameters(back, json::parse(R"({"events": {"min_prominence": null}})"), "x");
   EXPECT_FALSE(back.events.min_prominence.has_value());
 }
 
@@ -751,7 +751,7 @@ TEST(JammingParameters, ProblemsNameTheSourceAndTheKey) {
   auto message = [](const char* text) -> std::string {
     AnalysisParams p;
     try {
-      jam::jamming::apply_parameters(p, json::parse(text), "analyse.toml");
+      jam::pipeline::apply_parameters(p, json::parse(text), "analyse.toml");
     } catch (const jam::ConfigError& e) {
       return e.what();
     }
@@ -769,10 +769,10 @@ TEST(JammingParameters, ProblemsNameTheSourceAndTheKey) {
   EXPECT_TRUE(contains(message(R"({"correlation": {"window_mode": "before"}})"),
                        "analyse.toml: correlation.window_mode: expected \"footprint\" or \"after_peak\""));
   AnalysisParams w;
-  jam::jamming::apply_parameters(w, json::parse(R"({"correlation": {"window_mode": "after_peak"}})"), "x");
-  EXPECT_EQ(w.correlation.mode, jam::layer::WindowMode::after_peak);
-  EXPECT_EQ(jam::jamming::parameters_json(w)["correlation"]["window_mode"], "after_peak");
-  EXPECT_TRUE(jam::jamming::check_params(AnalysisParams{}).empty());
+  jam::pipeline::apply_parameters(w, json::parse(R"({"correlation": {"window_mode": "after_peak"}})"), "x");
+  EXPECT_EQ(w.correlation.mode, jam::jam_layer::WindowMode::after_peak);
+  EXPECT_EQ(jam::pipeline::parameters_json(w)["correlation"]["window_mode"], "after_peak");
+  EXPECT_TRUE(jam::pipeline::check_params(AnalysisParams{}).empty());
 }
 
 TEST(JammingBladePath, FromParametersAtConstantSpeed) {

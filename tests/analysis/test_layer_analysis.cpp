@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "analysis/dump/dump_reader.hpp"
-#include "analysis/jamming/analysis_outputs.hpp"
+#include "analysis/pipeline/analysis_outputs.hpp"
 #include "analysis/layer/layer_analysis.hpp"
 #include "tests/analysis/synthetic_dump.hpp"
 #include "tests/analysis/test_helpers.hpp"
@@ -171,7 +171,7 @@ TEST(LayerAnalysis, AnalyseWritesTheLayerFilesAndKeys) {
   const jam::testing::ScratchDir scratch_files("layer_files");
   const fs::path& dir = scratch_files.path();
   const std::string path = write(make(planted()), dir);
-  const auto run = jam::jamming::analyse_to_directory(path, dir / "out", jam::jamming::AnalysisParams{});
+  const auto run = jam::pipeline::analyse_to_directory(path, dir / "out", jam::pipeline::AnalysisParams{});
   for (const char* f : {"summary.json", "patches.csv", "layer_profile.csv", "size_classes.csv", "layer.png",
                         "patches.png"})
     EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
@@ -209,7 +209,7 @@ TEST(LayerAnalysis, NothingOnTheLayerIsAllEmpty) {
   EXPECT_FALSE(la->d10.has_value());
   EXPECT_TRUE(any_note(notes, "100 % empty"));
   // The whole command still writes its files, with nulls for the sizes.
-  const auto run = jam::jamming::analyse_to_directory(path, dir / "out", jam::jamming::AnalysisParams{});
+  const auto run = jam::pipeline::analyse_to_directory(path, dir / "out", jam::pipeline::AnalysisParams{});
   const json s = json::parse(read_text(dir / "out" / "summary.json"));
   EXPECT_EQ(s["layer"]["empty_area_fraction"], 1.0);
   EXPECT_TRUE(s["layer"]["d50"].is_null());

@@ -11,13 +11,14 @@
 
 #include "analysis/layer/coverage_raster.hpp"
 #include "analysis/layer/empty_patches.hpp"
-#include "analysis/layer/jam_layer_correlation.hpp"
+#include "analysis/jam_layer/jam_layer_correlation.hpp"
 #include "analysis/layer/packing.hpp"
 #include "analysis/layer/size_distribution.hpp"
 
 namespace {
 
 using namespace jam::layer;
+using namespace jam::jam_layer;
 constexpr double pi = std::numbers::pi;
 
 // A covered mask of nx x ny pixels of 1 um over [0, nx um] x [0, ny um].

@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "analysis/jamming/analysis_outputs.hpp"
-#include "analysis/pool/pool_report.hpp"
+#include "analysis/pipeline/analysis_outputs.hpp"
+#include "analysis/report/pool_report.hpp"
 #include "analysis/pool/pooled.hpp"
-#include "analysis/pool/statistics.hpp"
+#include "analysis/stats/statistics.hpp"
 #include "sim/schema/errors.hpp"
 #include "tests/analysis/synthetic_case.hpp"
 #include "tests/analysis/test_helpers.hpp"
@@ -34,16 +34,16 @@ fs::path analysed(const fs::path& dir, const std::string& name, const CaseOption
   const testcase::SyntheticCase c = testcase::make_case(o);
   fs::create_directories(dir / name);
   const std::string dump = testcase::write_case(c, (dir / name / "run.h5").string());
-  jamming::OutputOptions opt;
+  pipeline::OutputOptions opt;
   opt.plot = false;
-  jamming::analyse_to_directory(dump, dir / name / "analysis", jamming::AnalysisParams{}, opt);
+  pipeline::analyse_to_directory(dump, dir / name / "analysis", pipeline::AnalysisParams{}, opt);
   if (out) *out = c;
   return dir / name / "analysis";
 }
 
 pool::PoolParams quick_params() {
   pool::PoolParams p;
-  p.correlation.mode = layer::WindowMode::footprint;
+  p.correlation.mode = jam_layer::WindowMode::footprint;
   p.lag.permutations = 49;
   p.permutations = 1999;
   return p;
@@ -91,7 +91,7 @@ TEST(Pool, WeakLinkMissedByCasesFoundByThePool) {
 
   // The whole output: pooled.json with the documented keys, and the page.
   const fs::path out = scratch.path() / "pooled";
-  const pool::PoolFiles f = pool::write_pool_outputs(out, r, "test");
+  const report::PoolFiles f = report::write_pool_outputs(out, r, "test");
   std::ifstream js(f.json);
   const nlohmann::json j = nlohmann::json::parse(js);
   EXPECT_EQ(j["schema"], "jamscope.pooled/1");
@@ -332,7 +332,7 @@ TEST(Pool, BadParametersAreNamed) {
 // ------------------------------------------------------------------ statistics
 
 TEST(PoolStatistics, RanksTestsAndIntervals) {
-  using namespace jam::pool;
+  using namespace jam::stats;
   const std::vector<double> v{3.0, 1.0, 3.0, 2.0};
   EXPECT_EQ(ranks(v), (std::vector<double>{3.5, 1.0, 3.5, 2.0}));
   const std::vector<double> x{1, 2, 3, 4, 5}, y{2, 4, 6, 8, 100};

@@ -11,7 +11,7 @@
 
 #include "analysis/pool/jam_stability.hpp"
 #include "analysis/pool/large_particles.hpp"
-#include "analysis/pool/statistics.hpp"
+#include "analysis/stats/statistics.hpp"
 
 namespace {
 
@@ -42,7 +42,7 @@ void add_chains(pool::PoolCase& c, std::size_t events, bool larger, std::mt19937
     pool::PrimaryChain ch;
     for (int k = 0; k < 3; ++k) {
       ch.ids.push_back(static_cast<std::int64_t>(10 * e + static_cast<std::size_t>(k)));
-      ch.diameters.push_back(pool_d[pool::index_below(rng, pool_d.size())]);
+      ch.diameters.push_back(pool_d[stats::index_below(rng, pool_d.size())]);
     }
     ch.diameters.push_back(450e-6);  // one particle above the gap in every chain: never counted
     ch.ids.push_back(static_cast<std::int64_t>(10 * e + 9));
@@ -99,7 +99,7 @@ TEST(PoolClaims, PersistentChainsWithLargerRatiosAreFoundAndStartEventsLeftOut) 
       ch.ids = {1, 2};
       ch.diameters = {200e-6, 100e-6};
       ch.persistent = e % 2 == 0;
-      ch.size_ratio = (ch.persistent ? 1.9 : 1.3) + 0.2 * static_cast<double>(pool::index_below(rng, 100)) / 100.0;
+      ch.size_ratio = (ch.persistent ? 1.9 : 1.3) + 0.2 * static_cast<double>(stats::index_below(rng, 100)) / 100.0;
       ev.primary = ch;
       k.events.push_back(ev);
     }

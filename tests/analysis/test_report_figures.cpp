@@ -12,9 +12,9 @@
 
 #include "analysis/report/case_explorer.hpp"
 #include "analysis/report/measured_layers.hpp"
-#include "analysis/report/numeric_csv.hpp"
+#include "analysis/formats/numeric_csv.hpp"
 #include "analysis/report/study_explorer.hpp"
-#include "analysis/report/vega_bundle.hpp"
+#include "analysis/formats/vega_bundle.hpp"
 #include "tests/analysis/test_helpers.hpp"
 
 namespace fs = std::filesystem;
@@ -36,7 +36,7 @@ bool contains(const std::string& text, const std::string& part) { return text.fi
 TEST(NumericCsv, ReadsColumnsByNameWithEmptyCellsAsNaN) {
   ScratchDir d("numeric_csv");
   write(d.path() / "signal.csv", "time,force,blade_front_x\n0,-0,\n1e-4,2.5e-5,0.0013\n");
-  const jam::report::NumericTable t = jam::report::read_numeric_csv(d.path() / "signal.csv");
+  const jam::formats::NumericTable t = jam::formats::read_numeric_csv(d.path() / "signal.csv");
   ASSERT_EQ(t.rows(), 2u);
   EXPECT_DOUBLE_EQ(t.column("force", "x")[1], 2.5e-5);
   EXPECT_TRUE(std::isnan(t.column("blade_front_x", "x")[0]));
@@ -46,11 +46,11 @@ TEST(NumericCsv, ReadsColumnsByNameWithEmptyCellsAsNaN) {
 TEST(NumericCsv, BadCellsNameTheFileTheLineAndTheColumn) {
   ScratchDir d("numeric_csv_bad");
   write(d.path() / "a.csv", "time,force\n0,1\n1,abc\n");
-  const std::string e = io_error_of([&] { (void)jam::report::read_numeric_csv(d.path() / "a.csv"); });
+  const std::string e = io_error_of([&] { (void)jam::formats::read_numeric_csv(d.path() / "a.csv"); });
   EXPECT_TRUE(contains(e, "a.csv: line 3, column 'force': expected a number, got 'abc'")) << e;
   write(d.path() / "b.csv", "time,force\n0,1,2\n");
-  EXPECT_TRUE(contains(io_error_of([&] { (void)jam::report::read_numeric_csv(d.path() / "b.csv"); }), "b.csv: line 2: expected 2 cells, got 3"));
-  EXPECT_TRUE(contains(io_error_of([&] { (void)jam::report::read_numeric_csv(d.path() / "none.csv"); }), "none.csv: cannot read"));
+  EXPECT_TRUE(contains(io_error_of([&] { (void)jam::formats::read_numeric_csv(d.path() / "b.csv"); }), "b.csv: line 2: expected 2 cells, got 3"));
+  EXPECT_TRUE(contains(io_error_of([&] { (void)jam::formats::read_numeric_csv(d.path() / "none.csv"); }), "none.csv: cannot read"));
 }
 
 TEST(SamplesToDraw, ALongSignalKeepsEveryPeakAndTheJamsInFull) {
@@ -224,17 +224,17 @@ TEST(VegaBundle, AMissingLibrarySaysWhatToInstall) {
   const char* old = std::getenv("JAMSCOPE_VEGA_DIR");
   const std::string saved = old ? old : "";
   ::setenv("JAMSCOPE_VEGA_DIR", d.path().c_str(), 1);
-  const jam::report::VegaBundle b = jam::report::vega_bundle();
+  const jam::formats::VegaBundle b = jam::formats::vega_bundle();
   if (old) ::setenv("JAMSCOPE_VEGA_DIR", saved.c_str(), 1); else ::unsetenv("JAMSCOPE_VEGA_DIR");
   EXPECT_TRUE(b.script.empty());
   EXPECT_TRUE(contains(b.missing, "vega-util.min.js")) << b.missing;
   EXPECT_TRUE(contains(b.missing, "libjs-vega")) << b.missing;
-  EXPECT_EQ(jam::report::script_safe(R"({"note":"a </script> b"})"), R"({"note":"a <\/script> b"})");
+  EXPECT_EQ(jam::formats::script_safe(R"({"note":"a </script> b"})"), R"({"note":"a <\/script> b"})");
 }
 
 TEST(VegaBundle, DebiansModulesAreWrappedInDependencyOrder) {
-  if (!fs::exists(jam::report::vega_dir() / "vega-view.min.js")) GTEST_SKIP() << "libjs-vega is not installed";
-  const std::string s = jam::report::vega_bundle().script;
+  if (!fs::exists(jam::formats::vega_dir() / "vega-view.min.js")) GTEST_SKIP() << "libjs-vega is not installed";
+  const std::string s = jam::formats::vega_bundle().script;
   const auto util = s.find("def('vega-util'"), view = s.find("def('vega-view'"), parser = s.find("def('vega-parser'");
   ASSERT_NE(util, std::string::npos);
   ASSERT_NE(view, std::string::npos);

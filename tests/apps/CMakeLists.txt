@@ -283,3 +283,6 @@ add_test(NAME cli_study_measured_bad_row
   COMMAND bash ${CMAKE_CURRENT_BINARY_DIR}/study_measured_bad.sh $<TARGET_FILE:jamscope> ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(cli_study_measured_bad_row PROPERTIES
   PASS_REGULAR_EXPRESSION "PASS: a bad measured row stops the study before any case")
+
+# C++ tests of the command line's own code.
+jamscope_test(apps_test_analyse_options test_analyse_options.cpp LIBS jamscope::cli)

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "analysis/pool/pool_inputs.hpp"
-#include "analysis/report/case_record.hpp"
+#include "analysis/formats/case_record.hpp"
 #include "analysis/report/case_explorer.hpp"
 #include "analysis/report/case_report.hpp"
 #include "analysis/report/measured_layers.hpp"
@@ -39,7 +39,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const jam::Error&) {
   }
   try {
-    const std::optional<jam::report::CaseRecord> r = jam::report::read_case_record(case_dir);
+    const std::optional<jam::formats::CaseRecord> r = jam::formats::read_case_record(case_dir);
     const nlohmann::json summary = jam::report::read_summary(case_dir);
     if (r) (void)jam::report::headline(*r, summary);
     (void)jam::report::case_explorer_spec(case_dir, summary).dump();

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "sim/contact/pair_table.hpp"
-#include "sim/core/box.hpp"
+#include "sim/geometry/box.hpp"
 #include "sim/output/lammps_data.hpp"
 #include "sim/output/lammps_deck.hpp"
 #include "sim/scene/spreading_case.hpp"

@@ -20,7 +20,7 @@
 #include <utility>
 #include <vector>
 
-namespace jam::layer {
+namespace jam::jam_layer {
 
 // Which stretch of layer a jam is held responsible for.
 //  after_peak: [x_layer, x_layer + max(window, x_rear(t_end) - x_layer)],
@@ -105,4 +105,4 @@ std::optional<JamLayerCorrelation> correlate_jams_with_layer(
     std::span<const double> column_empty, double x_min, double dx,
     std::span<const JamWindow> windows, std::size_t permutations = 9999, std::uint64_t seed = 1);
 
-}  // namespace jam::layer
+}  // namespace jam::jam_layer

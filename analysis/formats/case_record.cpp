@@ -1,14 +1,14 @@
-#include "analysis/report/case_record.hpp"
+#include "analysis/formats/case_record.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
-#include "analysis/report/html.hpp"
+#include "analysis/formats/html.hpp"
 #include "sim/schema/errors.hpp"
 
-namespace jam::report {
+namespace jam::formats {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -89,4 +89,4 @@ void write_case_record(const fs::path& dir, const CaseRecord& r) {
   write_file_atomically(dir / "case.json", to_json(r).dump(2) + "\n");
 }
 
-}  // namespace jam::report
+}  // namespace jam::formats

@@ -1,11 +1,11 @@
-#include "analysis/layer/jam_layer_correlation.hpp"
+#include "analysis/jam_layer/jam_layer_correlation.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
 
-namespace jam::layer {
+namespace jam::jam_layer {
 
 std::string_view to_string(WindowMode m) {
   return m == WindowMode::footprint ? "footprint" : "after_peak";
@@ -138,4 +138,4 @@ std::optional<JamLayerCorrelation> correlate_jams_with_layer(std::span<const dou
   return c;
 }
 
-}  // namespace jam::layer
+}  // namespace jam::jam_layer

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace jam::report {
+namespace jam::formats {
 
 std::string escape(const std::string& text);
 std::string base64(const std::vector<std::uint8_t>& bytes);
@@ -39,4 +39,4 @@ class Html {
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);
 std::vector<std::uint8_t> read_bytes(const std::filesystem::path& path);
 
-}  // namespace jam::report
+}  // namespace jam::formats

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace jam::report {
+namespace jam::formats {
 
 class StagedFiles {
  public:
@@ -31,4 +31,4 @@ class StagedFiles {
   std::vector<Staged> files_;
 };
 
-}  // namespace jam::report
+}  // namespace jam::formats

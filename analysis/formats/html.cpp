@@ -1,4 +1,4 @@
-#include "analysis/report/html.hpp"
+#include "analysis/formats/html.hpp"
 
 #include <unistd.h>
 
@@ -12,7 +12,7 @@
 #include "sim/schema/errors.hpp"
 #include "sim/schema/markup.hpp"
 
-namespace jam::report {
+namespace jam::formats {
 
 namespace fs = std::filesystem;
 
@@ -123,4 +123,4 @@ void write_file_atomically(const fs::path& path, const std::string& text) {
   if (ec) throw IoError(path.string() + ": cannot move into place (" + ec.message() + ")");
 }
 
-}  // namespace jam::report
+}  // namespace jam::formats

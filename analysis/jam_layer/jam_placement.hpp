@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "analysis/jamming/jamming_analysis.hpp"
-#include "analysis/layer/jam_layer_correlation.hpp"
+#include "analysis/jam_layer/jam_layer_correlation.hpp"
 
-namespace jam::layer {
+namespace jam::jam_layer {
 
 struct PlacedJam {
   std::size_t event = 0;  // index into JammingAnalysis::events
@@ -27,4 +27,4 @@ std::vector<PlacedJam> place_jams(const jamming::JammingAnalysis& a, double x_mi
 // The footprint of event i, or nullopt without a blade path or thickness.
 std::optional<JamWindow> jam_footprint(const jamming::JammingAnalysis& a, std::size_t i);
 
-}  // namespace jam::layer
+}  // namespace jam::jam_layer

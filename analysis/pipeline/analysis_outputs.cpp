@@ -1,4 +1,4 @@
-#include "analysis/jamming/analysis_outputs.hpp"
+#include "analysis/pipeline/analysis_outputs.hpp"
 
 #include <unistd.h>
 
@@ -20,202 +20,29 @@
 #include <vector>
 
 #include "analysis/layer/coverage_png.hpp"
+#include "analysis/jam_layer/jam_layer_figures.hpp"
+#include "analysis/jam_layer/jam_layer_outputs.hpp"
 #include "analysis/layer/layer_figures.hpp"
 #include "analysis/layer/layer_outputs.hpp"
 #include "analysis/layer/layer_render.hpp"
-#include "analysis/report/staged_files.hpp"
+#include "analysis/formats/staged_files.hpp"
 #include "sim/schema/errors.hpp"
 #include "sim/schema/io_message.hpp"
+#include "sim/schema/number_text.hpp"
 #include "sim/schema/output_folder.hpp"
 
-namespace jam::jamming {
+namespace jam::pipeline {
+
+using namespace jamming;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
 
-// ------------------------------------------------------------------ parameter table
-
-// Every tunable parameter by its dotted key, bound to its field of one
-// AnalysisParams: the single list the echo, the config reader and the key
-// check all walk, so they cannot drift apart.
-using Target = std::variant<double*, std::optional<double>*, bool*, std::size_t*, std::int64_t*,
-                            signal::NoiseEstimate*, Signal*, layer::WindowMode*>;
-struct Field {
-  const char* key;
-  Target target;
-};
-
-std::vector<Field> fields(AnalysisParams& p) {
-  signal::JamEventParams& e = p.events;
-  network::JamClusterParams& c = p.clusters;
-  return {
-      {"signal", &p.signal},
-      {"signal_sign", &p.signal_sign},
-      {"events.baseline_span", &e.baseline_span},
-      {"events.refine_baseline", &e.refine_baseline},
-      {"events.noise_estimate", &e.noise_estimate},
-      {"events.noise", &e.noise},
-      {"events.height_sigmas", &e.height_sigmas},
-      {"events.min_height", &e.min_height},
-      {"events.prominence_sigmas", &e.prominence_sigmas},
-      {"events.min_prominence", &e.min_prominence},
-      {"events.edge_sigmas", &e.edge_sigmas},
-      {"events.edge_threshold", &e.edge_threshold},
-      {"events.merge_gap", &e.merge_gap},
-      {"events.short_long_boundary", &e.long_min_duration},
-      {"clusters.strong_factor", &c.strong_factor},
-      {"clusters.strong_force", &c.strong_force},
-      {"clusters.length_scale", &c.length_scale},
-      {"clusters.x_margin", &c.x_margin},
-      {"clusters.z_margin", &c.z_margin},
-      {"clusters.blade_id", &c.blade_id},
-      {"clusters.base_id", &c.base_id},
-      {"clusters.min_jaccard", &c.min_jaccard},
-      {"clusters.persistent_fraction", &c.persistent_fraction},
-      {"clusters.min_persistent_frames", &c.min_persistent_frames},
-      {"layer.x_min", &p.layer.x_min},
-      {"layer.x_max", &p.layer.x_max},
-      {"layer.height_cut", &p.layer.height_cut},
-      {"layer.pixel_size", &p.layer.pixel_size},
-      {"layer.profile_bin", &p.layer.profile_bin},
-      {"layer.frame", &p.layer.frame},
-      {"correlation.window_mode", &p.correlation.mode},
-      {"correlation.window", &p.correlation.window},
-      {"correlation.permutations", &p.correlation.permutations},
-      {"correlation.seed", &p.correlation.seed},
-  };
-}
-
-const char* noise_name(signal::NoiseEstimate n) {
-  return n == signal::NoiseEstimate::difference_mad ? "difference_mad" : "residual_mad";
-}
-
-// j at a dotted path, creating objects on the way.
-json& at_path(json& j, const std::string& key) {
-  json* cur = &j;
-  std::size_t from = 0;
-  while (true) {
-    const std::size_t dot = key.find('.', from);
-    const std::string part = key.substr(from, dot == std::string::npos ? std::string::npos : dot - from);
-    cur = &(*cur)[part];
-    if (dot == std::string::npos) return *cur;
-    from = dot + 1;
-  }
-}
-
-json value_of(const Target& t) {
-  return std::visit(
-      [](auto* v) -> json {
-        using T = std::remove_pointer_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, std::optional<double>>) {
-          return *v ? json(**v) : json(nullptr);
-        } else if constexpr (std::is_same_v<T, signal::NoiseEstimate>) {
-          return noise_name(*v);
-        } else if constexpr (std::is_same_v<T, Signal>) {
-          return std::string(to_string(*v));
-        } else if constexpr (std::is_same_v<T, layer::WindowMode>) {
-          return std::string(layer::to_string(*v));
-        } else {
-          return json(*v);
-        }
-      },
-      t);
-}
-
-std::string json_type(const json& v) {
-  if (v.is_null()) return "null";
-  if (v.is_boolean()) return "a boolean";
-  if (v.is_number_integer()) return "an integer";
-  if (v.is_number()) return "a number";
-  if (v.is_string()) return "a string";
-  if (v.is_array()) return "an array";
-  return "a table";
-}
-
-// Sets one field from v, or returns what was expected.
-std::optional<std::string> assign(const Target& t, const json& v) {
-  return std::visit(
-      [&](auto* f) -> std::optional<std::string> {
-        using T = std::remove_pointer_t<decltype(f)>;
-        if constexpr (std::is_same_v<T, double>) {
-          if (!v.is_number()) return "a number";
-          *f = v.get<double>();
-        } else if constexpr (std::is_same_v<T, std::optional<double>>) {
-          if (v.is_null()) {
-            f->reset();
-          } else {
-            if (!v.is_number()) return "a number (or null for the data-derived default)";
-            *f = v.get<double>();
-          }
-        } else if constexpr (std::is_same_v<T, bool>) {
-          if (!v.is_boolean()) return "a boolean";
-          *f = v.get<bool>();
-        } else if constexpr (std::is_same_v<T, std::size_t>) {
-          if (!v.is_number_integer() || v.get<std::int64_t>() < 0) return "an integer >= 0";
-          *f = static_cast<std::size_t>(v.get<std::int64_t>());
-        } else if constexpr (std::is_same_v<T, std::int64_t>) {
-          if (!v.is_number_integer()) return "an integer";
-          *f = v.get<std::int64_t>();
-        } else if constexpr (std::is_same_v<T, signal::NoiseEstimate>) {
-          const std::string s = v.is_string() ? v.get<std::string>() : "";
-          if (s == "residual_mad") {
-            *f = signal::NoiseEstimate::residual_mad;
-          } else if (s == "difference_mad") {
-            *f = signal::NoiseEstimate::difference_mad;
-          } else {
-            return "\"residual_mad\" or \"difference_mad\"";
-          }
-        } else if constexpr (std::is_same_v<T, layer::WindowMode>) {
-          const std::string s = v.is_string() ? v.get<std::string>() : "";
-          if (s != "footprint" && s != "after_peak") return "\"footprint\" or \"after_peak\"";
-          *f = layer::parse_window_mode(s);
-        } else {
-          const std::string s = v.is_string() ? v.get<std::string>() : "";
-          if (s != "base_force_z" && s != "blade_force_x")
-            return "\"base_force_z\" or \"blade_force_x\"";
-          *f = parse_signal(s);
-        }
-        return std::nullopt;
-      },
-      t);
-}
-
-void apply_object(std::vector<Field>& table, const json& j, const std::string& prefix,
-                  const std::string& source) {
-  for (const auto& [name, v] : j.items()) {
-    const std::string key = prefix.empty() ? name : prefix + "." + name;
-    if (v.is_object()) {
-      bool section = false;
-      for (const Field& f : table) section = section || std::string(f.key).rfind(key + ".", 0) == 0;
-      if (!section) {
-        throw ConfigError(source, key,
-                          "unknown table; expected [events], [clusters], [layer] or [correlation]");
-      }
-      apply_object(table, v, key, source);
-      continue;
-    }
-    const auto it = std::find_if(table.begin(), table.end(),
-                                 [&](const Field& f) { return key == f.key; });
-    if (it == table.end()) {
-      std::string known;
-      for (const Field& f : table) {
-        const std::string k = f.key;
-        if (k.rfind(prefix.empty() ? "" : prefix + ".", 0) == 0) known += (known.empty() ? "" : ", ") + k;
-      }
-      throw ConfigError(source, key, "unknown key; expected one of " + known);
-    }
-    if (const auto expected = assign(it->target, v)) {
-      throw ConfigError(source, key, "expected " + *expected + ", got " + json_type(v) +
-                                         (v.is_primitive() ? " (" + v.dump() + ")" : ""));
-    }
-  }
-}
-
 // ------------------------------------------------------------------ formatting
 
-std::string num(double v) { return schema::number_text(v); }
+using schema::number_text;
 
 json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
@@ -247,7 +74,7 @@ json cluster_json(const network::JammedCluster& c, double threshold) {
 json event_json(const JammingAnalysis& a, std::size_t i) {
   const EventAnalysis& ev = a.events[i];
   const signal::JamEvent& e = ev.event;
-  const std::optional<layer::JamWindow> fp = layer::jam_footprint(a, i);
+  const std::optional<jam_layer::JamWindow> fp = jam_layer::jam_footprint(a, i);
   json clusters = nullptr;
   if (ev.clusters) {
     clusters = json::array();
@@ -303,11 +130,7 @@ json resolved_json(const JammingAnalysis& a) {
 
 // ------------------------------------------------------------------ figure helpers
 
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
+using schema::fixed;
 
 const EventAnalysis* longest(const JammingAnalysis& a, signal::JamClass c) {
   const EventAnalysis* best = nullptr;
@@ -335,37 +158,14 @@ std::string cluster_text(const EventAnalysis& ev) {
 
 }  // namespace
 
-// ------------------------------------------------------------------ parameters
-
-json parameters_json(const AnalysisParams& params) {
-  AnalysisParams copy = params;
-  json j = json::object();
-  for (const Field& f : fields(copy)) at_path(j, f.key) = value_of(f.target);
-  return j;
-}
-
-void apply_parameters(AnalysisParams& params, const json& j, const std::string& source) {
-  if (j.is_null()) return;
-  if (!j.is_object()) throw ConfigError(source, "(top level)", "expected a table of parameters");
-  AnalysisParams next = params;
-  std::vector<Field> table = fields(next);
-  apply_object(table, j, "", source);
-  if (const auto problems = check_params(next); !problems.empty()) {
-    const std::string& p = problems.front();
-    const std::size_t colon = p.find(": ");
-    throw ConfigError(source, p.substr(0, colon), p.substr(colon + 2));
-  }
-  const bool required = params.require_signal;
-  params = next;
-  params.require_signal = required;
-}
-
 // ------------------------------------------------------------------ summary and tables
 
 LayerResults analyse_layer_results(const dump::Dump& dump, const JammingAnalysis& a,
                                    const AnalysisParams& params) {
   LayerResults r;
   r.analysed = true;
+  r.layer_params = params.layer;
+  r.correlation_params = params.correlation;
   r.layer = layer::analyse_layer(dump, params.layer, r.notes);
   if (!r.layer) {
     r.notes.emplace_back("no layer: correlation.* are null");
@@ -380,10 +180,10 @@ LayerResults analyse_layer_results(const dump::Dump& dump, const JammingAnalysis
   const std::optional<double> d90 = l.heap_d90 ? l.heap_d90 : l.d90;
   const double window = params.correlation.window ? *params.correlation.window
                                                   : (d90 ? 2.0 * *d90 : l.region.length() / 20.0);
-  r.jams = layer::place_jams(a, l.region.x_min, l.region.x_max, params.correlation.mode, window, r.notes);
-  r.correlation = layer::correlate_jams_with_layer(
+  r.jams = jam_layer::place_jams(a, l.region.x_min, l.region.x_max, params.correlation.mode, window, r.notes);
+  r.correlation = jam_layer::correlate_jams_with_layer(
       l.column_empty, l.region.x_min, l.raster.dx, [&] {
-        std::vector<layer::JamWindow> w;
+        std::vector<jam_layer::JamWindow> w;
         for (const auto& j : r.jams) w.push_back(j.window);
         return w;
       }(),
@@ -432,16 +232,13 @@ json summary_json(const JammingAnalysis& a, const LayerResults& lr, const Output
   }
 
   json layer = layer::layer_json(lr.layer);
-  json correlation = layer::correlation_json(lr.correlation);
-  correlation["window_mode"] = std::string(layer::to_string(a.params.correlation.mode));
-  if (!lr.jams.empty()) {
-    json placed = json::array();
-    for (const auto& j : lr.jams)
-      placed.push_back({{"event", j.event}, {"x_start", j.window.x_start}, {"width", j.window.width}});
-    correlation["jams"] = std::move(placed);
-  }
+  json correlation = jam_layer::correlation_json(lr.correlation, lr.correlation_params.mode, lr.jams);
 
-  json parameters = parameters_json(a.params);
+  AnalysisParams used;
+  static_cast<JammingParams&>(used) = a.params;
+  used.layer = lr.layer_params;
+  used.correlation = lr.correlation_params;
+  json parameters = parameters_json(used);
   parameters["resolved"] = resolved_json(a);
   if (!options.invocation.is_null()) parameters["invocation"] = options.invocation;
 
@@ -470,9 +267,9 @@ std::string events_csv(const JammingAnalysis& a) {
     const EventAnalysis& ev = a.events[i];
     const signal::JamEvent& e = ev.event;
     out += std::to_string(i) + "," + std::string(signal::to_string(e.jam_class)) + "," +
-           num(e.t_start) + "," + num(e.t_peak) + "," + num(e.t_end) + "," + num(e.duration) +
-           "," + num(e.peak_force) + "," + num(e.excess_force) + "," + num(e.prominence) + "," +
-           num(e.impulse) + "," + (ev.x_layer ? num(*ev.x_layer) : "") + "," +
+           number_text(e.t_start) + "," + number_text(e.t_peak) + "," + number_text(e.t_end) + "," + number_text(e.duration) +
+           "," + number_text(e.peak_force) + "," + number_text(e.excess_force) + "," + number_text(e.prominence) + "," +
+           number_text(e.impulse) + "," + (ev.x_layer ? number_text(*ev.x_layer) : "") + "," +
            std::to_string(e.peak_count) + "," + std::to_string(ev.contact_frames) + "," +
            (ev.clusters ? std::to_string(ev.clusters->size()) : "") + "\n";
   }
@@ -483,8 +280,8 @@ std::string signal_csv(const JammingAnalysis& a) {
   std::string out = "time,force,baseline,blade_front_x\n";
   out.reserve(64 * a.time.size());
   for (std::size_t i = 0; i < a.time.size(); ++i) {
-    out += num(a.time[i]) + "," + num(a.force[i]) + "," + num(a.baseline[i]) + "," +
-           (a.blade ? num(a.blade->front_x(a.time[i])) : "") + "\n";
+    out += number_text(a.time[i]) + "," + number_text(a.force[i]) + "," + number_text(a.baseline[i]) + "," +
+           (a.blade ? number_text(a.blade->front_x(a.time[i])) : "") + "\n";
   }
   return out;
 }
@@ -501,13 +298,13 @@ std::string clusters_csv(const JammingAnalysis& a) {
       const network::JammedCluster& c = (*ev.clusters)[k];
       for (std::size_t j = 0; j < c.particle_ids.size(); ++j) {
         out += std::to_string(i) + "," + std::to_string(k) + "," +
-               std::string(signal::to_string(ev.event.jam_class)) + "," + num(ev.event.t_peak) +
+               std::string(signal::to_string(ev.event.jam_class)) + "," + number_text(ev.event.t_peak) +
                "," + std::to_string(j) + "," + std::to_string(c.particle_ids[j]) + "," +
-               num(c.diameters[j]) + "," + num(c.size_ratio) + "," + num(c.largest_to_gap) + "," +
-               num(c.angle_from_vertical_deg) + "," + num(c.max_contact_force) + "," +
-               num(c.min_contact_force) + "," + (c.persistent ? "true" : "false") + "," +
+               number_text(c.diameters[j]) + "," + number_text(c.size_ratio) + "," + number_text(c.largest_to_gap) + "," +
+               number_text(c.angle_from_vertical_deg) + "," + number_text(c.max_contact_force) + "," +
+               number_text(c.min_contact_force) + "," + (c.persistent ? "true" : "false") + "," +
                std::to_string(c.frames_jammed) + "," + std::to_string(c.event_frames) + "," +
-               num(c.time) + "\n";
+               number_text(c.time) + "\n";
       }
     }
   }
@@ -630,7 +427,7 @@ OutputFiles write_outputs(const JammingAnalysis& a, const LayerResults& lr, cons
     patches_png = layer::patches_figure(*lr.layer, file + ": empty patches", options.plot_width).encode_png();
     render_png = layer::encode_grey_png(layer::render_layer(*lr.layer, layer::render_size(*lr.layer)));
     if (a.signal_available && a.blade && a.case_parameters.blade_thickness) {
-      strip_png = layer::layer_strip_figure(a, *lr.layer, lr.jams, lr.correlation, options.plot_width).encode_png();
+      strip_png = jam_layer::layer_strip_figure(a, *lr.layer, lr.jams, lr.correlation, options.plot_width).encode_png();
     }
   }
   std::vector<std::uint8_t> cluster_png;
@@ -638,7 +435,7 @@ OutputFiles write_outputs(const JammingAnalysis& a, const LayerResults& lr, cons
   const std::string summary = summary_json(a, lr, options).dump(2) + "\n";
 
   OutputFiles files;
-  report::StagedFiles staging(dir);
+  formats::StagedFiles staging(dir);
   files.events = staging.add("events.csv", events);
   files.clusters = staging.add("clusters.csv", clusters);
   if (a.signal_available) files.signal_table = staging.add("signal.csv", signal_csv(a));
@@ -678,4 +475,4 @@ AnalyseRun analyse_to_directory(const std::string& dump_path, const fs::path& di
   return run;
 }
 
-}  // namespace jam::jamming
+}  // namespace jam::pipeline

@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-namespace jam::pool {
+namespace jam::stats {
 
 // Uniform in [0, n) (n > 0), by rejection so there is no modulo bias.
 std::size_t index_below(std::mt19937_64& rng, std::size_t n);
@@ -71,4 +71,4 @@ double fisher_exact_greater(std::size_t a, std::size_t b, std::size_t c, std::si
 // reads 0 (Phipson & Smyth 2010). The tolerance keeps a tie a tie.
 double permutation_p(std::span<const double> null, double observed);
 
-}  // namespace jam::pool
+}  // namespace jam::stats

@@ -1,4 +1,4 @@
-#include "analysis/report/staged_files.hpp"
+#include "analysis/formats/staged_files.hpp"
 
 #include <unistd.h>
 
@@ -11,7 +11,7 @@
 
 #include "sim/schema/errors.hpp"
 
-namespace jam::report {
+namespace jam::formats {
 
 namespace fs = std::filesystem;
 
@@ -43,4 +43,4 @@ void StagedFiles::commit() {
   }
 }
 
-}  // namespace jam::report
+}  // namespace jam::formats

@@ -3,7 +3,7 @@
 // counted), periodic in y.
 #include <cmath>
 
-#include "sim/core/vec.hpp"
+#include "sim/geometry/vec.hpp"
 
 namespace jam {
 

@@ -30,8 +30,8 @@
 // no partial file of any name), and one that succeeds replaces the whole set.
 //
 // The "parameters" section is also the layout of the analyse config (TOML:
-// top-level `signal`, tables [events] and [clusters]); apply_parameters reads
-// it, so the config, the echo and the command line share one set of keys.
+// top-level `signal`, tables [events], [clusters], [layer] and [correlation]):
+// analysis_params.hpp holds the one registry of those keys.
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
@@ -39,22 +39,13 @@
 
 #include "analysis/jamming/cluster_view.hpp"
 #include "analysis/jamming/jamming_analysis.hpp"
-#include "analysis/layer/jam_layer_correlation.hpp"
-#include "analysis/layer/jam_placement.hpp"
+#include "analysis/jam_layer/jam_layer_correlation.hpp"
+#include "analysis/jam_layer/jam_placement.hpp"
 #include "analysis/layer/layer_analysis.hpp"
+#include "analysis/pipeline/analysis_params.hpp"
 #include "analysis/plot/figure.hpp"
 
-namespace jam::jamming {
-
-// The parameters as summary.json echoes them: {"signal", "events": {...},
-// "clusters": {...}}; optional values that the data decides are null.
-nlohmann::json parameters_json(const AnalysisParams& params);
-
-// Sets the keys present in `j` (the layout of parameters_json; null resets an
-// optional value to its data-derived default). Throws jam::ConfigError
-// "<source>: <key>: <problem>" for an unknown key, a value of the wrong type,
-// or one that check_params rejects. Does not touch require_signal.
-void apply_parameters(AnalysisParams& params, const nlohmann::json& j, const std::string& source);
+namespace jam::pipeline {
 
 struct OutputOptions {
   // Echoed as parameters.invocation (the CLI puts the config file and the
@@ -80,38 +71,41 @@ struct OutputFiles {
 struct LayerResults {
   bool analysed = false;  // false: not run (summary notes say so)
   std::optional<layer::LayerAnalysis> layer;
-  std::vector<layer::PlacedJam> jams;
-  std::optional<layer::JamLayerCorrelation> correlation;
+  std::vector<jam_layer::PlacedJam> jams;
+  std::optional<jam_layer::JamLayerCorrelation> correlation;
   std::vector<std::string> notes;
+  // What it ran with (summary.json echoes them beside the jamming parameters).
+  layer::LayerParams layer_params;
+  jam_layer::CorrelationParams correlation_params;
 };
 
 // Runs layer::analyse_layer with params.layer and, when the jamming analysis
 // found events, places them and correlates (params.correlation). Throws what
 // analyse_layer throws (bad particles, a region asked outside the domain).
-LayerResults analyse_layer_results(const dump::Dump& dump, const JammingAnalysis& a,
+LayerResults analyse_layer_results(const dump::Dump& dump, const jamming::JammingAnalysis& a,
                                    const AnalysisParams& params);
 
-nlohmann::json summary_json(const JammingAnalysis& a, const LayerResults& layer,
+nlohmann::json summary_json(const jamming::JammingAnalysis& a, const LayerResults& layer,
                             const OutputOptions& options = {});
-std::string events_csv(const JammingAnalysis& a);
-std::string clusters_csv(const JammingAnalysis& a);
+std::string events_csv(const jamming::JammingAnalysis& a);
+std::string clusters_csv(const jamming::JammingAnalysis& a);
 // time, force, baseline, blade_front_x (empty without a blade path), SI.
-std::string signal_csv(const JammingAnalysis& a);
+std::string signal_csv(const jamming::JammingAnalysis& a);
 // Needs a.signal_available. Panels: the whole signal (s), then zooms on the
 // longest event and on the strongest short one (ms).
-plot::Figure signal_figure(const JammingAnalysis& a, int width = 1200, int height = 900);
+plot::Figure signal_figure(const jamming::JammingAnalysis& a, int width = 1200, int height = 900);
 
 // Creates DIR when needed. Throws jam::IoError naming the file that could not
 // be written; nothing of this run is left in DIR then.
 // views: the side views of jammed clusters for DIR/clusters.png (paper Fig. 7).
-OutputFiles write_outputs(const JammingAnalysis& a, const LayerResults& layer,
+OutputFiles write_outputs(const jamming::JammingAnalysis& a, const LayerResults& layer,
                           const std::filesystem::path& dir, const OutputOptions& options = {},
-                          const std::vector<ClusterView>& views = {});
+                          const std::vector<jamming::ClusterView>& views = {});
 
 struct AnalyseRun {
-  JammingAnalysis analysis;
+  jamming::JammingAnalysis analysis;
   LayerResults layer;
-  std::vector<ClusterView> cluster_views;
+  std::vector<jamming::ClusterView> cluster_views;
   OutputFiles files;
   double read_and_analyse_seconds = 0.0;  // open_dump + analyse_jamming + the layer
   double write_seconds = 0.0;             // write_outputs
@@ -123,4 +117,4 @@ struct AnalyseRun {
 AnalyseRun analyse_to_directory(const std::string& dump_path, const std::filesystem::path& dir,
                                 const AnalysisParams& params, const OutputOptions& options = {});
 
-}  // namespace jam::jamming
+}  // namespace jam::pipeline

@@ -1,8 +1,8 @@
-#include "analysis/layer/jam_placement.hpp"
+#include "analysis/jam_layer/jam_placement.hpp"
 
 #include <algorithm>
 
-namespace jam::layer {
+namespace jam::jam_layer {
 
 std::optional<JamWindow> jam_footprint(const jamming::JammingAnalysis& a, std::size_t i) {
   const std::optional<double> th = a.case_parameters.blade_thickness;
@@ -53,4 +53,4 @@ std::vector<PlacedJam> place_jams(const jamming::JammingAnalysis& a, double x_mi
   return out;
 }
 
-}  // namespace jam::layer
+}  // namespace jam::jam_layer

@@ -1,4 +1,4 @@
-#include "analysis/pool/statistics.hpp"
+#include "analysis/stats/statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <numeric>
 #include <stdexcept>
 
-namespace jam::pool {
+namespace jam::stats {
 
 namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
@@ -180,4 +180,4 @@ double permutation_p(std::span<const double> null, double observed) {
   return static_cast<double>(1 + at_least) / static_cast<double>(1 + null.size());
 }
 
-}  // namespace jam::pool
+}  // namespace jam::stats

@@ -1,4 +1,4 @@
-#include "analysis/report/numeric_csv.hpp"
+#include "analysis/formats/numeric_csv.hpp"
 
 #include <charconv>
 #include <fstream>
@@ -6,7 +6,7 @@
 
 #include "sim/schema/errors.hpp"
 
-namespace jam::report {
+namespace jam::formats {
 
 std::vector<std::string> csv_cells(const std::string& line) {
   std::vector<std::string> cells{{}};
@@ -68,4 +68,4 @@ NumericTable read_numeric_csv(const std::filesystem::path& path) {
   return t;
 }
 
-}  // namespace jam::report
+}  // namespace jam::formats

@@ -5,19 +5,19 @@
 #include <string>
 
 #include "analysis/pool/pooled.hpp"
-#include "analysis/report/html.hpp"
+#include "analysis/formats/html.hpp"
 #include "analysis/report/measured_layers.hpp"
 
-namespace jam::pool {
+namespace jam::report {
 
 // The verdicts, the figures (effect per base, lag scan, stability scatter,
 // size classes) and the tables (per-case contrasts, size classes, regimes)
 // as sections of an existing page.
-void add_pool_sections(report::Html& h, const PooledResult& r);
+void add_pool_sections(formats::Html& h, const pool::PooledResult& r);
 
 // The page: the cases, the empty area of each against the gap with the paper's Fig. 3 values
 // and the measured layers (interactive; links relative to `out`), and the sections above.
-std::string pooled_html(const PooledResult& r, const std::string& title,
+std::string pooled_html(const pool::PooledResult& r, const std::string& title,
                         const std::vector<report::MeasuredLayer>& measured = {},
                         const std::filesystem::path& out = {});
 
@@ -28,7 +28,7 @@ struct PoolFiles {
 // Writes OUT/pooled.html, then OUT/pooled.json, each through a temporary
 // and a rename: a failure leaves no new pooled.json. Throws jam::IoError
 // naming the file.
-PoolFiles write_pool_outputs(const std::filesystem::path& out, const PooledResult& r, const std::string& title,
+PoolFiles write_pool_outputs(const std::filesystem::path& out, const pool::PooledResult& r, const std::string& title,
                              const std::vector<report::MeasuredLayer>& measured = {});
 
-}  // namespace jam::pool
+}  // namespace jam::report

@@ -1,32 +1,37 @@
-#include "analysis/pool/pool_report.hpp"
+#include "analysis/report/pool_report.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <system_error>
 
 #include "analysis/pool/pool_figures.hpp"
-#include "analysis/pool/pool_text.hpp"
+#include "sim/schema/number_text.hpp"
 #include "analysis/report/study_explorer.hpp"
-#include "analysis/report/vega_bundle.hpp"
+#include "analysis/formats/vega_bundle.hpp"
 #include "sim/schema/errors.hpp"
 
-namespace jam::pool {
+namespace jam::report {
+
+using namespace formats;
+using namespace pool;
+
+using schema::fixed_or_dash;
+using schema::p_number;
 
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string f(double v, int decimals) { return fixed_or_dash(v, decimals); }
 std::string p_text(const std::optional<double>& p) { return p ? p_number(*p) : "-"; }
 
 }  // namespace
 
-void add_pool_sections(report::Html& h, const PooledResult& r) {
+void add_pool_sections(formats::Html& h, const PooledResult& r) {
   h.h2("The paper's claims, pooled over the cases", "pooled");
   std::vector<std::vector<std::string>> rows;
   for (const Verdict& v : r.verdicts) {
     const std::string effect =
-        v.effect ? f(*v.effect, 3) + (v.interval ? " (" + f(v.interval->first, 2) + " .. " + f(v.interval->second, 2) + ")" : "") +
+        v.effect ? fixed_or_dash(*v.effect, 3) + (v.interval ? " (" + fixed_or_dash(v.interval->first, 2) + " .. " + fixed_or_dash(v.interval->second, 2) + ")" : "") +
                        " " + v.effect_unit
                  : "-";
     rows.push_back({v.claim, v.verdict, v.test, std::to_string(v.n) + " " + v.n_unit, effect, p_text(v.p_value),
@@ -36,7 +41,7 @@ void add_pool_sections(report::Html& h, const PooledResult& r) {
            "numbers"},
           rows, {false, false, false, true, false, true, true, true, false});
   h.p("Verdicts: each claim's two-sided p (twice the smaller one-sided p) is adjusted by Holm's step-down over every "
-      "claim with a verdict; supported when the adjusted p is below " + f(r.params.alpha, 2) +
+      "claim with a verdict; supported when the adjusted p is below " + fixed_or_dash(r.params.alpha, 2) +
       " and the effect lies in the paper's direction, contradicted when it lies the other way, not shown otherwise "
       "(the power curve below says whether the jam -> defect test could have seen it). Full-slip cases are left out "
       "of jam -> defect, and a base without a majority of jamming-limited cases gets no verdict on it (not "
@@ -62,29 +67,29 @@ void add_pool_sections(report::Html& h, const PooledResult& r) {
   if (r.correlation.overall) {
     const PooledContrast& c = *r.correlation.overall;
     const PooledContrast* o = r.correlation_other_window.overall ? &*r.correlation_other_window.overall : nullptr;
-    h.p("Window " + std::string(layer::to_string(r.correlation.mode)) + ": " + std::to_string(c.windows) +
+    h.p("Window " + std::string(jam_layer::to_string(r.correlation.mode)) + ": " + std::to_string(c.windows) +
         " windows in " + std::to_string(c.cases) + " cases, pooled p = " + p_text(c.p_value) + " (Fisher " +
         p_text(c.fisher_p) + ")" +
-        (o ? "; with the " + std::string(layer::to_string(r.correlation_other_window.mode)) + " window p = " +
-                 p_text(o->p_value) + " (mean " + f(100 * o->mean_effect, 1) + " points)"
+        (o ? "; with the " + std::string(jam_layer::to_string(r.correlation_other_window.mode)) + " window p = " +
+                 p_text(o->p_value) + " (mean " + fixed_or_dash(100 * o->mean_effect, 1) + " points)"
            : std::string()) +
         ".");
   }
   if (r.correlation_width_averaged.overall) {
     const PooledContrast& c = *r.correlation_width_averaged.overall;
-    h.p("The same windows on the width-averaged columns (the earlier test): mean " + f(100 * c.mean_effect, 1) +
+    h.p("The same windows on the width-averaged columns (the earlier test): mean " + fixed_or_dash(100 * c.mean_effect, 1) +
         " points, pooled p = " + p_text(c.p_value) + " over " + std::to_string(c.cases) + " cases. " +
         std::to_string(r.correlation_whole_width) + " of " + std::to_string(r.correlation_windows) +
         " 2D windows had no chain and span the whole width.");
   }
   h.figure(power_figure(r).encode_png(),
-           "Detection rate at p < " + f(r.params.alpha, 2) +
+           "Detection rate at p < " + fixed_or_dash(r.params.alpha, 2) +
                " of strips planted in the real jam windows (a share of the particles' cover removed) against that "
                "share, at the given number of cases (solid) and others (dashed, dotted)");
   for (const PowerCurve& c : r.power.curves)
-    h.p(c.group + ": smallest depth detected with power " + f(r.power.target, 2) + " by " +
+    h.p(c.group + ": smallest depth detected with power " + fixed_or_dash(r.power.target, 2) + " by " +
         std::to_string(c.cases_given) + " cases: " +
-        (c.min_detectable_depth ? f(100 * *c.min_detectable_depth, 0) + " % of the cover removed" : "not reached at 100 %") + ".");
+        (c.min_detectable_depth ? fixed_or_dash(100 * *c.min_detectable_depth, 0) + " % of the cover removed" : "not reached at 100 %") + ".");
   h.figure(lag_figure(r).encode_png(),
            "Pooled correlation of the force laid over the layer at x = U t - th with the empty fraction at x + lag, "
            "with the band of circularly shifted profiles");
@@ -97,16 +102,16 @@ void add_pool_sections(report::Html& h, const PooledResult& r) {
   h.figure(sizes_figure(r).encode_png(), "Number share per size class in the heaps, the layers and the primary chains");
   std::vector<std::vector<std::string>> sizes;
   for (const ClassRow& c : r.large.rows)
-    sizes.push_back({f(c.diameter * 1e6, 1), std::to_string(c.heap), std::to_string(c.layer), std::to_string(c.chains),
-                     f(c.layer_ratio, 2), f(c.chain_ratio, 2)});
+    sizes.push_back({fixed_or_dash(c.diameter * 1e6, 1), std::to_string(c.heap), std::to_string(c.layer), std::to_string(c.chains),
+                     fixed_or_dash(c.layer_ratio, 2), fixed_or_dash(c.chain_ratio, 2)});
   h.table({"diameter [um]", "heap", "layer", "primary chains", "layer / heap share", "chains / heap share"}, sizes,
           {true, true, true, true, true, true});
 
   h.h3("Regime of each case");
   std::vector<std::vector<std::string>> reg;
   for (const CaseRegime& g : r.regimes)
-    reg.push_back({g.name, g.base, f(g.gap_over_d90, 2), g.regime, f(100 * g.coverage, 1), f(100 * g.front_share, 1),
-                   std::to_string(g.jams_on_layer), f(g.jam_rate * 1e-3, 2), g.reason});
+    reg.push_back({g.name, g.base, fixed_or_dash(g.gap_over_d90, 2), g.regime, fixed_or_dash(100 * g.coverage, 1), fixed_or_dash(100 * g.front_share, 1),
+                   std::to_string(g.jams_on_layer), fixed_or_dash(g.jam_rate * 1e-3, 2), g.reason});
   h.table({"case", "base", "gap / D90", "regime", "coverage [%]", "volume on first 2 mm [%]", "jams on layer",
            "jams per mm", "why"},
           reg, {false, false, true, false, true, true, true, true, false});
@@ -115,8 +120,8 @@ void add_pool_sections(report::Html& h, const PooledResult& r) {
     h.h3("Per-case jam-layer contrasts");
     std::vector<std::vector<std::string>> per;
     for (const CaseContrast& k : r.correlation.overall->per_case)
-      per.push_back({k.name, k.base, std::to_string(k.windows), f(100 * k.empty_inside, 1), f(100 * k.empty_outside, 1),
-                     f(100 * k.statistic, 1), p_text(k.p_value)});
+      per.push_back({k.name, k.base, std::to_string(k.windows), fixed_or_dash(100 * k.empty_inside, 1), fixed_or_dash(100 * k.empty_outside, 1),
+                     fixed_or_dash(100 * k.statistic, 1), p_text(k.p_value)});
     h.table({"case", "base", "windows", "empty inside [%]", "empty elsewhere [%]", "difference [points]", "p (this case)"},
             per, {false, false, true, true, true, true, true});
   }
@@ -129,7 +134,7 @@ void add_pool_sections(report::Html& h, const PooledResult& r) {
 namespace {
 
 // The paper's Fig. 3 over the pooled cases, with the layers measured on photos.
-void add_empty_vs_gap(report::Html& h, const PooledResult& r, const std::vector<report::MeasuredLayer>& measured,
+void add_empty_vs_gap(formats::Html& h, const PooledResult& r, const std::vector<report::MeasuredLayer>& measured,
                       const fs::path& out) {
   bool in_d90 = true;
   std::vector<double> d90s;
@@ -160,14 +165,14 @@ void add_empty_vs_gap(report::Html& h, const PooledResult& r, const std::vector<
   for (const std::string& u : unplaced) h.p(u);
   h.p("Every pooled case (hover for its numbers, click for its report where it has one), the mean +- sd of each gap "
       "and base, the paper's Fig. 3 values" + std::string(m.empty() ? "" : " and the layers measured on photos") + ".");
-  h.raw(report::vega_page_figure("jamscope-pool", report::study_explorer_spec(points, m, in_d90)));
+  h.raw(formats::vega_page_figure("jamscope-pool", report::study_explorer_spec(points, m, in_d90)));
 }
 
 }  // namespace
 
 std::string pooled_html(const PooledResult& r, const std::string& title,
                         const std::vector<report::MeasuredLayer>& measured, const fs::path& out) {
-  report::Html h(title);
+  formats::Html h(title);
   h.h1(title);
   std::string names;
   for (const CaseEntry& c : r.cases) names += (names.empty() ? "" : ", ") + c.name;
@@ -187,9 +192,9 @@ PoolFiles write_pool_outputs(const fs::path& out, const PooledResult& r, const s
   const std::string html = pooled_html(r, title, measured, out);
   const std::string json = pooled_json(r).dump(2) + "\n";
   PoolFiles files{out / "pooled.json", out / "pooled.html"};
-  report::write_file_atomically(files.html, html);
-  report::write_file_atomically(files.json, json);
+  formats::write_file_atomically(files.html, html);
+  formats::write_file_atomically(files.json, json);
   return files;
 }
 
-}  // namespace jam::pool
+}  // namespace jam::report

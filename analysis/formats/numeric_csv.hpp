@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace jam::report {
+namespace jam::formats {
 
 struct NumericTable {
   std::vector<std::string> names;
@@ -25,4 +25,4 @@ std::vector<std::string> csv_cells(const std::string& line);
 // wrong number of cells or a cell that is not a number.
 NumericTable read_numeric_csv(const std::filesystem::path& path);
 
-}  // namespace jam::report
+}  // namespace jam::formats

@@ -1,13 +1,13 @@
-#include "analysis/report/vega_bundle.hpp"
+#include "analysis/formats/vega_bundle.hpp"
 
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
-#include "analysis/report/html.hpp"
+#include "analysis/formats/html.hpp"
 #include "sim/schema/errors.hpp"
 
-namespace jam::report {
+namespace jam::formats {
 
 namespace fs = std::filesystem;
 
@@ -102,4 +102,4 @@ std::string vega_page_figure(const std::string& id, const nlohmann::json& spec) 
   return "<script>\n" + vega.script + "</script>\n" + vega_figure_html(id, spec);
 }
 
-}  // namespace jam::report
+}  // namespace jam::formats

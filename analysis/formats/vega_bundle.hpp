@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-namespace jam::report {
+namespace jam::formats {
 
 // Where the modules are read from: $JAMSCOPE_VEGA_DIR when set, else Debian's
 // /usr/share/javascript/vega.
@@ -38,4 +38,4 @@ std::string vega_figure_html(const std::string& id, const nlohmann::json& spec);
 // libjs-vega, a paragraph saying what is missing (the page's static figures stay).
 std::string vega_page_figure(const std::string& id, const nlohmann::json& spec);
 
-}  // namespace jam::report
+}  // namespace jam::formats

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace jam::report {
+namespace jam::formats {
 
 struct CaseSpec {
   std::string preset = "quick";
@@ -43,4 +43,4 @@ CaseRecord case_record_from_json(const nlohmann::json& j, const std::string& sou
 std::optional<CaseRecord> read_case_record(const std::filesystem::path& dir);
 void write_case_record(const std::filesystem::path& dir, const CaseRecord& r);
 
-}  // namespace jam::report
+}  // namespace jam::formats
