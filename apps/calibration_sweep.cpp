@@ -13,6 +13,7 @@
 #include "apps/funnel_runner.hpp"
 #include "sim/schema/errors.hpp"
 #include "sim/schema/output_folder.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam::app {
 
@@ -20,11 +21,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string number_text(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
@@ -82,7 +78,7 @@ std::pair<std::string, std::vector<std::string>> parse_vary(const std::string& t
     const std::int64_t n = parts.size() == 3 ? setting_integer(key, parts[2]) : 3;
     if (n < 2 || n > 50) throw ConfigError("--vary", key, "expected from 2 to 50 values, got " + std::to_string(n));
     if (!(hi > lo)) throw ConfigError("--vary", key, "expected lo < hi, got '" + spec + "'");
-    for (std::int64_t i = 0; i < n; ++i) values.push_back(number_text(lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(n - 1)));
+    for (std::int64_t i = 0; i < n; ++i) values.push_back(schema::general(lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(n - 1)));
   } else {
     values = split(spec, ',');
     for (const auto& v : values)
@@ -248,8 +244,8 @@ CalibrationOutcome run_calibration(const CalibrationPlan& plan, const fs::path& 
                 map.iso_bars_pooled ? "; the iso-target bars use it" : "");
   for (const auto& t : map.iso) {
     std::printf("  iso-target %.1f deg: %s = %.4g (%s .. %s)%s\n", map.target_angle, map.keys[t.along].c_str(), t.value,
-                t.low ? number_text(*t.low).c_str() : "beyond the grid", t.high ? number_text(*t.high).c_str() : "beyond the grid",
-                t.level ? (" at " + map.keys[1 - t.along] + " = " + number_text(*t.level)).c_str() : "");
+                t.low ? schema::general(*t.low).c_str() : "beyond the grid", t.high ? schema::general(*t.high).c_str() : "beyond the grid",
+                t.level ? (" at " + map.keys[1 - t.along] + " = " + schema::general(*t.level)).c_str() : "");
   }
   for (const auto& n : map.notes) std::printf("  note: %s\n", n.c_str());
   std::printf("  wrote %s/{calibration.json, calibration_runs.csv, calibration.png}\n", dir.string().c_str());

@@ -34,8 +34,11 @@
 #include "sim/schema/h5_file.hpp"
 #include "sim/schema/schema.hpp"
 #include "sim/schema/schema_check.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam::io_import {
+
+using schema::number_text;
 
 namespace fs = std::filesystem;
 namespace sc = jam::schema;
@@ -99,7 +102,7 @@ void check_time_item(const std::string& file, const SnapshotHeader& h, double dt
   if (std::abs(*h.time - t) > 0.5 * dt + 1e-9 * std::abs(t)) {
     fail_at(file, h.time_line,
             "ITEM: TIME = " + number_text(*h.time) + " s: expected step x --time-step = " +
-                std::to_string(h.step) + " x " + number_text(dt) + " = " + rounded_text(t) +
+                std::to_string(h.step) + " x " + number_text(dt) + " = " + schema::general(t, 10) +
                 " s (is --time-step right?)");
   }
 }
@@ -742,7 +745,7 @@ Signals read_signals(const ImportOptions& o, std::vector<std::string>& notes) {
         if (std::abs(got - want) > std::max(0.5 * dt, 5e-6 * std::abs(want))) {
           fail_at(path, ln,
                   "time = " + number_text(got) + " s: expected step x --time-step = " +
-                      std::to_string(step) + " x " + number_text(dt) + " = " + rounded_text(want) +
+                      std::to_string(step) + " x " + number_text(dt) + " = " + schema::general(want, 10) +
                       " s (is --time-step right?)");
         }
       }
@@ -872,8 +875,8 @@ void check_wall_names(const ImportOptions& o, const std::vector<Source>& sources
   for (const auto& w : o.wall_contacts)
     if (!w.name.empty()) files += (files.empty() ? "" : ", ") + w.name + "=" + w.path;
   throw ConfigError("command line", named.empty() ? "--wall-contacts" : "--mesh-walls",
-                    "the contacts named base lie above those named blade (mean contact-point z " + rounded_text(zb) +
-                        " m against " + rounded_text(zk) + " m, " + std::to_string(base->second.second) + " and " +
+                    "the contacts named base lie above those named blade (mean contact-point z " + schema::general(zb, 10) +
+                        " m against " + schema::general(zk, 10) + " m, " + std::to_string(base->second.second) + " and " +
                         std::to_string(blade->second.second) + " contacts): the two are the wrong way round? (" +
                         (named.empty() ? files : "\"" + named + "\"") + ")");
 }

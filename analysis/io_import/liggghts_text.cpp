@@ -25,8 +25,11 @@
 #include <unordered_map>
 
 #include "sim/schema/errors.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam::io_import {
+
+using schema::number_text;
 
 void fail_at(const std::string& file, std::size_t line, const std::string& what) {
   if (line == 0) throw IoError(file + ": " + what);
@@ -98,18 +101,6 @@ std::vector<std::string> parse_column_names(const std::string& text) {
   std::vector<std::string> out;
   for (const auto w : split_words(text)) out.push_back(lower(w));
   return out;
-}
-
-std::string number_text(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-std::string rounded_text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
 }
 
 // ------------------------------------------------------------------ LineReader

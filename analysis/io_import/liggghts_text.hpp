@@ -33,10 +33,6 @@ std::vector<std::string_view> split_words(std::string_view line);
 // to skip; lower-cased. Empty text gives no names (take the file's header).
 std::vector<std::string> parse_column_names(const std::string& text);
 
-// Shortest text that reads back to the same double.
-std::string number_text(double v);
-// Ten significant digits: for a computed value in a message (10 x 1e-06 reads 1e-05).
-std::string rounded_text(double v);
 
 // A text file read line by line, with the number of the current line for messages.
 class LineReader {

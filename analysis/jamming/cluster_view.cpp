@@ -1,4 +1,5 @@
 #include "analysis/jamming/cluster_view.hpp"
+#include "sim/schema/number_text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,11 +12,7 @@ namespace jam::jamming {
 
 namespace {
 
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
+using schema::fixed;
 
 // The side window around the blade edge, in multiples of the gap.
 constexpr double window_behind = 2.5, window_ahead = 3.5, window_above = 2.5;

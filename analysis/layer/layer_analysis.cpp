@@ -13,9 +13,9 @@ namespace jam::layer {
 
 namespace {
 
-std::string num(double v) { return schema::number_text(v); }
+using schema::number_text;
 
-std::string mm(double v) { return num(v * 1e3) + " mm"; }
+std::string mm(double v) { return number_text(v * 1e3) + " mm"; }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -25,12 +25,12 @@ void check_particles(const dump::Dump& d, const dump::ParticleFrame& f) {
   for (std::size_t i = 0; i < f.size(); ++i) {
     const double r = f.radius[i];
     if (!(r > 0.0) || !std::isfinite(r)) {
-      throw IoError(d.path() + ": " + schema::radius + ": expected a finite radius > 0, got " + num(r) +
+      throw IoError(d.path() + ": " + schema::radius + ": expected a finite radius > 0, got " + number_text(r) +
                     " for particle id " + std::to_string(f.id[i]) + " (slot " + std::to_string(f.slot[i]) + ")");
     }
     for (double c : f.position[i]) {
       if (!std::isfinite(c)) {
-        throw IoError(d.path() + ": " + schema::position + "/value: expected finite positions, got " + num(c) +
+        throw IoError(d.path() + ": " + schema::position + "/value: expected finite positions, got " + number_text(c) +
                       " for particle id " + std::to_string(f.id[i]) + " in frame " + std::to_string(f.index));
       }
     }
@@ -49,11 +49,11 @@ std::vector<double> diameters_of(const std::vector<LayerParticle>& ps, const Reg
 std::optional<LayerAnalysis> analyse_layer(const dump::Dump& dump, const LayerParams& params,
                                            std::vector<std::string>& notes) {
   if (params.pixel_size && !(*params.pixel_size > 0.0))
-    throw std::invalid_argument("layer.pixel_size: expected > 0, got " + num(*params.pixel_size));
+    throw std::invalid_argument("layer.pixel_size: expected > 0, got " + number_text(*params.pixel_size));
   if (params.profile_bin && !(*params.profile_bin > 0.0))
-    throw std::invalid_argument("layer.profile_bin: expected > 0, got " + num(*params.profile_bin));
+    throw std::invalid_argument("layer.profile_bin: expected > 0, got " + number_text(*params.profile_bin));
   if (params.height_cut && !(*params.height_cut > 0.0))
-    throw std::invalid_argument("layer.height_cut: expected > 0, got " + num(*params.height_cut));
+    throw std::invalid_argument("layer.height_cut: expected > 0, got " + number_text(*params.height_cut));
 
   const std::size_t frames = dump.particle_frame_count();
   if (frames == 0) {
@@ -124,7 +124,7 @@ std::optional<LayerAnalysis> analyse_layer(const dump::Dump& dump, const LayerPa
     for (std::size_t i = 0; i < f.size(); ++i) lo = std::min(lo, f.position[i][2] - f.radius[i]);
     a.base_top_z = f.size() ? lo : 0.0;
     notes.push_back("/parameters lacks base_top_z: the base top is taken as the lowest particle bottom, z = " +
-                    num(a.base_top_z) + " m");
+                    number_text(a.base_top_z) + " m");
   }
   if (params.height_cut) {
     a.cut_z = a.base_top_z + *params.height_cut;
@@ -193,8 +193,8 @@ std::optional<LayerAnalysis> analyse_layer(const dump::Dump& dump, const LayerPa
     const double pixels = a.region.area() / (a.pixel_size * a.pixel_size);
     if (pixels > static_cast<double>(params.max_pixels)) {
       const double enlarged = std::sqrt(a.region.area() / static_cast<double>(params.max_pixels));
-      notes.push_back("layer image: the default pixel " + num(a.pixel_size) + " m (D10/25) would give " +
-                      num(pixels) + " pixels; enlarged to " + num(enlarged) + " m to stay within " +
+      notes.push_back("layer image: the default pixel " + number_text(a.pixel_size) + " m (D10/25) would give " +
+                      number_text(pixels) + " pixels; enlarged to " + number_text(enlarged) + " m to stay within " +
                       std::to_string(params.max_pixels));
       a.pixel_size = enlarged;
     }

@@ -11,7 +11,7 @@ using nlohmann::json;
 
 namespace {
 
-std::string num(double v) { return schema::number_text(v); }
+using schema::number_text;
 
 json opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
@@ -97,11 +97,11 @@ std::string patches_csv(const PatchMap& patches) {
       "wraps_y,touches_x_edge,equivalent_diameter,elongation,orientation\n";
   for (std::size_t k = 0; k < patches.patches.size(); ++k) {
     const Patch& p = patches.patches[k];
-    out += std::to_string(k) + "," + num(p.area) + "," + num(p.centroid_x) + "," + num(p.centroid_y) + "," +
-           num(p.x_min) + "," + num(p.x_max) + "," + num(p.y_min) + "," + num(p.y_max) + "," + num(p.aspect) +
+    out += std::to_string(k) + "," + number_text(p.area) + "," + number_text(p.centroid_x) + "," + number_text(p.centroid_y) + "," +
+           number_text(p.x_min) + "," + number_text(p.x_max) + "," + number_text(p.y_min) + "," + number_text(p.y_max) + "," + number_text(p.aspect) +
            "," + std::to_string(p.pixels) + "," + (p.wraps_y ? "true" : "false") + "," +
-           (p.touches_x_edge ? "true" : "false") + "," + num(p.equivalent_diameter) + "," + num(p.elongation) + "," +
-           num(p.orientation) + "\n";
+           (p.touches_x_edge ? "true" : "false") + "," + number_text(p.equivalent_diameter) + "," + number_text(p.elongation) + "," +
+           number_text(p.orientation) + "\n";
   }
   return out;
 }
@@ -111,8 +111,8 @@ std::string layer_profile_csv(const LayerAnalysis& a) {
   for (std::size_t b = 0; b < a.profile_x.size(); ++b) {
     const double lo = a.region.x_min + a.profile_bin * static_cast<double>(b);
     const double hi = std::min(a.region.x_max, lo + a.profile_bin);
-    out += num(a.profile_x[b]) + "," + num(lo) + "," + num(hi) + "," + num(a.profile_empty[b]) + "," +
-           num(a.profile_phi[b]) + "\n";
+    out += number_text(a.profile_x[b]) + "," + number_text(lo) + "," + number_text(hi) + "," + number_text(a.profile_empty[b]) + "," +
+           number_text(a.profile_phi[b]) + "\n";
   }
   return out;
 }
@@ -120,14 +120,14 @@ std::string layer_profile_csv(const LayerAnalysis& a) {
 std::string layer_columns_csv(const LayerAnalysis& a) {
   std::string out = "x,empty_fraction\n";
   for (std::size_t i = 0; i < a.column_empty.size(); ++i)
-    out += num(a.region.x_min + (static_cast<double>(i) + 0.5) * a.raster.dx) + "," + num(a.column_empty[i]) + "\n";
+    out += number_text(a.region.x_min + (static_cast<double>(i) + 0.5) * a.raster.dx) + "," + number_text(a.column_empty[i]) + "\n";
   return out;
 }
 
 std::string size_classes_csv(const LayerAnalysis& a) {
   std::string out = "diameter,heap_count,layer_count\n";
   for (const auto& c : a.class_counts)
-    out += num(c.diameter) + "," + std::to_string(c.heap) + "," + std::to_string(c.layer) + "\n";
+    out += number_text(c.diameter) + "," + std::to_string(c.heap) + "," + std::to_string(c.layer) + "\n";
   return out;
 }
 

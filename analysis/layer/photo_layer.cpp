@@ -11,16 +11,13 @@
 #include <stdexcept>
 
 #include "sim/schema/errors.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam::layer {
 
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+using schema::general;
 
 // Otsu's level of an 8-bit image and the share of its variance between the two classes
 // (1: two spikes, 2/pi for one Gaussian cut in two).
@@ -290,7 +287,7 @@ GreyImage read_grey_image(const std::filesystem::path& path) {
 
 PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, const std::string& source) {
   if (!(std::isfinite(params.pixel_size) && params.pixel_size > 0.0))
-    throw std::invalid_argument("--pixel-size: expected a finite length > 0 [m], got " + num(params.pixel_size));
+    throw std::invalid_argument("--pixel-size: expected a finite length > 0 [m], got " + general(params.pixel_size));
   if (image.width <= 0 || image.height <= 0 ||
       image.pixels.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height))
     throw IoError(source + ": an empty image");
@@ -305,9 +302,9 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
                                   std::to_string(roi[2]) + "," + std::to_string(roi[3]));
   }
   if (params.speck_size && !(std::isfinite(*params.speck_size) && *params.speck_size >= 0.0))
-    throw std::invalid_argument("--speck-size: expected a finite length >= 0 [m], got " + num(*params.speck_size));
+    throw std::invalid_argument("--speck-size: expected a finite length >= 0 [m], got " + general(*params.speck_size));
   if (params.profile_bin && !(std::isfinite(*params.profile_bin) && *params.profile_bin > 0.0))
-    throw std::invalid_argument("--profile-bin: expected a finite length > 0 [m], got " + num(*params.profile_bin));
+    throw std::invalid_argument("--profile-bin: expected a finite length > 0 [m], got " + general(*params.profile_bin));
 
   const cv::Mat whole(image.height, image.width, CV_8U, const_cast<std::uint8_t*>(image.pixels.data()));
   cv::Mat grey = whole(cv::Rect(roi[0], roi[1], roi[2] - roi[0], roi[3] - roi[1])).clone();
@@ -316,7 +313,7 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
   double g_min = 0.0, g_max = 0.0;
   cv::minMaxLoc(grey, &g_min, &g_max);
   if (g_max - g_min < 1.0)
-    throw IoError(source + ": no contrast: every pixel of the region has grey level " + num(g_min));
+    throw IoError(source + ": no contrast: every pixel of the region has grey level " + general(g_min));
 
   PhotoLayer out;
   out.source = source;
@@ -357,7 +354,7 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
   const double separability = std::max(out.separability_grey, out.separability_flat);
   if (separability < 0.7)
     throw IoError(source + ": no contrast: the grey levels do not fall into particles and base (Otsu's between-class "
-                  "share of the variance " + num(separability) + ", below 0.7: classes less than 3 noise sigmas apart)");
+                  "share of the variance " + general(separability) + ", below 0.7: classes less than 3 noise sigmas apart)");
 
   const auto [diameter_px, maxima] = particle_diameter_px(mask);
   out.particle_diameter = diameter_px * params.pixel_size;

@@ -13,10 +13,13 @@
 #include "analysis/formats/numeric_csv.hpp"
 #include "analysis/formats/vega_bundle.hpp"
 #include "sim/schema/errors.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam::report {
 
 using namespace formats;
+using schema::fixed;
+using schema::fixed_or_dash;
 
 namespace fs = std::filesystem;
 using nlohmann::json;

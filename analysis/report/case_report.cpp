@@ -8,19 +8,17 @@
 #include "analysis/formats/html.hpp"
 #include "analysis/formats/vega_bundle.hpp"
 #include "sim/schema/errors.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam::report {
 
 using namespace formats;
+using schema::fixed;
+using schema::fixed_or_dash;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
 
 std::string number_or_dash(const json& v, double scale, int decimals) {
   return v.is_number() ? fixed(v.get<double>() * scale, decimals) : "-";

@@ -24,7 +24,6 @@ std::string case_report_html(const std::filesystem::path& case_dir);
 std::filesystem::path write_case_report(const std::filesystem::path& case_dir);
 
 // Small shared formatting: "%.*f", "-" for null.
-std::string fixed(double v, int decimals);
 std::string number_or_dash(const nlohmann::json& v, double scale, int decimals);
 
 }  // namespace jam::report

@@ -14,7 +14,6 @@ namespace jam::report {
 
 using namespace formats;
 using namespace pool;
-
 using schema::fixed_or_dash;
 using schema::p_number;
 

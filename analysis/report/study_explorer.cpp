@@ -7,10 +7,13 @@
 
 #include "analysis/report/case_report.hpp"
 #include "analysis/report/paper_values.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam::report {
 
 using namespace formats;
+using schema::fixed;
+using schema::fixed_or_dash;
 
 using nlohmann::json;
 

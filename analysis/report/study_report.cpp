@@ -18,10 +18,13 @@
 #include "analysis/report/study_explorer.hpp"
 #include "analysis/formats/vega_bundle.hpp"
 #include "sim/schema/io_message.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam::report {
 
 using namespace formats;
+using schema::fixed;
+using schema::fixed_or_dash;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -186,8 +189,8 @@ Figure psd_figure(const std::vector<Group>& groups) {
   return fig;
 }
 
-std::string num(double v) { return std::isfinite(v) ? schema::number_text(v) : ""; }
-std::string fixed_or_dash(double v, int decimals) { return std::isfinite(v) ? fixed(v, decimals) : "-"; }
+// A CSV cell: the round-trip text, empty for a missing value.
+std::string csv_number(double v) { return std::isfinite(v) ? schema::number_text(v) : ""; }
 
 // The keys the study report reads from a case's summary.json (const access to
 // a missing key would be undefined).
@@ -381,13 +384,13 @@ StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& 
                          std::isfinite(p) ? fixed(p, 3) : "-", fixed(c.record.simulate_seconds, 0),
                          c.record.error ? *c.record.error : ""});
     csv += name + "," + (c.record.failed ? "failed" : c.record.state) + "," + c.record.spec.preset + "," + c.record.spec.base + "," +
-           num(c.record.spec.gap_height) + "," + (c.record.d90 > 0 ? num(c.record.spec.gap_height / c.record.d90) : "") +
-           "," + std::to_string(c.record.spec.seed) + "," + num(layer_value(c, "particle_count")) + "," +
-           num(layer_value(c, "empty_area_fraction")) + "," + num(layer_value(c, "empty_area_fraction_exact")) + "," +
-           num(layer_value(c, "patch_count")) + "," + num(layer_value(c, "phi")) + "," + num(layer_value(c, "d50")) + "," +
-           num(layer_value(c, "d90")) + "," + num(layer_value(c, "d_max")) + "," + num(layer_value(c, "heap_d90")) + "," +
-           jam_count("short_count") + "," + jam_count("long_count") + "," + num(st) + "," + num(p) + "," +
-           num(c.record.simulate_seconds) + "," + num(c.record.analyse_seconds) + "\n";
+           csv_number(c.record.spec.gap_height) + "," + (c.record.d90 > 0 ? csv_number(c.record.spec.gap_height / c.record.d90) : "") +
+           "," + std::to_string(c.record.spec.seed) + "," + csv_number(layer_value(c, "particle_count")) + "," +
+           csv_number(layer_value(c, "empty_area_fraction")) + "," + csv_number(layer_value(c, "empty_area_fraction_exact")) + "," +
+           csv_number(layer_value(c, "patch_count")) + "," + csv_number(layer_value(c, "phi")) + "," + csv_number(layer_value(c, "d50")) + "," +
+           csv_number(layer_value(c, "d90")) + "," + csv_number(layer_value(c, "d_max")) + "," + csv_number(layer_value(c, "heap_d90")) + "," +
+           jam_count("short_count") + "," + jam_count("long_count") + "," + csv_number(st) + "," + csv_number(p) + "," +
+           csv_number(c.record.simulate_seconds) + "," + csv_number(c.record.analyse_seconds) + "\n";
     json cj = to_json(c.record);
     cj["folder"] = fs::relative(c.dir, dir).string();
     if (s) {
@@ -401,13 +404,13 @@ StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& 
           std::size_t chains = 0;
           if (e["clusters"].is_array()) {
             chains = e["clusters"].size();
-            for (const json& k : e["clusters"]) ratios += (ratios.empty() ? "" : ";") + num(k["size_ratio"].get<double>());
+            for (const json& k : e["clusters"]) ratios += (ratios.empty() ? "" : ";") + csv_number(k["size_ratio"].get<double>());
           }
           events_csv += name + "," + std::to_string(i++) + "," + e["class"].get<std::string>() + "," +
-                        num(e["t_start"].get<double>()) + "," + num(e["t_peak"].get<double>()) + "," +
-                        num(e["t_end"].get<double>()) + "," + num(e["duration"].get<double>()) + "," +
-                        num(e["peak_force"].get<double>()) + "," +
-                        (e["x_layer"].is_number() ? num(e["x_layer"].get<double>()) : "") + "," + std::to_string(chains) +
+                        csv_number(e["t_start"].get<double>()) + "," + csv_number(e["t_peak"].get<double>()) + "," +
+                        csv_number(e["t_end"].get<double>()) + "," + csv_number(e["duration"].get<double>()) + "," +
+                        csv_number(e["peak_force"].get<double>()) + "," +
+                        (e["x_layer"].is_number() ? csv_number(e["x_layer"].get<double>()) : "") + "," + std::to_string(chains) +
                         "," + ratios + "\n";
         }
       }

@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "sim/schema/errors.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam::repose {
 
@@ -31,24 +32,19 @@ constexpr double kContactTolerance = 0.5;
 // Share of a periodic box's y strips the upper half of a ridge covers.
 constexpr double kRidgeCover = 0.9;
 
-std::string num(double v, int digits = 3) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
 
 void check_params(const std::string& source, const ReposeParams& p) {
   auto bad = [&](const std::string& key, const std::string& what) {
     throw ConfigError(source, key, what);
   };
   if (p.sectors < 1 || p.sectors > 360) bad("sectors", "expected 1 to 360 directions, got " + std::to_string(p.sectors));
-  if (!(p.bin_width >= 0.0) || !std::isfinite(p.bin_width)) bad("bin_width", "expected a width >= 0 [m], got " + num(p.bin_width));
+  if (!(p.bin_width >= 0.0) || !std::isfinite(p.bin_width)) bad("bin_width", "expected a width >= 0 [m], got " + schema::general(p.bin_width, 3));
   if (!(p.fit_low > 0.0 && p.fit_low < p.fit_high && p.fit_high < 1.0))
-    bad("fit_window", "expected 0 < low < high < 1 (fractions of the heap height), got " + num(p.fit_low) + " .. " +
-                          num(p.fit_high));
+    bad("fit_window", "expected 0 < low < high < 1 (fractions of the heap height), got " + schema::general(p.fit_low, 3) + " .. " +
+                          schema::general(p.fit_high, 3));
   if (p.min_bins < 3) bad("min_bins", "expected at least 3 bins (a line and a residual), got " + std::to_string(p.min_bins));
   if (!(p.particle_density >= 0.0) || !std::isfinite(p.particle_density))
-    bad("particle_density", "expected a density >= 0 [kg m-3], got " + num(p.particle_density));
+    bad("particle_density", "expected a density >= 0 [kg m-3], got " + schema::general(p.particle_density, 3));
 }
 
 struct Line {
@@ -90,13 +86,13 @@ void fit_direction(DirectionFit& d, double H, const ReposeParams& p) {
   }
   d.bins = x.size();
   if (x.size() < p.min_bins) {
-    d.why_not = "the window " + num(p.fit_low, 2) + "-" + num(p.fit_high, 2) + " of the height holds " +
+    d.why_not = "the window " + schema::general(p.fit_low, 2) + "-" + schema::general(p.fit_high, 2) + " of the height holds " +
                 std::to_string(x.size()) + " bins, fewer than " + std::to_string(p.min_bins);
     return;
   }
   const Line l = least_squares(x, y);
   if (!(l.slope < 0.0)) {
-    d.why_not = "the surface does not fall away from the axis (slope " + num(l.slope) + ")";
+    d.why_not = "the surface does not fall away from the axis (slope " + schema::general(l.slope, 3) + ")";
     return;
   }
   d.fitted = true;
@@ -230,7 +226,7 @@ Repose measure_repose(const HeapInput& heap, const ReposeParams& p) {
     out.notes.push_back(std::to_string(out.below_base) + " particles with their centre below the base are left out");
   if (kept.empty())
     throw Error(heap.source + ": /particles/grains/position: expected particles above the base at z = " +
-                num(out.base_z) + " m (" + out.base_from + "), got none of " + std::to_string(out.particle_count));
+                schema::general(out.base_z, 3) + " m (" + out.base_from + "), got none of " + std::to_string(out.particle_count));
   out.median_diameter = median_of(diameters);
   const double d50 = out.median_diameter;
   {
@@ -242,7 +238,7 @@ Repose measure_repose(const HeapInput& heap, const ReposeParams& p) {
                           " particles not connected to the base through contacts (falling, or left above the heap) "
                           "are left out");
     if (kept.empty())
-      throw Error(heap.source + ": /particles/grains/position: expected a heap on the base at z = " + num(out.base_z) +
+      throw Error(heap.source + ": /particles/grains/position: expected a heap on the base at z = " + schema::general(out.base_z, 3) +
                   " m (" + out.base_from + "), got no particle touching it");
   }
   out.bin_width = p.bin_width > 0.0 ? p.bin_width : 2.0 * d50;
@@ -291,7 +287,7 @@ Repose measure_repose(const HeapInput& heap, const ReposeParams& p) {
     } else {
       const double kd = static_cast<double>(k);
       const double a0 = kd * sector * 180.0 / std::numbers::pi, a1 = (kd + 1.0) * sector * 180.0 / std::numbers::pi;
-      d.name = "sector " + std::to_string(k) + " (" + num(a0, 4) + "-" + num(a1, 4) + " deg)";
+      d.name = "sector " + std::to_string(k) + " (" + schema::general(a0, 4) + "-" + schema::general(a1, 4) + " deg)";
       d.azimuth = (kd + 0.5) * sector;
     }
     d.r.resize(nb);
@@ -363,8 +359,8 @@ Repose measure_repose(const HeapInput& heap, const ReposeParams& p) {
   out.fitted_directions = angles.size();
   if (angles.empty()) {
     std::string why = out.directions.front().why_not;
-    throw Error(heap.source + ": heap too small to fit: it is " + num(H) + " m high (" + num(H / d50) +
-                " median diameters of " + num(d50) + " m) over " + std::to_string(nb) + " bins of " + num(w) +
+    throw Error(heap.source + ": heap too small to fit: it is " + schema::general(H, 3) + " m high (" + schema::general(H / d50, 3) +
+                " median diameters of " + schema::general(d50, 3) + " m) over " + std::to_string(nb) + " bins of " + schema::general(w, 3) +
                 " m, and no direction's slope could be fitted (" + out.directions.front().name + ": " + why + ")");
   }
   const double n = static_cast<double>(angles.size());
@@ -381,14 +377,14 @@ Repose measure_repose(const HeapInput& heap, const ReposeParams& p) {
     out.notes.push_back(std::to_string(nd - out.fitted_directions) + " of " + std::to_string(nd) +
                         " directions could not be fitted (see angle_by_direction)");
   if (out.fit_span_diameters < 15.0)
-    out.notes.push_back("the fitted slope spans " + num(out.fit_span_diameters) +
+    out.notes.push_back("the fitted slope spans " + schema::general(out.fit_span_diameters, 3) +
                         " median particle diameters, fewer than the 15 a repose test should have");
 
   // The core's solid fraction.
   const double rc = 0.5 * out.base_radius;
   const double hc = pooled.intercept + pooled.slope * rc - kCoreSkin * d50;
   if (rc < 2.0 * d50 || hc < 2.0 * d50) {
-    out.notes.push_back("no solid fraction: the core under the slope (radius " + num(rc) + " m, height " + num(hc) +
+    out.notes.push_back("no solid fraction: the core under the slope (radius " + schema::general(rc, 3) + " m, height " + schema::general(hc, 3) +
                         " m) is less than two particles across");
   } else {
     double vp = 0.0;

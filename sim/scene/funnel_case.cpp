@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "sim/schema/errors.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam {
 
@@ -17,11 +18,7 @@ constexpr double kPacking = 0.55;
 // The trapdoor's thickness and how far it reaches past the outlet [m].
 constexpr double kGateThickness = 0.5e-3;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+using schema::general;
 
 double deg(double a) { return a * std::numbers::pi / 180.0; }
 
@@ -63,7 +60,7 @@ FunnelCase funnel_preset(const std::string& name) {
 void check_funnel_case(const FunnelCase& c) {
   const std::string f = "case '" + c.preset + "'";
   const auto positive = [&](const char* key, double v) {
-    if (!(v > 0.0) || !std::isfinite(v)) throw ConfigError(f, key, "expected a finite value > 0, got " + num(v));
+    if (!(v > 0.0) || !std::isfinite(v)) throw ConfigError(f, key, "expected a finite value > 0, got " + general(v));
   };
   positive("outlet_diameter", c.outlet_diameter);
   positive("particle_density", c.particle_density);
@@ -72,28 +69,28 @@ void check_funnel_case(const FunnelCase& c) {
   positive("max_time", c.max_time);
   positive("rest_speed", c.rest_speed);
   if (!(c.rest_quantile > 0.0 && c.rest_quantile <= 1.0))
-    throw ConfigError(f, "rest_quantile", "expected a fraction in (0, 1], got " + num(c.rest_quantile));
+    throw ConfigError(f, "rest_quantile", "expected a fraction in (0, 1], got " + general(c.rest_quantile));
   positive("frame_interval", c.frame_interval);
   positive("rolling_stiffness_factor", c.contact.rolling_stiffness_factor);
   if (!(c.wall_angle_deg > 0.0 && c.wall_angle_deg <= 90.0))
-    throw ConfigError(f, "wall_angle_deg", "expected an angle in (0, 90] degrees (90: a cylinder), got " + num(c.wall_angle_deg));
+    throw ConfigError(f, "wall_angle_deg", "expected an angle in (0, 90] degrees (90: a cylinder), got " + general(c.wall_angle_deg));
   if (!(c.outlet_height >= 0.0 && std::isfinite(c.outlet_height)))
-    throw ConfigError(f, "outlet_height", "expected >= 0 (0: from the heap's size), got " + num(c.outlet_height));
+    throw ConfigError(f, "outlet_height", "expected >= 0 (0: from the heap's size), got " + general(c.outlet_height));
   if (!(c.fill_margin >= 1.0 && std::isfinite(c.fill_margin)))
-    throw ConfigError(f, "fill_margin", "expected >= 1 (the funnel holds the fill), got " + num(c.fill_margin));
+    throw ConfigError(f, "fill_margin", "expected >= 1 (the funnel holds the fill), got " + general(c.fill_margin));
   if (!(c.fill_time >= 0.0) || !(c.fill_time < c.max_time))
-    throw ConfigError(f, "fill_time", "expected a value in [0, max_time), got " + num(c.fill_time));
+    throw ConfigError(f, "fill_time", "expected a value in [0, max_time), got " + general(c.fill_time));
   if (c.particles < 1) throw ConfigError(f, "particles", "expected at least 1, got " + std::to_string(c.particles));
   if (c.psd.empty()) throw ConfigError(f, "psd", "expected at least one size class");
   if (c.base == BaseType::rough && !(c.cap_spacing > 0.0 && c.cap_spacing < std::sqrt(2.0) * c.cap_radius))
     throw ConfigError(f, "cap_spacing", "expected a value in (0, sqrt(2)*cap_radius)");
   const FunnelLayout l = funnel_layout(c);
   if (c.outlet_diameter < 2.0 * l.d_max)
-    throw ConfigError(f, "outlet_diameter", "expected at least two largest diameters (" + num(2.0 * l.d_max) +
-                                                " m), got " + num(c.outlet_diameter));
+    throw ConfigError(f, "outlet_diameter", "expected at least two largest diameters (" + general(2.0 * l.d_max) +
+                                                " m), got " + general(c.outlet_diameter));
   if (l.outlet_height < l.d_max)
-    throw ConfigError(f, "outlet_height", "expected at least one largest diameter above the base (" + num(l.d_max) +
-                                              " m), got " + num(l.outlet_height));
+    throw ConfigError(f, "outlet_height", "expected at least one largest diameter above the base (" + general(l.d_max) +
+                                              " m), got " + general(l.outlet_height));
 }
 
 FunnelLayout funnel_layout(const FunnelCase& c) {

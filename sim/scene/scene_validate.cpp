@@ -16,16 +16,13 @@
 #include <vector>
 
 #include "sim/schema/errors.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
+using schema::general;
 
 // Streamed rather than concatenated: GCC 12 gives a false -Wrestrict on
 // `"[" + std::string` chains at -O2.
@@ -48,24 +45,24 @@ class Checker {
   }
 
   void finite(const std::string& key, double v) const {
-    if (!std::isfinite(v)) fail(key, "expected a finite number, got " + num(v));
+    if (!std::isfinite(v)) fail(key, "expected a finite number, got " + general(v));
   }
   void finite(const std::string& key, const Vec3& v) const {
     if (!v.allFinite()) fail(key, "expected finite components, got " + vec(v));
   }
   void positive(const std::string& key, double v) const {
-    if (!(v > 0.0 && std::isfinite(v))) fail(key, "expected > 0, got " + num(v));
+    if (!(v > 0.0 && std::isfinite(v))) fail(key, "expected > 0, got " + general(v));
   }
   void non_negative(const std::string& key, double v) const {
-    if (!(v >= 0.0 && std::isfinite(v))) fail(key, "expected >= 0, got " + num(v));
+    if (!(v >= 0.0 && std::isfinite(v))) fail(key, "expected >= 0, got " + general(v));
   }
   // lo < v < hi
   void open_interval(const std::string& key, double v, double lo, double hi) const {
-    if (!(v > lo && v < hi)) fail(key, "expected a value in (" + num(lo) + ", " + num(hi) + "), got " + num(v));
+    if (!(v > lo && v < hi)) fail(key, "expected a value in (" + general(lo) + ", " + general(hi) + "), got " + general(v));
   }
   // lo < v <= hi
   void left_open_interval(const std::string& key, double v, double lo, double hi) const {
-    if (!(v > lo && v <= hi)) fail(key, "expected a value in (" + num(lo) + ", " + num(hi) + "], got " + num(v));
+    if (!(v > lo && v <= hi)) fail(key, "expected a value in (" + general(lo) + ", " + general(hi) + "], got " + general(v));
   }
 
  private:
@@ -164,7 +161,7 @@ void check_motion(const std::string& key, const KinematicPath& path, const Check
     c.finite(k + ".t_begin", seg.t_begin);
     // t_end = +inf is an open-ended segment.
     if (!(seg.t_end > seg.t_begin))
-      c.fail(k + ".t_end", "expected > t_begin (" + num(seg.t_begin) + "), got " + num(seg.t_end));
+      c.fail(k + ".t_end", "expected > t_begin (" + general(seg.t_begin) + "), got " + general(seg.t_end));
     c.finite(k + ".velocity", seg.v_begin);
     c.finite(k + ".velocity_end", seg.v_end);
     if (i == 0) continue;
@@ -173,8 +170,8 @@ void check_motion(const std::string& key, const KinematicPath& path, const Check
     if (std::isinf(previous_end))
       c.fail(k + ".t_begin", previous + " has no t_end and lasts forever, so no segment may follow it");
     if (!(seg.t_begin >= previous_end))
-      c.fail(k + ".t_begin", "expected >= " + num(previous_end) + ", the end of " + previous +
-                                 ": segments must be in time order and must not overlap; got " + num(seg.t_begin));
+      c.fail(k + ".t_begin", "expected >= " + general(previous_end) + ", the end of " + previous +
+                                 ": segments must be in time order and must not overlap; got " + general(seg.t_begin));
   }
 }
 
@@ -199,7 +196,7 @@ void check_wall_geometry(const std::string& key, const WallSpec& w, const Checke
       // Below sqrt(2) R the caps overlap along the lattice diagonal too, so the surface has no holes.
       if (!(w.cap_spacing > 0.0 && w.cap_spacing < std::sqrt(2.0) * w.cap_radius))
         c.fail(key + ".cap_spacing", "expected a value in (0, sqrt(2)*cap_radius) = (0, " +
-                                         num(std::sqrt(2.0) * w.cap_radius) + "), got " + num(w.cap_spacing));
+                                         general(std::sqrt(2.0) * w.cap_radius) + "), got " + general(w.cap_spacing));
       c.non_negative(key + ".cap_jitter", w.cap_jitter);
       break;
     case WallKind::cone:
@@ -225,9 +222,9 @@ void check_cones_clear_of_period(const Scene& s, const Checker& c) {
     const double reach = std::max(w.lower_radius, w.upper_radius) + d_max;
     if (!(w.point.y() - reach >= s.domain.lower.y() && w.point.y() + reach <= s.domain.upper.y()))
       c.fail(at("walls", i) + ".point",
-             "expected the cone and one largest particle diameter around it (y in [" + num(w.point.y() - reach) +
-                 ", " + num(w.point.y() + reach) + "]) within the periodic y range [" + num(s.domain.lower.y()) +
-                 ", " + num(s.domain.upper.y()) + "]");
+             "expected the cone and one largest particle diameter around it (y in [" + general(w.point.y() - reach) +
+                 ", " + general(w.point.y() + reach) + "]) within the periodic y range [" + general(s.domain.lower.y()) +
+                 ", " + general(s.domain.upper.y()) + "]");
   }
 }
 
@@ -254,8 +251,8 @@ void check_inside(const std::string& key, const Vec3& p, const DomainSpec& d, co
     const bool periodic = a == 1;
     const bool inside = p[a] >= d.lower[a] && (periodic ? p[a] < d.upper[a] : p[a] <= d.upper[a]);
     if (inside) continue;
-    const std::string range = "[" + num(d.lower[a]) + ", " + num(d.upper[a]) + (periodic ? ")" : "]");
-    c.fail(key, std::string("outside the domain: ") + axis[a] + " = " + num(p[a]) + " is not in " + range +
+    const std::string range = "[" + general(d.lower[a]) + ", " + general(d.upper[a]) + (periodic ? ")" : "]");
+    c.fail(key, std::string("outside the domain: ") + axis[a] + " = " + general(p[a]) + " is not in " + range +
                     (periodic ? " (y is periodic: give positions within one period)" : ""));
   }
 }
@@ -268,7 +265,7 @@ void check_particle(std::size_t i, const ParticleSpec& p, const Scene& s, const 
   // A sphere wider than the period would touch its own periodic image.
   if (2.0 * p.radius >= width)
     c.fail(key + ".radius",
-           "expected a diameter below the periodic y width " + num(width) + ", got radius " + num(p.radius));
+           "expected a diameter below the periodic y width " + general(width) + ", got radius " + general(p.radius));
   c.finite(key + ".position", p.position);
   c.finite(key + ".velocity", p.velocity);
   c.finite(key + ".angular_velocity", p.angular_velocity);
@@ -388,8 +385,8 @@ class OverlapCheck {
     const double r_min = std::min(a.radius, b.radius);
     if (overlap <= kTolerance * r_min) return;
     c_.fail(at("particles", j) + ".position",
-            "overlaps " + at("particles", i) + " by " + num(overlap) + " m (" + num(100.0 * overlap / r_min) +
-                "% of the smaller radius); expected at most " + num(100.0 * kTolerance) + "%");
+            "overlaps " + at("particles", i) + " by " + general(overlap) + " m (" + general(100.0 * overlap / r_min) +
+                "% of the smaller radius); expected at most " + general(100.0 * kTolerance) + "%");
   }
 
   const Scene& s_;

@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "sim/schema/errors.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam {
 
@@ -21,11 +22,7 @@ constexpr double kEndMargin = 1.5e-3;
 // Solid fraction assumed to size a heap from its particle count.
 constexpr double kHeapPacking = 0.55;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+using schema::general;
 
 std::string where(const SpreadingCase& c) { return "case '" + c.preset + "'"; }
 
@@ -103,7 +100,7 @@ SpreadingLayout spreading_layout(const SpreadingCase& c) {
 std::vector<std::string> check_spreading_case(const SpreadingCase& c) {
   const std::string f = where(c);
   const auto positive = [&](const char* key, double v) {
-    if (!(v > 0.0) || !std::isfinite(v)) throw ConfigError(f, key, "expected a finite value > 0, got " + num(v));
+    if (!(v > 0.0) || !std::isfinite(v)) throw ConfigError(f, key, "expected a finite value > 0, got " + general(v));
   };
   positive("gap_height", c.gap_height);
   positive("width", c.width);
@@ -116,7 +113,7 @@ std::vector<std::string> check_spreading_case(const SpreadingCase& c) {
   positive("contact_interval", c.contact_interval);
   positive("signal_interval", c.signal_interval);
   positive("rolling_stiffness_factor", c.contact.rolling_stiffness_factor);
-  if (c.settle_time < 0.0) throw ConfigError(f, "settle_time", "expected >= 0, got " + num(c.settle_time));
+  if (c.settle_time < 0.0) throw ConfigError(f, "settle_time", "expected >= 0, got " + general(c.settle_time));
   if (c.heap_particles < 1)
     throw ConfigError(f, "heap_particles", "expected at least 1, got " + std::to_string(c.heap_particles));
   if (c.psd.empty()) throw ConfigError(f, "psd", "expected at least one size class");
@@ -126,15 +123,15 @@ std::vector<std::string> check_spreading_case(const SpreadingCase& c) {
   const SpreadingLayout l = spreading_layout(c);
   if (c.base_length > 0.0 && l.layer_x_max + c.blade_thickness > c.base_length)
     throw ConfigError(f, "spread_length",
-                      "the blade would travel to x = " + num(l.layer_x_max + c.blade_thickness) +
-                          " m, beyond the base (base_length = " + num(c.base_length) + " m)");
+                      "the blade would travel to x = " + general(l.layer_x_max + c.blade_thickness) +
+                          " m, beyond the base (base_length = " + general(c.base_length) + " m)");
   if (c.base == BaseType::rough && !(c.cap_spacing > 0.0 && c.cap_spacing < std::sqrt(2.0) * c.cap_radius))
     throw ConfigError(f, "cap_spacing", "expected a value in (0, sqrt(2)*cap_radius)");
   std::vector<std::string> warnings;
   const double d_max = max_diameter(c.psd);
   if (c.gap_height < d_max)
-    warnings.push_back("gap height " + num(c.gap_height * 1e6) + " um is below the largest particle diameter " +
-                       num(d_max * 1e6) + " um: the largest particles cannot pass the gap");
+    warnings.push_back("gap height " + general(c.gap_height * 1e6) + " um is below the largest particle diameter " +
+                       general(d_max * 1e6) + " um: the largest particles cannot pass the gap");
   return warnings;
 }
 
@@ -162,7 +159,7 @@ std::vector<ParticleSpec> deposit_heap(const std::vector<double>& diameters, dou
       y = u(rng) * width;
       if (!container || container->accepts(x, y, r)) break;
       if (tries > 100000)
-        throw ConfigError("deposition", "container", "no place found for a sphere of diameter " + num(d) + " m");
+        throw ConfigError("deposition", "container", "no place found for a sphere of diameter " + general(d) + " m");
     }
     const int ix = std::clamp(static_cast<int>((x - x0) / cx), 0, nx - 1);
     const int iy = std::clamp(static_cast<int>(y / cy), 0, ny - 1);
