@@ -16,6 +16,18 @@ function(jamscope_test name)
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# The tests mirror the sources: tests/<top>/<folder>/test_<name>.cpp tests <top>/<folder>/
+# and builds as <top>_test_<name>. A new test file is a new binary with nothing to add;
+# one line per folder says what its tests link.
+function(jamscope_test_folder top folder)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/test_*.cpp)
+  foreach(src ${sources})
+    get_filename_component(stem ${src} NAME_WE)
+    jamscope_test(${top}_${stem} ${src} LIBS ${T_LIBS})
+  endforeach()
+endfunction()
+
 add_subdirectory(sim)
 if(TARGET jamscope_analysis)
   add_subdirectory(analysis)

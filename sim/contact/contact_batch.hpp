@@ -7,7 +7,7 @@
 //
 // Every lane does exactly the operations of evaluate_contact, in the same order, with
 // branches turned into selects: the results are bit-identical to the scalar law
-// (tests/sim/test_contact_batch.cpp checks it, lane by lane). The rare lanes a select
+// (tests/sim/contact/test_contact_batch.cpp checks it, lane by lane). The rare lanes a select
 // cannot serve exactly (a JKR Newton iteration that must restart, a history too small for
 // the shared division) are finished by the scalar code.
 #include <cstddef>

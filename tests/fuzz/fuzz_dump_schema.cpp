@@ -1,5 +1,5 @@
 // Valid dumps, mutated where the schema checks look: the input picks a small synthetic
-// dump (tests/analysis/synthetic_dump.hpp: its sizes, optional groups, float32 velocities
+// dump (tests/support/synthetic_dump.hpp: its sizes, optional groups, float32 velocities
 // and one of its deliberate breaks), overrides values before they are written (times,
 // steps, ids, radii, positions, pair ids, forces, overlaps, parameters: NaN, Inf, huge,
 // negative, out of order), then edits the written file through HDF5: attributes set to
@@ -19,7 +19,7 @@
 
 #include "sim/schema/errors.hpp"
 #include "sim/schema/h5_file.hpp"
-#include "tests/analysis/synthetic_dump.hpp"
+#include "tests/support/synthetic_dump.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 #include "tests/fuzz/read_whole_dump.hpp"
 

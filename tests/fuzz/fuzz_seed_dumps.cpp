@@ -5,7 +5,7 @@
 #include <iostream>
 #include <string>
 
-#include "tests/analysis/synthetic_dump.hpp"
+#include "tests/support/synthetic_dump.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

@@ -6,7 +6,7 @@
 #     (at 10 um/s the damping force is below 1e-3 of it);
 #  2. restitution: the same line with gamma = 0 (Hertz), a head-on impact at 0.1 m/s; the
 #     restitution LAMMPS realises must be jamscope's e = 0.7 within 2 % (jamscope's own test,
-#     tests/sim/test_collisions.cpp, holds it within 1 %), although the deck gives LAMMPS
+#     tests/sim/contact/test_collisions.cpp, holds it within 1 %), although the deck gives LAMMPS
 #     e = 0.601: the Tsuji coefficient that makes its damping force jamscope's.
 # Skipped (exit 77) without lmp and mpirun.
 set -u

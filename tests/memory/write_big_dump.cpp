@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/analysis/synthetic_dump.hpp"
+#include "tests/support/synthetic_dump.hpp"
 
 namespace td = jam::testdump;
 

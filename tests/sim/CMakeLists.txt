@@ -1,6 +1,12 @@
-# Solver tests: one binary per source file, each asserting numbers against theory.
-file(GLOB JAMSCOPE_SIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(src ${JAMSCOPE_SIM_TESTS})
-  get_filename_component(stem ${src} NAME_WE)
-  jamscope_test(sim_${stem} ${src} LIBS jamscope::sim)
-endforeach()
+# Solver tests, one folder per solver layer, each asserting numbers against theory.
+jamscope_test_folder(sim contact LIBS jamscope::sim)
+jamscope_test_folder(sim core LIBS jamscope::sim)
+jamscope_test_folder(sim scene LIBS jamscope::sim)
+jamscope_test_folder(sim output LIBS jamscope::sim)
+# The dump schema's HDF5 layer, checked on whole dumps read back through the analysis reader.
+jamscope_test_folder(sim schema LIBS jamscope::schema jamscope::analysis)
+# The chunk-filter test deflates its chunks with zlib.
+if(TARGET sim_test_chunk_filters)
+  find_package(ZLIB REQUIRED)
+  target_link_libraries(sim_test_chunk_filters PRIVATE ZLIB::ZLIB)
+endif()
