@@ -31,6 +31,7 @@
 #include <utility>
 
 #include "analysis/io_import/liggghts_text.hpp"
+#include "sim/schema/dump_layout.hpp"
 #include "sim/schema/h5_file.hpp"
 #include "sim/schema/schema.hpp"
 #include "sim/schema/schema_check.hpp"
@@ -46,16 +47,13 @@ namespace sc = jam::schema;
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-// Chunk rows of datasets with small rows, as the solver's writer uses.
-constexpr std::size_t kSmallRowChunk = 1024;
-// The jamscope version (project() in the top CMakeLists.txt).
-constexpr const char* kCreatorVersion = "0.1.0";
+using sc::kSmallRowChunk;
 
 using V3 = std::array<double, 3>;
 
-std::string value_of(const char* element) { return std::string(element) + "/" + sc::value; }
-std::string step_of(const char* element) { return std::string(element) + "/" + sc::step; }
-std::string time_of(const char* element) { return std::string(element) + "/" + sc::time; }
+using sc::step_of;
+using sc::time_of;
+using sc::value_of;
 
 std::string join(const std::vector<std::string>& parts, const char* sep) {
   std::string out;
@@ -892,17 +890,6 @@ struct RemoveUnlessKept {
   }
 };
 
-void element_value(h5::File& f, const char* element, h5::Type type, const h5::Shape& row,
-                   const char* unit, std::size_t chunk_rows = 0) {
-  f.create_extendible(value_of(element), type, row, chunk_rows);
-  if (unit != nullptr) f.write_string_attribute(value_of(element), sc::unit_attr, unit);
-}
-
-void with_unit(h5::File& f, const std::string& path, const h5::Shape& row, const char* unit) {
-  f.create_extendible(path, h5::Type::float64, row, kSmallRowChunk);
-  f.write_string_attribute(path, sc::unit_attr, unit);
-}
-
 void one(h5::File& f, const std::string& path, std::int64_t v) {
   f.append(path, std::span<const std::int64_t>(&v, 1));
 }
@@ -1001,60 +988,17 @@ ImportReport import_liggghts(const ImportOptions& o) {
   h5::File f = h5::File::create(tmp);
   const std::size_t n = slots.ids.size();
 
-  f.create_group(sc::h5md);
-  f.write_ints_attribute(sc::h5md, sc::version_attr, std::span<const std::int64_t>(sc::h5md_version));
-  f.create_group(sc::h5md_author);
-  std::string author = o.author;
-  if (author.empty()) {
-    const char* user = std::getenv("USER");
-    author = user != nullptr && user[0] != '\0' ? user : "unknown";
-  }
-  f.write_string_attribute(sc::h5md_author, sc::name_attr, author);
-  f.create_group(sc::h5md_creator);
-  f.write_string_attribute(sc::h5md_creator, sc::name_attr, sc::creator_name);
-  f.write_string_attribute(sc::h5md_creator, sc::version_attr, kCreatorVersion);
-  f.write_int_attribute(sc::h5md_creator, sc::schema_version_attr, sc::schema_version);
-  f.write_string_attribute(sc::h5md_creator, "converted_from", "LIGGGHTS/LAMMPS text output (jamscope import)");
+  sc::write_h5md_header(f, o.author, "LIGGGHTS/LAMMPS text output (jamscope import)");
 
   // /particles/grains, one clock linked into every element.
-  f.create_extendible(step_of(sc::position), h5::Type::int64, {}, kSmallRowChunk);
-  f.create_extendible(time_of(sc::position), h5::Type::float64, {}, kSmallRowChunk);
-  f.write_string_attribute(time_of(sc::position), sc::unit_attr, sc::unit_s);
-  element_value(f, sc::position, h5::Type::float64, {n, 3}, sc::unit_m);
-  element_value(f, sc::velocity, h5::Type::float64, {n, 3}, sc::unit_m_per_s);
-  element_value(f, sc::angular_velocity, h5::Type::float64, {n, 3}, sc::unit_rad_per_s);
+  sc::create_grains(f, {{slots.boundary[0], slots.boundary[1], slots.boundary[2]}, slots.first_box.lo, slots.radius, slots.species});
   if (!slots.has_omega) {
     f.write_string_attribute(value_of(sc::angular_velocity), "note",
                              "zero-filled: the particle dump had no omegax omegay omegaz columns");
   }
-  element_value(f, sc::id, h5::Type::int64, {n}, nullptr);
-  element_value(f, sc::box_edges, h5::Type::float64, {3}, sc::unit_m, kSmallRowChunk);
-  for (const char* e : {sc::velocity, sc::angular_velocity, sc::id, sc::box_edges}) {
-    f.hard_link(step_of(sc::position), step_of(e));
-    f.hard_link(time_of(sc::position), time_of(e));
-  }
-  f.write_int_attribute(sc::box, sc::dimension_attr, sc::box_dimension);
-  f.write_strings_attribute(sc::box, sc::boundary_attr,
-                            {slots.boundary[0], slots.boundary[1], slots.boundary[2]});
-  f.write_dataset(sc::box_origin, {3}, std::span<const double>(slots.first_box.lo));
-  f.write_string_attribute(sc::box_origin, sc::unit_attr, sc::unit_m);
-  f.write_dataset(sc::radius, {n}, std::span<const double>(slots.radius));
-  f.write_string_attribute(sc::radius, sc::unit_attr, sc::unit_m);
-  f.write_dataset(sc::species, {n}, std::span<const std::int32_t>(slots.species));
 
   const bool contacts = !sources.empty();
-  if (contacts) {
-    f.create_extendible(sc::contacts_step, h5::Type::int64, {}, kSmallRowChunk);
-    f.create_extendible(sc::contacts_time, h5::Type::float64, {}, kSmallRowChunk);
-    f.write_string_attribute(sc::contacts_time, sc::unit_attr, sc::unit_s);
-    f.create_extendible(sc::contacts_offset, h5::Type::int64, {}, kSmallRowChunk);
-    f.create_extendible(sc::contacts_pair, h5::Type::int64, {2}, kSmallRowChunk);
-    with_unit(f, sc::contacts_normal_force, {3}, sc::unit_N);
-    with_unit(f, sc::contacts_tangential_force, {3}, sc::unit_N);
-    with_unit(f, sc::contacts_point, {3}, sc::unit_m);
-    with_unit(f, sc::contacts_overlap, {}, sc::unit_m);
-    one(f, sc::contacts_offset, std::int64_t{0});
-  }
+  if (contacts) sc::create_contacts(f);
 
   // Pass 2: particle frames and contact frames in step order.
   AtomDumpReader atoms(particle_files(o));
@@ -1192,16 +1136,7 @@ ImportReport import_liggghts(const ImportOptions& o) {
     }
   }
   if (signals) {
-    f.create_extendible(sc::timeseries_step, h5::Type::int64, {}, kSmallRowChunk);
-    f.create_extendible(sc::timeseries_time, h5::Type::float64, {}, kSmallRowChunk);
-    f.write_string_attribute(sc::timeseries_time, sc::unit_attr, sc::unit_s);
-    element_value(f, sc::base_force, h5::Type::float64, {3}, sc::unit_N, kSmallRowChunk);
-    element_value(f, sc::blade_force, h5::Type::float64, {3}, sc::unit_N, kSmallRowChunk);
-    element_value(f, sc::blade_position, h5::Type::float64, {3}, sc::unit_m, kSmallRowChunk);
-    for (const char* e : {sc::base_force, sc::blade_force, sc::blade_position}) {
-      f.hard_link(sc::timeseries_step, step_of(e));
-      f.hard_link(sc::timeseries_time, time_of(e));
-    }
+    sc::create_timeseries(f);
     f.append(sc::timeseries_step, std::span<const std::int64_t>(signals->step));
     f.append(sc::timeseries_time, std::span<const double>(signals->time));
     f.append(value_of(sc::base_force), std::span<const double>(signals->base));

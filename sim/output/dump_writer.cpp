@@ -14,6 +14,7 @@
 #include "sim/schema/errors.hpp"
 #include "sim/core/integrate.hpp"
 #include "sim/scene/psd.hpp"
+#include "sim/schema/dump_layout.hpp"
 #include "sim/schema/h5_file.hpp"
 #include "sim/schema/schema.hpp"
 #include "sim/output/xdmf.hpp"
@@ -30,19 +31,14 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 // Signals are many and cheap: they wait in memory, but never longer than this much wall
 // time, so a live or killed run's file is at most this stale.
 constexpr double kSignalFlushPeriod = 0.05;  // [s]
-// Chunk rows of the datasets whose rows are small (clocks, contact rows, wall signals).
-// The writer flushes often (every frame, and every 0.05 s for signals), and a flush
-// re-compresses every chunk that changed, fill included: with the h5 layer's default of up to
-// 8192 rows a flush deflated ~2 MB for a few hundred new rows (20 % of a smoke run's time).
-// 1024 rows (8-32 KiB) cut that eightfold and still compress and read in large blocks.
-constexpr std::size_t kSmallRowChunk = 1024;
+using sc::kSmallRowChunk;
 // The contact region's floor below the base top: contacts of particles resting on the
 // rough base's caps lie a little below the cap tops.
 constexpr double kRegionFloorBelowBase = 1e-4;  // [m]
 
-std::string value_of(const char* element) { return std::string(element) + "/" + sc::value; }
-std::string step_of(const char* element) { return std::string(element) + "/" + sc::step; }
-std::string time_of(const char* element) { return std::string(element) + "/" + sc::time; }
+using sc::step_of;
+using sc::time_of;
+using sc::value_of;
 
 const std::string k_region_limited = std::string(sc::contacts) + "/region_limited";  // int32 [C]
 const std::string k_region = std::string(sc::contacts) + "/region";                  // float64 [C,4] m
@@ -249,17 +245,6 @@ void write_parameters(h5::File& f, const Scene& scene, const World& w, const Dum
   }
 }
 
-void element_value(h5::File& f, const char* element, h5::Type type, const h5::Shape& row, const char* unit,
-                   std::size_t chunk_rows = 0) {
-  f.create_extendible(value_of(element), type, row, chunk_rows);
-  if (unit != nullptr) f.write_string_attribute(value_of(element), sc::unit_attr, unit);
-}
-
-void with_unit(h5::File& f, const std::string& path, const h5::Shape& row, const char* unit) {
-  f.create_extendible(path, h5::Type::float64, row, kSmallRowChunk);
-  f.write_string_attribute(path, sc::unit_attr, unit);
-}
-
 }  // namespace
 
 // ------------------------------------------------------------------ create / resume
@@ -295,79 +280,28 @@ DumpWriter DumpWriter::create(const std::string& path, const Scene& scene, const
   describe_scene(s, path, scene);
   s.signals = s.base_wall >= 0 && s.blade_wall >= 0;
 
-  // /h5md
-  f.create_group(sc::h5md);
-  f.write_ints_attribute(sc::h5md, sc::version_attr, std::span<const std::int64_t>(sc::h5md_version));
-  f.create_group(sc::h5md_author);
-  std::string author = meta.author;
-  if (author.empty()) {
-    const char* user = std::getenv("USER");
-    author = user != nullptr && user[0] != '\0' ? user : "unknown";
-  }
-  f.write_string_attribute(sc::h5md_author, sc::name_attr, author);
-  f.create_group(sc::h5md_creator);
-  f.write_string_attribute(sc::h5md_creator, sc::name_attr, sc::creator_name);
-  f.write_string_attribute(sc::h5md_creator, sc::version_attr, kJamscopeVersion);
-  f.write_int_attribute(sc::h5md_creator, sc::schema_version_attr, sc::schema_version);
+  sc::write_h5md_header(f, meta.author);
 
   // /particles/grains: one clock (position's) linked into every element sampled with it.
   const std::size_t n = s.slots;
-  f.create_extendible(step_of(sc::position), h5::Type::int64, {}, kSmallRowChunk);
-  f.create_extendible(time_of(sc::position), h5::Type::float64, {}, kSmallRowChunk);
-  f.write_string_attribute(time_of(sc::position), sc::unit_attr, sc::unit_s);
-  element_value(f, sc::position, h5::Type::float64, {n, 3}, sc::unit_m);
-  element_value(f, sc::velocity, h5::Type::float64, {n, 3}, sc::unit_m_per_s);
-  element_value(f, sc::angular_velocity, h5::Type::float64, {n, 3}, sc::unit_rad_per_s);
-  element_value(f, sc::id, h5::Type::int64, {n}, nullptr);  // dimensionless: no unit (H5MD)
-  element_value(f, sc::box_edges, h5::Type::float64, {3}, sc::unit_m, kSmallRowChunk);
-  for (const char* e : {sc::velocity, sc::angular_velocity, sc::id, sc::box_edges}) {
-    f.hard_link(step_of(sc::position), step_of(e));
-    f.hard_link(time_of(sc::position), time_of(e));
-  }
-  f.write_int_attribute(sc::box, sc::dimension_attr, sc::box_dimension);
-  f.write_strings_attribute(sc::box, sc::boundary_attr,
-                            {sc::box_boundary[0], sc::box_boundary[1], sc::box_boundary[2]});
-  const double origin[3] = {s.box_lower.x(), s.box_lower.y(), s.box_lower.z()};
-  f.write_dataset(sc::box_origin, {3}, std::span<const double>(origin));
-  f.write_string_attribute(sc::box_origin, sc::unit_attr, sc::unit_m);
   std::vector<double> radius(n);
   std::vector<std::int32_t> species(n);
   for (std::size_t k = 0; k < n; ++k) {
     radius[k] = scene.particles[k].radius;
     species[k] = material_index(scene, scene.particles[k].material);
   }
-  f.write_dataset(sc::radius, {n}, std::span<const double>(radius));
-  f.write_string_attribute(sc::radius, sc::unit_attr, sc::unit_m);
-  f.write_dataset(sc::species, {n}, std::span<const std::int32_t>(species));
+  sc::create_grains(f, {{sc::box_boundary[0], sc::box_boundary[1], sc::box_boundary[2]},
+                        {s.box_lower.x(), s.box_lower.y(), s.box_lower.z()},
+                        radius,
+                        species});
 
   // /contacts: CSR by frame, plus which frames are limited to the blade-edge region.
-  f.create_extendible(sc::contacts_step, h5::Type::int64, {}, kSmallRowChunk);
-  f.create_extendible(sc::contacts_time, h5::Type::float64, {}, kSmallRowChunk);
-  f.write_string_attribute(sc::contacts_time, sc::unit_attr, sc::unit_s);
-  f.create_extendible(sc::contacts_offset, h5::Type::int64, {}, kSmallRowChunk);
-  f.create_extendible(sc::contacts_pair, h5::Type::int64, {2}, kSmallRowChunk);
-  with_unit(f, sc::contacts_normal_force, {3}, sc::unit_N);
-  with_unit(f, sc::contacts_tangential_force, {3}, sc::unit_N);
-  with_unit(f, sc::contacts_point, {3}, sc::unit_m);
-  with_unit(f, sc::contacts_overlap, {}, sc::unit_m);
+  sc::create_contacts(f);
   f.create_extendible(k_region_limited, h5::Type::int32, {}, kSmallRowChunk);
-  with_unit(f, k_region, {4}, sc::unit_m);
-  const std::int64_t zero = 0;
-  f.append(sc::contacts_offset, std::span<const std::int64_t>(&zero, 1));
+  sc::create_with_unit(f, k_region, {4}, sc::unit_m);
 
   // /timeseries: only with both walls the signals are about.
-  if (s.signals) {
-    f.create_extendible(sc::timeseries_step, h5::Type::int64, {}, kSmallRowChunk);
-    f.create_extendible(sc::timeseries_time, h5::Type::float64, {}, kSmallRowChunk);
-    f.write_string_attribute(sc::timeseries_time, sc::unit_attr, sc::unit_s);
-    element_value(f, sc::base_force, h5::Type::float64, {3}, sc::unit_N, kSmallRowChunk);
-    element_value(f, sc::blade_force, h5::Type::float64, {3}, sc::unit_N, kSmallRowChunk);
-    element_value(f, sc::blade_position, h5::Type::float64, {3}, sc::unit_m, kSmallRowChunk);
-    for (const char* e : {sc::base_force, sc::blade_force, sc::blade_position}) {
-      f.hard_link(sc::timeseries_step, step_of(e));
-      f.hard_link(sc::timeseries_time, time_of(e));
-    }
-  }
+  if (s.signals) sc::create_timeseries(f);
 
   write_parameters(f, scene, w, meta);
   s.flush();

@@ -23,10 +23,6 @@
 
 namespace jam {
 
-// The jamscope version written to /h5md/creator (keep in step with project() in the top
-// CMakeLists.txt).
-inline constexpr const char* kJamscopeVersion = "0.1.0";
-
 // Case values of /parameters that the Scene cannot tell (the spreading case's timeline
 // and layout). For a scene not built from a SpreadingCase they stay empty and the dump
 // lacks those attributes (the reader then notes which analyses that rules out). The

@@ -9,6 +9,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(ZLIB REQUIRED)
 
 add_library(jamscope_schema STATIC
+  dump_layout.cpp
   h5_chunk_filters.cpp
   h5_file.cpp
   h5_string_heap.cpp
@@ -20,4 +21,5 @@ target_link_libraries(jamscope_schema
   PRIVATE ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
 target_include_directories(jamscope_schema SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 jamscope_publish_folder(jamscope_schema sim/schema)
-target_compile_definitions(jamscope_schema PRIVATE ${HDF5_C_DEFINITIONS})
+target_compile_definitions(jamscope_schema PRIVATE ${HDF5_C_DEFINITIONS}
+  JAMSCOPE_VERSION="${PROJECT_VERSION}")
