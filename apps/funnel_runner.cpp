@@ -14,6 +14,7 @@
 #include "sim/core/energy.hpp"
 #include "sim/schema/errors.hpp"
 #include "sim/schema/output_folder.hpp"
+#include "sim/schema/atomic_file.hpp"
 
 namespace jam::app {
 
@@ -79,7 +80,7 @@ std::optional<nlohmann::json> read_record(const fs::path& dir) {
 }
 
 void write_record(const fs::path& dir, const nlohmann::json& j) {
-  formats::write_file_atomically(dir / kRecord, j.dump(2) + "\n");
+  schema::write_file_atomically(dir / kRecord, j.dump(2) + "\n");
 }
 
 // What the rest test looks at, from the particles in index order: the same state gives

@@ -13,6 +13,7 @@
 
 #include "sim/core/energy.hpp"
 #include "sim/schema/errors.hpp"
+#include "sim/schema/atomic_file.hpp"
 
 namespace jam::app {
 
@@ -108,18 +109,6 @@ void print_spread_layer(const World& w, const SpreadingCase& c) {
               n, l.layer_x_min * 1e3, l.layer_x_max * 1e3, area > 0 ? volume / area * 1e6 : 0.0);
 }
 
-namespace {
-void write_atomically(const std::filesystem::path& path, const std::string& text) {
-  const auto tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw IoError(tmp + ": cannot open for writing");
-    out << text;
-    if (!out) throw IoError(tmp + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
-}
-}  // namespace
 
 void write_outputs(const std::string& out_dir, const World& w, const RunStats& st, const WallTrace& trace,
                    double t_rayleigh, const std::string& scene_name) {
@@ -157,7 +146,7 @@ void write_outputs(const std::string& out_dir, const World& w, const RunStats& s
   }
   j["walls"] = walls;
   j["frame_times"] = trace.time;
-  write_atomically(fs::path(out_dir) / "summary.json", j.dump(2) + "\n");
+  schema::write_file_atomically(fs::path(out_dir) / "summary.json", j.dump(2) + "\n");
 
   std::string csv = "id,x,y,z,vx,vy,vz,wx,wy,wz,radius\n";
   std::vector<std::size_t> order(w.p.size());
@@ -171,7 +160,7 @@ void write_outputs(const std::string& out_dir, const World& w, const RunStats& s
                   w.p.radius[i]);
     csv += line;
   }
-  write_atomically(fs::path(out_dir) / "particles.csv", csv);
+  schema::write_file_atomically(fs::path(out_dir) / "particles.csv", csv);
 }
 
 }  // namespace jam::app

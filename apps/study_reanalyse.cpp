@@ -16,6 +16,7 @@
 #include "analysis/report/measured_layers.hpp"
 #include "analysis/report/study_report.hpp"
 #include "sim/schema/errors.hpp"
+#include "sim/schema/atomic_file.hpp"
 
 namespace jam::app {
 
@@ -73,7 +74,7 @@ ReanalyseOutcome reanalyse_study(const fs::path& dir, const std::string& self, c
   if (!stamp.is_object() || stamp.value("schema", "") != stamp_schema || stamp.value("analysis", "") != print)
     stamp = {{"schema", stamp_schema}, {"analysis", print}, {"done", json::array()}, {"done_study_scale", json::array()},
              {"study_noise", nullptr}};
-  const auto save = [&] { formats::write_file_atomically(stamp_file, stamp.dump(2) + "\n"); };
+  const auto save = [&] { schema::write_file_atomically(stamp_file, stamp.dump(2) + "\n"); };
 
   ReanalyseOutcome out;
   out.cases = all.size();

@@ -7,6 +7,7 @@
 
 #include "analysis/formats/html.hpp"
 #include "sim/schema/errors.hpp"
+#include "sim/schema/atomic_file.hpp"
 
 namespace jam::formats {
 
@@ -86,7 +87,7 @@ std::optional<CaseRecord> read_case_record(const fs::path& dir) {
 }
 
 void write_case_record(const fs::path& dir, const CaseRecord& r) {
-  write_file_atomically(dir / "case.json", to_json(r).dump(2) + "\n");
+  schema::write_file_atomically(dir / "case.json", to_json(r).dump(2) + "\n");
 }
 
 }  // namespace jam::formats

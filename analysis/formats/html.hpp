@@ -34,9 +34,6 @@ class Html {
   std::string head_, body_;
 };
 
-// Writes text to path through a temporary in the same folder and a rename.
-// Throws jam::IoError naming the path.
-void write_file_atomically(const std::filesystem::path& path, const std::string& text);
 std::vector<std::uint8_t> read_bytes(const std::filesystem::path& path);
 
 }  // namespace jam::formats

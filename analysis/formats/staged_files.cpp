@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "sim/schema/errors.hpp"
+#include "sim/schema/atomic_file.hpp"
 
 namespace jam::formats {
 
@@ -23,9 +24,7 @@ StagedFiles::~StagedFiles() {
 
 fs::path StagedFiles::add(const std::string& name, const void* data, std::size_t size) {
   const fs::path target = dir_ / name;
-  // pid and thread: two writers of one folder (a study's cases) never share a temporary.
-  const fs::path tmp = dir_ / ("." + name + ".tmp" + std::to_string(::getpid()) + "-" +
-                               std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id())));
+  const fs::path tmp = schema::temporary_beside(target);
   files_.push_back({tmp, target});
   std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
   out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));

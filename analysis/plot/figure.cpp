@@ -20,6 +20,7 @@
 
 #include "analysis/plot/ticks.hpp"
 #include "sim/schema/errors.hpp"
+#include "sim/schema/atomic_file.hpp"
 
 namespace jam::plot {
 
@@ -788,28 +789,13 @@ std::vector<std::uint8_t> Figure::encode_png() const {
 void Figure::save_png(const std::string& path) const {
   namespace fs = std::filesystem;
   const cv::Mat img = render(width_, height_, title_, axes_);
-  // The temporary keeps the .png ending (imwrite picks the codec by it) and a
-  // name no other writer uses: process and thread.
-  const fs::path target(path);
-  const fs::path tmp =
-      target.parent_path() /
-      ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()) + "-" +
-       std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id())) + ".png");
-  std::string why;
-  try {
-    if (!cv::imwrite(tmp.string(), img, png_params())) why = "imwrite failed";
-  } catch (const cv::Exception& e) {
-    why = e.what();
-  }
-  std::error_code ec;
-  if (why.empty()) {
-    fs::rename(tmp, target, ec);
-    if (ec) why = ec.message();
-  }
-  if (!why.empty()) {
-    fs::remove(tmp, ec);
-    throw IoError(path + ": cannot write the PNG (" + why + ")");
-  }
+  // The temporary keeps the .png ending: imwrite picks the codec by it.
+  schema::write_through_temporary(
+      path, "PNG",
+      [&](const fs::path& tmp) {
+        if (!cv::imwrite(tmp.string(), img, png_params())) throw IoError("imwrite failed");
+      },
+      true);
 }
 
 }  // namespace jam::plot

@@ -9,6 +9,7 @@
 #include "analysis/formats/vega_bundle.hpp"
 #include "sim/schema/errors.hpp"
 #include "sim/schema/number_text.hpp"
+#include "sim/schema/atomic_file.hpp"
 
 namespace jam::report {
 
@@ -187,7 +188,7 @@ std::string case_report_html(const fs::path& dir) {
 
 fs::path write_case_report(const fs::path& dir) {
   const fs::path p = dir / "report.html";
-  write_file_atomically(p, case_report_html(dir));
+  schema::write_file_atomically(p, case_report_html(dir));
   return p;
 }
 

@@ -9,6 +9,7 @@
 #include "analysis/report/study_explorer.hpp"
 #include "analysis/formats/vega_bundle.hpp"
 #include "sim/schema/errors.hpp"
+#include "sim/schema/atomic_file.hpp"
 
 namespace jam::report {
 
@@ -191,8 +192,8 @@ PoolFiles write_pool_outputs(const fs::path& out, const PooledResult& r, const s
   const std::string html = pooled_html(r, title, measured, out);
   const std::string json = pooled_json(r).dump(2) + "\n";
   PoolFiles files{out / "pooled.json", out / "pooled.html"};
-  formats::write_file_atomically(files.html, html);
-  formats::write_file_atomically(files.json, json);
+  schema::write_file_atomically(files.html, html);
+  schema::write_file_atomically(files.json, json);
   return files;
 }
 

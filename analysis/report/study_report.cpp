@@ -19,6 +19,7 @@
 #include "analysis/formats/vega_bundle.hpp"
 #include "sim/schema/io_message.hpp"
 #include "sim/schema/number_text.hpp"
+#include "sim/schema/atomic_file.hpp"
 
 namespace jam::report {
 
@@ -449,20 +450,20 @@ StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& 
           ev_rows, {false, false, true, true, true, true, false});
 
   StudyFiles files{dir / "report.html", dir / "study.json", dir / "study.csv", dir / "study_events.csv", {}};
-  write_file_atomically(files.csv, csv);
-  write_file_atomically(files.events_csv, events_csv);
-  write_file_atomically(files.json, json{{"schema", "jamscope.study/1"}, {"title", title}, {"groups", groups_json},
+  schema::write_file_atomically(files.csv, csv);
+  schema::write_file_atomically(files.events_csv, events_csv);
+  schema::write_file_atomically(files.json, json{{"schema", "jamscope.study/1"}, {"title", title}, {"groups", groups_json},
                                           {"cases", cases_json}, {"measured", measured_json(measured)}}
                                             .dump(2) +
                                         "\n");
   if (pooled) {
     files.pooled_json = dir / "pooled.json";
-    write_file_atomically(files.pooled_json, pool::pooled_json(*pooled).dump(2) + "\n");
+    schema::write_file_atomically(files.pooled_json, pool::pooled_json(*pooled).dump(2) + "\n");
   } else {
     std::error_code ignored;  // an earlier run's pooled results no longer describe these cases
     fs::remove(dir / "pooled.json", ignored);
   }
-  write_file_atomically(files.html, h.str());
+  schema::write_file_atomically(files.html, h.str());
   return files;
 }
 

@@ -10,6 +10,7 @@
 
 #include "sim/schema/errors.hpp"
 #include "sim/schema/h5_file.hpp"
+#include "sim/schema/atomic_file.hpp"
 
 namespace jam {
 
@@ -241,18 +242,8 @@ void write_checkpoint_file(const std::string& tmp, const World& w, const Checkpo
 }  // namespace
 
 void save_checkpoint(const std::string& path, const World& w, const CheckpointTags& tags) {
-  const std::string tmp = path + ".tmp";
-  try {
-    write_checkpoint_file(tmp, w, tags);
-  } catch (const IoError& e) {
-    // A full disk: the previous checkpoint stays, and no partial one is left beside it.
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw IoError(path + ": cannot write the checkpoint, the previous one is kept (" + e.what() + ")");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw IoError(path + ": cannot replace with " + tmp + " (" + ec.message() + ")");
+  schema::write_through_temporary(path, "checkpoint",
+                                  [&](const std::filesystem::path& tmp) { write_checkpoint_file(tmp.string(), w, tags); });
 }
 
 CheckpointInfo read_checkpoint_info(const std::string& path) {

@@ -10,6 +10,7 @@
 #include "sim/schema/errors.hpp"
 #include "sim/schema/markup.hpp"
 #include "sim/schema/schema.hpp"
+#include "sim/schema/atomic_file.hpp"
 
 namespace jam {
 
@@ -111,23 +112,7 @@ std::string xdmf_text(const XdmfFrames& f, XdmfForm form) {
 }
 
 void write_xdmf(const std::string& path, const XdmfFrames& frames, XdmfForm form) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw IoError(tmp + ": cannot open for writing (" + std::strerror(errno) + ")");
-    out << xdmf_text(frames, form);
-    out.close();
-    if (!out) {
-      // A full disk: the previous sidecar stays, and no partial one beside it.
-      const std::string reason = std::strerror(errno);
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw IoError(path + ": cannot write the sidecar, the previous one is kept (" + tmp + ": " + reason + ")");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw IoError(path + ": cannot replace with " + tmp + " (" + ec.message() + ")");
+  schema::write_file_atomically(path, xdmf_text(frames, form), "sidecar");
 }
 
 }  // namespace jam

@@ -9,6 +9,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(ZLIB REQUIRED)
 
 add_library(jamscope_schema STATIC
+  atomic_file.cpp
   dump_layout.cpp
   h5_chunk_filters.cpp
   h5_file.cpp

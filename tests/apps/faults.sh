@@ -29,7 +29,7 @@ stopped_run() {
   [ "$(grep -c 'error:' "$log")" -eq 1 ] || fail "expected exactly one error line"
   grep -q "$cause" "$log" || fail "the cause ($cause) is not named"
   grep -q -- "--out $dump --resume" "$log" || fail "no resume command"
-  [ ! -e "$dump.checkpoint.tmp" ] || fail "a temporary checkpoint was left"
+  ! ls -A "$(dirname "$dump")" | grep -q '\.tmp' || fail "a temporary file was left: $(ls -A "$(dirname "$dump")" | grep '\.tmp')"
   "$jamscope" analyse "$dump" --out "$dir/analysis-of-stopped" > "$dir/analysis-of-stopped.txt" 2>&1 ||
     { cat "$dir/analysis-of-stopped.txt"; fail "the dump left by the stopped run is not readable"; }
 }

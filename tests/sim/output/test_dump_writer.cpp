@@ -357,7 +357,8 @@ TEST_F(DumpWriterTest, ACheckpointContinuesBitForBit) {
   advance(a, 9000);
   const std::string path = file("state.checkpoint");
   save_checkpoint(path, a, CheckpointTags{{{"answer", 42}}, "fp"});
-  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  for (const auto& e : fs::directory_iterator(fs::path(path).parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "a temporary was left: " << e.path();
   advance(a, 4000);
 
   World b = make_world(scene);
