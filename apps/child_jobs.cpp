@@ -7,7 +7,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -16,6 +15,7 @@
 #include <fstream>
 #include <map>
 
+#include "apps/stop_signals.hpp"
 #include "sim/schema/errors.hpp"
 
 extern char** environ;
@@ -25,39 +25,6 @@ namespace jam::app {
 namespace fs = std::filesystem;
 
 namespace {
-
-// ------------------------------------------------------------------ signals
-
-std::atomic<int> g_jobs_stop{0};
-extern "C" void on_jobs_stop(int sig) { g_jobs_stop.store(sig); }
-
-class JobSignals {
- public:
-  JobSignals() {
-    struct sigaction sa {};
-    sa.sa_handler = on_jobs_stop;
-    sigemptyset(&sa.sa_mask);  // no SA_RESTART: waitpid returns EINTR at once
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
-    sigaction(SIGHUP, &sa, &old_hup_);  // the terminal closed: stop the cases at a checkpoint too
-    // An inherited "ignore SIGCHLD" would let the children vanish unreaped.
-    struct sigaction dfl {};
-    dfl.sa_handler = SIG_DFL;
-    sigemptyset(&dfl.sa_mask);
-    sigaction(SIGCHLD, &dfl, &old_chld_);
-  }
-  ~JobSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-    sigaction(SIGHUP, &old_hup_, nullptr);
-    sigaction(SIGCHLD, &old_chld_, nullptr);
-  }
-  JobSignals(const JobSignals&) = delete;
-  JobSignals& operator=(const JobSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {}, old_term_ {}, old_hup_ {}, old_chld_ {};
-};
 
 // ------------------------------------------------------------------ children
 
@@ -109,7 +76,6 @@ bool run_child_jobs(std::vector<ChildJob>& jobs, std::vector<std::size_t> queue,
   std::vector<double> durations;
   std::size_t next = 0;
   std::error_code ec;
-  g_jobs_stop.store(0);
   // Should anything throw while jobs run, they are stopped (at a checkpoint) and
   // reaped before the error leaves: no child outlives its parent.
   struct Reaper {
@@ -123,10 +89,15 @@ bool run_child_jobs(std::vector<ChildJob>& jobs, std::vector<std::size_t> queue,
       }
     }
   } reaper{running};
-  JobSignals signals;
+  StopPolicy policy;
+  policy.hangup = true;  // the terminal closed: stop the cases at a checkpoint too
+  policy.second_aborts = false;  // the cases are told once and stop at their checkpoints
+  policy.keep_ignored_interrupt = false;  // a study in the background still stops on SIGINT
+  policy.reap_children = true;
+  StopSignals signals(policy);
   bool forwarded = false;
-  while ((next < queue.size() && g_jobs_stop.load() == 0) || !running.empty()) {
-    while (g_jobs_stop.load() == 0 && next < queue.size() && running.size() < static_cast<std::size_t>(parallel)) {
+  while ((next < queue.size() && StopSignals::requested() == 0) || !running.empty()) {
+    while (StopSignals::requested() == 0 && next < queue.size() && running.size() < static_cast<std::size_t>(parallel)) {
       const std::size_t idx = queue[next++];
       ChildJob& e = jobs[idx];
       fs::create_directories(e.dir, ec);
@@ -136,7 +107,7 @@ bool run_child_jobs(std::vector<ChildJob>& jobs, std::vector<std::size_t> queue,
       std::printf("  started  %-34s (attempt %d)\n", e.name.c_str(), e.attempts);
       std::fflush(stdout);
     }
-    if (g_jobs_stop.load() != 0 && !forwarded) {
+    if (StopSignals::requested() != 0 && !forwarded) {
       for (const auto& [pid, info] : running) ::kill(pid, SIGINT);
       forwarded = true;
       std::printf("jamscope: stopping: the running jobs finish their step and save a checkpoint\n");
@@ -162,7 +133,7 @@ bool run_child_jobs(std::vector<ChildJob>& jobs, std::vector<std::size_t> queue,
     const bool ok = hooks.succeeded(e, WIFEXITED(status) && WEXITSTATUS(status) == 0);
     // Stopped at a checkpoint because we asked; a job stopped by anyone else (a batch
     // system's SIGTERM) is a failure, retried like one.
-    const bool stopped = g_jobs_stop.load() != 0 && ((WIFEXITED(status) && WEXITSTATUS(status) == 130) ||
+    const bool stopped = StopSignals::requested() != 0 && ((WIFEXITED(status) && WEXITSTATUS(status) == 130) ||
                                                      (WIFSIGNALED(status) && WTERMSIG(status) == SIGINT));
     if (ok) {
       e.done = true;
@@ -174,7 +145,7 @@ bool run_child_jobs(std::vector<ChildJob>& jobs, std::vector<std::size_t> queue,
     } else {
       const std::string why = WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status))
                                                   : "exit status " + std::to_string(WEXITSTATUS(status));
-      if (e.attempts <= retries && g_jobs_stop.load() == 0) {
+      if (e.attempts <= retries && StopSignals::requested() == 0) {
         std::printf("  retrying %-34s (%s; log %s)\n", e.name.c_str(), why.c_str(), (e.dir / "log.txt").string().c_str());
         queue.push_back(idx);
       } else {
@@ -202,7 +173,7 @@ bool run_child_jobs(std::vector<ChildJob>& jobs, std::vector<std::size_t> queue,
                 running.size(), n_failed, elapsed, eta.c_str());
     std::fflush(stdout);
   }
-  return g_jobs_stop.load() != 0;
+  return StopSignals::requested() != 0;
 }
 
 }  // namespace jam::app

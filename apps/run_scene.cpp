@@ -4,14 +4,13 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <numeric>
 
 #include "apps/run_report.hpp"
+#include "apps/stop_signals.hpp"
 #include "sim/output/checkpoint.hpp"
 #include "sim/output/dump_writer.hpp"
 #include "sim/schema/errors.hpp"
@@ -44,52 +43,6 @@ bool is_dump_path(const std::string& out) { return std::filesystem::path(out).ex
 namespace {
 
 namespace fs = std::filesystem;
-
-// ------------------------------------------------------------------ Ctrl-C
-
-// The one piece of global state in jamscope: a signal handler cannot reach the run's
-// objects, and may only touch a lock-free atomic. It holds the signal that asked the run
-// to stop (0: none); the run loop reads it between steps.
-std::atomic<int> g_stop_signal{0};
-static_assert(std::atomic<int>::is_always_lock_free);
-
-extern "C" void on_stop_signal(int sig) {
-  if (g_stop_signal.exchange(sig) != 0) {
-    // A second Ctrl-C: the user does not want to wait for the step. The last checkpoint
-    // and every flushed frame survive, so --resume still works.
-    std::signal(sig, SIG_DFL);
-    std::raise(sig);
-    return;
-  }
-  static const char msg[] = "\njamscope: stopping after this step (Ctrl-C again to abort at once)\n";
-  [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, msg, sizeof msg - 1);  // async-signal-safe
-}
-
-// Installs the handler for SIGINT and SIGTERM for the life of the run, then restores the old
-// ones. A SIGINT the shell set to be ignored (a background job of a script) stays ignored,
-// as the convention for programs that catch it asks; SIGTERM is always caught.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_signal.store(0);
-    struct sigaction sa {};
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, nullptr, &old_int_);
-    if (old_int_.sa_handler != SIG_IGN) sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-  static int requested() { return g_stop_signal.load(); }
-
- private:
-  struct sigaction old_int_ {}, old_term_ {};
-};
 
 // ------------------------------------------------------------------ checks before any work
 
@@ -298,7 +251,9 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
   if (rq.progress) o.on_progress = [&](const World& ww, double el) { print_progress(ww, end_time, el); };
   DumpRunResult res;
   try {
-    StopSignals signals;
+    StopPolicy policy;
+    policy.message = "\njamscope: stopping after this step (Ctrl-C again to abort at once)\n";
+    StopSignals signals(policy);
     o.stop = [](const World&) { return StopSignals::requested() != 0; };
     o.finished = rq.finished_when;
     res = run_with_dump(w, dump, schedule, o);
