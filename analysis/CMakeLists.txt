@@ -4,7 +4,7 @@
 # build. From the bottom (docs/architecture.md draws it):
 #   network signal stats plot formats io_import   no analysis folder below them
 #   dump        the dump reader                   network
-#   layer       the spread layer                  dump plot
+#   layer       the spread layer                  dump plot formats
 #   jamming     jams in a force signal            dump signal network plot
 #   repose      the heap's angle, calibration     network plot stats formats
 #   jam_layer   each jam placed on the layer      jamming layer
@@ -62,7 +62,8 @@ jamscope_analysis_folder(plot OPENCV)
 jamscope_analysis_folder(formats)
 jamscope_analysis_folder(io_import)
 jamscope_analysis_folder(dump DEPS jamscope::analysis_network)
-jamscope_analysis_folder(layer OPENCV DEPS jamscope::analysis_dump jamscope::analysis_plot)
+jamscope_analysis_folder(layer OPENCV DEPS jamscope::analysis_dump jamscope::analysis_plot
+  jamscope::analysis_formats)
 jamscope_analysis_folder(jamming DEPS jamscope::analysis_dump jamscope::analysis_signal
   jamscope::analysis_network jamscope::analysis_plot)
 jamscope_analysis_folder(repose DEPS jamscope::analysis_network jamscope::analysis_plot

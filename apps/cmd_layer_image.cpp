@@ -1,19 +1,15 @@
 // jamscope layer-image: a photo of a spread layer (or a render) measured like a simulated
 // layer: empty area, patches, profile along x, an overlay (analysis/layer/photo_layer.hpp).
-#include <nlohmann/json.hpp>
-
 #include <array>
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
-#include "analysis/layer/layer_outputs.hpp"
 #include "analysis/layer/photo_layer.hpp"
-#include "analysis/formats/staged_files.hpp"
+#include "analysis/layer/photo_outputs.hpp"
 #include "apps/commands.hpp"
 #include "apps/number_option.hpp"
 #include "sim/schema/errors.hpp"
@@ -47,63 +43,6 @@ std::array<int, 4> parse_roi(const std::string& text) {
   return v;
 }
 
-std::string csv_profile(const layer::PhotoLayer& l) {
-  std::string out = "x,empty_fraction\n";
-  char buf[64];
-  for (std::size_t b = 0; b < l.profile_x.size(); ++b) {
-    std::snprintf(buf, sizeof buf, "%.9g,%.9g\n", l.profile_x[b], l.profile_empty[b]);
-    out += buf;
-  }
-  return out;
-}
-
-nlohmann::json summary(const layer::PhotoLayer& l, const LayerImageOptions& o, double pixel) {
-  const auto& p = l.patches.patches;
-  std::size_t larger = 0;
-  const double disc = 0.25 * std::numbers::pi * l.particle_diameter * l.particle_diameter;
-  for (const auto& patch : p) larger += patch.area > disc ? 1 : 0;
-  nlohmann::json j;
-  j["input"] = {{"photo", o.photo},
-                {"image_width", l.image_width},
-                {"image_height", l.image_height},
-                {"roi", {l.roi[0], l.roi[1], l.roi[2], l.roi[3]}},
-                {"pixel_size", pixel}};
-  j["layer"] = {{"empty_area_fraction", l.patches.empty_fraction},
-                {"patch_count", p.size()},
-                {"largest_patch_area", p.empty() ? 0.0 : p.front().area},
-                {"patches_larger_than_particle_disc", larger},
-                {"x_min", l.raster.region.x_min},
-                {"x_max", l.raster.region.x_max},
-                {"y_min", l.raster.region.y_min},
-                {"width", l.raster.region.width},
-                {"periodic_y", false},
-                {"pixel_size", pixel},
-                {"profile_bin", l.profile_bin},
-                {"particle_diameter", l.particle_diameter}};
-  j["choices"] = {
-      {"particles", o.particles},
-      {"threshold_asked", o.threshold},
-      {"threshold", layer::photo_threshold_name(l.threshold_used)},
-      {"threshold_grey", l.threshold_grey},
-      {"threshold_grey_from", "the median midpoint between the two sides of the boundary of Otsu's classes"},
-      {"otsu_grey", l.threshold_otsu},
-      {"separability_grey", l.separability_grey},
-      {"separability_flat_field", o.threshold == "otsu" ? nlohmann::json() : nlohmann::json(l.separability_flat)},
-      {"illumination_range", o.threshold == "otsu" ? nlohmann::json() : nlohmann::json(l.illumination_range)},
-      {"flat_field_iterations", l.flat_field_iterations},
-      {"particle_diameter", l.particle_diameter},
-      {"particle_diameter_from", "twice the area-weighted median inscribed radius of " + std::to_string(l.particle_maxima) +
-                                     " grains (distance-transform maxima)"},
-      {"speck_size", l.speck_size},
-      {"speck_size_from", o.speck_given ? "--speck-size" : "a quarter of particle_diameter"},
-      {"specks_filled", l.specks_filled},
-      {"specks_cleared", l.specks_cleared},
-      {"patch_connectivity", 4},
-      {"profile_bin_from", o.bin_given ? "--profile-bin" : "twice particle_diameter"}};
-  j["outputs"] = {{"patches", "patches.csv"}, {"profile", "layer_profile.csv"}, {"overlay", "overlay.png"}};
-  return j;
-}
-
 void run_layer_image(const LayerImageOptions& o) {
   layer::PhotoParams params;
   params.pixel_size = o.pixel_size;
@@ -122,21 +61,8 @@ void run_layer_image(const LayerImageOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw Error(e.what());
   }
-  // Everything is measured before anything is written: a bad photo leaves no output.
-  const std::string json = summary(l, o, o.pixel_size).dump(2) + "\n";
-  const std::string patches = layer::patches_csv(l.patches);
-  const std::string profile = csv_profile(l);
-  const std::vector<std::uint8_t> png = layer::photo_overlay_png(image, l);
-  const std::filesystem::path out(o.out);
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec) throw IoError(o.out + ": cannot create the output folder: " + ec.message());
-  formats::StagedFiles staged(out);
-  staged.add("patches.csv", patches);
-  staged.add("layer_profile.csv", profile);
-  staged.add("overlay.png", png.data(), png.size());
-  staged.add("summary.json", json);
-  staged.commit();
+  layer::write_photo_outputs(o.out, image, l, {o.photo, o.particles, o.threshold, o.speck_given, o.bin_given},
+                             o.pixel_size);
 
   const int w = l.roi[2] - l.roi[0], h = l.roi[3] - l.roi[1];
   std::printf("%s: %d x %d px of %.3g um (%.3f x %.3f mm)\n", o.photo.c_str(), w, h, o.pixel_size * 1e6,
