@@ -33,7 +33,7 @@ JAM_BATCH_CLONES void newton_stage(ContactBatch& b) {
     b.newton_scalar[l] = jkr & !warm;
     b.newton_done[l] = !jkr | !warm;
   }
-  for (int it = 0; it < 60; ++it) {
+  for (int it = 0; it < kJkrNewtonIterations; ++it) {
     std::int64_t open = 0;
 #pragma omp simd reduction(+ : open)
     for (L l = 0; l < n; ++l) {
@@ -47,7 +47,7 @@ JAM_BATCH_CLONES void newton_stage(ContactBatch& b) {
       const bool done = b.newton_done[l] != 0;
       b.newton_scalar[l] = (b.newton_scalar[l] != 0) | (!done & left);
       b.x_root[l] = done | left ? x : next;
-      const bool now_done = done | left | (std::abs(dx) <= 1e-7 * next);
+      const bool now_done = done | left | (std::abs(dx) <= kJkrNewtonTolerance * next);
       b.newton_done[l] = now_done;
       open += !now_done;
     }
@@ -95,7 +95,7 @@ JAM_BATCH_CLONES void normal_and_carry_stage(ContactBatch& b, double dt) {
     b.vtz[l] = vz - vn * nz;
 
     const double s_n = 2.0 * b.e_star[l] * a;
-    const double damp_n = b.damp_coef[l] * std::sqrt(s_n * b.m_eff[l]);
+    const double damp_n = b.damping[l] * std::sqrt(s_n * b.m_eff[l]);
     b.damp_n[l] = damp_n;
     b.fn[l] = b.f_elastic[l] + damp_n * vn;
 
@@ -162,7 +162,7 @@ JAM_BATCH_CLONES void tangential_and_rolling_stage(ContactBatch& b, double dt) {
     const double a = b.a[l];
     const double s_t = 8.0 * b.g_star[l] * a;
     const double xix = b.xix[l] + b.vtx[l] * dt, xiy = b.xiy[l] + b.vty[l] * dt, xiz = b.xiz[l] + b.vtz[l] * dt;
-    const double dt_scale = b.damp_n[l] * b.t_damp_scale[l];
+    const double dt_scale = b.damp_n[l] * b.tangential_damping_scale[l];
     double ftx = -s_t * xix + dt_scale * b.vtx[l];
     double fty = -s_t * xiy + dt_scale * b.vty[l];
     double ftz = -s_t * xiz + dt_scale * b.vtz[l];
@@ -196,15 +196,15 @@ JAM_BATCH_CLONES void tangential_and_rolling_stage(ContactBatch& b, double dt) {
     const double wn = wrx * nx + wry * ny + wrz * nz;
     wrx = wrx - wn * nx, wry = wry - wn * ny, wrz = wrz - wn * nz;
     const double s_n = 2.0 * b.e_star[l] * a;
-    const double mu_r = b.mu_r[l], r = b.r_eff[l];
-    const double k_r = b.k_r_factor[l] * s_n * mu_r * mu_r * r * r;
+    const double mu_r = b.rolling_friction[l], r = b.r_eff[l];
+    const double k_r = b.rolling_stiffness_factor[l] * s_n * mu_r * mu_r * r * r;
     const double kdt = k_r * dt;
     double mx = b.mrx[l] - kdt * wrx, my = b.mry[l] - kdt * wry, mz = b.mrz[l] - kdt * wrz;
     const double m_cap = mu_r * r * (b.hertz_rolling[l] ? f_hz : std::abs(f_el + b.rolling_offset[l] * r));
     const double mm = mx * mx + my * my + mz * mz;
     const bool roll_slip = mm > m_cap * m_cap;
     const double m_scale = m_cap / std::sqrt(mm);
-    const double damp_r = 2.0 * b.eta_r[l] * std::sqrt(b.inertia_r[l] * k_r);
+    const double damp_r = 2.0 * b.rolling_damping[l] * std::sqrt(b.inertia_r[l] * k_r);
     const double cmx = mx * m_scale, cmy = my * m_scale, cmz = mz * m_scale;
     mx = roll_slip ? cmx : mx;
     my = roll_slip ? cmy : my;

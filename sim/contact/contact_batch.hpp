@@ -1,6 +1,7 @@
 #pragma once
-// The particle-particle contact law of contact_law.hpp evaluated over a batch of contacts
-// held as structure-of-arrays, one lane per contact. The scalar law is one long chain of
+// The contact law of contact_law.hpp, for particle pairs and for particles on walls
+// (frame_turns), evaluated over a batch of contacts held as structure-of-arrays, one lane
+// per contact. The scalar law is one long chain of
 // square roots and divisions per contact (the JKR contact radius, the damping, the history
 // rotation, the caps); over a batch the compiler turns each stage into a short loop whose
 // lanes are independent, vectorized where the target allows, so those latencies overlap.
@@ -40,8 +41,8 @@ struct alignas(64) ContactBatch {
   alignas(64) double xix[kLanes], xiy[kLanes], xiz[kLanes], mrx[kLanes], mry[kLanes], mrz[kLanes];
   alignas(64) double sqrt_a[kLanes];
   // The pair's constants.
-  alignas(64) double e_star[kLanes], g_star[kLanes], damp_coef[kLanes], friction[kLanes];
-  alignas(64) double mu_r[kLanes], eta_r[kLanes], k_r_factor[kLanes], t_damp_scale[kLanes];
+  alignas(64) double e_star[kLanes], g_star[kLanes], damping[kLanes], friction[kLanes];
+  alignas(64) double rolling_friction[kLanes], rolling_damping[kLanes], rolling_stiffness_factor[kLanes], tangential_damping_scale[kLanes];
   alignas(64) double jkr_c[kLanes], jkr_pull[kLanes], friction_offset[kLanes], rolling_offset[kLanes];
   alignas(64) std::int64_t jkr[kLanes], cap_on_net[kLanes], rolling[kLanes], hertz_rolling[kLanes];
 
@@ -51,12 +52,13 @@ struct alignas(64) ContactBatch {
 
   // Scratch between the stages of the law.
   alignas(64) double x_root[kLanes], a[kLanes], f_hertz[kLanes], f_elastic[kLanes];
-  alignas(64) double vtx[kLanes], vty[kLanes], vtz[kLanes], damp_n[kLanes], fn[kLanes], spin[kLanes];
+  alignas(64) double vtx[kLanes], vty[kLanes], vtz[kLanes], damp_n[kLanes], fn[kLanes];
   alignas(64) std::int64_t newton_done[kLanes], newton_scalar[kLanes], carry_scalar[kLanes];
   alignas(64) double xi0x[kLanes], xi0y[kLanes], xi0z[kLanes], mr0x[kLanes], mr0y[kLanes], mr0z[kLanes];
 
   // Which constants each lane holds: a lane that gets the same pair type as in the last
   // batch (every lane, in a bed of one material) keeps them instead of copying 14 values.
+  // Each lane array is named for the PairParams field it holds (damping: 2 sqrt(5/6) beta).
   const PairParams* lane_params[kLanes] = {};
   alignas(64) std::int64_t lane_net_cap[kLanes] = {};
 
@@ -66,12 +68,12 @@ struct alignas(64) ContactBatch {
     lane_net_cap[l] = net_cap;
     e_star[l] = p.e_star;
     g_star[l] = p.g_star;
-    damp_coef[l] = 1.8257418583505538 * p.beta;  // 2 sqrt(5/6) beta, as evaluate_contact groups it
+    damping[l] = kTwoSqrtFiveSixths * p.beta;  // grouped as evaluate_contact groups it
     friction[l] = p.friction;
-    mu_r[l] = p.rolling_friction;
-    eta_r[l] = p.rolling_damping;
-    k_r_factor[l] = p.rolling_stiffness_factor;
-    t_damp_scale[l] = p.tangential_damping_scale;
+    rolling_friction[l] = p.rolling_friction;
+    rolling_damping[l] = p.rolling_damping;
+    rolling_stiffness_factor[l] = p.rolling_stiffness_factor;
+    tangential_damping_scale[l] = p.tangential_damping_scale;
     jkr_c[l] = p.jkr_c;
     jkr_pull[l] = p.jkr_pull;
     jkr[l] = p.work_of_adhesion > 0.0;
@@ -111,8 +113,8 @@ struct alignas(64) ContactBatch {
 };
 
 // From the inputs d, d2, rsum, r_i, r_j, sr, sm, si_r: the unit normal, the overlap and
-// the reduced quantities, as pair_forces computes them for evaluate_contact. (Wall lanes
-// set the geometry themselves: nx ... arm_j and sr = 1 / R*.)
+// the reduced quantities of ContactGeometry, in the operations the scalar law's callers use
+// (tests/sim/contact). Wall lanes set the geometry themselves: nx ... arm_j and sr = 1 / R*.
 void contact_batch_geometry(ContactBatch& b);
 
 // The law of evaluate_contact for every lane (motion, history and constants set): fills

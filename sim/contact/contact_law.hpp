@@ -87,10 +87,14 @@ inline void carry_into_plane(Vec3& h1, Vec3& h2, const Vec3& n, double spin_angl
   }
 }
 
-// Always inlined: it is the body of the force loop.
+// Hertz-Mindlin's damping factor: F_damp = -2 sqrt(5/6) beta sqrt(S m*) v (EDEM's form).
+inline constexpr double kTwoSqrtFiveSixths = 1.8257418583505538;
+
+// The scalar law, one contact at a time: the reference the batched law (contact_batch)
+// reproduces bit for bit (tests/sim/contact/test_contact_batch.cpp), and the physics tests'
+// own call.
 [[gnu::always_inline]] inline ContactResult evaluate_contact(const PairParams& p, const ContactGeometry& g, const ContactMotion& m,
                                       double dt, ContactHistory& h, bool cap_on_net = false) {
-  constexpr double kDamp = 1.8257418583505538;  // 2 sqrt(5/6)
   const Vec3& n = g.n;
   double a, f_hertz, f_elastic;
   if (p.work_of_adhesion > 0.0) {
@@ -112,7 +116,7 @@ inline void carry_into_plane(Vec3& h1, Vec3& h2, const Vec3& n, double spin_angl
   const Vec3 vt = v_rel - vn * n;
 
   const double s_n = 2.0 * p.e_star * a;
-  const double damp_n = kDamp * p.beta * std::sqrt(s_n * g.m_eff);
+  const double damp_n = kTwoSqrtFiveSixths * p.beta * std::sqrt(s_n * g.m_eff);
   const double fn = f_elastic + damp_n * vn;
 
   // Tangential: spring with history, viscous part, Coulomb cap.

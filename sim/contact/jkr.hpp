@@ -59,6 +59,10 @@ inline bool jkr_neck_broken(double delta, double r, double k3) { return delta * 
 // previous step's x (warm start: usually one iteration); pass 0 when unknown.
 // Convergence is quadratic, so once a step is below 1e-7 x the result is
 // exact to ~1e-14 and no confirming iteration is spent.
+// The iteration's budget and its stopping rule, shared with the batched law (contact_batch).
+inline constexpr int kJkrNewtonIterations = 60;
+inline constexpr double kJkrNewtonTolerance = 1e-7;  // |step| <= this x the iterate
+
 inline double jkr_sqrt_contact_radius(double delta, double r, double inv_r, double c, double guess) {
   const auto upper_bound = [&] {
     // x^4/R = delta + c x <= 2 max(delta, c x)
@@ -66,7 +70,7 @@ inline double jkr_sqrt_contact_radius(double delta, double r, double inv_r, doub
   };
   double x = guess > 0.0 ? guess : upper_bound();
   bool restarted = false;
-  for (int it = 0; it < 60; ++it) {
+  for (int it = 0; it < kJkrNewtonIterations; ++it) {
     const double x2 = x * x;
     const double fx = x2 * x2 * inv_r - c * x - delta;
     const double fp = 4.0 * x2 * x * inv_r - c;
@@ -81,7 +85,7 @@ inline double jkr_sqrt_contact_radius(double delta, double r, double inv_r, doub
     }
     const double dx = fx / fp;
     x -= dx;
-    if (std::abs(dx) <= 1e-7 * x) break;
+    if (std::abs(dx) <= kJkrNewtonTolerance * x) break;
   }
   return x;
 }
