@@ -548,7 +548,6 @@ bool write_due_outputs(DumpWriter& dump, const World& w, const DumpSchedule& sch
 DumpRunResult run_with_dump(World& w, DumpWriter& dump, const DumpSchedule& schedule, const DumpRunOptions& o) {
   DumpRunResult res;
   const auto t0 = Clock::now();
-  double last_progress = 0.0;
   std::int64_t checkpointed = -1;
   const auto checkpoint = [&] {
     if (o.checkpoint_path.empty()) return;
@@ -567,26 +566,15 @@ DumpRunResult run_with_dump(World& w, DumpWriter& dump, const DumpSchedule& sche
   };
   // A resumed dump already holds the outputs of the checkpoint's step.
   if (dump.counts().particle_frames == 0) outputs();
-  while (w.step < schedule.end_step) {
-    if (o.stop && o.stop(w)) {
-      res.stopped = true;
-      break;
-    }
-    advance(w);
-    ++res.stats.steps;
-    res.stats.particle_steps += static_cast<double>(w.p.size());
-    if (outputs() && o.finished && o.finished(w)) {
-      res.finished_early = true;
-      break;
-    }
-    if (o.on_progress && (w.step & 63) == 0) {
-      const double now = seconds_since(t0);
-      if (now - last_progress >= o.progress_period) {
-        o.on_progress(w, now);
-        last_progress = now;
-      }
-    }
-  }
+  StepLoop loop;
+  loop.stop = o.stop;
+  loop.after_step = [&](const World& ww) { return outputs() && o.finished && o.finished(ww); };
+  loop.on_progress = o.on_progress;
+  loop.progress_period = o.progress_period;
+  const StepLoopResult steps = run_steps(w, schedule.end_step, loop);
+  res.stats = steps.stats;
+  res.stopped = steps.stopped;
+  res.finished_early = steps.finished_early;
   if (res.stopped) {
     dump.flush();
     if (checkpointed != w.step) checkpoint();
@@ -597,7 +585,7 @@ DumpRunResult run_with_dump(World& w, DumpWriter& dump, const DumpSchedule& sche
     }
   }
   dump.flush();
-  res.stats.wall_seconds = seconds_since(t0);
+  res.stats.wall_seconds = seconds_since(t0);  // the final flush and checkpoint included
   return res;
 }
 
