@@ -62,11 +62,158 @@ std::vector<std::string> run_args(const formats::CaseSpec& s, const fs::path& di
   return a;
 }
 
+// Where a case of the matrix stands. to_run: not finished (never started, interrupted or
+// failed in an earlier sitting); done: its case.json says so; failed: impossible before any
+// work, or failed on every attempt.
+enum class CaseState { to_run, done, failed };
+
 struct Entry {
   formats::CaseSpec spec;
   fs::path dir;
-  bool done = false, failed = false;
+  CaseState state = CaseState::to_run;
 };
+
+void validate_plan(const StudyPlan& plan) {
+  if (plan.gaps.empty() == plan.gaps_d90.empty())
+    throw ConfigError("study", "gaps", "give the gap heights either in metres (gaps) or in D90 (gaps_d90)");
+  if (plan.bases.empty() || plan.seeds.empty()) throw ConfigError("study", "bases", "expected at least one base and one seed");
+  if (plan.jobs < 1) throw ConfigError("study", "jobs", "expected >= 1");
+}
+
+// Read before any case runs: a bad file must not wait for hours of simulation to be found.
+// Without --measured, a resumed study keeps the measured layers of its last report.
+std::vector<report::MeasuredLayer> measured_layers_of(const StudyPlan& plan, const fs::path& dir) {
+  std::vector<report::MeasuredLayer> measured;
+  if (!plan.measured.empty()) {
+    measured = report::read_measured_layers(plan.measured);
+  } else if (std::ifstream last(dir / "study.json"); last) {
+    const nlohmann::json j = nlohmann::json::parse(last, nullptr, false);
+    if (j.is_object() && j.contains("measured")) {
+      measured = report::measured_from_json(j["measured"], (dir / "study.json").string());
+    } else if (!j.is_object()) {
+      std::fprintf(stderr, "jamscope study: note: %s is not JSON: the measured layers of its last report (if any) are "
+                   "not kept; give --measured again\n", (dir / "study.json").string().c_str());
+    }
+  }
+  return measured;
+}
+
+// The matrix bases x gaps x seeds, gaps in D90 turned into metres by each case's heap.
+std::vector<Entry> expand_matrix(const StudyPlan& plan, const fs::path& dir) {
+  std::vector<Entry> entries;
+  for (const auto& base : plan.bases) {
+    const std::vector<double>& gs = plan.gaps.empty() ? plan.gaps_d90 : plan.gaps;
+    for (const double g : gs) {
+      for (const auto seed : plan.seeds) {
+        Entry e;
+        e.spec = {plan.preset, g, base, seed, plan.sets};
+        if (!plan.gaps_d90.empty()) {
+          try {
+            formats::CaseSpec probe = e.spec;
+            probe.gap_height = 1.0;
+            e.spec.gap_height = g * heap_d90(spreading_case_of(probe));
+          } catch (const std::exception&) {
+            // Reported with the case (mark_impossible).
+          }
+        }
+        e.dir = dir / "cases" / formats::case_name(e.spec);
+        entries.push_back(e);
+      }
+    }
+  }
+  return entries;
+}
+
+// Against what the folders already hold: two entries with one folder would share a dump; a
+// folder holding another case (another preset or --set) would be taken for this one; a case
+// whose record says done was finished in an earlier sitting.
+void reconcile_records(std::vector<Entry>& entries) {
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j)
+      if (entries[i].dir == entries[j].dir)
+        throw ConfigError("study", "gaps, bases, seeds",
+                          "case " + formats::case_name(entries[i].spec) + " appears twice (equal gaps or seeds?)");
+    const auto rec = formats::read_case_record(entries[i].dir);
+    if (rec && !(rec->spec == entries[i].spec)) {
+      throw IoError((entries[i].dir / "case.json").string() + ": holds another case (preset " + rec->spec.preset +
+                    ", " + std::to_string(rec->spec.sets.size()) +
+                    " --set values) than this study asks for; choose another --out or remove the folder");
+    }
+    if (rec && rec->state == "done") entries[i].state = CaseState::done;
+  }
+}
+
+// Each case checked on its own, before any work: an impossible one fails alone, recorded.
+void mark_impossible(std::vector<Entry>& entries) {
+  for (Entry& e : entries) {
+    try {
+      (void)spreading_case_of(e.spec);
+    } catch (const std::exception& ex) {
+      std::error_code ec;
+      fs::create_directories(e.dir, ec);
+      formats::CaseRecord r;
+      r.spec = e.spec;
+      r.failed = true;
+      r.error = std::string("impossible case: ") + ex.what();
+      formats::write_case_record(e.dir, r);
+      e.state = CaseState::failed;
+      std::printf("jamscope study: %s: %s\n", formats::case_name(e.spec).c_str(), r.error->c_str());
+    }
+  }
+}
+
+// The cases to run as child processes, `plan.jobs` at a time (child_jobs.hpp); true when
+// interrupted. Each entry's state is what its process and record say at the end.
+bool run_cases(std::vector<Entry>& entries, const StudyPlan& plan, const fs::path& dir, const std::string& self) {
+  std::vector<std::size_t> queue;
+  std::vector<ChildJob> jobs;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const Entry& e = entries[i];
+    if (e.state == CaseState::to_run) queue.push_back(i);
+    ChildJob j;
+    j.name = formats::case_name(e.spec);
+    j.args = run_args(e.spec, e.dir, plan.threads);
+    j.dir = e.dir;
+    j.done = e.state == CaseState::done;
+    j.failed = e.state == CaseState::failed;
+    jobs.push_back(j);
+  }
+  const std::size_t already = static_cast<std::size_t>(
+      std::count_if(entries.begin(), entries.end(), [](const Entry& e) { return e.state == CaseState::done; }));
+  std::printf("jamscope study: %zu cases (%zu done before, %zu to run, %d at a time, %d thread%s each) in %s\n",
+              entries.size(), already, queue.size(), plan.jobs, plan.threads, plan.threads == 1 ? "" : "s",
+              dir.string().c_str());
+  std::fflush(stdout);
+  ChildJobHooks hooks;
+  hooks.succeeded = [&](const ChildJob& j, bool exited_ok) {
+    const Entry& e = entries[static_cast<std::size_t>(&j - jobs.data())];
+    const auto rec = formats::read_case_record(e.dir);
+    return (exited_ok && rec && rec->spec == e.spec) || (rec && rec->state == "done" && rec->spec == e.spec);
+  };
+  hooks.done_note = [&](const ChildJob& j) -> std::string {
+    try {
+      const auto s = report::read_summary(j.dir);
+      return ", empty " + report::number_or_dash(s["layer"]["empty_area_fraction"], 100.0, 1) + " %";
+    } catch (const std::exception&) {
+      return "";
+    }
+  };
+  hooks.record_failure = [&](const ChildJob& j, const std::string& why) {
+    const Entry& e = entries[static_cast<std::size_t>(&j - jobs.data())];
+    // A crashed child may not have said so itself.
+    formats::CaseRecord r = formats::read_case_record(e.dir).value_or(formats::CaseRecord{});
+    if (!(r.spec == e.spec)) r = formats::CaseRecord{};
+    r.spec = e.spec;
+    r.failed = true;
+    if (!r.error) r.error = why;
+    formats::write_case_record(e.dir, r);
+    return *r.error;
+  };
+  const bool interrupted = run_child_jobs(jobs, queue, self, plan.jobs, plan.retries, hooks);
+  for (std::size_t i = 0; i < entries.size(); ++i)
+    entries[i].state = jobs[i].done ? CaseState::done : jobs[i].failed ? CaseState::failed : CaseState::to_run;
+  return interrupted;
+}
 
 }  // namespace
 
@@ -138,140 +285,23 @@ StudyPlan parse_study_text(const std::string& text, const std::string& path) {
 }
 
 StudyOutcome run_study(const StudyPlan& plan, const fs::path& dir, const std::string& self) {
-  if (plan.gaps.empty() == plan.gaps_d90.empty())
-    throw ConfigError("study", "gaps", "give the gap heights either in metres (gaps) or in D90 (gaps_d90)");
-  if (plan.bases.empty() || plan.seeds.empty()) throw ConfigError("study", "bases", "expected at least one base and one seed");
-  if (plan.jobs < 1) throw ConfigError("study", "jobs", "expected >= 1");
-  // Read before any case runs: a bad file must not wait for hours of simulation to be found.
-  // Without --measured, a resumed study keeps the measured layers of its last report.
-  std::vector<report::MeasuredLayer> measured;
-  if (!plan.measured.empty()) {
-    measured = report::read_measured_layers(plan.measured);
-  } else if (std::ifstream last(dir / "study.json"); last) {
-    const nlohmann::json j = nlohmann::json::parse(last, nullptr, false);
-    if (j.is_object() && j.contains("measured")) {
-      measured = report::measured_from_json(j["measured"], (dir / "study.json").string());
-    } else if (!j.is_object()) {
-      std::fprintf(stderr, "jamscope study: note: %s is not JSON: the measured layers of its last report (if any) are "
-                   "not kept; give --measured again\n", (dir / "study.json").string().c_str());
-    }
-  }
+  validate_plan(plan);
+  const std::vector<report::MeasuredLayer> measured = measured_layers_of(plan, dir);
   schema::require_output_folder(dir, "write the study");
   schema::require_output_folder(dir / "cases", "write the study's cases");
-  std::error_code ec;
-
-  // The matrix; each case checked on its own, so an impossible one fails alone.
-  std::vector<Entry> entries;
-  for (const auto& base : plan.bases) {
-    const std::vector<double>& gs = plan.gaps.empty() ? plan.gaps_d90 : plan.gaps;
-    for (const double g : gs) {
-      for (const auto seed : plan.seeds) {
-        Entry e;
-        e.spec = {plan.preset, g, base, seed, plan.sets};
-        if (!plan.gaps_d90.empty()) {
-          try {
-            formats::CaseSpec probe = e.spec;
-            probe.gap_height = 1.0;
-            e.spec.gap_height = g * heap_d90(spreading_case_of(probe));
-          } catch (const std::exception&) {
-            // Reported with the case below.
-          }
-        }
-        e.dir = dir / "cases" / formats::case_name(e.spec);
-        entries.push_back(e);
-      }
-    }
-  }
-
-  // Two entries with one folder would share a dump; a folder holding another
-  // case (another preset or --set) would be taken for this one.
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    for (std::size_t j = 0; j < i; ++j)
-      if (entries[i].dir == entries[j].dir)
-        throw ConfigError("study", "gaps, bases, seeds",
-                          "case " + formats::case_name(entries[i].spec) + " appears twice (equal gaps or seeds?)");
-    const auto rec = formats::read_case_record(entries[i].dir);
-    if (rec && !(rec->spec == entries[i].spec)) {
-      throw IoError((entries[i].dir / "case.json").string() + ": holds another case (preset " + rec->spec.preset +
-                    ", " + std::to_string(rec->spec.sets.size()) +
-                    " --set values) than this study asks for; choose another --out or remove the folder");
-    }
-    entries[i].done = rec && rec->state == "done";  // the same case (checked above), finished before
-  }
+  std::vector<Entry> entries = expand_matrix(plan, dir);
+  reconcile_records(entries);
+  mark_impossible(entries);
 
   StudyOutcome out;
   out.cases = entries.size();
-  std::vector<std::size_t> queue;
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    Entry& e = entries[i];
-    try {
-      const SpreadingCase c = spreading_case_of(e.spec);
-      (void)c;
-    } catch (const std::exception& ex) {
-      fs::create_directories(e.dir, ec);
-      formats::CaseRecord r;
-      r.spec = e.spec;
-      r.failed = true;
-      r.error = std::string("impossible case: ") + ex.what();
-      formats::write_case_record(e.dir, r);
-      e.failed = true;
-      std::printf("jamscope study: %s: %s\n", formats::case_name(e.spec).c_str(), r.error->c_str());
-      continue;
-    }
-    if (!e.done) queue.push_back(i);
-  }
-  const std::size_t already = static_cast<std::size_t>(std::count_if(entries.begin(), entries.end(), [](const Entry& e) { return e.done; }));
-  std::printf("jamscope study: %zu cases (%zu done before, %zu to run, %d at a time, %d thread%s each) in %s\n",
-              entries.size(), already, queue.size(), plan.jobs, plan.threads, plan.threads == 1 ? "" : "s",
-              dir.string().c_str());
-  std::fflush(stdout);
-
-  std::vector<ChildJob> jobs;
-  for (const Entry& e : entries) {
-    ChildJob j;
-    j.name = formats::case_name(e.spec);
-    j.args = run_args(e.spec, e.dir, plan.threads);
-    j.dir = e.dir;
-    j.done = e.done;
-    j.failed = e.failed;
-    jobs.push_back(j);
-  }
-  ChildJobHooks hooks;
-  hooks.succeeded = [&](const ChildJob& j, bool exited_ok) {
-    const Entry& e = entries[static_cast<std::size_t>(&j - jobs.data())];
-    const auto rec = formats::read_case_record(e.dir);
-    return (exited_ok && rec && rec->spec == e.spec) || (rec && rec->state == "done" && rec->spec == e.spec);
-  };
-  hooks.done_note = [&](const ChildJob& j) -> std::string {
-    try {
-      const auto s = report::read_summary(j.dir);
-      return ", empty " + report::number_or_dash(s["layer"]["empty_area_fraction"], 100.0, 1) + " %";
-    } catch (const std::exception&) {
-      return "";
-    }
-  };
-  hooks.record_failure = [&](const ChildJob& j, const std::string& why) {
-    const Entry& e = entries[static_cast<std::size_t>(&j - jobs.data())];
-    // A crashed child may not have said so itself.
-    formats::CaseRecord r = formats::read_case_record(e.dir).value_or(formats::CaseRecord{});
-    if (!(r.spec == e.spec)) r = formats::CaseRecord{};
-    r.spec = e.spec;
-    r.failed = true;
-    if (!r.error) r.error = why;
-    formats::write_case_record(e.dir, r);
-    return *r.error;
-  };
-  out.interrupted = run_child_jobs(jobs, queue, self, plan.jobs, plan.retries, hooks);
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    entries[i].done = jobs[i].done;
-    entries[i].failed = jobs[i].failed;
-  }
-  for (const Entry& e : entries) {
-    out.done += e.done ? 1u : 0u;
-    out.failed += e.failed ? 1u : 0u;
-  }
+  out.interrupted = run_cases(entries, plan, dir, self);
   std::vector<fs::path> dirs;
-  for (const Entry& e : entries) dirs.push_back(e.dir);
+  for (const Entry& e : entries) {
+    out.done += e.state == CaseState::done ? 1u : 0u;
+    out.failed += e.state == CaseState::failed ? 1u : 0u;
+    dirs.push_back(e.dir);
+  }
   const std::string title = plan.title.empty() ? "jamscope study: " + plan.preset + " preset, " +
                                                      std::to_string(entries.size()) + " cases"
                                                : plan.title;
