@@ -3,7 +3,7 @@ file(GLOB folders LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE
 foreach(dir ${folders})
   if(IS_DIRECTORY ${dir})
     get_filename_component(folder ${dir} NAME)
-    jamscope_test_folder(analysis ${folder} LIBS jamscope::analysis PCH analysis)
+    jamscope_test_folder(analysis ${folder} LIBS jamscope::analysis)
   endif()
 endforeach()
 # The photo tests draw and degrade their synthetic photos with OpenCV.
