@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+
+#include "sim/schema/number_text.hpp"
 
 namespace jam::plot {
 
@@ -39,7 +40,6 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
 }
 
 std::string format_tick(double value, double step) {
-  char buf[64];
   if (value == 0.0) return "0";
   const double s = std::abs(step) > 0.0 ? std::abs(step) : std::abs(value);
   // Decimals that show the step exactly: 0.25 needs 2, 0.5 needs 1, 5 needs 0.
@@ -49,12 +49,8 @@ std::string format_tick(double value, double step) {
     if (std::abs(scaled - std::round(scaled)) < 1e-6 * std::max(1.0, scaled)) break;
     ++decimals;
   }
-  if (decimals > 6 || std::abs(value) >= 1e7) {
-    std::snprintf(buf, sizeof buf, "%.3g", value);
-    return buf;
-  }
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
-  return buf;
+  if (decimals > 6 || std::abs(value) >= 1e7) return schema::general(value, 3);
+  return schema::fixed(value, decimals);
 }
 
 }  // namespace jam::plot
