@@ -8,7 +8,6 @@
 // is reported with the source that set it.
 #include <toml++/toml.h>
 
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -201,7 +200,7 @@ void add_analyse_command(CLI::App& app) {
     json from_cli = json::object();
     for (std::size_t i = 0; i < options.size(); ++i) {
       if (options[i]->count() == 0) continue;
-      const pipeline::ParamSpec& f = specs[i];
+      const pipeline::ParamSpec& f = pipeline::parameter_specs()[i];
       json v;
       try {
         v = pipeline::parameter_value(f, (*values)[i]);
@@ -217,7 +216,7 @@ void add_analyse_command(CLI::App& app) {
       // Name the option the user typed, not only its config key.
       const std::string prefix = e.file() + ": " + e.key() + ": ";
       const std::string problem = std::string(e.what()).substr(prefix.size());
-      for (const pipeline::ParamSpec& f : specs) {
+      for (const pipeline::ParamSpec& f : pipeline::parameter_specs()) {
         if (e.key() == f.key) throw ConfigError(e.file(), f.flag + " (" + f.key + ")", problem);
       }
       throw;

@@ -1,13 +1,9 @@
 #include "apps/run_scene.hpp"
 
 #include <omp.h>
-#include <unistd.h>
 
-#include <algorithm>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <numeric>
 
 #include "apps/run_report.hpp"
 #include "apps/stop_signals.hpp"
@@ -17,7 +13,6 @@
 #include "sim/output/run_identity.hpp"
 #include "sim/schema/errors.hpp"
 #include "sim/core/world.hpp"
-#include "sim/output/xdmf.hpp"
 
 namespace jam::app {
 

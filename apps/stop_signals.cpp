@@ -13,7 +13,7 @@ namespace {
 
 std::atomic<int> g_stop_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free);
-// Read by the handler: plain values set before it is installed.
+// The policy, as the handler reads it (set before the handler is installed).
 std::atomic<bool> g_second_aborts{true};
 std::atomic<const char*> g_message{nullptr};
 

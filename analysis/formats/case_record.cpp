@@ -5,7 +5,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "analysis/formats/html.hpp"
 #include "sim/schema/errors.hpp"
 #include "sim/schema/atomic_file.hpp"
 

@@ -1,7 +1,5 @@
 #include "analysis/formats/html.hpp"
 
-#include <unistd.h>
-
 #include <boost/archive/iterators/base64_from_binary.hpp>
 #include <boost/archive/iterators/transform_width.hpp>
 #include <fstream>

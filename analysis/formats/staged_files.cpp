@@ -1,13 +1,10 @@
 #include "analysis/formats/staged_files.hpp"
 
-#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <functional>
 #include <system_error>
-#include <thread>
 
 #include "sim/schema/errors.hpp"
 #include "sim/schema/atomic_file.hpp"

@@ -991,7 +991,7 @@ ImportReport import_liggghts(const ImportOptions& o) {
   sc::write_h5md_header(f, o.author, "LIGGGHTS/LAMMPS text output (jamscope import)");
 
   // /particles/grains, one clock linked into every element.
-  sc::create_grains(f, {{slots.boundary[0], slots.boundary[1], slots.boundary[2]}, slots.first_box.lo, slots.radius, slots.species});
+  sc::create_grains(f, {slots.boundary, slots.first_box.lo, slots.radius, slots.species});
   if (!slots.has_omega) {
     f.write_string_attribute(value_of(sc::angular_velocity), "note",
                              "zero-filled: the particle dump had no omegax omegay omegaz columns");

@@ -3,20 +3,12 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
 #include <chrono>
 #include <cstdint>
-#include <cstdio>
-#include <fstream>
-#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <system_error>
-#include <thread>
-#include <type_traits>
 #include <utility>
-#include <variant>
 #include <vector>
 
 #include "analysis/layer/coverage_png.hpp"

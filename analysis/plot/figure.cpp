@@ -4,19 +4,16 @@
 // -> pixel mapping, clipping, dashes, layout.
 #include "analysis/plot/figure.hpp"
 
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <functional>
 #include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <system_error>
-#include <thread>
 
 #include "analysis/plot/ticks.hpp"
 #include "sim/schema/errors.hpp"

@@ -1,6 +1,5 @@
 #include "analysis/report/case_report.hpp"
 
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <span>
@@ -290,10 +289,7 @@ DumpWriter DumpWriter::create(const std::string& path, const Scene& scene, const
     radius[k] = scene.particles[k].radius;
     species[k] = material_index(scene, scene.particles[k].material);
   }
-  sc::create_grains(f, {{sc::box_boundary[0], sc::box_boundary[1], sc::box_boundary[2]},
-                        {s.box_lower.x(), s.box_lower.y(), s.box_lower.z()},
-                        radius,
-                        species});
+  sc::create_grains(f, {sc::box_boundary, {s.box_lower.x(), s.box_lower.y(), s.box_lower.z()}, radius, species});
 
   // /contacts: CSR by frame, plus which frames are limited to the blade-edge region.
   sc::create_contacts(f);

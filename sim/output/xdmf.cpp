@@ -1,10 +1,7 @@
 #include "sim/output/xdmf.hpp"
 
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "sim/schema/errors.hpp"

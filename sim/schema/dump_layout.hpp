@@ -42,7 +42,7 @@ void create_with_unit(h5::File& f, const std::string& path, const h5::Shape& row
 
 // The fixed data of n particles, one slot each.
 struct GrainsLayout {
-  std::array<std::string, 3> boundary;  // "periodic" / "none" per axis
+  std::array<const char*, 3> boundary{};  // boundary_periodic / boundary_none per axis
   std::array<double, 3> origin{};       // [m] the box's lower corner
   std::span<const double> radius;       // [m] n
   std::span<const std::int32_t> species;  // n

@@ -2,8 +2,6 @@
 // resume continues only the run of the same inputs, and a new run replaces nothing unasked.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -13,32 +11,23 @@
 #include "sim/output/run_identity.hpp"
 #include "sim/schema/errors.hpp"
 #include "tests/support/scenes.hpp"
+#include "tests/support/test_helpers.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace jam;
 
-std::string refusal(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const IoError& e) {
-    return e.what();
-  }
-  return "accepted";
-}
+using jam::testing::io_error_of;
 
 class RunFilesTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("jamscope-run-files-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     scene_ = test::sand_scene({0, 0, 0}, {1e-3, 1e-3, 1e-3});
     test::add_particle(scene_, {5e-4, 5e-4, 5e-4}, 1e-4);
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  jam::testing::ScratchDir scratch_{"run_files"};
+  const fs::path& dir_ = scratch_.path();
   Scene scene_;
 };
 
@@ -53,9 +42,9 @@ TEST_F(RunFilesTest, TheFilesOfADump) {
 TEST_F(RunFilesTest, AResumeNeedsTheCheckpointOfTheSameInputs) {
   const RunFiles f = run_files_for((dir_ / "run.h5").string());
   const std::string fp = run_fingerprint(scene_, std::nullopt, "");
-  EXPECT_NE(refusal([&] { check_resume(f, fp); }).find("run.h5: no dump to resume"), std::string::npos);
+  EXPECT_NE(io_error_of([&] { check_resume(f, fp); }).find("run.h5: no dump to resume"), std::string::npos);
   std::ofstream(f.dump) << "a dump";
-  EXPECT_NE(refusal([&] { check_resume(f, fp); }).find("run.h5.checkpoint: no checkpoint to resume from"),
+  EXPECT_NE(io_error_of([&] { check_resume(f, fp); }).find("run.h5.checkpoint: no checkpoint to resume from"),
             std::string::npos);
   const World w = make_world(scene_);
   save_checkpoint(f.checkpoint, w, CheckpointTags{{}, fp});
@@ -65,7 +54,7 @@ TEST_F(RunFilesTest, AResumeNeedsTheCheckpointOfTheSameInputs) {
   other.default_interaction.friction = 0.5;
   const std::string fp2 = run_fingerprint(other, std::nullopt, "");
   ASSERT_NE(fp2, fp);
-  const std::string r = refusal([&] { check_resume(f, fp2); });
+  const std::string r = io_error_of([&] { check_resume(f, fp2); });
   EXPECT_NE(r.find("expected a checkpoint of these inputs (fingerprint " + fp2 + ")"), std::string::npos) << r;
   EXPECT_NE(r.find(fp), std::string::npos) << r;
   // Not the thread count: results do not depend on it.
@@ -78,12 +67,12 @@ TEST_F(RunFilesTest, ANewRunReplacesOnlyWhenAsked) {
   const RunFiles f = run_files_for((dir_ / "run.h5").string());
   check_new_run(f, false);
   std::ofstream(f.xdmf) << "old sidecar";
-  EXPECT_NE(refusal([&] { check_new_run(f, false); }).find("run.xdmf: already exists (pass --overwrite"),
+  EXPECT_NE(io_error_of([&] { check_new_run(f, false); }).find("run.xdmf: already exists (pass --overwrite"),
             std::string::npos);
   check_new_run(f, true);
   remove_companions(f);
   EXPECT_FALSE(fs::exists(f.xdmf));
-  EXPECT_NE(refusal([&] { check_new_run(run_files_for(dir_.string()), true); }).find("got a directory"),
+  EXPECT_NE(io_error_of([&] { check_new_run(run_files_for(dir_.string()), true); }).find("got a directory"),
             std::string::npos);
 }
 

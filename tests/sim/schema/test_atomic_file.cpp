@@ -2,8 +2,6 @@
 // part, and no temporary left behind whatever happens.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -11,6 +9,7 @@
 
 #include "sim/schema/atomic_file.hpp"
 #include "sim/schema/errors.hpp"
+#include "tests/support/test_helpers.hpp"
 
 namespace {
 
@@ -29,13 +28,8 @@ std::size_t entries(const fs::path& dir) {
 
 class AtomicFile : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("jamscope-atomic-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  jam::testing::ScratchDir scratch_{"atomic_file"};
+  const fs::path& dir_ = scratch_.path();
 };
 
 TEST_F(AtomicFile, WritesThenReplacesAndLeavesOnlyTheFile) {
