@@ -14,6 +14,10 @@
 # jamscope::analysis is all of them.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(CGAL REQUIRED)
+# PLplot draws the line and scatter figures (plot/figure_render.cpp) through its cairo
+# driver's memcairo device; Debian's libplplot-dev has a pkg-config file, no CMake package.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 set(JAMSCOPE_ANALYSIS_FOLDERS "")
 function(jamscope_analysis_folder name)
@@ -45,9 +49,9 @@ function(jamscope_analysis_folder name)
     target_sources(${target} PRIVATE $<TARGET_OBJECTS:${target}_cgal>)
     target_link_libraries(${target} PRIVATE $<LINK_ONLY:CGAL::CGAL>)
   endif()
-  # OpenCV draws the figures and finds the empty patches; it stays private, so no header of
-  # the library shows an OpenCV type, and its headers are SYSTEM so their warnings do not
-  # trip -Werror.
+  # OpenCV resamples the figures' rasters, encodes the PNGs and finds the empty patches; it
+  # stays private, so no header of the library shows an OpenCV type, and its headers are
+  # SYSTEM so their warnings do not trip -Werror.
   if(F_OPENCV)
     target_include_directories(${target} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
     target_link_libraries(${target} PRIVATE ${OpenCV_LIBS})
@@ -59,6 +63,7 @@ jamscope_analysis_folder(network)
 jamscope_analysis_folder(signal)
 jamscope_analysis_folder(stats)
 jamscope_analysis_folder(plot OPENCV)
+target_link_libraries(jamscope_analysis_plot PRIVATE PkgConfig::PLPLOT)
 jamscope_analysis_folder(formats)
 jamscope_analysis_folder(io_import)
 jamscope_analysis_folder(dump DEPS jamscope::analysis_network)

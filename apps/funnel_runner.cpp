@@ -92,21 +92,21 @@ struct Motion {
 };
 
 // Whether particle i touches wall k (the rough base's caps count as its wall).
-bool touches_wall(const World& w, std::size_t k, std::size_t i) {
-  if (!w.rough.empty() && static_cast<std::size_t>(w.rough.wall) == k) {
-    for (std::uint32_t e = w.caps.start[i]; e < w.caps.start[i + 1]; ++e)
-      if (w.caps.active[e]) return true;
+bool touches_wall(const World& world, std::size_t k, std::size_t i) {
+  if (!world.rough.empty() && static_cast<std::size_t>(world.rough.wall) == k) {
+    for (std::uint32_t e = world.caps.start[i]; e < world.caps.start[i + 1]; ++e)
+      if (world.caps.active[e]) return true;
     return false;
   }
-  return w.wall_contacts.active[k * w.p.size() + i] != 0;
+  return world.wall_contacts.active[k * world.p.size() + i] != 0;
 }
 
 // The particles the rest test follows: the heap, which reaches the base (wall 0) through
 // a chain of contacts as analysis/repose takes it, and the grains in flight, which touch
 // nothing. Grains that hang on in the funnel (wall 1), coating its wall or swinging from
 // its rim for long, are not the heap and are left out.
-std::vector<char> followed(const World& w) {
-  const std::size_t n = w.p.size();
+std::vector<char> followed(const World& world) {
+  const std::size_t n = world.p.size();
   std::vector<std::uint32_t> parent(n);
   for (std::size_t i = 0; i < n; ++i) parent[i] = static_cast<std::uint32_t>(i);
   const auto root = [&](std::uint32_t i) {
@@ -114,13 +114,13 @@ std::vector<char> followed(const World& w) {
     return i;
   };
   for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = w.nl.start[i]; k < w.nl.start[i + 1]; ++k)
-      if (w.nl.active[k]) parent[root(static_cast<std::uint32_t>(i))] = root(w.nl.j[k]);
+    for (std::uint32_t k = world.nl.start[i]; k < world.nl.start[i + 1]; ++k)
+      if (world.nl.active[k]) parent[root(static_cast<std::uint32_t>(i))] = root(world.nl.j[k]);
   std::vector<char> base(n, 0), funnel(n, 0), out(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t r = root(static_cast<std::uint32_t>(i));
-    base[r] = base[r] || touches_wall(w, 0, i);
-    funnel[r] = funnel[r] || touches_wall(w, 1, i);
+    base[r] = base[r] || touches_wall(world, 0, i);
+    funnel[r] = funnel[r] || touches_wall(world, 1, i);
   }
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t r = root(static_cast<std::uint32_t>(i));
@@ -129,15 +129,15 @@ std::vector<char> followed(const World& w) {
   return out;
 }
 
-Motion motion_of(const World& w, double quantile) {
+Motion motion_of(const World& world, double quantile) {
   Motion m;
   std::vector<double> speed;
-  speed.reserve(w.p.size());
-  const std::vector<char> follow = followed(w);
-  for (std::size_t i = 0; i < w.p.size(); ++i) {
+  speed.reserve(world.p.size());
+  const std::vector<char> follow = followed(world);
+  for (std::size_t i = 0; i < world.p.size(); ++i) {
     if (!follow[i]) continue;
-    const double v2 = w.p.v[i].squaredNorm();
-    m.kinetic_energy += 0.5 * w.p.mass[i] * v2;
+    const double v2 = world.p.v[i].squaredNorm();
+    m.kinetic_energy += 0.5 * world.p.mass[i] * v2;
     speed.push_back(std::sqrt(v2));
   }
   const std::size_t n = speed.size();
@@ -242,10 +242,10 @@ FunnelOutcome run_funnel(const std::string& preset, const std::vector<std::strin
       rq.progress = o.progress;
       rq.resume_command = o.command;
       rq.finished_rule = rule;
-      rq.finished_when = [&](const World& w) {
-        if (w.time < test_from - 0.5 * w.dt) return false;
-        last = motion_of(w, c.rest_quantile);
-        history.push_back({w.time, last.kinetic_energy, last.speed_quantile, last.max_speed});
+      rq.finished_when = [&](const World& world) {
+        if (world.time < test_from - 0.5 * world.dt) return false;
+        last = motion_of(world, c.rest_quantile);
+        history.push_back({world.time, last.kinetic_energy, last.speed_quantile, last.max_speed});
         at_rest = last.speed_quantile < v_rest;
         return at_rest;
       };

@@ -18,19 +18,19 @@ namespace jam::app {
 
 void run_scene(const Scene& scene, const std::string& out_dir, bool progress) {
   if (scene.run.threads > 0) omp_set_num_threads(scene.run.threads);
-  World w = make_world(scene);
+  World world = make_world(scene);
   const double t_r = rayleigh_time(scene);
   std::printf("jamscope: %s: %zu particles, %zu walls, dt = %.4g s (%.3f t_R), %.4g s to simulate\n",
-              scene.source_file.c_str(), w.p.size(), w.walls.size(), w.dt, w.dt / t_r, scene.run.duration);
+              scene.source_file.c_str(), world.p.size(), world.walls.size(), world.dt, world.dt / t_r, scene.run.duration);
   std::fflush(stdout);  // before the progress bar on stderr
   WallTrace trace;
   RunCallbacks cb;
   cb.on_output = [&](const World& ww) { trace.record(ww); };
   if (progress) cb.on_progress = [&](const World& ww, double el) { print_progress(ww, scene.run.duration, el); };
-  const RunStats st = run_until(w, scene.run.duration, scene.run.output_interval, cb);
-  if (progress) print_progress(w, scene.run.duration, st.wall_seconds);
-  print_summary(w, st, trace, t_r);
-  write_outputs(out_dir, w, st, trace, t_r, scene.source_file);
+  const RunStats st = run_until(world, scene.run.duration, scene.run.output_interval, cb);
+  if (progress) print_progress(world, scene.run.duration, st.wall_seconds);
+  print_summary(world, st, trace, t_r);
+  write_run_summary(out_dir, world, st, trace, t_r, scene.source_file);
   std::printf("  outputs             %s/summary.json, %s/particles.csv\n", out_dir.c_str(), out_dir.c_str());
 }
 
@@ -62,21 +62,21 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
   }
 
   if (scene.run.threads > 0) omp_set_num_threads(scene.run.threads);
-  World w = make_world(scene);
+  World world = make_world(scene);
   const double t_r = rayleigh_time(scene);
-  const DumpSchedule schedule = rq.spreading ? spreading_schedule(*rq.spreading, w.dt) : scene_schedule(scene, w.dt);
-  const double end_time = static_cast<double>(schedule.end_step) * w.dt;
+  const DumpSchedule schedule = rq.spreading ? spreading_schedule(*rq.spreading, world.dt) : scene_schedule(scene, world.dt);
+  const double end_time = static_cast<double>(schedule.end_step) * world.dt;
   std::printf("jamscope: %s: %zu particles, %zu walls, dt = %.4g s (%.3f t_R), %.4g s to simulate\n",
-              scene.source_file.c_str(), w.p.size(), w.walls.size(), w.dt, w.dt / t_r, end_time);
+              scene.source_file.c_str(), world.p.size(), world.walls.size(), world.dt, world.dt / t_r, end_time);
 
   DumpWriter dump = [&] {
     if (!rq.resume) {
       remove_companions(files);
-      return DumpWriter::create(out, scene, w, rq.spreading ? spreading_dump_meta(*rq.spreading) : DumpMeta{});
+      return DumpWriter::create(out, scene, world, rq.spreading ? spreading_dump_meta(*rq.spreading) : DumpMeta{});
     }
-    const CheckpointTags tags = load_checkpoint(ckpt, w);
-    std::printf("jamscope: resuming %s from %s at t = %.6g s (step %lld)\n", out.c_str(), ckpt.c_str(), w.time,
-                static_cast<long long>(w.step));
+    const CheckpointTags tags = load_checkpoint(ckpt, world);
+    std::printf("jamscope: resuming %s from %s at t = %.6g s (step %lld)\n", out.c_str(), ckpt.c_str(), world.time,
+                static_cast<long long>(world.step));
     return DumpWriter::resume(out, scene, dump_counts_from(tags.counters, ckpt));
   }();
   std::fflush(stdout);  // before the progress bar on stderr
@@ -94,7 +94,7 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
     StopSignals signals(policy);
     o.stop = [](const World&) { return StopSignals::requested() != 0; };
     o.finished = rq.finished_when;
-    res = run_with_dump(w, dump, schedule, o);
+    res = run_with_dump(world, dump, schedule, o);
   } catch (const IoError& e) {
     // A full disk or a file-size limit: say what is kept and how to go on, once.
     std::string kept = "no checkpoint was written yet: rerun with --overwrite";
@@ -105,7 +105,7 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
       kept = ckpt + " holds the state at " + when;  // a long path is never cut
     } catch (const Error&) {
     }
-    throw IoError(std::string(e.what()) + "\n  the run stopped at step " + std::to_string(w.step) + " of " +
+    throw IoError(std::string(e.what()) + "\n  the run stopped at step " + std::to_string(world.step) + " of " +
                   std::to_string(schedule.end_step) + "; " + out + " is readable up to its last flush and " + kept +
                   ". Once there is room, continue with:\n    " +
                   (rq.resume_command.empty() ? "jamscope simulate " + rq.inputs + " --out " + out + " --resume"
@@ -116,9 +116,9 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
   const double write_s = dump.write_seconds();
   dump.close();
 
-  if (rq.progress) print_progress(w, end_time, res.stats.wall_seconds);
-  print_summary(w, res.stats, trace, t_r);
-  if (rq.spreading) print_spread_layer(w, *rq.spreading);
+  if (rq.progress) print_progress(world, end_time, res.stats.wall_seconds);
+  print_summary(world, res.stats, trace, t_r);
+  if (rq.spreading) print_spread_layer(world, *rq.spreading);
   std::printf("  dump                %s, %.3g MB: %lld particle frames, %lld contact frames (%lld contacts), "
               "%lld wall samples\n",
               out.c_str(), file_megabytes(out), static_cast<long long>(counts.particle_frames),
@@ -130,18 +130,18 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
   const double run_s = res.stats.wall_seconds;
   std::printf("  output cost         dump %.3g s, checkpoints %.3g s (%.1f%% of the run's %.3g s)\n", write_s,
               res.checkpoint_seconds, run_s > 0 ? 100.0 * (write_s + res.checkpoint_seconds) / run_s : 0.0, run_s);
-  std::printf("  final state         t = %.6g s, step %lld, digest %s\n", w.time, static_cast<long long>(w.step),
-              state_digest(w).c_str());
+  std::printf("  final state         t = %.6g s, step %lld, digest %s\n", world.time, static_cast<long long>(world.step),
+              state_digest(world).c_str());
   if (res.stopped) {
     std::printf("\njamscope: interrupted at t = %.6g s (step %lld of %lld). The dump holds every frame so far and a\n"
                 "final particle frame; the state is in %s. Continue the run with:\n"
                 "  %s\n",
-                w.time, static_cast<long long>(w.step), static_cast<long long>(schedule.end_step), ckpt.c_str(),
+                world.time, static_cast<long long>(world.step), static_cast<long long>(schedule.end_step), ckpt.c_str(),
                 (rq.resume_command.empty() ? "jamscope simulate " + rq.inputs + " --out " + out + " --resume"
                                            : rq.resume_command)
                     .c_str());
   } else if (res.finished_early) {
-    std::printf("jamscope: the run ended at t = %.6g s (step %lld): %s\n", w.time, static_cast<long long>(w.step),
+    std::printf("jamscope: the run ended at t = %.6g s (step %lld): %s\n", world.time, static_cast<long long>(world.step),
                 rq.finished_rule.c_str());
   } else if (res.stats.steps == 0 && rq.resume) {
     std::printf("jamscope: %s was already complete; nothing to resume\n", out.c_str());

@@ -8,7 +8,8 @@
 #   core/     the stepping core: particles, neighbour list and its update, forces,
 #             integration, the run loop, the world; vectors, the box, threads, energy
 #   output/   what a run writes: the dump, its XDMF sidecar, checkpoints, contact
-#             records, LAMMPS data files
+#             records, LAMMPS data files, the run summary (jamscope.run/1) and the layer
+#             it reports
 # jamscope::sim is all of them. Heavy third-party headers stay inside the .cpp files that
 # need them.
 add_library(jamscope_sim_geometry INTERFACE)
@@ -35,6 +36,8 @@ set_source_files_properties(contact/contact_batch.cpp PROPERTIES COMPILE_OPTIONS
   "-fopenmp-simd;-fno-math-errno;-fno-trapping-math")
 jamscope_sim_layer(core jamscope::sim_contact jamscope::sim_scene OpenMP::OpenMP_CXX)
 jamscope_sim_layer(output jamscope::sim_core)
+# run_summary writes jamscope.run/1 as JSON.
+target_link_libraries(jamscope_sim_output PRIVATE nlohmann_json::nlohmann_json)
 
 add_library(jamscope_sim INTERFACE)
 add_library(jamscope::sim ALIAS jamscope_sim)

@@ -7,6 +7,7 @@
 
 #include "analysis/layer/packing.hpp"
 #include "sim/schema/io_message.hpp"
+#include "sim/schema/layer_criterion.hpp"
 #include "sim/schema/schema.hpp"
 
 namespace jam::layer {
@@ -140,7 +141,7 @@ std::optional<LayerAnalysis> analyse_layer(const dump::Dump& dump, const LayerPa
     const LayerParticle lp{f.id[i], f.position[i][0], f.position[i][1], f.position[i][2], f.radius[i]};
     if (lp.x + lp.r <= a.region.x_min || lp.x - lp.r >= a.region.x_max) continue;
     const bool centre_in = lp.x >= a.region.x_min && lp.x <= a.region.x_max;
-    if (a.cut_z && lp.z - lp.r >= *a.cut_z) {
+    if (a.cut_z && !schema::in_spread_layer(lp.z, lp.r, *a.cut_z)) {
       if (centre_in) ++a.above_cut;
       continue;
     }

@@ -1,15 +1,12 @@
 #pragma once
 // Particle volume on the layer: the paper's phi = V_p / (L W) (Eq. 7), with
 // only the part of each sphere inside the region counted, and the same per
-// bin along x for the layer profile.
+// bin along x for the layer profile. The sphere slices are schema::sphere_volume_between
+// (sim/schema/layer_criterion.hpp), which the solver's run summary uses too.
 #include <span>
 #include <vector>
 
 namespace jam::layer {
-
-// Volume of the part of a sphere (centre x along the axis, radius r) between
-// the planes x = a and x = b, a <= b [m3].
-double sphere_volume_between(double x, double r, double a, double b);
 
 // V_p / (L W) over [x_min, x_max] x width [m]: a layer thickness.
 double volume_per_area(std::span<const double> x, std::span<const double> r, double x_min,

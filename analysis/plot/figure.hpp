@@ -2,21 +2,21 @@
 // A small plotting module for the analysis' figures: a Figure of one or more
 // axes panels stacked top to bottom, each with linear axes, nice ticks,
 // polylines, markers, shaded x-spans, boxes, a legend, a title and axis
-// labels, rendered with OpenCV's drawing primitives and written as PNG.
+// labels, drawn by PLplot (figure_render.cpp) and written as PNG.
 //
 // Units: the module plots numbers as given. The caller converts SI values to
 // the units of the labels (N -> mN, s -> ms) before handing them over, so
 // files stay SI and figures stay readable.
 //
-// Text is drawn with OpenCV's Hershey font, which has ASCII glyphs only:
-// write "um" rather than "µm", "sigma" rather than "σ". A title too wide for
-// its panel is drawn smaller, and cut with "..." if it still does not fit.
+// Text is UTF-8, drawn by cairo and pango in the system's sans font, so "µm"
+// and "σ" can be written as such. A title too wide for its panel is drawn
+// smaller, and cut with "..." if it still does not fit.
 //
 // Drawing order within a panel, whatever the order of the calls: spans and
 // boxes (so they never hide data), then lines, then markers, then the legend.
 // Within each kind, the order of the calls.
 //
-// No OpenCV type appears here: the rendering lives in figure.cpp.
+// No PLplot or OpenCV type appears here: the rendering lives in figure_render.cpp.
 #include <cstddef>
 #include <cstdint>
 #include <deque>

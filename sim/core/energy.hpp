@@ -13,7 +13,7 @@ struct Energy {
 };
 
 // The elastic term counts the normal Hertz energy of particle-particle and
-// flat-wall contacts (exact for w = 0; tangential springs are not counted).
-Energy energy(const World& w);
+// flat-wall contacts (exact for omega = 0; tangential springs are not counted).
+Energy energy(const World& world);
 
 }  // namespace jam

@@ -32,8 +32,8 @@ struct DeepOverlap {
 // evaluated lane by lane, and scattered back in entry order, so every particle sums its
 // row in the same order as a plain loop over its entries would.
 struct PairBatcher {
-  explicit PairBatcher(World& world) : w(world) {}
-  World& w;
+  explicit PairBatcher(World& target) : world(target) {}
+  World& world;
   ContactBatch b;
   std::uint32_t row[ContactBatch::kLanes], entry[ContactBatch::kLanes], partner[ContactBatch::kLanes];
   std::size_t first_bad = std::numeric_limits<std::size_t>::max();
@@ -56,8 +56,8 @@ struct PairBatcher {
 
   void flush() {
     if (b.size == 0) return;
-    Particles& p = w.p;
-    PairList& nl = w.nl;
+    Particles& p = world.p;
+    PairList& nl = world.nl;
     for (std::size_t l = 0; l < b.size; ++l) {
       const std::size_t i = row[l], j = partner[l];
       b.ri[l] = p.radius[i], b.rj[l] = p.radius[j];
@@ -72,7 +72,7 @@ struct PairBatcher {
       const std::size_t i = row[l];
       const std::uint32_t k = entry[l];
       const std::uint32_t j = partner[l];
-      const PairParams& pp = w.pairs(p.species[i], p.species[j]);
+      const PairParams& pp = world.pairs(p.species[i], p.species[j]);
       const double overlap = b.overlap[l];
       if (overlap < 0.0 && jkr_neck_broken(overlap, b.r_eff[l], pp.detach_k3)) {
         nl.active[k] = 0;  // the neck broke: the contact and its memory end
@@ -89,20 +89,20 @@ struct PairBatcher {
       }
       nl.active[k] = 1;
       if (kept != l) move_lane(l, kept);
-      b.set_motion(kept, p.v[i], p.w[i], p.v[j], p.w[j]);
+      b.set_motion(kept, p.v[i], p.omega[i], p.v[j], p.omega[j]);
       b.set_history(kept, nl.hist[k]);
       b.set_params(kept, pp, pp.net_friction_pairs);
       ++kept;
     }
     b.size = kept;
-    contact_batch_law(b, w.dt);
+    contact_batch_law(b, world.dt);
     for (std::size_t l = 0; l < kept; ++l) {
       const std::size_t i = row[l];
       const std::uint32_t k = entry[l];
       nl.hist[k] = b.history(l);
       const Vec3 f = b.force_i(l);
-      p.f[i] += f;
-      p.t[i] += b.torque_i(l);
+      p.force[i] += f;
+      p.torque[i] += b.torque_i(l);
       const std::uint32_t q = nl.rev_slot[k];
       nl.force[q] = f;
       nl.torque_j[q] = b.torque_j(l);
@@ -122,9 +122,9 @@ struct PairBatcher {
   }
 };
 
-void pair_forces(World& w, std::size_t& bad) {
-  Particles& p = w.p;
-  PairList& nl = w.nl;
+void pair_forces(World& world, std::size_t& bad) {
+  Particles& p = world.p;
+  PairList& nl = world.nl;
   const std::size_t n = p.size();
   std::size_t first_bad = std::numeric_limits<std::size_t>::max();
   // The deepest overlap of this step: per thread, then the largest (ties to the
@@ -134,17 +134,17 @@ void pair_forces(World& w, std::size_t& bad) {
 #pragma omp parallel if (n >= kParallelMin)
   {
     // Heap, not stack: a batch is some 40 KB, more than a worker thread may have to spare.
-    auto batcher = std::make_unique<PairBatcher>(w);
+    auto batcher = std::make_unique<PairBatcher>(world);
     PairBatcher& pb = *batcher;
 #pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
-      p.f[i] = Vec3::Zero();
-      p.t[i] = Vec3::Zero();
+      p.force[i] = Vec3::Zero();
+      p.torque[i] = Vec3::Zero();
       const Vec3 xi = p.x[i];
       const double ri = p.radius[i];
       for (std::uint32_t k = nl.start[i]; k < nl.start[i + 1]; ++k) {
         const std::uint32_t j = nl.j[k];
-        const Vec3 d = w.box.separation(xi, p.x[j]);
+        const Vec3 d = world.box.separation(xi, p.x[j]);
         const double rsum = ri + p.radius[j];
         const double d2 = d.squaredNorm();
         pb.add(i, k, j, d, d2, rsum, (nl.active[k] != 0) | (d2 < rsum * rsum));
@@ -161,11 +161,11 @@ void pair_forces(World& w, std::size_t& bad) {
     }
   }
   bad = first_bad;
-  OverlapRecord& rec = w.overlap;
+  OverlapRecord& rec = world.overlap;
   rec.deep_pair_steps += deep_count;
   if (deepest.frac > rec.deepest) {
     rec.deepest = deepest.frac;
-    rec.step = w.step;
+    rec.step = world.step;
     rec.id_i = p.id[deepest.i];
     rec.id_j = p.id[nl.j[deepest.k]];
   }
@@ -181,8 +181,8 @@ struct WallResult {
 };
 
 struct WallBatcher {
-  explicit WallBatcher(const World& world) : w(world) {}
-  const World& w;
+  explicit WallBatcher(const World& target) : world(target) {}
+  const World& world;
   ContactBatch b;
   ContactHistory* hist[ContactBatch::kLanes] = {};
   Vec3* force_out[ContactBatch::kLanes] = {};
@@ -193,7 +193,7 @@ struct WallBatcher {
   // takes it: a partner of infinite mass that does not spin.
   void add(std::size_t i, std::int32_t wall, const PairParams& pp, const Vec3& n, double overlap, double r_eff,
            double arm_j, const Vec3& wall_velocity, ContactHistory& h, std::uint8_t& active, Vec3& contact_force) {
-    const Particles& p = w.p;
+    const Particles& p = world.p;
     if (!active && overlap <= 0.0) return;
     if (overlap < 0.0 && jkr_neck_broken(overlap, r_eff, pp.detach_k3)) {
       active = 0;
@@ -211,7 +211,7 @@ struct WallBatcher {
     b.arm_i[l] = arm_j > 0.0 ? ri - 0.5 * overlap : ri - overlap;
     b.arm_j[l] = arm_j;
     b.inertia_r[l] = p.inertia[i] + p.mass[i] * ri * ri;
-    b.set_motion(l, p.v[i], p.w[i], wall_velocity, Vec3::Zero(), false);
+    b.set_motion(l, p.v[i], p.omega[i], wall_velocity, Vec3::Zero(), false);
     b.set_history(l, h);
     b.set_params(l, pp, pp.net_friction_walls);
     hist[l] = &h;
@@ -223,7 +223,7 @@ struct WallBatcher {
 
   void flush() {
     if (b.size == 0) return;
-    contact_batch_law(b, w.dt);
+    contact_batch_law(b, world.dt);
     for (std::size_t l = 0; l < b.size; ++l) {
       *hist[l] = b.history(l);
       const Vec3 f = b.force_i(l);
@@ -236,36 +236,36 @@ struct WallBatcher {
 };
 
 // Evaluates the wall and cap contacts of particles [begin, end) into wb.results.
-void wall_contacts_of_block(World& w, std::size_t begin, std::size_t end, WallBatcher& wb) {
-  Particles& p = w.p;
+void wall_contacts_of_block(World& world, std::size_t begin, std::size_t end, WallBatcher& wb) {
+  Particles& p = world.p;
   const std::size_t n = p.size();
-  const std::size_t nw = w.walls.size();
-  const int rough_wall = w.rough.empty() ? -1 : w.rough.wall;
+  const std::size_t nw = world.walls.size();
+  const int rough_wall = world.rough.empty() ? -1 : world.rough.wall;
   wb.results.clear();
   for (std::size_t i = begin; i < end; ++i) {
     const double ri = p.radius[i];
-    const std::uint64_t near = w.wall_near[i];
+    const std::uint64_t near = world.wall_near[i];
     for (std::size_t wi = 0; wi < nw; ++wi) {
-      const Wall& wall = w.walls[wi];
+      const Wall& wall = world.walls[wi];
       if (wall.kind == WallKind::rough_plane || (wi < 64 && !((near >> wi) & 1u))) continue;
       const WallHit hit = wall_hit(wall, p.x[i]);
       const std::size_t slot = wi * n + i;
-      const PairParams& pp = w.pairs(p.species[i], wall.material);
+      const PairParams& pp = world.pairs(p.species[i], wall.material);
       const Vec3 vel = wall.velocity;  // zero for a wall that never moves
-      wb.add(i, static_cast<std::int32_t>(wi), pp, hit.n, ri - hit.dist, ri, 0.0, vel, w.wall_contacts.hist[slot],
-             w.wall_contacts.active[slot], w.wall_contacts.force[slot]);
+      wb.add(i, static_cast<std::int32_t>(wi), pp, hit.n, ri - hit.dist, ri, 0.0, vel, world.wall_contacts.hist[slot],
+             world.wall_contacts.active[slot], world.wall_contacts.force[slot]);
     }
     if (rough_wall >= 0) {
-      const RoughBase& rb = w.rough;
-      const PairParams& pp = w.pairs(p.species[i], w.walls[static_cast<std::size_t>(rough_wall)].material);
+      const RoughBase& rb = world.rough;
+      const PairParams& pp = world.pairs(p.species[i], world.walls[static_cast<std::size_t>(rough_wall)].material);
       const double r_eff = reduced(ri, rb.cap_radius);
-      for (std::uint32_t k = w.caps.start[i]; k < w.caps.start[i + 1]; ++k) {
-        const Vec3 d = w.box.separation(p.x[i], rb.centres[w.caps.cap[k]]);
+      for (std::uint32_t k = world.caps.start[i]; k < world.caps.start[i + 1]; ++k) {
+        const Vec3 d = world.box.separation(p.x[i], rb.centres[world.caps.cap[k]]);
         const double dist = d.norm();
         const double overlap = ri + rb.cap_radius - dist;
-        if (!w.caps.active[k] && overlap <= 0.0) continue;
+        if (!world.caps.active[k] && overlap <= 0.0) continue;
         wb.add(i, rough_wall, pp, d / dist, overlap, r_eff, rb.cap_radius - 0.5 * overlap, Vec3::Zero(),
-               w.caps.hist[k], w.caps.active[k], w.caps.force[k]);
+               world.caps.hist[k], world.caps.active[k], world.caps.force[k]);
       }
     }
   }
@@ -274,52 +274,52 @@ void wall_contacts_of_block(World& w, std::size_t begin, std::size_t end, WallBa
 
 }  // namespace
 
-void compute_forces(World& w) {
-  Particles& p = w.p;
+void compute_forces(World& world) {
+  Particles& p = world.p;
   const std::size_t n = p.size();
   std::size_t bad = std::numeric_limits<std::size_t>::max();
-  pair_forces(w, bad);
+  pair_forces(world, bad);
   if (bad != std::numeric_limits<std::size_t>::max())
-    throw SimulationError(w.step, p.id[bad], "overlap past the smaller particle radius (time step too large?)");
+    throw SimulationError(world.step, p.id[bad], "overlap past the smaller particle radius (time step too large?)");
 
-  PairList& nl = w.nl;
-  const std::size_t nw = w.walls.size();
+  PairList& nl = world.nl;
+  const std::size_t nw = world.walls.size();
   const std::size_t nblocks = (n + kBlock - 1) / kBlock;
   std::vector<Vec3> block_force(nblocks * nw, Vec3::Zero());
 
 #pragma omp parallel if (n >= kParallelMin)
   {
-    auto batcher = std::make_unique<WallBatcher>(w);
+    auto batcher = std::make_unique<WallBatcher>(world);
     WallBatcher& wb = *batcher;
 #pragma omp for schedule(static)
     for (std::size_t b = 0; b < nblocks; ++b) {
       Vec3* wall_force = block_force.data() + b * nw;
       const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
-      wall_contacts_of_block(w, begin, end, wb);
+      wall_contacts_of_block(world, begin, end, wb);
       std::size_t r = 0;
       for (std::size_t i = begin; i < end; ++i) {
         // Fixed order: the row side (summed in pair_forces), the partner side, gravity, walls.
-        Vec3 f = p.f[i], t = p.t[i];
+        Vec3 f = p.force[i], t = p.torque[i];
         for (std::uint32_t q = nl.rev_start[i]; q < nl.rev_start[i + 1]; ++q) {
           f -= nl.force[q];
           t += nl.torque_j[q];
         }
-        f += p.mass[i] * w.gravity;
+        f += p.mass[i] * world.gravity;
         for (; r < wb.results.size() && wb.results[r].i == i; ++r) {
           const WallResult& c = wb.results[r];
           f += c.f;
           t += c.t;
           wall_force[c.wall] -= c.f;
         }
-        p.f[i] = f;
-        p.t[i] = t;
+        p.force[i] = f;
+        p.torque[i] = t;
       }
     }
   }
   for (std::size_t wi = 0; wi < nw; ++wi) {
     Vec3 total = Vec3::Zero();
     for (std::size_t b = 0; b < nblocks; ++b) total += block_force[b * nw + wi];
-    w.walls[wi].force = total;
+    world.walls[wi].force = total;
   }
 }
 

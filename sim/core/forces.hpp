@@ -8,6 +8,6 @@ namespace jam {
 // the total force on every wall. Deterministic: pair results are stored per
 // list entry and summed per particle in a fixed order, so 1 and N threads give
 // the same bits. Throws SimulationError on a runaway overlap.
-void compute_forces(World& w);
+void compute_forces(World& world);
 
 }  // namespace jam

@@ -12,11 +12,11 @@
 
 namespace jam {
 
-void update_walls(World& w) {
-  for (Wall& wall : w.walls) {
+void update_walls(World& world) {
+  for (Wall& wall : world.walls) {
     if (wall.kind != WallKind::block && wall.kind != WallKind::cone) continue;
-    wall.offset = wall.motion.displacement(w.time);
-    wall.velocity = wall.motion.velocity(w.time);
+    wall.offset = wall.motion.displacement(world.time);
+    wall.velocity = wall.motion.velocity(world.time);
   }
 }
 
@@ -29,71 +29,71 @@ std::size_t half_kick_and_check(Particles& p, double half_dt) {
   std::size_t first = std::numeric_limits<std::size_t>::max();
 #pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(min : first)
   for (std::size_t i = 0; i < n; ++i) {
-    p.v[i] += (half_dt * p.inv_mass[i]) * p.f[i];
-    p.w[i] += (half_dt * p.inv_inertia[i]) * p.t[i];
-    if (!(p.x[i].allFinite() && p.v[i].allFinite() && p.w[i].allFinite())) first = std::min(first, i);
+    p.v[i] += (half_dt * p.inv_mass[i]) * p.force[i];
+    p.omega[i] += (half_dt * p.inv_inertia[i]) * p.torque[i];
+    if (!(p.x[i].allFinite() && p.v[i].allFinite() && p.omega[i].allFinite())) first = std::min(first, i);
   }
   return first;
 }
 
-[[noreturn]] void throw_not_finite(const World& w, std::int64_t step, std::size_t i) {
-  throw SimulationError(step, w.p.id[i], "position or velocity is not finite");
+[[noreturn]] void throw_not_finite(const World& world, std::int64_t step, std::size_t i) {
+  throw SimulationError(step, world.p.id[i], "position or velocity is not finite");
 }
 
 // The opening half kick and the drift in one pass, which also finds the
 // largest squared displacement since the last neighbour build and whether
 // anyone left the box. A non-finite particle is reported here, before the
 // rebuild could mistake it for one that left.
-bool kick_drift(World& w) {
-  Particles& p = w.p;
+bool kick_drift(World& world) {
+  Particles& p = world.p;
   const std::size_t n = p.size();
-  const double dt = w.dt, half_dt = 0.5 * w.dt;
+  const double dt = world.dt, half_dt = 0.5 * world.dt;
   double max_d2 = 0.0;
   int left = 0;
   std::size_t bad = std::numeric_limits<std::size_t>::max();
 #pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(max : max_d2) reduction(| : left) \
     reduction(min : bad)
   for (std::size_t i = 0; i < n; ++i) {
-    p.v[i] += (half_dt * p.inv_mass[i]) * p.f[i];
-    p.w[i] += (half_dt * p.inv_inertia[i]) * p.t[i];
+    p.v[i] += (half_dt * p.inv_mass[i]) * p.force[i];
+    p.omega[i] += (half_dt * p.inv_inertia[i]) * p.torque[i];
     if (!p.v[i].allFinite()) bad = std::min(bad, i);
     Vec3 x = p.x[i] + dt * p.v[i];
-    x.y() = w.box.wrap_y(x.y());
+    x.y() = world.box.wrap_y(x.y());
     p.x[i] = x;
-    max_d2 = std::max(max_d2, w.box.separation(x, w.x_at_build[i]).squaredNorm());
-    left |= w.box.contains_xz(x) ? 0 : 1;
+    max_d2 = std::max(max_d2, world.box.separation(x, world.x_at_build[i]).squaredNorm());
+    left |= world.box.contains_xz(x) ? 0 : 1;
   }
-  if (bad != std::numeric_limits<std::size_t>::max()) throw_not_finite(w, w.step + 1, bad);  // the step being taken
-  const double thr = rebuild_threshold(w);
+  if (bad != std::numeric_limits<std::size_t>::max()) throw_not_finite(world, world.step + 1, bad);  // the step being taken
+  const double thr = rebuild_threshold(world);
   return left != 0 || max_d2 > thr * thr;
 }
 
 }  // namespace
 
-void advance(World& w) {
+void advance(World& world) {
   double t0 = omp_get_wtime();
-  const bool stale = kick_drift(w);
-  w.time = static_cast<double>(w.step + 1) * w.dt;
-  update_walls(w);
+  const bool stale = kick_drift(world);
+  world.time = static_cast<double>(world.step + 1) * world.dt;
+  update_walls(world);
   double t1 = omp_get_wtime();
-  w.timers.integrate += t1 - t0;
-  if (stale || w.needs_rebuild) {
-    rebuild_neighbors(w);
+  world.timers.integrate += t1 - t0;
+  if (stale || world.needs_rebuild) {
+    rebuild_neighbors(world);
     const double t2 = omp_get_wtime();
-    w.timers.neighbor += t2 - t1;
+    world.timers.neighbor += t2 - t1;
     t1 = t2;
   }
-  compute_forces(w);
+  compute_forces(world);
   const double t2 = omp_get_wtime();
-  w.timers.force += t2 - t1;
-  const std::size_t bad = half_kick_and_check(w.p, 0.5 * w.dt);
-  ++w.step;
-  if (bad != std::numeric_limits<std::size_t>::max()) throw_not_finite(w, w.step, bad);
-  w.timers.integrate += omp_get_wtime() - t2;
+  world.timers.force += t2 - t1;
+  const std::size_t bad = half_kick_and_check(world.p, 0.5 * world.dt);
+  ++world.step;
+  if (bad != std::numeric_limits<std::size_t>::max()) throw_not_finite(world, world.step, bad);
+  world.timers.integrate += omp_get_wtime() - t2;
 }
 
-void advance(World& w, std::int64_t n) {
-  for (std::int64_t k = 0; k < n; ++k) advance(w);
+void advance(World& world, std::int64_t n) {
+  for (std::int64_t k = 0; k < n; ++k) advance(world);
 }
 
 }  // namespace jam

@@ -10,14 +10,14 @@
 
 namespace jam {
 
-// Moves walls to time w.time (their prescribed paths).
-void update_walls(World& w);
+// Moves walls to time world.time (their prescribed paths).
+void update_walls(World& world);
 
 // One step. Throws SimulationError with the step and particle id when the
 // state turns non-finite.
-void advance(World& w);
+void advance(World& world);
 
 // n steps.
-void advance(World& w, std::int64_t n);
+void advance(World& world, std::int64_t n);
 
 }  // namespace jam

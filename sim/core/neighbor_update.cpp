@@ -6,7 +6,7 @@
 
 namespace jam {
 
-double rebuild_threshold(const World& w) { return 0.5 * (w.skin - w.detach_margin); }
+double rebuild_threshold(const World& world) { return 0.5 * (world.skin - world.detach_margin); }
 
 namespace {
 
@@ -36,12 +36,12 @@ void carry_pair_histories(const PairList& old, const std::vector<std::size_t>& o
 // Calls f(cap) for each cap of the rough base within reach of particle i
 // (radius + cap radius + skin), in a fixed order.
 template <class F>
-void for_each_cap_near(const World& w, std::size_t i, F&& f) {
-  const RoughBase& rb = w.rough;
-  const Vec3& x = w.p.x[i];
-  const double r = w.p.radius[i];
-  if (x.z() - r >= rb.top_z + w.skin) return;
-  const double reach = r + rb.cap_radius + w.skin;
+void for_each_cap_near(const World& world, std::size_t i, F&& f) {
+  const RoughBase& rb = world.rough;
+  const Vec3& x = world.p.x[i];
+  const double r = world.p.radius[i];
+  if (x.z() - r >= rb.top_z + world.skin) return;
+  const double reach = r + rb.cap_radius + world.skin;
   // One extra pitch each side covers the caps' jitter (below half a pitch).
   const int ix0 = std::max(0, static_cast<int>(std::floor((x.x() - reach - rb.x0) / rb.pitch_x)) - 1);
   const int ix1 = std::min(rb.nx - 1, static_cast<int>(std::ceil((x.x() + reach - rb.x0) / rb.pitch_x)) + 1);
@@ -54,25 +54,25 @@ void for_each_cap_near(const World& w, std::size_t i, F&& f) {
     for (int iy = ylo; iy <= yhi; ++iy) {
       const int cy = ((iy % rb.ny) + rb.ny) % rb.ny;
       const auto c = static_cast<std::uint32_t>(ix * rb.ny + cy);
-      if (w.box.separation(x, rb.centres[c]).norm() < reach) f(c);
+      if (world.box.separation(x, rb.centres[c]).norm() < reach) f(c);
     }
 }
 
 // Two passes over the particles, both parallel: count each row, then fill
 // and sort it in place; rows are independent, so any thread count gives the
 // same list.
-void build_cap_list(const World& w, const CapList* old, const std::vector<std::size_t>& order, CapList& out) {
-  const std::size_t n = w.p.size();
+void build_cap_list(const World& world, const CapList* old, const std::vector<std::size_t>& order, CapList& out) {
+  const std::size_t n = world.p.size();
   out.start.assign(n + 1, 0);
   out.cap.clear();
   out.hist.clear();
   out.active.clear();
   out.force.clear();
-  if (w.rough.empty()) return;
+  if (world.rough.empty()) return;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t count = 0;
-    for_each_cap_near(w, i, [&](std::uint32_t) { ++count; });
+    for_each_cap_near(world, i, [&](std::uint32_t) { ++count; });
     out.start[i + 1] = count;
   }
   for (std::size_t i = 0; i < n; ++i) out.start[i + 1] += out.start[i];
@@ -80,7 +80,7 @@ void build_cap_list(const World& w, const CapList* old, const std::vector<std::s
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t k = out.start[i];
-    for_each_cap_near(w, i, [&](std::uint32_t c) { out.cap[k++] = c; });
+    for_each_cap_near(world, i, [&](std::uint32_t c) { out.cap[k++] = c; });
     std::sort(out.cap.begin() + out.start[i], out.cap.begin() + out.start[i + 1]);
   }
   out.hist.assign(out.cap.size(), ContactHistory{});
@@ -106,63 +106,63 @@ void build_cap_list(const World& w, const CapList* old, const std::vector<std::s
 
 // A static wall (plane, cone) farther than the skin cannot be reached before the next
 // rebuild (particles move at most (skin - |delta_c|) / 2 until then).
-void mark_walls_near(World& w) {
-  const std::size_t n = w.p.size(), nw = w.walls.size();
-  w.wall_near.assign(n, 0);
+void mark_walls_near(World& world) {
+  const std::size_t n = world.p.size(), nw = world.walls.size();
+  world.wall_near.assign(n, 0);
   for (std::size_t k = 0; k < nw; ++k) {
     const std::uint64_t bit = k < 64 ? std::uint64_t{1} << k : 0;
-    const Wall& wall = w.walls[k];
+    const Wall& wall = world.walls[k];
     for (std::size_t i = 0; i < n; ++i) {
-      const bool near = k >= 64 || !is_static_surface(wall) || w.wall_contacts.active[k * n + i] ||
-                        wall_hit(wall, w.x_at_build[i]).dist - w.p.radius[i] < w.skin;
-      if (near) w.wall_near[i] |= bit;
+      const bool near = k >= 64 || !is_static_surface(wall) || world.wall_contacts.active[k * n + i] ||
+                        wall_hit(wall, world.x_at_build[i]).dist - world.p.radius[i] < world.skin;
+      if (near) world.wall_near[i] |= bit;
     }
   }
 }
 
-void rebuild_neighbors(World& w) {
-  const std::size_t n_old = w.p.size();
+void rebuild_neighbors(World& world) {
+  const std::size_t n_old = world.p.size();
   // Particles that left the box (x or z; y is periodic) are removed here, at
   // the next rebuild, and counted.
   std::vector<std::uint8_t> keep(n_old, 1);
   for (std::size_t i = 0; i < n_old; ++i) {
-    if (!w.box.contains_xz(w.p.x[i])) {
+    if (!world.box.contains_xz(world.p.x[i])) {
       keep[i] = 0;
-      ++w.removed;
-      w.removed_ids.push_back(w.p.id[i]);
+      ++world.removed;
+      world.removed_ids.push_back(world.p.id[i]);
     }
   }
   std::vector<std::size_t> order;
   order.reserve(n_old);
-  for (std::size_t i : cell_order(w.p, w.grid))
+  for (std::size_t i : cell_order(world.p, world.grid))
     if (keep[i]) order.push_back(i);
 
-  PairList old_nl = std::move(w.nl);
-  CapList old_caps = std::move(w.caps);
-  WallContacts old_walls = std::move(w.wall_contacts);
+  PairList old_nl = std::move(world.nl);
+  CapList old_caps = std::move(world.caps);
+  WallContacts old_walls = std::move(world.wall_contacts);
   const bool had_lists = !old_nl.start.empty();
 
-  w.p.permute(order);
-  const std::size_t n = w.p.size();
-  w.x_at_build = w.p.x;
-  build_pair_list(w.p, w.box, w.grid, w.skin, w.nl);
-  if (had_lists) carry_pair_histories(old_nl, order, w.nl);
-  build_cap_list(w, had_lists ? &old_caps : nullptr, order, w.caps);
+  world.p.permute(order);
+  const std::size_t n = world.p.size();
+  world.x_at_build = world.p.x;
+  build_pair_list(world.p, world.box, world.grid, world.skin, world.nl);
+  if (had_lists) carry_pair_histories(old_nl, order, world.nl);
+  build_cap_list(world, had_lists ? &old_caps : nullptr, order, world.caps);
 
-  const std::size_t nw = w.walls.size();
-  w.wall_contacts.hist.assign(nw * n, ContactHistory{});
-  w.wall_contacts.active.assign(nw * n, 0);
-  w.wall_contacts.force.assign(nw * n, Vec3::Zero());
+  const std::size_t nw = world.walls.size();
+  world.wall_contacts.hist.assign(nw * n, ContactHistory{});
+  world.wall_contacts.active.assign(nw * n, 0);
+  world.wall_contacts.force.assign(nw * n, Vec3::Zero());
   if (had_lists && !old_walls.hist.empty())
     for (std::size_t k = 0; k < nw; ++k)
       for (std::size_t i = 0; i < n; ++i) {
-        w.wall_contacts.hist[k * n + i] = old_walls.hist[k * n_old + order[i]];
-        w.wall_contacts.active[k * n + i] = old_walls.active[k * n_old + order[i]];
-        w.wall_contacts.force[k * n + i] = old_walls.force[k * n_old + order[i]];
+        world.wall_contacts.hist[k * n + i] = old_walls.hist[k * n_old + order[i]];
+        world.wall_contacts.active[k * n + i] = old_walls.active[k * n_old + order[i]];
+        world.wall_contacts.force[k * n + i] = old_walls.force[k * n_old + order[i]];
       }
-  mark_walls_near(w);
-  w.needs_rebuild = false;
-  ++w.timers.rebuilds;
+  mark_walls_near(world);
+  world.needs_rebuild = false;
+  ++world.timers.rebuilds;
 }
 
 }  // namespace jam

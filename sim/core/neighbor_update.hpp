@@ -7,9 +7,9 @@
 namespace jam {
 
 // Maximum displacement a particle may make before the list can miss a contact.
-double rebuild_threshold(const World& w);
-void rebuild_neighbors(World& w);
+double rebuild_threshold(const World& world);
+void rebuild_neighbors(World& world);
 // Which walls each particle may reach before the next rebuild (World::wall_near).
-void mark_walls_near(World& w);
+void mark_walls_near(World& world);
 
 }  // namespace jam

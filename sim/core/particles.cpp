@@ -7,9 +7,9 @@ namespace jam {
 void Particles::resize(std::size_t n) {
   x.resize(n, Vec3::Zero());
   v.resize(n, Vec3::Zero());
-  w.resize(n, Vec3::Zero());
-  f.resize(n, Vec3::Zero());
-  t.resize(n, Vec3::Zero());
+  omega.resize(n, Vec3::Zero());
+  force.resize(n, Vec3::Zero());
+  torque.resize(n, Vec3::Zero());
   radius.resize(n, 0.0);
   mass.resize(n, 0.0);
   inv_mass.resize(n, 0.0);
@@ -34,9 +34,9 @@ void permute_one(std::vector<T>& a, const std::vector<std::size_t>& order) {
 void Particles::permute(const std::vector<std::size_t>& order) {
   permute_one(x, order);
   permute_one(v, order);
-  permute_one(w, order);
-  permute_one(f, order);
-  permute_one(t, order);
+  permute_one(omega, order);
+  permute_one(force, order);
+  permute_one(torque, order);
   permute_one(radius, order);
   permute_one(mass, order);
   permute_one(inv_mass, order);
@@ -48,15 +48,15 @@ void Particles::permute(const std::vector<std::size_t>& order) {
   permute_one(id, order);
 }
 
-void add_sphere(Particles& p, std::int64_t id, const Vec3& x, const Vec3& v, const Vec3& w, double radius,
+void add_sphere(Particles& p, std::int64_t id, const Vec3& x, const Vec3& v, const Vec3& omega, double radius,
                 double density, int species) {
   const double m = density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
   const double inertia = 0.4 * m * radius * radius;
   p.x.push_back(x);
   p.v.push_back(v);
-  p.w.push_back(w);
-  p.f.push_back(Vec3::Zero());
-  p.t.push_back(Vec3::Zero());
+  p.omega.push_back(omega);
+  p.force.push_back(Vec3::Zero());
+  p.torque.push_back(Vec3::Zero());
   p.radius.push_back(radius);
   p.mass.push_back(m);
   p.inv_mass.push_back(1.0 / m);

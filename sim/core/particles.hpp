@@ -14,9 +14,9 @@ namespace jam {
 struct Particles {
   std::vector<Vec3> x;       // position [m]
   std::vector<Vec3> v;       // velocity [m s-1]
-  std::vector<Vec3> w;       // angular velocity [rad s-1]
-  std::vector<Vec3> f;       // force [N]
-  std::vector<Vec3> t;       // torque [N m]
+  std::vector<Vec3> omega; // angular velocity [rad s-1]
+  std::vector<Vec3> force; // force [N]
+  std::vector<Vec3> torque; // torque [N m]
   std::vector<double> radius;       // [m]
   std::vector<double> mass;         // [kg]
   std::vector<double> inv_mass;     // [kg-1]; 0 freezes translation
@@ -36,7 +36,7 @@ struct Particles {
 };
 
 // Appends a solid sphere of the given density.
-void add_sphere(Particles& p, std::int64_t id, const Vec3& x, const Vec3& v, const Vec3& w, double radius,
+void add_sphere(Particles& p, std::int64_t id, const Vec3& x, const Vec3& v, const Vec3& omega, double radius,
                 double density, int species);
 
 }  // namespace jam

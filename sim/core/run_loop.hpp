@@ -29,7 +29,7 @@ struct StepLoopResult {
   bool finished_early = false;  // after_step() said so (possibly at end_step itself)
 };
 
-StepLoopResult run_steps(World& w, std::int64_t end_step, const StepLoop& loop);
+StepLoopResult run_steps(World& world, std::int64_t end_step, const StepLoop& loop);
 
 struct RunCallbacks {
   std::function<void(const World&)> on_output;    // at t = 0, every output interval, and the end
@@ -37,8 +37,8 @@ struct RunCallbacks {
   double progress_period = 1.0;  // [s] wall clock
 };
 
-// Runs from w.time to end_time; output_interval <= 0 gives outputs at the
+// Runs from world.time to end_time; output_interval <= 0 gives outputs at the
 // start and the end only.
-RunStats run_until(World& w, double end_time, double output_interval, const RunCallbacks& cb);
+RunStats run_until(World& world, double end_time, double output_interval, const RunCallbacks& cb);
 
 }  // namespace jam

@@ -17,15 +17,15 @@ struct Box {
   }
   // Minimum-image separation along y.
   double wrap_dy(double dy) const {
-    const double w = width_y();
-    if (dy > 0.5 * w) return dy - w;
-    if (dy < -0.5 * w) return dy + w;
+    const double width = width_y();
+    if (dy > 0.5 * width) return dy - width;
+    if (dy < -0.5 * width) return dy + width;
     return dy;
   }
   double wrap_y(double y) const {
-    const double w = width_y();
-    double r = std::fmod(y - lower.y(), w);
-    if (r < 0.0) r += w;
+    const double width = width_y();
+    double r = std::fmod(y - lower.y(), width);
+    if (r < 0.0) r += width;
     return lower.y() + r;
   }
   Vec3 separation(const Vec3& a, const Vec3& b) const {  // a - b, minimum image in y

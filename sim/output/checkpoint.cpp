@@ -132,10 +132,10 @@ struct Reader {
   }
 };
 
-std::int64_t particles_at_start(const World& w) { return static_cast<std::int64_t>(w.p.size()) + w.removed; }
+std::int64_t particles_at_start(const World& world) { return static_cast<std::int64_t>(world.p.size()) + world.removed; }
 
-std::int64_t grid_cells(const World& w) {
-  return static_cast<std::int64_t>(w.grid.nx) * w.grid.ny * w.grid.nz;
+std::int64_t grid_cells(const World& world) {
+  return static_cast<std::int64_t>(world.grid.nx) * world.grid.ny * world.grid.nz;
 }
 
 h5::File open_checkpoint(const std::string& path) {
@@ -155,41 +155,41 @@ CheckpointTags read_tags(const h5::File& f) {
   return t;
 }
 
-void write_checkpoint_file(const std::string& tmp, const World& w, const CheckpointTags& tags) {
+void write_checkpoint_file(const std::string& tmp, const World& world, const CheckpointTags& tags) {
   {
     h5::File f = h5::File::create(tmp);
     f.write_string_attribute("/", "format", kFormat);
     f.write_int_attribute("/", "version", kVersion);
-    f.write_int_attribute("/", "step", w.step);
-    f.write_double_attribute("/", "time", w.time);
-    f.write_double_attribute("/", "time_step", w.dt);
-    f.write_int_attribute("/", "removed", w.removed);
-    f.write_double_attribute("/", "overlap_deepest", w.overlap.deepest);
-    f.write_int_attribute("/", "overlap_step", w.overlap.step);
-    f.write_int_attribute("/", "overlap_id_i", w.overlap.id_i);
-    f.write_int_attribute("/", "overlap_id_j", w.overlap.id_j);
-    f.write_int_attribute("/", "overlap_deep_pair_steps", w.overlap.deep_pair_steps);
-    f.write_int_attribute("/", "needs_rebuild", w.needs_rebuild ? 1 : 0);
-    f.write_int_attribute("/", "rebuilds", w.timers.rebuilds);
+    f.write_int_attribute("/", "step", world.step);
+    f.write_double_attribute("/", "time", world.time);
+    f.write_double_attribute("/", "time_step", world.dt);
+    f.write_int_attribute("/", "removed", world.removed);
+    f.write_double_attribute("/", "overlap_deepest", world.overlap.deepest);
+    f.write_int_attribute("/", "overlap_step", world.overlap.step);
+    f.write_int_attribute("/", "overlap_id_i", world.overlap.id_i);
+    f.write_int_attribute("/", "overlap_id_j", world.overlap.id_j);
+    f.write_int_attribute("/", "overlap_deep_pair_steps", world.overlap.deep_pair_steps);
+    f.write_int_attribute("/", "needs_rebuild", world.needs_rebuild ? 1 : 0);
+    f.write_int_attribute("/", "rebuilds", world.timers.rebuilds);
     // Wall-clock timers only feed the summary's time split; kept so it covers the whole run.
-    f.write_double_attribute("/", "timer_neighbor", w.timers.neighbor);
-    f.write_double_attribute("/", "timer_force", w.timers.force);
-    f.write_double_attribute("/", "timer_integrate", w.timers.integrate);
+    f.write_double_attribute("/", "timer_neighbor", world.timers.neighbor);
+    f.write_double_attribute("/", "timer_force", world.timers.force);
+    f.write_double_attribute("/", "timer_integrate", world.timers.integrate);
     // What the World it loads into must agree on (it comes from the Scene, not from here).
-    f.write_int_attribute("/", "particles_at_start", particles_at_start(w));
-    f.write_int_attribute("/", "walls", static_cast<std::int64_t>(w.walls.size()));
-    f.write_int_attribute("/", "rough_caps", static_cast<std::int64_t>(w.rough.centres.size()));
-    f.write_int_attribute("/", "grid_cells", grid_cells(w));
+    f.write_int_attribute("/", "particles_at_start", particles_at_start(world));
+    f.write_int_attribute("/", "walls", static_cast<std::int64_t>(world.walls.size()));
+    f.write_int_attribute("/", "rough_caps", static_cast<std::int64_t>(world.rough.centres.size()));
+    f.write_int_attribute("/", "grid_cells", grid_cells(world));
     f.write_string_attribute("/", "fingerprint", tags.fingerprint);
     f.create_group(kCounters);
     for (const auto& [name, value] : tags.counters) f.write_int_attribute(kCounters, name, value);
 
-    const Particles& p = w.p;
+    const Particles& p = world.p;
     put(f, "/particles/x", p.x);
     put(f, "/particles/v", p.v);
-    put(f, "/particles/w", p.w);
-    put(f, "/particles/f", p.f);
-    put(f, "/particles/t", p.t);
+    put(f, "/particles/w", p.omega);
+    put(f, "/particles/f", p.force);
+    put(f, "/particles/t", p.torque);
     put(f, "/particles/radius", p.radius);
     put(f, "/particles/mass", p.mass);
     put(f, "/particles/inv_mass", p.inv_mass);
@@ -199,35 +199,35 @@ void write_checkpoint_file(const std::string& tmp, const World& w, const Checkpo
     put(f, "/particles/inv_roll_mass", p.inv_roll_mass);
     put(f, "/particles/species", p.species);
     put(f, "/particles/id", p.id);
-    put(f, "/x_at_build", w.x_at_build);
-    put(f, "/removed_ids", w.removed_ids);
+    put(f, "/x_at_build", world.x_at_build);
+    put(f, "/removed_ids", world.removed_ids);
 
-    put(f, "/pairs/start", w.nl.start);
-    put(f, "/pairs/j", w.nl.j);
-    put(f, "/pairs/rev_start", w.nl.rev_start);
-    put(f, "/pairs/rev_entry", w.nl.rev_entry);
-    put(f, "/pairs", w.nl.hist);
-    put(f, "/pairs/active", w.nl.active);
+    put(f, "/pairs/start", world.nl.start);
+    put(f, "/pairs/j", world.nl.j);
+    put(f, "/pairs/rev_start", world.nl.rev_start);
+    put(f, "/pairs/rev_entry", world.nl.rev_entry);
+    put(f, "/pairs", world.nl.hist);
+    put(f, "/pairs/active", world.nl.active);
     // In entry order, as the other per-entry arrays (the list holds them by reverse slot).
     {
-      std::vector<Vec3> force(w.nl.j.size()), torque_j(w.nl.j.size());
-      for (std::uint32_t k = 0; k < w.nl.j.size(); ++k) force[k] = w.nl.force_of(k), torque_j[k] = w.nl.torque_j_of(k);
+      std::vector<Vec3> force(world.nl.j.size()), torque_j(world.nl.j.size());
+      for (std::uint32_t k = 0; k < world.nl.j.size(); ++k) force[k] = world.nl.force_of(k), torque_j[k] = world.nl.torque_j_of(k);
       put(f, "/pairs/force", force);
       put(f, "/pairs/torque_j", torque_j);
     }
 
-    put(f, "/caps/start", w.caps.start);
-    put(f, "/caps/cap", w.caps.cap);
-    put(f, "/caps", w.caps.hist);
-    put(f, "/caps/active", w.caps.active);
-    put(f, "/caps/force", w.caps.force);
+    put(f, "/caps/start", world.caps.start);
+    put(f, "/caps/cap", world.caps.cap);
+    put(f, "/caps", world.caps.hist);
+    put(f, "/caps/active", world.caps.active);
+    put(f, "/caps/force", world.caps.force);
 
-    put(f, "/wall_contacts", w.wall_contacts.hist);
-    put(f, "/wall_contacts/active", w.wall_contacts.active);
-    put(f, "/wall_contacts/force", w.wall_contacts.force);
+    put(f, "/wall_contacts", world.wall_contacts.hist);
+    put(f, "/wall_contacts/active", world.wall_contacts.active);
+    put(f, "/wall_contacts/force", world.wall_contacts.force);
 
     std::vector<Vec3> force, offset, velocity;
-    for (const Wall& wall : w.walls) {
+    for (const Wall& wall : world.walls) {
       force.push_back(wall.force);
       offset.push_back(wall.offset);
       velocity.push_back(wall.velocity);
@@ -241,9 +241,9 @@ void write_checkpoint_file(const std::string& tmp, const World& w, const Checkpo
 
 }  // namespace
 
-void save_checkpoint(const std::string& path, const World& w, const CheckpointTags& tags) {
+void save_checkpoint(const std::string& path, const World& world, const CheckpointTags& tags) {
   schema::write_through_temporary(path, "checkpoint",
-                                  [&](const std::filesystem::path& tmp) { write_checkpoint_file(tmp.string(), w, tags); });
+                                  [&](const std::filesystem::path& tmp) { write_checkpoint_file(tmp.string(), world, tags); });
 }
 
 CheckpointInfo read_checkpoint_info(const std::string& path) {
@@ -258,7 +258,7 @@ CheckpointInfo read_checkpoint_info(const std::string& path) {
   return info;
 }
 
-CheckpointTags load_checkpoint(const std::string& path, World& w) {
+CheckpointTags load_checkpoint(const std::string& path, World& world) {
   const h5::File f = open_checkpoint(path);
   const Reader r{f, path};
   // The World must be the one this state belongs to: built from the same Scene.
@@ -268,25 +268,25 @@ CheckpointTags load_checkpoint(const std::string& path, World& w) {
              " (this scene: " + std::to_string(here) + ")");
   };
   const double dt = f.read_double_attribute("/", "time_step");
-  if (dt != w.dt) {
+  if (dt != world.dt) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "expected a checkpoint of this scene, got time step %.17g s (this scene: %.17g s)",
-                  dt, w.dt);
+                  dt, world.dt);
     r.fail(buf);
   }
-  agree("particles at the start", f.read_int_attribute("/", "particles_at_start"), particles_at_start(w));
-  agree("walls", f.read_int_attribute("/", "walls"), static_cast<std::int64_t>(w.walls.size()));
-  agree("rough-base caps", f.read_int_attribute("/", "rough_caps"), static_cast<std::int64_t>(w.rough.centres.size()));
-  agree("grid cells", f.read_int_attribute("/", "grid_cells"), grid_cells(w));
+  agree("particles at the start", f.read_int_attribute("/", "particles_at_start"), particles_at_start(world));
+  agree("walls", f.read_int_attribute("/", "walls"), static_cast<std::int64_t>(world.walls.size()));
+  agree("rough-base caps", f.read_int_attribute("/", "rough_caps"), static_cast<std::int64_t>(world.rough.centres.size()));
+  agree("grid cells", f.read_int_attribute("/", "grid_cells"), grid_cells(world));
 
-  // Read everything first, then assign: a bad file leaves w untouched.
+  // Read everything first, then assign: a bad file leaves world untouched.
   World s;
   const std::size_t n = r.rows("/particles/id", 0);
   s.p.x = r.vec3("/particles/x", n);
   s.p.v = r.vec3("/particles/v", n);
-  s.p.w = r.vec3("/particles/w", n);
-  s.p.f = r.vec3("/particles/f", n);
-  s.p.t = r.vec3("/particles/t", n);
+  s.p.omega = r.vec3("/particles/w", n);
+  s.p.force = r.vec3("/particles/f", n);
+  s.p.torque = r.vec3("/particles/t", n);
   s.p.radius = r.doubles("/particles/radius", n);
   s.p.mass = r.doubles("/particles/mass", n);
   s.p.inv_mass = r.doubles("/particles/inv_mass", n);
@@ -297,7 +297,7 @@ CheckpointTags load_checkpoint(const std::string& path, World& w) {
   const auto species = r.ints("/particles/species", n);
   s.p.species.assign(species.begin(), species.end());
   for (int sp : s.p.species)
-    if (sp < 0 || static_cast<std::size_t>(sp) >= w.pairs.n) r.fail("/particles/species: expected material indices of this scene");
+    if (sp < 0 || static_cast<std::size_t>(sp) >= world.pairs.n) r.fail("/particles/species: expected material indices of this scene");
   s.p.id = r.ints("/particles/id", n);
   s.x_at_build = r.vec3("/x_at_build", n);
   s.removed_ids = f.read_ints("/removed_ids");
@@ -319,13 +319,13 @@ CheckpointTags load_checkpoint(const std::string& path, World& w) {
   const std::size_t c = r.rows("/caps/cap", 0);
   // An empty cap list (no rough base) has no row offsets at all.
   s.caps.start = r.rows("/caps/start", 0) == 0 ? std::vector<std::uint32_t>{} : r.offsets("/caps/start", n, c);
-  const std::size_t caps = w.rough.centres.size();
+  const std::size_t caps = world.rough.centres.size();
   s.caps.cap = r.indices("/caps/cap", c, caps == 0 ? 0 : caps - 1);
   s.caps.hist = r.hist("/caps", c);
   s.caps.active = r.flags("/caps/active", c);
   s.caps.force = r.vec3("/caps/force", c);
 
-  const std::size_t nw = w.walls.size();
+  const std::size_t nw = world.walls.size();
   s.wall_contacts.hist = r.hist("/wall_contacts", nw * n);
   s.wall_contacts.active = r.flags("/wall_contacts/active", nw * n);
   s.wall_contacts.force = r.vec3("/wall_contacts/force", nw * n);
@@ -333,32 +333,32 @@ CheckpointTags load_checkpoint(const std::string& path, World& w) {
   const auto wall_offset = r.vec3("/walls/offset", nw);
   const auto wall_velocity = r.vec3("/walls/velocity", nw);
 
-  w.p = std::move(s.p);
-  w.x_at_build = std::move(s.x_at_build);
-  w.removed_ids = std::move(s.removed_ids);
-  w.nl = std::move(s.nl);
-  w.caps = std::move(s.caps);
-  w.wall_contacts = std::move(s.wall_contacts);
+  world.p = std::move(s.p);
+  world.x_at_build = std::move(s.x_at_build);
+  world.removed_ids = std::move(s.removed_ids);
+  world.nl = std::move(s.nl);
+  world.caps = std::move(s.caps);
+  world.wall_contacts = std::move(s.wall_contacts);
   for (std::size_t k = 0; k < nw; ++k) {
-    w.walls[k].force = wall_force[k];
-    w.walls[k].offset = wall_offset[k];
-    w.walls[k].velocity = wall_velocity[k];
+    world.walls[k].force = wall_force[k];
+    world.walls[k].offset = wall_offset[k];
+    world.walls[k].velocity = wall_velocity[k];
   }
-  w.step = f.read_int_attribute("/", "step");
-  w.time = f.read_double_attribute("/", "time");
-  w.removed = f.read_int_attribute("/", "removed");
-  w.overlap.deepest = f.read_double_attribute("/", "overlap_deepest");
-  w.overlap.step = f.read_int_attribute("/", "overlap_step");
-  w.overlap.id_i = f.read_int_attribute("/", "overlap_id_i");
-  w.overlap.id_j = f.read_int_attribute("/", "overlap_id_j");
-  w.overlap.deep_pair_steps = f.read_int_attribute("/", "overlap_deep_pair_steps");
-  w.needs_rebuild = f.read_int_attribute("/", "needs_rebuild") != 0;
-  w.timers.rebuilds = f.read_int_attribute("/", "rebuilds");
-  w.timers.neighbor = f.read_double_attribute("/", "timer_neighbor");
-  w.timers.force = f.read_double_attribute("/", "timer_force");
-  w.timers.integrate = f.read_double_attribute("/", "timer_integrate");
+  world.step = f.read_int_attribute("/", "step");
+  world.time = f.read_double_attribute("/", "time");
+  world.removed = f.read_int_attribute("/", "removed");
+  world.overlap.deepest = f.read_double_attribute("/", "overlap_deepest");
+  world.overlap.step = f.read_int_attribute("/", "overlap_step");
+  world.overlap.id_i = f.read_int_attribute("/", "overlap_id_i");
+  world.overlap.id_j = f.read_int_attribute("/", "overlap_id_j");
+  world.overlap.deep_pair_steps = f.read_int_attribute("/", "overlap_deep_pair_steps");
+  world.needs_rebuild = f.read_int_attribute("/", "needs_rebuild") != 0;
+  world.timers.rebuilds = f.read_int_attribute("/", "rebuilds");
+  world.timers.neighbor = f.read_double_attribute("/", "timer_neighbor");
+  world.timers.force = f.read_double_attribute("/", "timer_force");
+  world.timers.integrate = f.read_double_attribute("/", "timer_integrate");
   // Derived from the state at the last rebuild; any conservative mask gives the same bits.
-  mark_walls_near(w);
+  mark_walls_near(world);
   return read_tags(f);
 }
 

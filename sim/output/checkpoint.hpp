@@ -38,12 +38,12 @@ struct CheckpointInfo {
   CheckpointTags tags;
 };
 
-void save_checkpoint(const std::string& path, const World& w, const CheckpointTags& tags = {});
+void save_checkpoint(const std::string& path, const World& world, const CheckpointTags& tags = {});
 
-// Overwrites w's dynamic state. Throws IoError when the file is not a jamscope checkpoint
-// or does not fit w (another time step, wall count, particle count at the start, rough
+// Overwrites world's dynamic state. Throws IoError when the file is not a jamscope checkpoint
+// or does not fit world (another time step, wall count, particle count at the start, rough
 // base or cell grid), naming the file and what differs.
-CheckpointTags load_checkpoint(const std::string& path, World& w);
+CheckpointTags load_checkpoint(const std::string& path, World& world);
 
 CheckpointInfo read_checkpoint_info(const std::string& path);
 

@@ -2,12 +2,12 @@
 
 namespace jam {
 
-std::int64_t wall_dump_id(const World& w, std::size_t k) {
-  if (w.walls[k].name == "base") return -1;
-  if (w.walls[k].name == "blade") return -2;
+std::int64_t wall_dump_id(const World& world, std::size_t k) {
+  if (world.walls[k].name == "base") return -1;
+  if (world.walls[k].name == "blade") return -2;
   std::int64_t other = 0;
   for (std::size_t q = 0; q < k; ++q)
-    if (w.walls[q].name != "base" && w.walls[q].name != "blade") ++other;
+    if (world.walls[q].name != "base" && world.walls[q].name != "blade") ++other;
   return -3 - other;
 }
 
@@ -26,44 +26,44 @@ void push(std::vector<ContactRecord>& out, const std::optional<XzRegion>& region
 }
 }  // namespace
 
-std::vector<ContactRecord> collect_contacts(const World& w, const std::optional<XzRegion>& region) {
-  const Particles& p = w.p;
+std::vector<ContactRecord> collect_contacts(const World& world, const std::optional<XzRegion>& region) {
+  const Particles& p = world.p;
   const std::size_t n = p.size();
   std::vector<ContactRecord> out;
   for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = w.nl.start[i]; k < w.nl.start[i + 1]; ++k) {
-      if (!w.nl.active[k]) continue;
-      const std::uint32_t j = w.nl.j[k];
-      const Vec3 d = w.box.separation(p.x[i], p.x[j]);
+    for (std::uint32_t k = world.nl.start[i]; k < world.nl.start[i + 1]; ++k) {
+      if (!world.nl.active[k]) continue;
+      const std::uint32_t j = world.nl.j[k];
+      const Vec3 d = world.box.separation(p.x[i], p.x[j]);
       const double dist = d.norm();
       const Vec3 nn = d / dist;
       const double overlap = p.radius[i] + p.radius[j] - dist;
       Vec3 point = p.x[i] - (p.radius[i] - 0.5 * overlap) * nn;
-      point.y() = w.box.wrap_y(point.y());
-      push(out, region, p.id[i], p.id[j], w.nl.force_of(k), nn, point, overlap);
+      point.y() = world.box.wrap_y(point.y());
+      push(out, region, p.id[i], p.id[j], world.nl.force_of(k), nn, point, overlap);
     }
-  for (std::size_t k = 0; k < w.walls.size(); ++k) {
-    const Wall& wall = w.walls[k];
-    const std::int64_t wid = wall_dump_id(w, k);
+  for (std::size_t k = 0; k < world.walls.size(); ++k) {
+    const Wall& wall = world.walls[k];
+    const std::int64_t wid = wall_dump_id(world, k);
     if (wall.kind == WallKind::rough_plane) {
       for (std::size_t i = 0; i < n; ++i)
-        for (std::uint32_t e = w.caps.start[i]; e < w.caps.start[i + 1]; ++e) {
-          if (!w.caps.active[e]) continue;
-          const Vec3 d = w.box.separation(p.x[i], w.rough.centres[w.caps.cap[e]]);
+        for (std::uint32_t e = world.caps.start[i]; e < world.caps.start[i + 1]; ++e) {
+          if (!world.caps.active[e]) continue;
+          const Vec3 d = world.box.separation(p.x[i], world.rough.centres[world.caps.cap[e]]);
           const double dist = d.norm();
           const Vec3 nn = d / dist;
-          const double overlap = p.radius[i] + w.rough.cap_radius - dist;
+          const double overlap = p.radius[i] + world.rough.cap_radius - dist;
           Vec3 point = p.x[i] - (p.radius[i] - 0.5 * overlap) * nn;
-          point.y() = w.box.wrap_y(point.y());
-          push(out, region, p.id[i], wid, w.caps.force[e], nn, point, overlap);
+          point.y() = world.box.wrap_y(point.y());
+          push(out, region, p.id[i], wid, world.caps.force[e], nn, point, overlap);
         }
       continue;
     }
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t slot = k * n + i;
-      if (!w.wall_contacts.active[slot]) continue;
+      if (!world.wall_contacts.active[slot]) continue;
       const WallHit hit = wall_hit(wall, p.x[i]);
-      push(out, region, p.id[i], wid, w.wall_contacts.force[slot], hit.n, p.x[i] - hit.dist * hit.n,
+      push(out, region, p.id[i], wid, world.wall_contacts.force[slot], hit.n, p.x[i] - hit.dist * hit.n,
            p.radius[i] - hit.dist);
     }
   }

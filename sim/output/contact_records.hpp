@@ -28,10 +28,10 @@ struct XzRegion {
 };
 
 // Dump id of wall k: "base" -1, "blade" -2, the others -3, -4, ... in scene order.
-std::int64_t wall_dump_id(const World& w, std::size_t k);
+std::int64_t wall_dump_id(const World& world, std::size_t k);
 
 // Every active contact (particle-particle first, by row, then walls), or those
 // whose point is inside the region.
-std::vector<ContactRecord> collect_contacts(const World& w, const std::optional<XzRegion>& region = std::nullopt);
+std::vector<ContactRecord> collect_contacts(const World& world, const std::optional<XzRegion>& region = std::nullopt);
 
 }  // namespace jam

@@ -192,7 +192,7 @@ struct Timed {
   ~Timed() { total += seconds_since(t0); }
 };
 
-void write_parameters(h5::File& f, const Scene& scene, const World& w, const DumpMeta& meta) {
+void write_parameters(h5::File& f, const Scene& scene, const World& world, const DumpMeta& meta) {
   namespace pm = sc::param;
   const char* p = sc::parameters;
   f.create_group(p);
@@ -215,8 +215,8 @@ void write_parameters(h5::File& f, const Scene& scene, const World& w, const Dum
     const WallSpec& base = scene.walls[static_cast<std::size_t>(b)];
     if (base.kind == WallKind::rough_plane) {
       f.write_string_attribute(p, pm::base_type, sc::base_type_rough);
-      f.write_double_attribute(p, pm::base_top_z, w.rough.top_z);
-      f.write_double_attribute(p, pm::base_roughness_ra, w.rough.ra);  // as built and measured
+      f.write_double_attribute(p, pm::base_top_z, world.rough.top_z);
+      f.write_double_attribute(p, pm::base_roughness_ra, world.rough.ra);  // as built and measured
     } else if (base.kind == WallKind::plane && base.normal.normalized().isApprox(Vec3(0, 0, 1))) {
       f.write_string_attribute(p, pm::base_type, sc::base_type_smooth);
       f.write_double_attribute(p, pm::base_top_z, base.point.z());
@@ -233,14 +233,14 @@ void write_parameters(h5::File& f, const Scene& scene, const World& w, const Dum
   f.write_string_attribute(p, pm::surface_energy_convention,
                            scene.contact.adhesion_convention == AdhesionConvention::edem ? "edem"
                                                                                           : "work_of_adhesion");
-  f.write_double_attribute(p, pm::time_step, w.dt);
+  f.write_double_attribute(p, pm::time_step, world.dt);
   f.write_int_attribute(p, pm::seed, static_cast<std::int64_t>(scene.run.seed));
   f.write_string_attribute(p, pm::config, scene.source_text);
 
   f.create_group(sc::parameters_walls);
-  for (std::size_t k = 0; k < w.walls.size(); ++k) {
-    const std::string name = w.walls[k].name.empty() ? "wall " + std::to_string(k) : w.walls[k].name;
-    f.write_string_attribute(sc::parameters_walls, std::to_string(wall_dump_id(w, k)), name);
+  for (std::size_t k = 0; k < world.walls.size(); ++k) {
+    const std::string name = world.walls[k].name.empty() ? "wall " + std::to_string(k) : world.walls[k].name;
+    f.write_string_attribute(sc::parameters_walls, std::to_string(wall_dump_id(world, k)), name);
   }
 }
 
@@ -271,7 +271,7 @@ void describe_scene(DumpWriter::State& s, const std::string& path, const Scene& 
   s.blade_wall = wall_named(scene.walls, sc::blade_wall_name);
 }
 
-DumpWriter DumpWriter::create(const std::string& path, const Scene& scene, const World& w, const DumpMeta& meta) {
+DumpWriter DumpWriter::create(const std::string& path, const Scene& scene, const World& world, const DumpMeta& meta) {
   auto st = std::make_unique<State>(h5::File::create(path));
   Timed timed{st->write_seconds};
   State& s = *st;
@@ -299,7 +299,7 @@ DumpWriter DumpWriter::create(const std::string& path, const Scene& scene, const
   // /timeseries: only with both walls the signals are about.
   if (s.signals) sc::create_timeseries(f);
 
-  write_parameters(f, scene, w, meta);
+  write_parameters(f, scene, world, meta);
   s.flush();
   s.sidecar();
   return DumpWriter(std::move(st));
@@ -349,28 +349,28 @@ DumpWriter DumpWriter::resume(const std::string& path, const Scene& scene, const
 
 // ------------------------------------------------------------------ frames
 
-void DumpWriter::write_particle_frame(const World& w) {
+void DumpWriter::write_particle_frame(const World& world) {
   State& s = live();
   Timed timed{s.write_seconds};
   const std::size_t n = s.slots;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> x(3 * n, nan), v(3 * n, nan), om(3 * n, nan);
   std::vector<std::int64_t> id(n, sc::empty_slot_id);
-  for (std::size_t i = 0; i < w.p.size(); ++i) {
-    const auto it = s.slot_of.find(w.p.id[i]);
+  for (std::size_t i = 0; i < world.p.size(); ++i) {
+    const auto it = s.slot_of.find(world.p.id[i]);
     if (it == s.slot_of.end())
-      throw IoError(s.path + ": expected particle ids of the initial scene, got id " + std::to_string(w.p.id[i]));
+      throw IoError(s.path + ": expected particle ids of the initial scene, got id " + std::to_string(world.p.id[i]));
     const std::size_t k = it->second;
     for (int c = 0; c < 3; ++c) {
-      x[3 * k + c] = w.p.x[i][c];
-      v[3 * k + c] = w.p.v[i][c];
-      om[3 * k + c] = w.p.w[i][c];
+      x[3 * k + c] = world.p.x[i][c];
+      v[3 * k + c] = world.p.v[i][c];
+      om[3 * k + c] = world.p.omega[i][c];
     }
-    id[k] = w.p.id[i];
+    id[k] = world.p.id[i];
   }
   h5::File& f = s.file;
-  f.append(step_of(sc::position), std::span<const std::int64_t>(&w.step, 1));
-  f.append(time_of(sc::position), std::span<const double>(&w.time, 1));
+  f.append(step_of(sc::position), std::span<const std::int64_t>(&world.step, 1));
+  f.append(time_of(sc::position), std::span<const double>(&world.time, 1));
   f.append(value_of(sc::position), std::span<const double>(x));
   f.append(value_of(sc::velocity), std::span<const double>(v));
   f.append(value_of(sc::angular_velocity), std::span<const double>(om));
@@ -379,22 +379,22 @@ void DumpWriter::write_particle_frame(const World& w) {
   const double e[3] = {edges.x(), edges.y(), edges.z()};
   f.append(value_of(sc::box_edges), std::span<const double>(e));
   ++s.counts.particle_frames;
-  s.last_particle_step = w.step;
-  s.frame_times.push_back(w.time);
+  s.last_particle_step = world.step;
+  s.frame_times.push_back(world.time);
   s.flush();
   s.sidecar();  // after the flush: the sidecar never names a frame the file lacks
 }
 
-void DumpWriter::write_contact_frame(const World& w, const std::optional<XzRegion>& region) {
+void DumpWriter::write_contact_frame(const World& world, const std::optional<XzRegion>& region) {
   State& s = live();
   Timed timed{s.write_seconds};
-  const std::vector<ContactRecord> rows = collect_contacts(w, region);
+  const std::vector<ContactRecord> rows = collect_contacts(world, region);
   h5::File& f = s.file;
   const std::int32_t limited = region ? 1 : 0;
   const double bounds[4] = {region ? region->x_min : s.box_lower.x(), region ? region->x_max : s.box_upper.x(),
                             region ? region->z_min : s.box_lower.z(), region ? region->z_max : s.box_upper.z()};
-  f.append(sc::contacts_step, std::span<const std::int64_t>(&w.step, 1));
-  f.append(sc::contacts_time, std::span<const double>(&w.time, 1));
+  f.append(sc::contacts_step, std::span<const std::int64_t>(&world.step, 1));
+  f.append(sc::contacts_time, std::span<const double>(&world.time, 1));
   f.append(k_region_limited, std::span<const std::int32_t>(&limited, 1));
   f.append(k_region, std::span<const double>(bounds));
   if (!rows.empty()) {
@@ -423,14 +423,14 @@ void DumpWriter::write_contact_frame(const World& w, const std::optional<XzRegio
   s.flush();
 }
 
-void DumpWriter::write_signals(const World& w) {
+void DumpWriter::write_signals(const World& world) {
   State& s = live();
   if (!s.signals) return;
   Timed timed{s.write_seconds};
-  const Wall& base = w.walls.at(static_cast<std::size_t>(s.base_wall));
-  const Wall& blade = w.walls.at(static_cast<std::size_t>(s.blade_wall));
-  s.sig_step.push_back(w.step);
-  s.sig_time.push_back(w.time);
+  const Wall& base = world.walls.at(static_cast<std::size_t>(s.base_wall));
+  const Wall& blade = world.walls.at(static_cast<std::size_t>(s.blade_wall));
+  s.sig_step.push_back(world.step);
+  s.sig_time.push_back(world.time);
   s.sig_base.insert(s.sig_base.end(), {base.force.x(), base.force.y(), base.force.z()});
   s.sig_blade.insert(s.sig_blade.end(), {blade.force.x(), blade.force.y(), blade.force.z()});
   s.sig_blade_pos.insert(s.sig_blade_pos.end(), {blade.upper().x(), 0.0, blade.lower().z()});
@@ -515,8 +515,8 @@ DumpSchedule scene_schedule(const Scene& scene, double dt) {
   return s;
 }
 
-std::optional<XzRegion> blade_edge_region(const World& w, const DumpSchedule& schedule) {
-  for (const Wall& wall : w.walls) {
+std::optional<XzRegion> blade_edge_region(const World& world, const DumpSchedule& schedule) {
+  for (const Wall& wall : world.walls) {
     if (wall.name != sc::blade_wall_name) continue;
     const double h = schedule.contact_region;
     return XzRegion{wall.lower().x() - h, wall.upper().x() + h, schedule.base_top_z - kRegionFloorBelowBase,
@@ -525,23 +525,23 @@ std::optional<XzRegion> blade_edge_region(const World& w, const DumpSchedule& sc
   return std::nullopt;
 }
 
-bool write_due_outputs(DumpWriter& dump, const World& w, const DumpSchedule& schedule) {
-  const std::int64_t step = w.step;
-  if (schedule.signals_due(step)) dump.write_signals(w);
+bool write_due_outputs(DumpWriter& dump, const World& world, const DumpSchedule& schedule) {
+  const std::int64_t step = world.step;
+  if (schedule.signals_due(step)) dump.write_signals(world);
   if (schedule.full_contact_frame_due(step)) {
-    dump.write_contact_frame(w);
+    dump.write_contact_frame(world);
   } else if (schedule.limited_contact_frame_due(step)) {
     // Without a blade there is no edge to limit to: the frame is then a full one.
-    dump.write_contact_frame(w, blade_edge_region(w, schedule));
+    dump.write_contact_frame(world, blade_edge_region(world, schedule));
   }
   if (!schedule.particle_frame_due(step)) return false;
-  dump.write_particle_frame(w);
+  dump.write_particle_frame(world);
   return true;
 }
 
 // ------------------------------------------------------------------ the run loop
 
-DumpRunResult run_with_dump(World& w, DumpWriter& dump, const DumpSchedule& schedule, const DumpRunOptions& o) {
+DumpRunResult run_with_dump(World& world, DumpWriter& dump, const DumpSchedule& schedule, const DumpRunOptions& o) {
   DumpRunResult res;
   const auto t0 = Clock::now();
   std::int64_t checkpointed = -1;
@@ -549,14 +549,14 @@ DumpRunResult run_with_dump(World& w, DumpWriter& dump, const DumpSchedule& sche
     if (o.checkpoint_path.empty()) return;
     dump.flush();  // the counts saved must be on disk
     const auto c0 = Clock::now();
-    save_checkpoint(o.checkpoint_path, w, CheckpointTags{dump_counters(dump.counts()), o.fingerprint});
+    save_checkpoint(o.checkpoint_path, world, CheckpointTags{dump_counters(dump.counts()), o.fingerprint});
     res.checkpoint_seconds += seconds_since(c0);
     ++res.checkpoints;
-    checkpointed = w.step;
+    checkpointed = world.step;
   };
   const auto outputs = [&] {
-    if (!write_due_outputs(dump, w, schedule)) return false;
-    if (o.on_particle_frame) o.on_particle_frame(w);
+    if (!write_due_outputs(dump, world, schedule)) return false;
+    if (o.on_particle_frame) o.on_particle_frame(world);
     checkpoint();
     return true;
   };
@@ -567,17 +567,17 @@ DumpRunResult run_with_dump(World& w, DumpWriter& dump, const DumpSchedule& sche
   loop.after_step = [&](const World& ww) { return outputs() && o.finished && o.finished(ww); };
   loop.on_progress = o.on_progress;
   loop.progress_period = o.progress_period;
-  const StepLoopResult steps = run_steps(w, schedule.end_step, loop);
+  const StepLoopResult steps = run_steps(world, schedule.end_step, loop);
   res.stats = steps.stats;
   res.stopped = steps.stopped;
   res.finished_early = steps.finished_early;
   if (res.stopped) {
     dump.flush();
-    if (checkpointed != w.step) checkpoint();
+    if (checkpointed != world.step) checkpoint();
     // Off the schedule, so after the checkpoint: a resume drops it again.
-    if (dump.last_particle_step() != w.step) {
-      dump.write_particle_frame(w);
-      if (o.on_particle_frame) o.on_particle_frame(w);
+    if (dump.last_particle_step() != world.step) {
+      dump.write_particle_frame(world);
+      if (o.on_particle_frame) o.on_particle_frame(world);
     }
   }
   dump.flush();

@@ -53,7 +53,7 @@ class DumpWriter {
  public:
   // Creates (truncates) the dump and writes everything fixed: /h5md, box origin, radius
   // and species by slot, /parameters and its walls, and the empty extendible datasets.
-  static DumpWriter create(const std::string& path, const Scene& scene, const World& w, const DumpMeta& meta);
+  static DumpWriter create(const std::string& path, const Scene& scene, const World& world, const DumpMeta& meta);
   // Reopens a dump read-write to continue it: cuts every extendible dataset back to
   // `counts` (rows written after the checkpoint are dropped) and rewrites the sidecar.
   // Throws IoError when the file has fewer rows than `counts` or another slot count.
@@ -63,15 +63,15 @@ class DumpWriter {
   DumpWriter& operator=(DumpWriter&&) noexcept;
   ~DumpWriter();  // closes (writing buffered signals) and swallows errors; call close() to see them
 
-  // One particle frame at w.step (position, velocity, angular velocity, id by slot, box),
+  // One particle frame at world.step (position, velocity, angular velocity, id by slot, box),
   // then flush() and the XDMF sidecar.
-  void write_particle_frame(const World& w);
+  void write_particle_frame(const World& world);
   // The contacts of this step (all, or those whose point lies in the region), with
   // /contacts/region_limited = 1 for a limited frame and /contacts/region its bounds; then flush().
-  void write_contact_frame(const World& w, const std::optional<XzRegion>& region = std::nullopt);
+  void write_contact_frame(const World& world, const std::optional<XzRegion>& region = std::nullopt);
   // One row of wall signals (base and blade force, blade position), buffered in memory and
   // appended in blocks: at every flush(), and at least every 0.05 s of wall-clock time.
-  void write_signals(const World& w);
+  void write_signals(const World& world);
   // Appends buffered signals and flushes the file (H5Fflush): what was written so far is on
   // disk and readable from a copy, or after a crash.
   void flush();
@@ -120,10 +120,10 @@ DumpSchedule scene_schedule(const Scene& s, double dt);
 
 // The region around the blade's bottom edge: x in [rear - h, front + h], z in
 // [base_top - 0.1 mm, bottom + h] (h = schedule.contact_region). Empty without a blade.
-std::optional<XzRegion> blade_edge_region(const World& w, const DumpSchedule& schedule);
+std::optional<XzRegion> blade_edge_region(const World& world, const DumpSchedule& schedule);
 
-// Writes whatever the schedule has for w.step. Returns true when that included a particle frame.
-bool write_due_outputs(DumpWriter& dump, const World& w, const DumpSchedule& schedule);
+// Writes whatever the schedule has for world.step. Returns true when that included a particle frame.
+bool write_due_outputs(DumpWriter& dump, const World& world, const DumpSchedule& schedule);
 
 struct DumpRunOptions {
   std::string checkpoint_path;  // empty: no checkpoints
@@ -146,13 +146,13 @@ struct DumpRunResult {
   std::int64_t checkpoints = 0;
 };
 
-// Runs w to schedule.end_step writing the dump. A fresh dump (no particle frame yet) first
+// Runs world to schedule.end_step writing the dump. A fresh dump (no particle frame yet) first
 // gets the outputs of the current step. After every scheduled particle frame the dump is
 // flushed and, with a checkpoint path, the state saved with the dump's counts. When stop()
 // asks, the run ends after the current step: buffered signals are written, a checkpoint is
 // saved, and a final particle frame is added if the step has none. That extra frame is not
 // in the checkpoint's counts, so a resume drops it and the dump continues on schedule. The
 // caller closes the dump.
-DumpRunResult run_with_dump(World& w, DumpWriter& dump, const DumpSchedule& schedule, const DumpRunOptions& options);
+DumpRunResult run_with_dump(World& world, DumpWriter& dump, const DumpSchedule& schedule, const DumpRunOptions& options);
 
 }  // namespace jam

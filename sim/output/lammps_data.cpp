@@ -91,13 +91,13 @@ LammpsData read_lammps_data(const std::string& path) {
         d.atoms.push_back(a);
       } else if (section == "Velocities") {
         std::int64_t id;
-        Vec3 v, w;
-        ss >> id >> v.x() >> v.y() >> v.z() >> w.x() >> w.y() >> w.z();
+        Vec3 v, omega;
+        ss >> id >> v.x() >> v.y() >> v.z() >> omega.x() >> omega.y() >> omega.z();
         if (!ss) fail("expected 'id vx vy vz wx wy wz'");
         const auto it = index.find(id);
         if (it == index.end()) fail("velocity for unknown atom id " + std::to_string(id));
         d.atoms[it->second].v = v;
-        d.atoms[it->second].omega = w;
+        d.atoms[it->second].omega = omega;
       }
       ++read;
     }

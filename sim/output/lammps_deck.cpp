@@ -147,19 +147,19 @@ LammpsDeck make_lammps_deck(const SpreadingCase& c, const std::string& command) 
   // Walls: fix wall/gran's E* is E/(2(1-nu)); dmt with the JKR pull-off force 3 pi gamma R
   // (4 pi gamma' R), and k_t = 8 G* given (its NULL is not 8 G*).
   const auto wall_args = [&](const PairParams& p) {
-    GranularArgs w = pair;
-    w.normal = "dmt " + g(2.0 * (1.0 - nu) * p.e_star) + " " + g(tsuji_e(p)) + " " + g(nu) + " " +
-               g(0.75 * 0.5 * p.work_of_adhesion);
-    w.kt = 8.0 * p.g_star;
-    w.x_gammat = p.tangential_damping_scale;
-    w.mu = p.friction;
+    GranularArgs wall = pair;
+    wall.normal = "dmt " + g(2.0 * (1.0 - nu) * p.e_star) + " " + g(tsuji_e(p)) + " " + g(nu) + " " +
+                  g(0.75 * 0.5 * p.work_of_adhesion);
+    wall.kt = 8.0 * p.g_star;
+    wall.x_gammat = p.tangential_damping_scale;
+    wall.mu = p.friction;
     if (p.rolling_friction > 0.0) {
       const RollingRepresentative rw = rolling_representative(p, median, sand.density, true);
-      w.k_roll = rw.k_roll;
-      w.gamma_roll = rw.gamma_roll;
-      w.mu_roll = p.rolling_friction;
+      wall.k_roll = rw.k_roll;
+      wall.gamma_roll = rw.gamma_roll;
+      wall.mu_roll = p.rolling_friction;
     }
-    return w;
+    return wall;
   };
   const GranularArgs base_wall = wall_args(pp), blade_wall = wall_args(pb);
 

@@ -75,29 +75,29 @@ std::string run_fingerprint(const Scene& s, const std::optional<SpreadingCase>& 
   };
   interaction(s.default_interaction);
   for (const auto& i : s.interactions) interaction(i);
-  for (const auto& w : s.walls) {
-    f.add(static_cast<int>(w.kind));
-    f.add(w.name);
-    f.add(w.material);
-    f.add(w.point);
-    f.add(w.normal);
-    f.add(w.lower);
-    f.add(w.upper);
-    for (const auto& seg : w.motion.segments) {
+  for (const auto& wall : s.walls) {
+    f.add(static_cast<int>(wall.kind));
+    f.add(wall.name);
+    f.add(wall.material);
+    f.add(wall.point);
+    f.add(wall.normal);
+    f.add(wall.lower);
+    f.add(wall.upper);
+    for (const auto& seg : wall.motion.segments) {
       f.add(seg.t_begin);
       f.add(seg.t_end);
       f.add(seg.v_begin);
       f.add(seg.v_end);
     }
-    f.add(w.top_z);
-    f.add(w.cap_radius);
-    f.add(w.cap_spacing);
-    f.add(w.cap_jitter);
-    f.add(w.cap_seed);
-    if (w.kind == WallKind::cone) {  // only then: older runs keep their fingerprints
-      f.add(w.lower_radius);
-      f.add(w.upper_radius);
-      f.add(w.height);
+    f.add(wall.top_z);
+    f.add(wall.cap_radius);
+    f.add(wall.cap_spacing);
+    f.add(wall.cap_jitter);
+    f.add(wall.cap_seed);
+    if (wall.kind == WallKind::cone) {  // only then: older runs keep their fingerprints
+      f.add(wall.lower_radius);
+      f.add(wall.upper_radius);
+      f.add(wall.height);
     }
   }
   for (const auto& p : s.particles) {
@@ -119,16 +119,16 @@ std::string run_fingerprint(const Scene& s, const std::optional<SpreadingCase>& 
   return hex(f.h);
 }
 
-std::string state_digest(const World& w) {
-  std::vector<std::size_t> order(w.p.size());
+std::string state_digest(const World& world) {
+  std::vector<std::size_t> order(world.p.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return w.p.id[a] < w.p.id[b]; });
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return world.p.id[a] < world.p.id[b]; });
   Fingerprint f;
   for (std::size_t i : order) {
-    f.add(w.p.id[i]);
-    f.add(w.p.x[i]);
-    f.add(w.p.v[i]);
-    f.add(w.p.w[i]);
+    f.add(world.p.id[i]);
+    f.add(world.p.x[i]);
+    f.add(world.p.v[i]);
+    f.add(world.p.omega[i]);
   }
   return hex(f.h);
 }

@@ -18,6 +18,6 @@ namespace jam {
 std::string run_fingerprint(const Scene& s, const std::optional<SpreadingCase>& c, const std::string& finished_rule);
 
 // 16 hex digits over the positions, velocities and angular velocities by id, every bit.
-std::string state_digest(const World& w);
+std::string state_digest(const World& world);
 
 }  // namespace jam

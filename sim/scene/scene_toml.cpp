@@ -315,10 +315,10 @@ WallKind parse_wall_kind(const Section& s) {
 // The allowed keys depend on the type, so `type` is read before the unknown-key
 // check and the message lists only the keys that make sense for this wall.
 WallSpec parse_wall(const Section& s) {
-  WallSpec w;
-  w.kind = parse_wall_kind(s);
+  WallSpec wall;
+  wall.kind = parse_wall_kind(s);
   Keys allowed = {"type", "name", "material"};
-  switch (w.kind) {
+  switch (wall.kind) {
     case WallKind::plane: allowed.insert(allowed.end(), {"point", "normal"}); break;
     case WallKind::block: allowed.insert(allowed.end(), {"lower", "upper", "motion"}); break;
     case WallKind::rough_plane:
@@ -330,37 +330,37 @@ WallSpec parse_wall(const Section& s) {
   }
   s.allow_only(allowed);
 
-  w.name = s.string("name", "");
-  w.material = s.required_string("material");
-  switch (w.kind) {
+  wall.name = s.string("name", "");
+  wall.material = s.required_string("material");
+  switch (wall.kind) {
     case WallKind::plane: {
-      w.point = s.required_vec3("point");
-      w.normal = s.vec3("normal", w.normal);
+      wall.point = s.required_vec3("point");
+      wall.normal = s.vec3("normal", wall.normal);
       // A zero normal is left for validate_scene to report.
-      if (w.normal.norm() > 0.0) w.normal.normalize();
+      if (wall.normal.norm() > 0.0) wall.normal.normalize();
       break;
     }
     case WallKind::block:
-      w.lower = s.required_vec3("lower");
-      w.upper = s.required_vec3("upper");
-      for (const Section& seg : s.tables("motion")) w.motion.segments.push_back(parse_segment(seg));
+      wall.lower = s.required_vec3("lower");
+      wall.upper = s.required_vec3("upper");
+      for (const Section& seg : s.tables("motion")) wall.motion.segments.push_back(parse_segment(seg));
       break;
     case WallKind::rough_plane:
-      w.top_z = s.number("top_z", w.top_z);
-      w.cap_radius = s.required_number("cap_radius");
-      w.cap_spacing = s.required_number("cap_spacing");
-      w.cap_jitter = s.number("cap_jitter", w.cap_jitter);
-      w.cap_seed = s.seed("cap_seed", w.cap_seed);
+      wall.top_z = s.number("top_z", wall.top_z);
+      wall.cap_radius = s.required_number("cap_radius");
+      wall.cap_spacing = s.required_number("cap_spacing");
+      wall.cap_jitter = s.number("cap_jitter", wall.cap_jitter);
+      wall.cap_seed = s.seed("cap_seed", wall.cap_seed);
       break;
     case WallKind::cone:
-      w.point = s.required_vec3("point");
-      w.lower_radius = s.required_number("lower_radius");
-      w.upper_radius = s.required_number("upper_radius");
-      w.height = s.required_number("height");
-      for (const Section& seg : s.tables("motion")) w.motion.segments.push_back(parse_segment(seg));
+      wall.point = s.required_vec3("point");
+      wall.lower_radius = s.required_number("lower_radius");
+      wall.upper_radius = s.required_number("upper_radius");
+      wall.height = s.required_number("height");
+      for (const Section& seg : s.tables("motion")) wall.motion.segments.push_back(parse_segment(seg));
       break;
   }
-  return w;
+  return wall;
 }
 
 ParticleSpec parse_particle(const Section& s) {
@@ -386,7 +386,7 @@ Scene parse_scene(const toml::table& root, const std::string& file) {
   scene.default_interaction = parse_default_interaction(top.table("interaction"));
   for (const Section& i : top.tables("interactions"))
     scene.interactions.push_back(parse_pair_interaction(i, scene.default_interaction));
-  for (const Section& w : top.tables("walls")) scene.walls.push_back(parse_wall(w));
+  for (const Section& wall : top.tables("walls")) scene.walls.push_back(parse_wall(wall));
   const auto particles = top.tables("particles");
   scene.particles.reserve(particles.size());
   for (const Section& p : particles) scene.particles.push_back(parse_particle(p));

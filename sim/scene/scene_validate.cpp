@@ -175,38 +175,38 @@ void check_motion(const std::string& key, const KinematicPath& path, const Check
   }
 }
 
-void check_wall_geometry(const std::string& key, const WallSpec& w, const Checker& c) {
-  switch (w.kind) {
+void check_wall_geometry(const std::string& key, const WallSpec& wall, const Checker& c) {
+  switch (wall.kind) {
     case WallKind::plane:
-      c.finite(key + ".point", w.point);
-      c.finite(key + ".normal", w.normal);
-      if (!(w.normal.norm() > 0.0)) c.fail(key + ".normal", "expected a non-zero vector, got " + vec(w.normal));
+      c.finite(key + ".point", wall.point);
+      c.finite(key + ".normal", wall.normal);
+      if (!(wall.normal.norm() > 0.0)) c.fail(key + ".normal", "expected a non-zero vector, got " + vec(wall.normal));
       break;
     case WallKind::block:
-      c.finite(key + ".lower", w.lower);
-      c.finite(key + ".upper", w.upper);
-      if (!(w.lower.array() < w.upper.array()).all())
-        c.fail(key + ".upper", "expected every component > lower " + vec(w.lower) + ", got " + vec(w.upper));
-      check_motion(key, w.motion, c);
+      c.finite(key + ".lower", wall.lower);
+      c.finite(key + ".upper", wall.upper);
+      if (!(wall.lower.array() < wall.upper.array()).all())
+        c.fail(key + ".upper", "expected every component > lower " + vec(wall.lower) + ", got " + vec(wall.upper));
+      check_motion(key, wall.motion, c);
       break;
     case WallKind::rough_plane:
-      c.finite(key + ".top_z", w.top_z);
-      c.positive(key + ".cap_radius", w.cap_radius);
+      c.finite(key + ".top_z", wall.top_z);
+      c.positive(key + ".cap_radius", wall.cap_radius);
       // Caps that do not overlap would leave holes a particle could fall into.
       // Below sqrt(2) R the caps overlap along the lattice diagonal too, so the surface has no holes.
-      if (!(w.cap_spacing > 0.0 && w.cap_spacing < std::sqrt(2.0) * w.cap_radius))
+      if (!(wall.cap_spacing > 0.0 && wall.cap_spacing < std::sqrt(2.0) * wall.cap_radius))
         c.fail(key + ".cap_spacing", "expected a value in (0, sqrt(2)*cap_radius) = (0, " +
-                                         general(std::sqrt(2.0) * w.cap_radius) + "), got " + general(w.cap_spacing));
-      c.non_negative(key + ".cap_jitter", w.cap_jitter);
+                                         general(std::sqrt(2.0) * wall.cap_radius) + "), got " + general(wall.cap_spacing));
+      c.non_negative(key + ".cap_jitter", wall.cap_jitter);
       break;
     case WallKind::cone:
-      c.finite(key + ".point", w.point);
-      c.non_negative(key + ".lower_radius", w.lower_radius);
-      c.non_negative(key + ".upper_radius", w.upper_radius);
-      c.non_negative(key + ".height", w.height);
-      if (!(w.height > 0.0 || w.lower_radius != w.upper_radius))
+      c.finite(key + ".point", wall.point);
+      c.non_negative(key + ".lower_radius", wall.lower_radius);
+      c.non_negative(key + ".upper_radius", wall.upper_radius);
+      c.non_negative(key + ".height", wall.height);
+      if (!(wall.height > 0.0 || wall.lower_radius != wall.upper_radius))
         c.fail(key + ".height", "expected > 0 (or two different radii, a flat ring); got a cone of no extent");
-      check_motion(key, w.motion, c);
+      check_motion(key, wall.motion, c);
       break;
   }
 }
@@ -217,13 +217,13 @@ void check_cones_clear_of_period(const Scene& s, const Checker& c) {
   double d_max = 0.0;
   for (const auto& p : s.particles) d_max = std::max(d_max, 2.0 * p.radius);
   for (std::size_t i = 0; i < s.walls.size(); ++i) {
-    const WallSpec& w = s.walls[i];
-    if (w.kind != WallKind::cone) continue;
-    const double reach = std::max(w.lower_radius, w.upper_radius) + d_max;
-    if (!(w.point.y() - reach >= s.domain.lower.y() && w.point.y() + reach <= s.domain.upper.y()))
+    const WallSpec& wall = s.walls[i];
+    if (wall.kind != WallKind::cone) continue;
+    const double reach = std::max(wall.lower_radius, wall.upper_radius) + d_max;
+    if (!(wall.point.y() - reach >= s.domain.lower.y() && wall.point.y() + reach <= s.domain.upper.y()))
       c.fail(at("walls", i) + ".point",
-             "expected the cone and one largest particle diameter around it (y in [" + general(w.point.y() - reach) +
-                 ", " + general(w.point.y() + reach) + "]) within the periodic y range [" + general(s.domain.lower.y()) +
+             "expected the cone and one largest particle diameter around it (y in [" + general(wall.point.y() - reach) +
+                 ", " + general(wall.point.y() + reach) + "]) within the periodic y range [" + general(s.domain.lower.y()) +
                  ", " + general(s.domain.upper.y()) + "]");
   }
 }
@@ -231,15 +231,15 @@ void check_cones_clear_of_period(const Scene& s, const Checker& c) {
 void check_walls(const std::vector<WallSpec>& walls, const MaterialNames& names, const Checker& c) {
   std::unordered_map<std::string, std::size_t> seen;  // named walls must be unique: dumps refer to them by name
   for (std::size_t i = 0; i < walls.size(); ++i) {
-    const WallSpec& w = walls[i];
+    const WallSpec& wall = walls[i];
     const std::string key = at("walls", i);
-    if (!w.name.empty()) {
-      const auto [it, inserted] = seen.emplace(w.name, i);
+    if (!wall.name.empty()) {
+      const auto [it, inserted] = seen.emplace(wall.name, i);
       if (!inserted)
-        c.fail(key + ".name", "duplicate wall name \"" + w.name + "\" (also " + at("walls", it->second) + ")");
+        c.fail(key + ".name", "duplicate wall name \"" + wall.name + "\" (also " + at("walls", it->second) + ")");
     }
-    names.require(key + ".material", w.material);
-    check_wall_geometry(key, w, c);
+    names.require(key + ".material", wall.material);
+    check_wall_geometry(key, wall, c);
   }
 }
 

@@ -8,8 +8,8 @@
 namespace jam {
 
 // The centre is inside the block (a deep penetration): push out through the nearest face.
-WallHit block_hit_inside(const Wall& w, const Vec3& x) {
-  const Vec3 lo = w.lower(), hi = w.upper();
+WallHit block_hit_inside(const Wall& wall, const Vec3& x) {
+  const Vec3 lo = wall.lower(), hi = wall.upper();
   double best = std::numeric_limits<double>::infinity();
   WallHit hit{Vec3(0, 0, 1), 0.0};
   for (int k = 0; k < 3; ++k) {
@@ -27,14 +27,14 @@ WallHit block_hit_inside(const Wall& w, const Vec3& x) {
   return hit;
 }
 
-WallHit cone_hit(const Wall& w, const Vec3& x) {
-  const Vec3 c = w.point + w.offset;
+WallHit cone_hit(const Wall& wall, const Vec3& x) {
+  const Vec3 c = wall.point + wall.offset;
   const double dx = x.x() - c.x(), dy = x.y() - c.y(), h = x.z() - c.z();
   const double rho = std::hypot(dx, dy);
   // Meridian from A = (lower_radius, 0) to B = (upper_radius, height).
-  const double sr = w.upper_radius - w.lower_radius, sh = w.height;
-  const double t = std::clamp(((rho - w.lower_radius) * sr + h * sh) / (sr * sr + sh * sh), 0.0, 1.0);
-  const double d_rho = rho - (w.lower_radius + t * sr), d_h = h - t * sh;
+  const double sr = wall.upper_radius - wall.lower_radius, sh = wall.height;
+  const double t = std::clamp(((rho - wall.lower_radius) * sr + h * sh) / (sr * sr + sh * sh), 0.0, 1.0);
+  const double d_rho = rho - (wall.lower_radius + t * sr), d_h = h - t * sh;
   const double dist = std::hypot(d_rho, d_h);
   // On the axis every azimuth is as close; any radial direction will do.
   const Vec3 e_rho = rho > 0.0 ? Vec3(dx / rho, dy / rho, 0.0) : Vec3(1, 0, 0);

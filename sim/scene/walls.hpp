@@ -55,31 +55,31 @@ struct WallHit {
 };
 
 // Inline: called for every particle and wall at every step.
-inline WallHit plane_hit(const Wall& w, const Vec3& x) { return {w.normal, (x - w.point).dot(w.normal)}; }
+inline WallHit plane_hit(const Wall& wall, const Vec3& x) { return {wall.normal, (x - wall.point).dot(wall.normal)}; }
 
 // Closest point of the box: faces, edges and corners alike.
-WallHit block_hit_inside(const Wall& w, const Vec3& x);
-inline WallHit block_hit(const Wall& w, const Vec3& x) {
-  const Vec3 q = x.cwiseMax(w.lower()).cwiseMin(w.upper());
+WallHit block_hit_inside(const Wall& wall, const Vec3& x);
+inline WallHit block_hit(const Wall& wall, const Vec3& x) {
+  const Vec3 q = x.cwiseMax(wall.lower()).cwiseMin(wall.upper());
   const Vec3 d = x - q;
   const double dist2 = d.squaredNorm();
   if (dist2 > 0.0) {
     const double dist = std::sqrt(dist2);
     return {d / dist, dist};
   }
-  return block_hit_inside(w, x);
+  return block_hit_inside(wall, x);
 }
 
 // Closest point of the conical shell's meridian segment, found in the half-plane
 // (rho, z) through the particle and the axis; the rims are the segment's ends.
-WallHit cone_hit(const Wall& w, const Vec3& x);
+WallHit cone_hit(const Wall& wall, const Vec3& x);
 
 // Any wall but the rough plane, whose caps are contacts of their own.
-inline WallHit wall_hit(const Wall& w, const Vec3& x) {
-  switch (w.kind) {
-    case WallKind::plane: return plane_hit(w, x);
-    case WallKind::block: return block_hit(w, x);
-    case WallKind::cone: return cone_hit(w, x);
+inline WallHit wall_hit(const Wall& wall, const Vec3& x) {
+  switch (wall.kind) {
+    case WallKind::plane: return plane_hit(wall, x);
+    case WallKind::block: return block_hit(wall, x);
+    case WallKind::cone: return cone_hit(wall, x);
     case WallKind::rough_plane: break;
   }
   return {Vec3(0, 0, 1), std::numeric_limits<double>::infinity()};
@@ -87,8 +87,8 @@ inline WallHit wall_hit(const Wall& w, const Vec3& x) {
 
 // A wall that never moves: a contact farther than the skin at a rebuild cannot
 // form before the next one.
-inline bool is_static_surface(const Wall& w) {
-  return w.kind == WallKind::plane || (w.kind == WallKind::cone && w.motion.segments.empty());
+inline bool is_static_surface(const Wall& wall) {
+  return wall.kind == WallKind::plane || (wall.kind == WallKind::cone && wall.motion.segments.empty());
 }
 
 RoughBase build_rough_base(const WallSpec& spec, int wall_index, const Box& box);

@@ -14,6 +14,7 @@ add_library(jamscope_schema STATIC
   h5_chunk_filters.cpp
   h5_file.cpp
   h5_string_heap.cpp
+  layer_criterion.cpp
   output_folder.cpp
   schema_check.cpp)
 add_library(jamscope::schema ALIAS jamscope_schema)

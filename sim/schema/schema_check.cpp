@@ -20,8 +20,8 @@ namespace {
 enum class Want { float64, floating, integer };
 enum class UnitRule { none, required, if_present };
 
-const char* want_text(Want w) {
-  switch (w) {
+const char* want_text(Want want) {
+  switch (want) {
     case Want::float64:
       return "a float64";
     case Want::floating:
@@ -32,8 +32,8 @@ const char* want_text(Want w) {
   return "?";
 }
 
-bool type_ok(h5::Type t, Want w) {
-  switch (w) {
+bool type_ok(h5::Type t, Want want) {
+  switch (want) {
     case Want::float64:
       return t == h5::Type::float64;
     case Want::floating:

@@ -285,6 +285,4 @@ set_tests_properties(cli_study_measured_bad_row PROPERTIES
   PASS_REGULAR_EXPRESSION "PASS: a bad measured row stops the study before any case")
 
 # C++ tests of the command line's own code.
-jamscope_test(apps_test_analyse_options test_analyse_options.cpp LIBS jamscope::cli)
-jamscope_test(apps_test_study_text test_study_text.cpp LIBS jamscope::cli)
-jamscope_test(apps_test_case_options test_case_options.cpp LIBS jamscope::cli)
+jamscope_test(apps_tests apps test_analyse_options.cpp test_study_text.cpp test_case_options.cpp LIBS jamscope::cli)

@@ -29,24 +29,24 @@ inline void make_hertz(Scene& s, double restitution = 0.7, double friction = 0.6
 }
 
 inline void add_particle(Scene& s, const Vec3& x, double r, const Vec3& v = Vec3::Zero(),
-                         const Vec3& w = Vec3::Zero()) {
+                         const Vec3& omega = Vec3::Zero()) {
   ParticleSpec p;
   p.position = x;
   p.velocity = v;
-  p.angular_velocity = w;
+  p.angular_velocity = omega;
   p.radius = r;
   p.material = "sand";
   s.particles.push_back(p);
 }
 
 inline void add_plane(Scene& s, const std::string& name, const Vec3& point, const Vec3& normal) {
-  WallSpec w;
-  w.kind = WallKind::plane;
-  w.name = name;
-  w.material = "sand";
-  w.point = point;
-  w.normal = normal;
-  s.walls.push_back(w);
+  WallSpec wall;
+  wall.kind = WallKind::plane;
+  wall.name = name;
+  wall.material = "sand";
+  wall.point = point;
+  wall.normal = normal;
+  s.walls.push_back(wall);
 }
 
 // Effective constants of the sand-sand pair.
@@ -56,10 +56,10 @@ inline double sphere_mass(double r, double rho = 2650.0) { return rho * 4.0 / 3.
 }  // namespace jam::test
 
 namespace jam::test {
-inline std::size_t index_of(const World& w, std::int64_t id) {
-  for (std::size_t i = 0; i < w.p.size(); ++i)
-    if (w.p.id[i] == id) return i;
-  return w.p.size();
+inline std::size_t index_of(const World& world, std::int64_t id) {
+  for (std::size_t i = 0; i < world.p.size(); ++i)
+    if (world.p.id[i] == id) return i;
+  return world.p.size();
 }
 
 // The smallest scene file with one cohesive sand: its [contact] section holds

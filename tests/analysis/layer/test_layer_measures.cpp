@@ -14,6 +14,7 @@
 #include "analysis/jam_layer/jam_layer_correlation.hpp"
 #include "analysis/layer/packing.hpp"
 #include "analysis/layer/size_distribution.hpp"
+#include "sim/schema/layer_criterion.hpp"
 
 namespace {
 
@@ -111,12 +112,12 @@ TEST(EmptyPatches, CornerContactKeepsTwoPatchesAndAnEmptyLayerIsOne) {
 
 TEST(Packing, SphereCutByTheRegionCountsItsInsidePart) {
   const double r = 50e-6, V = 4.0 / 3.0 * pi * r * r * r;
-  EXPECT_NEAR(sphere_volume_between(0.0, r, -1.0, 1.0), V, 1e-12 * V);
-  EXPECT_NEAR(sphere_volume_between(0.0, r, 0.0, 1.0), V / 2, 1e-12 * V);
-  EXPECT_EQ(sphere_volume_between(0.0, r, 2 * r, 1.0), 0.0);
+  EXPECT_NEAR(jam::schema::sphere_volume_between(0.0, r, -1.0, 1.0), V, 1e-12 * V);
+  EXPECT_NEAR(jam::schema::sphere_volume_between(0.0, r, 0.0, 1.0), V / 2, 1e-12 * V);
+  EXPECT_EQ(jam::schema::sphere_volume_between(0.0, r, 2 * r, 1.0), 0.0);
   // A cap of height h = r/4: pi h^2 (3r - h) / 3.
   const double h = r / 4;
-  EXPECT_NEAR(sphere_volume_between(0.0, r, r - h, 1.0), pi * h * h * (3 * r - h) / 3, 1e-12 * V);
+  EXPECT_NEAR(jam::schema::sphere_volume_between(0.0, r, r - h, 1.0), pi * h * h * (3 * r - h) / 3, 1e-12 * V);
 
   // phi: a whole sphere, one cut in half by x_max and one outside.
   const std::vector<double> x{0.5e-3, 1e-3, 2e-3}, rs{r, r, r};

@@ -40,30 +40,30 @@ World squeeze() {
   return make_world(s);
 }
 
-double pair_overlap(const World& w) { return kSmall + kBig - (w.p.x[1] - w.p.x[0]).norm(); }
+double pair_overlap(const World& world) { return kSmall + kBig - (world.p.x[1] - world.p.x[0]).norm(); }
 }  // namespace
 
 TEST(DeepOverlap, IsRecordedWhileTheChainIsSqueezedThenStopsPastTheSmallerRadius) {
-  World w = squeeze();
-  ASSERT_EQ(w.overlap.step, -1);
+  World world = squeeze();
+  ASSERT_EQ(world.overlap.step, -1);
   // Down to 0.8 of the small radius: no error, and the record follows.
-  while (pair_overlap(w) < 0.8 * kSmall) ASSERT_NO_THROW(advance(w)) << "step " << w.step;
-  EXPECT_GT(w.overlap.deepest, 0.79);
-  EXPECT_LT(w.overlap.deepest, 0.81);
-  EXPECT_EQ(w.overlap.id_i + w.overlap.id_j, 15);  // the pair 7-8
-  EXPECT_GT(w.overlap.deep_pair_steps, 0);
-  EXPECT_LE(w.overlap.step, w.step);
+  while (pair_overlap(world) < 0.8 * kSmall) ASSERT_NO_THROW(advance(world)) << "step " << world.step;
+  EXPECT_GT(world.overlap.deepest, 0.79);
+  EXPECT_LT(world.overlap.deepest, 0.81);
+  EXPECT_EQ(world.overlap.id_i + world.overlap.id_j, 15);  // the pair 7-8
+  EXPECT_GT(world.overlap.deep_pair_steps, 0);
+  EXPECT_LE(world.overlap.step, world.step);
   // The three contacts in series take up the block's travel (quasi-static: the
   // block moves 0.1 m/s, far below the wave speed).
-  const double travel = kSpeed * w.time;
-  const double base = kSmall - w.p.x[0].z(), top = w.p.x[1].z() + kBig - (2 * kSmall + 2 * kBig - travel);
-  EXPECT_NEAR(base + pair_overlap(w) + top, travel, 0.02 * travel);
+  const double travel = kSpeed * world.time;
+  const double base = kSmall - world.p.x[0].z(), top = world.p.x[1].z() + kBig - (2 * kSmall + 2 * kBig - travel);
+  EXPECT_NEAR(base + pair_overlap(world) + top, travel, 0.02 * travel);
   // Past the small radius: the step that gets there throws, naming it.
   try {
-    for (int k = 0; k < 100000; ++k) advance(w);
-    FAIL() << "no error at an overlap of " << pair_overlap(w) / kSmall << " of the smaller radius";
+    for (int k = 0; k < 100000; ++k) advance(world);
+    FAIL() << "no error at an overlap of " << pair_overlap(world) / kSmall << " of the smaller radius";
   } catch (const SimulationError& e) {
     EXPECT_NE(std::string(e.what()).find("past the smaller particle radius"), std::string::npos) << e.what();
-    EXPECT_GT(pair_overlap(w), kSmall);
+    EXPECT_GT(pair_overlap(world), kSmall);
   }
 }

@@ -41,7 +41,7 @@ TEST(Rolling, SlowsAndStopsAsPredicted) {
   advance(w, static_cast<std::int64_t>(1.0 * t_stop / w.dt));
   EXPECT_NEAR(w.p.x[0].x() - x0, d_stop, 0.03 * d_stop);
   EXPECT_LT(std::abs(w.p.v[0].x()), 0.01 * kV0);
-  EXPECT_LT(std::abs(w.p.w[0].y()), 0.01 * kV0 / kR);
+  EXPECT_LT(std::abs(w.p.omega[0].y()), 0.01 * kV0 / kR);
 }
 
 TEST(Rolling, KeepsRollingWithoutResistance) {
@@ -50,6 +50,6 @@ TEST(Rolling, KeepsRollingWithoutResistance) {
   const double t = 0.01;
   advance(w, static_cast<std::int64_t>(t / w.dt));
   EXPECT_NEAR(w.p.v[0].x(), kV0, 1e-3 * kV0);
-  EXPECT_NEAR(w.p.w[0].y(), kV0 / kR, 1e-3 * kV0 / kR);
+  EXPECT_NEAR(w.p.omega[0].y(), kV0 / kR, 1e-3 * kV0 / kR);
   EXPECT_NEAR(w.p.x[0].x() - x0, kV0 * t, 1e-3 * kV0 * t);
 }

@@ -34,7 +34,7 @@ std::vector<double> run(int threads) {
     const auto id = static_cast<std::size_t>(w.p.id[i]);
     for (int k = 0; k < 3; ++k) {
       out[id * 6 + k] = w.p.x[i][k];
-      out[id * 6 + 3 + k] = w.p.w[i][k];
+      out[id * 6 + 3 + k] = w.p.omega[i][k];
     }
   }
   return out;

@@ -67,19 +67,19 @@ class DumpWriterTest : public ::testing::Test {
 // Every bit of a particle's state, by id.
 struct State {
   std::vector<std::int64_t> ids;
-  std::vector<double> values;  // x, v, w per id, in id order
+  std::vector<double> values;  // x, v, omega per id, in id order
   std::int64_t step = 0;
 };
 
-State state_of(const World& w) {
-  std::vector<std::size_t> order(w.p.size());
+State state_of(const World& world) {
+  std::vector<std::size_t> order(world.p.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return w.p.id[a] < w.p.id[b]; });
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return world.p.id[a] < world.p.id[b]; });
   State s;
-  s.step = w.step;
+  s.step = world.step;
   for (std::size_t i : order) {
-    s.ids.push_back(w.p.id[i]);
-    for (const Vec3* v : {&w.p.x[i], &w.p.v[i], &w.p.w[i]}) s.values.insert(s.values.end(), {v->x(), v->y(), v->z()});
+    s.ids.push_back(world.p.id[i]);
+    for (const Vec3* v : {&world.p.x[i], &world.p.v[i], &world.p.omega[i]}) s.values.insert(s.values.end(), {v->x(), v->y(), v->z()});
   }
   return s;
 }
@@ -111,22 +111,22 @@ struct RunSetup {
 // Fresh: a new dump from step 0. Resumed: make_world, load_checkpoint, reopen the dump.
 Outcome run(const RunSetup& r, bool resume) {
   const Scene scene = build_spreading_scene(r.c);
-  World w = make_world(scene);
-  const DumpSchedule schedule = spreading_schedule(r.c, w.dt);
+  World world = make_world(scene);
+  const DumpSchedule schedule = spreading_schedule(r.c, world.dt);
   DumpWriter dump = [&] {
-    if (!resume) return DumpWriter::create(r.dump, scene, w, spreading_dump_meta(r.c));
-    const CheckpointTags tags = load_checkpoint(r.checkpoint, w);
+    if (!resume) return DumpWriter::create(r.dump, scene, world, spreading_dump_meta(r.c));
+    const CheckpointTags tags = load_checkpoint(r.checkpoint, world);
     return DumpWriter::resume(r.dump, scene, dump_counts_from(tags.counters, r.checkpoint));
   }();
   DumpRunOptions o;
   o.checkpoint_path = r.checkpoint;
   if (r.stop) o.stop = [&](const World& ww) { return r.stop(ww, dump); };
   o.on_particle_frame = r.on_particle_frame;
-  const DumpRunResult res = run_with_dump(w, dump, schedule, o);
+  const DumpRunResult res = run_with_dump(world, dump, schedule, o);
   Outcome out;
   out.counts = dump.counts();
   dump.close();
-  out.final = state_of(w);
+  out.final = state_of(world);
   out.schedule = schedule;
   out.stopped = res.stopped;
   return out;
@@ -402,7 +402,7 @@ TEST_F(DumpWriterTest, AStoppedAndResumedRunWritesTheSameDumpAsAnUninterruptedOn
     RunSetup r;
     r.dump = file("run.h5");
     r.checkpoint = file("run.h5.checkpoint");
-    r.stop = [&](const World& w, const DumpWriter&) { return w.step == stop_at; };
+    r.stop = [&](const World& world, const DumpWriter&) { return world.step == stop_at; };
     const Outcome first = run(r, false);
     ASSERT_TRUE(first.stopped);
     EXPECT_EQ(first.final.step, stop_at);

@@ -19,46 +19,46 @@ using namespace jam::test;
 namespace {
 
 Wall funnel_wall() {
-  Wall w;
-  w.kind = WallKind::cone;
-  w.point = Vec3(0.3, -0.2, 1.0);
-  w.lower_radius = 0.25;
-  w.upper_radius = 1.0;
-  w.height = 1.3;
-  return w;
+  Wall wall;
+  wall.kind = WallKind::cone;
+  wall.point = Vec3(0.3, -0.2, 1.0);
+  wall.lower_radius = 0.25;
+  wall.upper_radius = 1.0;
+  wall.height = 1.3;
+  return wall;
 }
 
 // The shell point at azimuth phi and meridian fraction t.
-Vec3 shell_point(const Wall& w, double phi, double t) {
-  const double rho = w.lower_radius + t * (w.upper_radius - w.lower_radius);
-  return w.point + Vec3(rho * std::cos(phi), rho * std::sin(phi), t * w.height);
+Vec3 shell_point(const Wall& wall, double phi, double t) {
+  const double rho = wall.lower_radius + t * (wall.upper_radius - wall.lower_radius);
+  return wall.point + Vec3(rho * std::cos(phi), rho * std::sin(phi), t * wall.height);
 }
 
 }  // namespace
 
 TEST(ConeWall, ClosestPointMatchesABruteForceSearchOverTheShell) {
-  const Wall w = funnel_wall();
+  const Wall wall = funnel_wall();
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.6, 1.6), uz(-0.5, 3.0);
   const int n_phi = 720, n_t = 600;
-  const double pitch = std::max(2.0 * M_PI * w.upper_radius / n_phi, std::hypot(0.75, 1.3) / n_t);
+  const double pitch = std::max(2.0 * M_PI * wall.upper_radius / n_phi, std::hypot(0.75, 1.3) / n_t);
   for (int q = 0; q < 150; ++q) {
     // Inside, outside, below the outlet, above the rim and on the axis.
-    Vec3 x = w.point + Vec3(u(rng), u(rng), uz(rng));
-    if (q == 0) x = w.point + Vec3(0, 0, 0.4);
-    const WallHit hit = wall_hit(w, x);
+    Vec3 x = wall.point + Vec3(u(rng), u(rng), uz(rng));
+    if (q == 0) x = wall.point + Vec3(0, 0, 0.4);
+    const WallHit hit = wall_hit(wall, x);
     ASSERT_NEAR(hit.n.norm(), 1.0, 1e-12) << q;
     // The foot of the normal lies on the shell.
     const Vec3 foot = x - hit.dist * hit.n;
-    const double rho = std::hypot(foot.x() - w.point.x(), foot.y() - w.point.y());
-    const double t = (foot.z() - w.point.z()) / w.height;
+    const double rho = std::hypot(foot.x() - wall.point.x(), foot.y() - wall.point.y());
+    const double t = (foot.z() - wall.point.z()) / wall.height;
     EXPECT_GE(t, -1e-12) << q;
     EXPECT_LE(t, 1.0 + 1e-12) << q;
-    EXPECT_NEAR(rho, w.lower_radius + t * (w.upper_radius - w.lower_radius), 1e-12) << q;
+    EXPECT_NEAR(rho, wall.lower_radius + t * (wall.upper_radius - wall.lower_radius), 1e-12) << q;
     double best = INFINITY;
     for (int i = 0; i < n_phi; ++i)
       for (int j = 0; j <= n_t; ++j)
-        best = std::min(best, (x - shell_point(w, 2.0 * M_PI * i / n_phi, static_cast<double>(j) / n_t)).norm());
+        best = std::min(best, (x - shell_point(wall, 2.0 * M_PI * i / n_phi, static_cast<double>(j) / n_t)).norm());
     // No sample is closer than the hit, and the nearest sample is within one pitch of it.
     EXPECT_GE(best, hit.dist - 1e-12) << q;
     EXPECT_LE(best, hit.dist + pitch) << q;
@@ -66,24 +66,24 @@ TEST(ConeWall, ClosestPointMatchesABruteForceSearchOverTheShell) {
 }
 
 TEST(ConeWall, RimsAndFacesGiveTheirOwnNormals) {
-  const Wall w = funnel_wall();
+  const Wall wall = funnel_wall();
   // Straight above the upper rim: the rim circle is the closest point.
-  const WallHit rim = cone_hit(w, w.point + Vec3(w.upper_radius, 0, w.height + 0.2));
+  const WallHit rim = cone_hit(wall, wall.point + Vec3(wall.upper_radius, 0, wall.height + 0.2));
   EXPECT_NEAR(rim.dist, 0.2, 1e-12);
   EXPECT_NEAR(rim.n.z(), 1.0, 1e-12);
   // On the inner face's normal line: the normal points inwards and up.
   const double len = std::hypot(0.75, 1.3);
   const Vec3 inward(-1.3 / len, 0.0, 0.75 / len);
-  const WallHit face = cone_hit(w, shell_point(w, 0.0, 0.5) + 0.05 * inward);
+  const WallHit face = cone_hit(wall, shell_point(wall, 0.0, 0.5) + 0.05 * inward);
   EXPECT_NEAR(face.dist, 0.05, 1e-12);
   EXPECT_NEAR((face.n - inward).norm(), 0.0, 1e-12);
   // The same point outside the shell: the normal flips.
-  const WallHit out = cone_hit(w, shell_point(w, 0.0, 0.5) - 0.05 * inward);
+  const WallHit out = cone_hit(wall, shell_point(wall, 0.0, 0.5) - 0.05 * inward);
   EXPECT_NEAR((out.n + inward).norm(), 0.0, 1e-12);
   // A lifted cone carries its rims with it.
-  Wall lifted = w;
+  Wall lifted = wall;
   lifted.offset = Vec3(0, 0, 0.5);
-  EXPECT_NEAR(cone_hit(lifted, w.point + Vec3(w.upper_radius, 0, w.height + 0.7)).dist, 0.2, 1e-12);
+  EXPECT_NEAR(cone_hit(lifted, wall.point + Vec3(wall.upper_radius, 0, wall.height + 0.7)).dist, 0.2, 1e-12);
 }
 
 // A frictionless grain on the inner face of a funnel whose wall makes alpha with the
@@ -111,17 +111,17 @@ TEST(ConeWall, AFrictionlessGrainSlidesDownTheInnerFaceAtGCosAlpha) {
     const Vec3 inward(-std::cos(alpha), 0.0, std::sin(alpha));
     const double h = 5e-3;
     add_particle(s, Vec3(c.lower_radius + h * std::tan(alpha), 0.0, h) + (r - overlap) * inward, r);
-    World w = make_world(s);
+    World wall = make_world(s);
     const double t = 6e-3;
-    const auto half = static_cast<std::int64_t>(0.5 * t / w.dt);
-    advance(w, half);
-    const double v1 = w.p.v[0].dot(down_slope);
-    advance(w, half);
-    const double dv = w.p.v[0].dot(down_slope) - v1;
+    const auto half = static_cast<std::int64_t>(0.5 * t / wall.dt);
+    advance(wall, half);
+    const double v1 = wall.p.v[0].dot(down_slope);
+    advance(wall, half);
+    const double dv = wall.p.v[0].dot(down_slope) - v1;
     const double a = g * std::cos(alpha);
     EXPECT_NEAR(dv, 0.5 * a * t, 0.01 * 0.5 * a * t) << alpha_deg;
-    EXPECT_NEAR(w.p.x[0].y(), 0.0, 1e-12) << alpha_deg;
-    EXPECT_GT(w.walls[0].force.norm(), 0.5 * fn) << "the grain presses on the funnel";
+    EXPECT_NEAR(wall.p.x[0].y(), 0.0, 1e-12) << alpha_deg;
+    EXPECT_GT(wall.walls[0].force.norm(), 0.5 * fn) << "the grain presses on the funnel";
   }
 }
 
