@@ -7,9 +7,9 @@ add_library(jamscope::cli ALIAS jamscope_cli)
 target_link_libraries(jamscope_cli PUBLIC jamscope::sim jamscope::analysis CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus)
 target_include_directories(jamscope_cli PUBLIC ${PROJECT_SOURCE_DIR})
-# CLI11 and nlohmann-json are header-only and take ~9 s of each command file's compile:
-# parsed once here instead.
-target_precompile_headers(jamscope_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>)
+# The command files share their heavy headers (CLI11, nlohmann-json, the analysis'): a unity
+# build parses and instantiates them once per batch of files.
+set_target_properties(jamscope_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
 
 add_executable(jamscope main.cpp)
 target_link_libraries(jamscope PRIVATE jamscope::cli)

@@ -27,6 +27,9 @@ function(jamscope_test name top)
     return()
   endif()
   add_executable(${name} ${sources})
+  # A folder's test files share GoogleTest's and the libraries' headers: compiled in batches
+  # of four (a unity build), they are parsed once per batch.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
                        PROPERTIES ENVIRONMENT "JAMSCOPE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"

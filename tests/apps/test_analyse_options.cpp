@@ -10,7 +10,7 @@
 #include "analysis/pipeline/analysis_params.hpp"
 #include "apps/commands.hpp"
 
-namespace {
+namespace test_analyse_options {
 
 TEST(AnalyseOptions, OneOptionPerRegistryKey) {
   CLI::App app("jamscope");
@@ -32,4 +32,4 @@ TEST(AnalyseOptions, OneOptionPerRegistryKey) {
   }
 }
 
-}  // namespace
+}  // namespace test_analyse_options

@@ -8,7 +8,7 @@
 #include "apps/case_options.hpp"
 #include "sim/schema/errors.hpp"
 
-namespace {
+namespace test_case_options {
 
 using jam::app::apply_case_setting;
 using jam::app::spreading_case_from;
@@ -72,4 +72,4 @@ TEST(CaseOptions, ShellWordsGiveTheSameCaseBack) {
   EXPECT_EQ(words, "--preset quick --gap 0.0004179 --base rough --set 'title=two words' --set blade_speed=0.05");
 }
 
-}  // namespace
+}  // namespace test_case_options

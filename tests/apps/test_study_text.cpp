@@ -7,7 +7,7 @@
 #include "apps/study_runner.hpp"
 #include "sim/schema/errors.hpp"
 
-namespace {
+namespace test_study_text {
 
 using jam::app::parse_study_text;
 
@@ -76,4 +76,4 @@ TEST(StudyText, MistakesNameTheFileAndTheKey) {
   EXPECT_TRUE(has(refusal("gaps = [1e-4\n"), "study.toml: line ")) << refusal("gaps = [1e-4\n");
 }
 
-}  // namespace
+}  // namespace test_study_text

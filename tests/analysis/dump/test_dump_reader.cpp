@@ -25,7 +25,7 @@
 #include "tests/support/test_helpers.hpp"
 #include "tests/fuzz/read_whole_dump.hpp"
 
-namespace {
+namespace test_dump_reader {
 
 namespace fs = std::filesystem;
 namespace sc = jam::schema;
@@ -747,7 +747,6 @@ TEST_F(DumpTest, ReadsARunSizedDumpQuickly) {
   EXPECT_LT(frames_s, 20.0);
 }
 
-}  // namespace
 
 // Inputs the fuzz targets found (tests/data/fuzz/fuzz_dump_bytes): each is refused with a
 // jam::Error, or read, but never crashes or makes the reader (or libhdf5) allocate what
@@ -820,3 +819,5 @@ TEST(DumpReaderFuzzFindings, SkippedFiltersOnACompressedChunkAreRefusedBeforeThe
             std::string::npos)
       << b;
 }
+
+}  // namespace test_dump_reader

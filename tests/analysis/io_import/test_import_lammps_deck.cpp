@@ -20,7 +20,7 @@
 #include "sim/schema/schema.hpp"
 #include "tests/support/test_helpers.hpp"
 
-namespace {
+namespace test_import_lammps_deck {
 
 namespace fs = std::filesystem;
 namespace io = jam::io_import;
@@ -242,4 +242,4 @@ TEST(ImportExportedDeck, ARunThatDidNotFinishIsRefusedUnlessAsked) {
       << msg;
 }
 
-}  // namespace
+}  // namespace test_import_lammps_deck

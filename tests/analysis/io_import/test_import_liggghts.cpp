@@ -40,7 +40,7 @@
 #include "tests/support/synthetic_dump.hpp"
 #include "tests/support/test_helpers.hpp"
 
-namespace {
+namespace test_import_liggghts {
 
 namespace fs = std::filesystem;
 namespace sc = jam::schema;
@@ -1217,4 +1217,4 @@ TEST_F(ImportBadInput, OptionsAreChecked) {
   EXPECT_TRUE(contains(fails(), "missing.dump: cannot open"));
 }
 
-}  // namespace
+}  // namespace test_import_liggghts

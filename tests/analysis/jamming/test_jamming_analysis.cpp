@@ -37,7 +37,7 @@
 #include "tests/support/synthetic_dump.hpp"
 #include "tests/support/test_helpers.hpp"
 
-namespace {
+namespace test_jamming_analysis {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -838,4 +838,4 @@ TEST(Plot, WritesAPngAtomically) {
   EXPECT_THROW(ax.plot(std::vector<double>{1, 2}, std::vector<double>{1}, {}), std::invalid_argument);
 }
 
-}  // namespace
+}  // namespace test_jamming_analysis

@@ -23,7 +23,7 @@
 #include "tests/support/synthetic_dump.hpp"
 #include "tests/support/test_helpers.hpp"
 
-namespace {
+namespace test_layer_analysis {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -273,4 +273,4 @@ TEST(LayerAnalysis, BadRegionsAndMissingFrames) {
   }
 }
 
-}  // namespace
+}  // namespace test_layer_analysis

@@ -16,7 +16,7 @@
 #include "analysis/layer/exact_coverage.hpp"
 #include "tests/support/test_helpers.hpp"
 
-namespace {
+namespace test_layer_coverage {
 
 using jam::layer::Disc;
 using jam::layer::Region;
@@ -239,4 +239,4 @@ TEST(CoverageImage, TopViewShowsTheHighestSphere) {
   EXPECT_EQ(a[0], -1);
 }
 
-}  // namespace
+}  // namespace test_layer_coverage

@@ -16,7 +16,7 @@
 #include "analysis/layer/size_distribution.hpp"
 #include "sim/schema/layer_criterion.hpp"
 
-namespace {
+namespace test_layer_measures {
 
 using namespace jam::layer;
 using namespace jam::jam_layer;
@@ -215,4 +215,4 @@ TEST(JamLayerCorrelation, FindsAPlantedEffectAndNoneWhereThereIsNone) {
   EXPECT_FALSE(correlate_jams_with_layer(col, x0, dx, out).has_value());
 }
 
-}  // namespace
+}  // namespace test_layer_measures

@@ -22,7 +22,7 @@
 #include "analysis/layer/photo_layer.hpp"
 #include "sim/schema/errors.hpp"
 
-namespace {
+namespace test_photo_layer {
 
 using namespace jam::layer;
 
@@ -293,4 +293,4 @@ TEST(LayerRender, LayerImageOfTheRenderAgreesWithTheAnalysis) {
   EXPECT_NEAR(analyse_photo(render_layer(a, small), p, "small render").patches.empty_fraction, empty, 0.005);
 }
 
-}  // namespace
+}  // namespace test_photo_layer

@@ -21,7 +21,7 @@
 
 #include "tests/support/test_helpers.hpp"
 
-namespace {
+namespace test_jammed_clusters {
 
 using namespace jam::network;
 
@@ -678,7 +678,6 @@ TEST(JammedEvents, PrimaryFirstOrdersTiesByLength) {
   EXPECT_TRUE(primary_first(a, c));
 }
 
-}  // namespace
 
 // What analyse does with a long event of a big dump: each frame searched on its own as it
 // is read, then grouped. The result must be the one of the whole event at once.
@@ -702,3 +701,5 @@ TEST(JammedEvents, StreamedFramesGroupLikeTheWholeEvent) {
   bad.min_jaccard = 0.0;
   EXPECT_THROW(group_event_clusters({}, bad), std::invalid_argument);
 }
+
+}  // namespace test_jammed_clusters

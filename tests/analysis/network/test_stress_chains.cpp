@@ -20,7 +20,7 @@
 
 #include "tests/support/test_helpers.hpp"
 
-namespace {
+namespace test_stress_chains {
 
 using namespace jam::network;
 
@@ -374,4 +374,4 @@ TEST(StressChains, ResultDoesNotDependOnInputOrder) {
     EXPECT_EQ(s.chains[k].particle_ids, ref.chains[k].particle_ids);
 }
 
-}  // namespace
+}  // namespace test_stress_chains

@@ -13,7 +13,7 @@
 #include "analysis/pipeline/analysis_params.hpp"
 #include "sim/schema/errors.hpp"
 
-namespace {
+namespace test_analysis_params {
 
 using nlohmann::json;
 using jam::pipeline::AnalysisParams;
@@ -119,4 +119,4 @@ TEST(AnalysisParamsRegistry, TextOfTheWrongKindIsRefusedWithWhatWasExpected) {
   }
 }
 
-}  // namespace
+}  // namespace test_analysis_params

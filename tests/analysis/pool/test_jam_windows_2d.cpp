@@ -26,7 +26,7 @@
 #include "tests/support/synthetic_case.hpp"
 #include "tests/support/test_helpers.hpp"
 
-namespace {
+namespace test_jam_windows_2d {
 
 namespace fs = std::filesystem;
 using namespace jam;
@@ -337,4 +337,4 @@ TEST(JamWindows2D, NarrowStripBehindChainsFoundAndStartPeaksGetNoWindow) {
               100 * n.correlation.overall->mean_effect);
 }
 
-}  // namespace
+}  // namespace test_jam_windows_2d

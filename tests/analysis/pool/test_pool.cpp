@@ -22,7 +22,7 @@
 #include "tests/support/synthetic_case.hpp"
 #include "tests/support/test_helpers.hpp"
 
-namespace {
+namespace test_pool {
 
 namespace fs = std::filesystem;
 using namespace jam;
@@ -368,4 +368,4 @@ TEST(PoolStatistics, RanksTestsAndIntervals) {
   EXPECT_DOUBLE_EQ(permutation_p(std::vector<double>{0.0, 1.0, 2.0}, 1.0), 3.0 / 4.0);
 }
 
-}  // namespace
+}  // namespace test_pool

@@ -13,7 +13,7 @@
 #include "analysis/pool/large_particles.hpp"
 #include "analysis/stats/statistics.hpp"
 
-namespace {
+namespace test_pool_claims {
 
 using namespace jam;
 
@@ -121,4 +121,4 @@ TEST(PoolClaims, PersistentChainsWithLargerRatiosAreFoundAndStartEventsLeftOut) 
   EXPECT_EQ(two.points.size(), 48u);  // every chain here has 2 particles
 }
 
-}  // namespace
+}  // namespace test_pool_claims

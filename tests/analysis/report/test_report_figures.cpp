@@ -22,7 +22,7 @@ using nlohmann::json;
 using jam::testing::io_error_of;
 using jam::testing::ScratchDir;
 
-namespace {
+namespace test_report_figures {
 
 void write(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
@@ -31,7 +31,6 @@ void write(const fs::path& p, const std::string& text) {
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
-}  // namespace
 
 TEST(NumericCsv, ReadsColumnsByNameWithEmptyCellsAsNaN) {
   ScratchDir d("numeric_csv");
@@ -243,3 +242,5 @@ TEST(VegaBundle, DebiansModulesAreWrappedInDependencyOrder) {
   EXPECT_FALSE(contains(s, "sourceMappingURL"));
   EXPECT_TRUE(contains(s, "return {parse: mods['vega-parser'].parse, View: mods['vega-view'].View};"));
 }
+
+}  // namespace test_report_figures

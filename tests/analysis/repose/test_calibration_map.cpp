@@ -11,7 +11,7 @@
 using namespace jam;
 using namespace jam::repose;
 
-namespace {
+namespace test_calibration_map {
 
 CalibrationPoint point(const std::vector<std::pair<std::string, std::string>>& values, std::vector<double> angles,
                        double density = 1500.0) {
@@ -32,7 +32,6 @@ CalibrationPoint point(const std::vector<std::pair<std::string, std::string>>& v
   return p;
 }
 
-}  // namespace
 
 TEST(CalibrationMap, StudentQuantilesAreTheTablesAndTheExpansion) {
   EXPECT_DOUBLE_EQ(stats::student_t_975(2), 4.303);
@@ -178,3 +177,5 @@ TEST(CalibrationMap, ModelChoicesHaveNoCurveAndTooFewSeedsNoInterval) {
   EXPECT_TRUE(j["points"][2]["angle_deg"]["mean"].is_null());
   EXPECT_FALSE(calibration_png(m).empty());
 }
+
+}  // namespace test_calibration_map

@@ -13,7 +13,7 @@
 #include "analysis/repose/repose_outputs.hpp"
 #include "sim/schema/errors.hpp"
 
-namespace {
+namespace test_repose {
 
 using jam::repose::HeapInput;
 using jam::repose::measure_repose;
@@ -326,4 +326,4 @@ TEST(Repose, OutputsHoldTheMeasuredNumbers) {
   EXPECT_NE(page.find("Angle of repose"), std::string::npos);
 }
 
-}  // namespace
+}  // namespace test_repose

@@ -17,7 +17,7 @@
 #include "analysis/signal/baseline.hpp"
 #include "analysis/signal/events.hpp"
 
-namespace {
+namespace test_events {
 
 using namespace jam::signal;
 
@@ -480,4 +480,4 @@ TEST(JamEvents, RejectsBadInput) {
   EXPECT_TRUE(find_jam_events({0.0, 1.0}, {1, 2}).events.empty());
 }
 
-}  // namespace
+}  // namespace test_events

@@ -12,7 +12,7 @@
 
 #include "analysis/signal/peaks.hpp"
 
-namespace {
+namespace test_peaks {
 
 using jam::signal::Bound;
 using jam::signal::find_peaks;
@@ -346,4 +346,4 @@ TEST(FindPeaks, HugeWindowAndDistanceMeanTheWholeSignal) {
   }
 }
 
-}  // namespace
+}  // namespace test_peaks

@@ -10,7 +10,7 @@
 using namespace jam;
 using namespace jam::test;
 
-namespace {
+namespace test_collisions {
 struct Collision {
   double restitution;  // measured
   double duration;     // [s]
@@ -54,7 +54,6 @@ Collision collide(double e, double v, double r = 100e-6, bool against_wall = fal
 double hertz_duration(double m_eff, double r_eff, double v) {
   return 2.9432 * std::pow(15.0 * m_eff / (16.0 * e_star_sand() * std::sqrt(r_eff)), 0.4) * std::pow(v, -0.2);
 }
-}  // namespace
 
 TEST(Collision, RestitutionRecovered) {
   for (double e : {0.3, 0.7, 0.9}) {
@@ -82,3 +81,5 @@ TEST(Collision, HertzContactDuration) {
     EXPECT_NEAR(c.restitution, 1.0, 1e-3);
   }
 }
+
+}  // namespace test_collisions

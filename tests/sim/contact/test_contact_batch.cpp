@@ -17,7 +17,7 @@
 
 using namespace jam;
 
-namespace {
+namespace test_contact_batch {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 bool same_bits(const Vec3& a, const Vec3& b) {
@@ -89,7 +89,6 @@ Case random_case(std::mt19937_64& rng, int kind) {
   return c;
 }
 
-}  // namespace
 
 TEST(ContactBatch, EveryLaneHasTheBitsOfTheScalarLaw) {
   std::mt19937_64 rng(20261217);
@@ -218,3 +217,5 @@ TEST(ContactBatch, WallLanesHaveTheBitsOfTheScalarLaw) {
   }
   EXPECT_GT(lanes, 5000u);
 }
+
+}  // namespace test_contact_batch

@@ -12,7 +12,7 @@
 
 using namespace jam;
 
-namespace {
+namespace test_contact_law {
 constexpr double kE = 27.47e6;  // E* of the sand pair [Pa]
 constexpr double kR = 50e-6;    // R* [m]
 
@@ -34,7 +34,6 @@ ContactGeometry geometry(double overlap, const Vec3& n = Vec3(0, 0, 1)) {
 }
 
 ContactMotion at_rest() { return {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0.0}; }
-}  // namespace
 
 TEST(Hertz, ForceMatchesFormula) {
   const PairParams p = params(0.0);
@@ -182,3 +181,5 @@ TEST(Objectivity, RigidlyRotatedLoadedPairRotatesItsForces) {
   EXPECT_LT((h.m_roll - expect_m).norm(), 2e-4 * mroll_ref.norm());
   EXPECT_GT(angle * steps, 0.5);  // a real rotation, not a tiny one
 }
+
+}  // namespace test_contact_law

@@ -15,7 +15,7 @@
 using namespace jam;
 using namespace jam::test;
 
-namespace {
+namespace test_deep_overlap {
 constexpr double kSmall = 50e-6, kBig = 100e-6, kSpeed = 0.1;
 
 // A small sphere on the base, a big one on top of it, and a block coming down
@@ -41,7 +41,6 @@ World squeeze() {
 }
 
 double pair_overlap(const World& world) { return kSmall + kBig - (world.p.x[1] - world.p.x[0]).norm(); }
-}  // namespace
 
 TEST(DeepOverlap, IsRecordedWhileTheChainIsSqueezedThenStopsPastTheSmallerRadius) {
   World world = squeeze();
@@ -67,3 +66,5 @@ TEST(DeepOverlap, IsRecordedWhileTheChainIsSqueezedThenStopsPastTheSmallerRadius
     EXPECT_GT(pair_overlap(world), kSmall);
   }
 }
+
+}  // namespace test_deep_overlap

@@ -11,7 +11,7 @@
 using namespace jam;
 using namespace jam::test;
 
-namespace {
+namespace test_friction_incline {
 // Measured over the second half of the run, after the start-up transient (a
 // suddenly applied tangential load overshoots and may slip for a moment).
 struct Slide {
@@ -39,7 +39,6 @@ Slide slide(double theta, double mu, double duration) {
   advance(w, half);
   return {w.p.x[0].x() - x1, w.p.v[0].x() - v1};
 }
-}  // namespace
 
 TEST(Friction, InclineHoldsBelowAndSlidesAboveTanThetaEqualsMu) {
   for (double mu : {0.3, 0.65}) {
@@ -54,3 +53,5 @@ TEST(Friction, InclineHoldsBelowAndSlidesAboveTanThetaEqualsMu) {
     EXPECT_NEAR(go.dv, 0.5 * a * t, 0.01 * 0.5 * a * t) << "mu=" << mu;
   }
 }
+
+}  // namespace test_friction_incline

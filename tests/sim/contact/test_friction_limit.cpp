@@ -18,7 +18,7 @@
 using namespace jam;
 using namespace jam::test;
 
-namespace {
+namespace test_friction_limit {
 constexpr double kR = 70e-6;   // a 140 um sand particle on a flat wall (R* = r)
 constexpr double kW = 8e-3;    // w = gamma (the default adhesion_convention)
 
@@ -30,7 +30,6 @@ ContactResult sliding(const PairParams& p, double overlap, bool cap_on_net) {
   ContactHistory h{Vec3(1e-5, 0, 0), Vec3::Zero(), 0.0};
   return evaluate_contact(p, g, rest, 3e-7, h, cap_on_net);
 }
-}  // namespace
 
 TEST(FrictionLimit, CapsOnTheHertzPartOrOnTheNetJkrForce) {
   const PairTable table = build_pair_table(sand_scene(Vec3::Zero(), Vec3::Ones()));
@@ -124,3 +123,5 @@ TEST(FrictionLimit, OffsetCapsAddTwicePullOffToTheNetForce) {
   EXPECT_EQ(net.friction_offset, 0.0);
   EXPECT_EQ(net.rolling_offset, 0.0);
 }
+
+}  // namespace test_friction_limit

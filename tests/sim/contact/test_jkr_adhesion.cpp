@@ -13,7 +13,7 @@
 using namespace jam;
 using namespace jam::test;
 
-namespace {
+namespace test_jkr_adhesion {
 constexpr double kR = 100e-6;
 constexpr double kW = 8e-3;  // the default convention: w = gamma = 8 mJ/m^2
 
@@ -27,7 +27,6 @@ Scene ceiling_scene() {
   add_particle(s, Vec3(0, 1e-3, 2e-8), kR);
   return s;
 }
-}  // namespace
 
 TEST(JkrAdhesion, QuasiStaticSeparationReachesPullOff) {
   Scene s = ceiling_scene();
@@ -82,3 +81,5 @@ TEST(JkrAdhesion, HangsUnderCeilingUntilPulledHarderThanPullOff) {
     }
   }
 }
+
+}  // namespace test_jkr_adhesion

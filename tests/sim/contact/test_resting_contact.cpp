@@ -21,7 +21,7 @@
 using namespace jam;
 using namespace jam::test;
 
-namespace {
+namespace test_resting_contact {
 constexpr double kR = 60e-6;  // the smallest sand size class, as the particle that failed
 constexpr double kW = 8e-3;  // w = gamma (the default convention), gamma = 8 mJ/m2
 
@@ -49,7 +49,6 @@ double jkr_equilibrium_overlap(double f, double r, double e, double w) {
   }
   return jkr_overlap(0.5 * (lo + hi), r, e, w);
 }
-}  // namespace
 
 TEST(RestingContact, TinyHistoryIsCarriedLikeAScaledUpOne) {
   // carry_into_plane is linear in each vector apart from the length it keeps,
@@ -148,3 +147,5 @@ TEST(RestingContact, SmokePresetOnTheSmoothBaseRunsToTheEnd) {
   for (std::size_t i = 0; i < w.p.size(); ++i) ASSERT_TRUE(w.p.x[i].allFinite() && w.p.v[i].allFinite());
   for (const Wall& wall : w.walls) EXPECT_TRUE(wall.force.allFinite()) << wall.name;
 }
+
+}  // namespace test_resting_contact

@@ -11,7 +11,7 @@
 using namespace jam;
 using namespace jam::test;
 
-namespace {
+namespace test_rolling {
 constexpr double kR = 100e-6, kG = 9.81, kV0 = 0.01;
 
 World rolling_world(double mu_r) {
@@ -27,7 +27,6 @@ World rolling_world(double mu_r) {
   add_particle(s, Vec3(-4e-3, 1e-3, kR - overlap), kR, Vec3(kV0, 0, 0), Vec3(0, kV0 / kR, 0));
   return make_world(s);
 }
-}  // namespace
 
 TEST(Rolling, SlowsAndStopsAsPredicted) {
   const double mu_r = 0.5;
@@ -53,3 +52,5 @@ TEST(Rolling, KeepsRollingWithoutResistance) {
   EXPECT_NEAR(w.p.omega[0].y(), kV0 / kR, 1e-3 * kV0 / kR);
   EXPECT_NEAR(w.p.x[0].x() - x0, kV0 * t, 1e-3 * kV0 * t);
 }
+
+}  // namespace test_rolling

@@ -19,7 +19,7 @@
 using namespace jam;
 using namespace jam::test;
 
-namespace {
+namespace test_rolling_limit {
 constexpr double kR = 70e-6;  // a 140 um sand particle on a flat wall (R* = r)
 constexpr double kW = 8e-3;  // w = gamma (the default convention)
 
@@ -38,7 +38,6 @@ PairParams with_limit(RollingLimit limit) {
   s.contact.rolling_limit = limit;
   return build_pair_table(s)(0, 0);
 }
-}  // namespace
 
 TEST(RollingLimit, CapsOnTheNetJkrForceOrOnItsHertzPart) {
   const PairParams net = with_limit(RollingLimit::net), hertz = with_limit(RollingLimit::hertz);
@@ -83,3 +82,5 @@ TEST(RollingLimit, SceneKeyChoosesItAndNamesABadWord) {
     EXPECT_NE(m.find("\"hertz\""), std::string::npos) << m;
   }
 }
+
+}  // namespace test_rolling_limit

@@ -11,7 +11,7 @@
 using namespace jam;
 using namespace jam::test;
 
-namespace {
+namespace test_determinism {
 Scene settling_scene() {
   Scene s = sand_scene(Vec3(0, 0, 0), Vec3(4e-3, 3e-3, 4e-3));
   add_plane(s, "base", Vec3(0, 0, 0), Vec3(0, 0, 1));
@@ -39,7 +39,6 @@ std::vector<double> run(int threads) {
   }
   return out;
 }
-}  // namespace
 
 TEST(Determinism, SameBitsAtOneAndTwoThreads) {
   const auto one = run(1);
@@ -51,3 +50,5 @@ TEST(Determinism, SameBitsAtOneAndTwoThreads) {
   // And the run did something: particles moved from their lattice sites.
   EXPECT_NE(one[2], 0.17e-3);
 }
+
+}  // namespace test_determinism

@@ -14,7 +14,7 @@
 using namespace jam;
 using namespace jam::test;
 
-namespace {
+namespace test_neighbor {
 Particles random_spheres(std::size_t n, const Box& box, std::uint64_t seed) {
   Particles p;
   std::mt19937_64 rng(seed);
@@ -25,7 +25,6 @@ Particles random_spheres(std::size_t n, const Box& box, std::uint64_t seed) {
                2650.0, 0);
   return p;
 }
-}  // namespace
 
 TEST(Neighbor, CellListEqualsBruteForceWithPeriodicY) {
   Box box;
@@ -85,3 +84,5 @@ TEST(Neighbor, SolverContactsEqualBruteForceContactsAfterMotion) {
   EXPECT_GT(w.timers.rebuilds, 5);
   EXPECT_GT(compared, 50u);
 }
+
+}  // namespace test_neighbor

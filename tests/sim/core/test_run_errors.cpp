@@ -13,7 +13,7 @@
 using namespace jam;
 using namespace jam::test;
 
-namespace {
+namespace test_run_errors {
 Scene one_sphere() {
   Scene s = sand_scene(Vec3(-1e-3, 0, -1e-3), Vec3(1e-3, 2e-3, 1e-3));
   s.source_file = "case.toml";
@@ -31,7 +31,6 @@ std::string message_of(F&& f) {
   }
   return "";
 }
-}  // namespace
 
 TEST(RunErrors, TimeStepAboveSafeBoundIsRefusedUnlessForced) {
   Scene s = one_sphere();
@@ -88,3 +87,5 @@ TEST(RunErrors, ParticlesLeavingTheBoxAreRemovedAndCounted) {
   ASSERT_EQ(w.removed_ids.size(), 1u);
   EXPECT_EQ(w.removed_ids[0], 0);
 }
+
+}  // namespace test_run_errors

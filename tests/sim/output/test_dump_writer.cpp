@@ -34,7 +34,7 @@ using namespace jam;
 namespace fs = std::filesystem;
 namespace sc = jam::schema;
 
-namespace {
+namespace test_dump_writer {
 
 // The smoke preset, shortened: ~42 000 steps (about 2 s here), 7 particle frames, 29
 // contact frames (3 of them full), 134 wall samples.
@@ -198,7 +198,6 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
-}  // namespace
 
 TEST_F(DumpWriterTest, SmokeRunWritesAValidDumpOnSchedule) {
   RunSetup r;
@@ -552,3 +551,5 @@ TEST(Xdmf, PathsAndEscaping) {
   EXPECT_EQ(count_of(x2, "a&amp;b.h5:/particles/grains/id/value<"), 2u);
   EXPECT_NE(x2.find("<DataItem Dimensions=\"3 2\" Format=\"XML\">1 0 1 1 1 2</DataItem>"), std::string::npos);
 }
+
+}  // namespace test_dump_writer

@@ -21,7 +21,7 @@
 #include "sim/scene/walls.hpp"
 #include "sim/schema/errors.hpp"
 
-namespace {
+namespace test_lammps_deck {
 
 // The words after `prefix` on the deck line that starts with it.
 std::vector<std::string> words_after(const std::string& deck, const std::string& prefix) {
@@ -177,4 +177,4 @@ TEST(LammpsDeck, ABadCaseIsRefusedBeforeAnyDeck) {
   EXPECT_THROW(jam::make_lammps_deck(c, "test"), jam::ConfigError);
 }
 
-}  // namespace
+}  // namespace test_lammps_deck

@@ -13,7 +13,7 @@
 #include "tests/support/scenes.hpp"
 #include "tests/support/test_helpers.hpp"
 
-namespace {
+namespace test_run_files {
 
 namespace fs = std::filesystem;
 using namespace jam;
@@ -84,4 +84,4 @@ TEST_F(RunFilesTest, TheDigestIsOfTheStateBitForBit) {
   EXPECT_NE(state_digest(a), state_digest(b));
 }
 
-}  // namespace
+}  // namespace test_run_files

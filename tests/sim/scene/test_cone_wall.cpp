@@ -16,7 +16,7 @@
 using namespace jam;
 using namespace jam::test;
 
-namespace {
+namespace test_cone_wall {
 
 Wall funnel_wall() {
   Wall wall;
@@ -34,7 +34,6 @@ Vec3 shell_point(const Wall& wall, double phi, double t) {
   return wall.point + Vec3(rho * std::cos(phi), rho * std::sin(phi), t * wall.height);
 }
 
-}  // namespace
 
 TEST(ConeWall, ClosestPointMatchesABruteForceSearchOverTheShell) {
   const Wall wall = funnel_wall();
@@ -166,3 +165,5 @@ TEST(ConeWall, SceneFileReadsAConeAndNamesItsBadKeys) {
     EXPECT_NE(backwards.find("walls[0].motion[0].t_end"), std::string::npos) << backwards;
   }
 }
+
+}  // namespace test_cone_wall

@@ -15,7 +15,7 @@
 
 using namespace jam;
 
-namespace {
+namespace test_funnel_case {
 
 const WallSpec& wall_named(const Scene& s, const std::string& name) {
   for (const auto& w : s.walls)
@@ -32,7 +32,6 @@ std::string error_of(FunnelCase c) {
   return "";
 }
 
-}  // namespace
 
 TEST(FunnelCase, TheFunnelHoldsTheFillAboveTheSteepestHeap) {
   const FunnelCase c = funnel_preset("funnel");
@@ -122,3 +121,5 @@ TEST(FunnelCase, BadInputsAreNamed) {
   EXPECT_NE(error_of(c).find("rest_quantile"), std::string::npos);
   EXPECT_THROW(funnel_preset("hopper"), ConfigError);
 }
+
+}  // namespace test_funnel_case

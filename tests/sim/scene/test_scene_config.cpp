@@ -16,7 +16,7 @@
 #include "sim/scene/scene_toml.hpp"
 #include "sim/scene/scene_validate.hpp"
 
-namespace {
+namespace test_scene_config {
 
 using jam::Vec3;
 
@@ -814,4 +814,4 @@ TEST(SceneValidate, NonFiniteFieldsAreRejected) {
   EXPECT_THROW(jam::validate_scene(s), jam::ConfigError);
 }
 
-}  // namespace
+}  // namespace test_scene_config

@@ -13,7 +13,7 @@
 using namespace jam;
 using namespace jam::test;
 
-namespace {
+namespace test_walls {
 WallSpec rough_spec(double cap_r, double pitch) {
   WallSpec w;
   w.kind = WallKind::rough_plane;
@@ -24,7 +24,6 @@ WallSpec rough_spec(double cap_r, double pitch) {
   w.cap_spacing = pitch;
   return w;
 }
-}  // namespace
 
 TEST(Walls, RestingSphereLoadsTheBaseWithItsWeight) {
   for (bool rough : {false, true}) {
@@ -96,3 +95,5 @@ TEST(Walls, BlockContactsFacesEdgesAndCorners) {
   b.offset = Vec3(2, 0, 0);
   EXPECT_NEAR(block_hit(b, Vec3(2.5, 0.5, 1.2)).dist, 0.2, 1e-15);
 }
+
+}  // namespace test_walls

@@ -11,7 +11,7 @@
 #include "sim/schema/errors.hpp"
 #include "tests/support/test_helpers.hpp"
 
-namespace {
+namespace test_atomic_file {
 
 namespace fs = std::filesystem;
 
@@ -75,4 +75,4 @@ TEST_F(AtomicFile, AnUnwritableFolderIsNamed) {
   }
 }
 
-}  // namespace
+}  // namespace test_atomic_file

@@ -14,7 +14,7 @@
 #include "tests/support/test_helpers.hpp"
 #include "tests/fuzz/read_whole_dump.hpp"
 
-namespace {
+namespace test_chunk_filters {
 
 namespace fs = std::filesystem;
 using jam::h5::filtered_chunk_problem;
@@ -79,4 +79,4 @@ TEST(DumpReaderFuzzFindings, AChunkThatInflatesShortIsRefusedBeforeTheRead) {
       << e;
 }
 
-}  // namespace
+}  // namespace test_chunk_filters

@@ -23,7 +23,7 @@
 #include "tests/support/test_helpers.hpp"
 #include "tests/fuzz/read_whole_dump.hpp"
 
-namespace {
+namespace test_string_heap {
 
 namespace fs = std::filesystem;
 using jam::h5::HeapLayout;
@@ -254,4 +254,4 @@ TEST(DumpReaderFuzzFindings, ADamagedGlobalHeapObjectIsRefusedBeforeTheRead) {
   EXPECT_TRUE(contains(e, "past the collection's end")) << e;
 }
 
-}  // namespace
+}  // namespace test_string_heap
