@@ -37,6 +37,7 @@ function(jamscope_analysis_folder name)
   endif()
   set(target jamscope_analysis_${name})
   add_library(${target} STATIC ${sources})
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
   add_library(jamscope::analysis_${name} ALIAS ${target})
   target_link_libraries(${target} PUBLIC jamscope_options jamscope::schema Eigen3::Eigen
     nlohmann_json::nlohmann_json ${F_DEPS})

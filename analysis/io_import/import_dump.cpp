@@ -46,7 +46,7 @@ namespace sc = jam::schema;
 
 namespace {
 
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+using schema::kNaN;
 using sc::kSmallRowChunk;
 
 using V3 = std::array<double, 3>;
@@ -54,12 +54,6 @@ using V3 = std::array<double, 3>;
 using sc::step_of;
 using sc::time_of;
 using sc::value_of;
-
-std::string join(const std::vector<std::string>& parts, const char* sep) {
-  std::string out;
-  for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? sep : "") + parts[i];
-  return out;
-}
 
 double time_at(std::int64_t step, double dt) { return static_cast<double>(step) * dt; }
 
@@ -1030,9 +1024,9 @@ ImportReport import_liggghts(const ImportOptions& o) {
       frame.valid = true;
       frame.step = *step;
       frame.line = snap.header.line;
-      frame.position.assign(3 * n, nan);
+      frame.position.assign(3 * n, kNaN);
       frame.id.assign(n, sc::empty_slot_id);
-      std::vector<double> vel(3 * n, nan), ang(3 * n, nan);
+      std::vector<double> vel(3 * n, kNaN), ang(3 * n, kNaN);
       for (std::size_t a = 0; a < snap.size(); ++a) {
         const auto it = slots.slot_of.find(snap.id[a]);
         if (it == slots.slot_of.end()) {

@@ -29,6 +29,9 @@ namespace jam::io_import {
 // Whitespace-separated tokens of a line.
 std::vector<std::string_view> split_words(std::string_view line);
 
+// The parts with sep between them: the lists the readers' messages name ("x, y, z").
+std::string join(const std::vector<std::string>& parts, const char* sep);
+
 // The names of a column option ("x1 y1 z1 - id1 ..."): one per column, "-" for a column
 // to skip; lower-cased. Empty text gives no names (take the file's header).
 std::vector<std::string> parse_column_names(const std::string& text);

@@ -5,13 +5,14 @@
 #include <random>
 
 #include "analysis/stats/statistics.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam::pool {
 
 using namespace stats;
 
 namespace {
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+using schema::kNaN;
 
 // Size ratios of long and short events.
 std::pair<std::vector<double>, std::vector<double>> by_class(const std::vector<double>& ratio,
@@ -51,17 +52,17 @@ Stability jam_stability(const std::vector<const PoolCase*>& cases, std::size_t p
   const auto [longs, shorts] = by_class(ratio, is_long);
   s.n_long = longs.size();
   s.n_short = shorts.size();
-  s.median_long = longs.empty() ? nan : median(longs);
-  s.median_short = shorts.empty() ? nan : median(shorts);
-  s.rho = ratio.size() >= 3 ? spearman(ratio, duration) : nan;
-  s.u = (!longs.empty() && !shorts.empty()) ? mann_whitney_u(longs, shorts) : nan;
+  s.median_long = longs.empty() ? kNaN : median(longs);
+  s.median_short = shorts.empty() ? kNaN : median(shorts);
+  s.rho = ratio.size() >= 3 ? spearman(ratio, duration) : kNaN;
+  s.u = (!longs.empty() && !shorts.empty()) ? mann_whitney_u(longs, shorts) : kNaN;
 
   const auto [held, fleeting] = by_class(ratio, persistent);
   s.n_persistent = held.size();
   s.n_fleeting = fleeting.size();
-  s.median_persistent = held.empty() ? nan : median(held);
-  s.median_fleeting = fleeting.empty() ? nan : median(fleeting);
-  s.u_persistent = (!held.empty() && !fleeting.empty()) ? mann_whitney_u(held, fleeting) : nan;
+  s.median_persistent = held.empty() ? kNaN : median(held);
+  s.median_fleeting = fleeting.empty() ? kNaN : median(fleeting);
+  s.u_persistent = (!held.empty() && !fleeting.empty()) ? mann_whitney_u(held, fleeting) : kNaN;
 
   // The estimates that go with the within-case tests.
   {
@@ -84,9 +85,9 @@ Stability jam_stability(const std::vector<const PoolCase*>& cases, std::size_t p
       }
       if (!lr.empty() && !sr.empty()) diffs.push_back(median(lr) - median(sr));
     }
-    s.rho_within = weight > 0.0 ? num / weight : nan;
+    s.rho_within = weight > 0.0 ? num / weight : kNaN;
     s.long_short_cases = diffs.size();
-    s.long_minus_short_per_case = diffs.empty() ? nan : median(diffs);
+    s.long_minus_short_per_case = diffs.empty() ? kNaN : median(diffs);
   }
 
   std::mt19937_64 rng(seed);
@@ -128,19 +129,19 @@ Stability jam_stability(const std::vector<const PoolCase*>& cases, std::size_t p
     s.p_rho = permutation_p(null_rho, s.rho);
     s.p_rho_negative = permutation_p(negate(null_rho), -s.rho);
   } else {
-    s.p_rho = s.p_rho_negative = nan;
+    s.p_rho = s.p_rho_negative = kNaN;
   }
   if (std::isfinite(s.u) && !null_u.empty()) {
     s.p_long_larger = permutation_p(null_u, s.u);
     s.p_long_smaller = permutation_p(negate(null_u), -s.u);
   } else {
-    s.p_long_larger = s.p_long_smaller = nan;
+    s.p_long_larger = s.p_long_smaller = kNaN;
   }
   if (std::isfinite(s.u_persistent) && !null_up.empty()) {
     s.p_persistent_larger = permutation_p(null_up, s.u_persistent);
     s.p_persistent_smaller = permutation_p(negate(null_up), -s.u_persistent);
   } else {
-    s.p_persistent_larger = s.p_persistent_smaller = nan;
+    s.p_persistent_larger = s.p_persistent_smaller = kNaN;
   }
   return s;
 }

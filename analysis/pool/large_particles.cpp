@@ -7,13 +7,14 @@
 
 #include "analysis/pool/pooled_correlation.hpp"
 #include "analysis/stats/statistics.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam::pool {
 
 using namespace stats;
 
 namespace {
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+using schema::kNaN;
 constexpr double class_tolerance = 0.01;  // relative
 
 std::size_t nearest(const std::vector<ClassRow>& rows, double d) {
@@ -90,7 +91,7 @@ void chains_against_heaps(const std::vector<const PoolCase*>& cases, std::size_t
     effects.push_back(s_obs / heap_mean);
   }
   if (out.chain_cases == 0) {
-    out.p_chains_larger = out.p_chains_smaller = out.chain_excess = nan;
+    out.p_chains_larger = out.p_chains_smaller = out.chain_excess = kNaN;
     return;
   }
   out.p_chains_larger = permutation_p(total, t);
@@ -143,11 +144,11 @@ LargeParticles large_particles(const std::vector<const PoolCase*>& cases, std::s
   std::vector<double> heap_d;
   heap_d.reserve(heap);
   for (ClassRow& r : out.rows) {
-    r.heap_share = heap ? double(r.heap) / double(heap) : nan;
-    r.layer_share = layer ? double(r.layer) / double(layer) : nan;
-    r.chain_share = chains ? double(r.chains) / double(chains) : nan;
-    r.layer_ratio = r.heap > 0 ? r.layer_share / r.heap_share : nan;
-    r.chain_ratio = r.heap > 0 ? r.chain_share / r.heap_share : nan;
+    r.heap_share = heap ? double(r.heap) / double(heap) : kNaN;
+    r.layer_share = layer ? double(r.layer) / double(layer) : kNaN;
+    r.chain_share = chains ? double(r.chains) / double(chains) : kNaN;
+    r.layer_ratio = r.heap > 0 ? r.layer_share / r.heap_share : kNaN;
+    r.chain_ratio = r.heap > 0 ? r.chain_share / r.heap_share : kNaN;
     heap_d.insert(heap_d.end(), r.heap, r.diameter);
   }
   out.particles_mann_whitney_p = mann_whitney_p_greater(chain_d, heap_d);
@@ -173,7 +174,7 @@ LargeParticles large_particles(const std::vector<const PoolCase*>& cases, std::s
     out.p_rho_negative = permutation_p(negated, -out.rho);
     out.p_rho_positive = permutation_p(plain, out.rho);
   } else {
-    out.p_rho_negative = out.p_rho_positive = nan;
+    out.p_rho_negative = out.p_rho_positive = kNaN;
   }
   return out;
 }

@@ -13,6 +13,7 @@
 #include "analysis/signal/constant_speed.hpp"
 #include "analysis/formats/numeric_csv.hpp"
 #include "sim/schema/errors.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam::pool {
 
@@ -21,7 +22,7 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+using schema::kNaN;
 constexpr const char* summary_schema = "jamscope.summary/1";
 
 std::string read_text(const fs::path& p) {
@@ -101,7 +102,7 @@ void read_signal(PoolCase& c) {
   c.time = time;
   c.force = force;
   c.baseline = baseline;
-  c.front_x = t.has("blade_front_x") ? t.column("blade_front_x", p) : std::vector<double>(t.rows(), nan);
+  c.front_x = t.has("blade_front_x") ? t.column("blade_front_x", p) : std::vector<double>(t.rows(), kNaN);
 }
 
 PrimaryChain read_chain(const Reader& rd, const json& c, const std::string& cp);

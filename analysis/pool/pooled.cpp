@@ -24,7 +24,7 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+using schema::kNaN;
 
 std::string p_clause(double p) { return "p = " + p_number(p); }
 
@@ -67,9 +67,9 @@ JamRateByBase jam_rate_by_base(const std::vector<const PoolCase*>& cases, const 
   out.rough_cases = r.size();
   out.smooth_cases = s.size();
   if (r.empty() || s.empty()) {
-    out.rough_median = r.empty() ? nan : median(r);
-    out.smooth_median = s.empty() ? nan : median(s);
-    out.u = out.p_rough_more = out.p_smooth_more = nan;
+    out.rough_median = r.empty() ? kNaN : median(r);
+    out.smooth_median = s.empty() ? kNaN : median(s);
+    out.u = out.p_rough_more = out.p_smooth_more = kNaN;
     return out;
   }
   out.rough_median = median(r);
@@ -238,7 +238,7 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
   }
   {
     const LargeParticles& l = r.large;
-    const double p_chains = l.chain_cases > 0 ? l.p_chains_larger : nan;
+    const double p_chains = l.chain_cases > 0 ? l.p_chains_larger : kNaN;
     Verdict v = claim_line("The particles that jam are larger than the heap's (sizes below the gap)",
                            "stratified permutation test over cases: chain mean diameter minus heap mean, against "
                            "draws from each case's own heap (one-sided each way)",
@@ -254,7 +254,7 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
     out.push_back(v);
     Verdict w = claim_line("The size classes missing from the layer are the ones that jam (paper Fig. 4)",
                            "Spearman rho across size classes (one-sided each way)", "size classes",
-                           "Spearman rho (expected < 0)", l.classes_tested >= 3 ? l.p_rho_negative : nan,
+                           "Spearman rho (expected < 0)", l.classes_tested >= 3 ? l.p_rho_negative : kNaN,
                            l.p_rho_positive, l.rho, l.cases, l.classes_tested);
     w.detail = "Spearman rho " + fixed_or_dash(l.rho, 3) + " across " + std::to_string(l.classes_tested) +
                " classes between layer share / heap share and chain share / heap share (expected < 0)";
@@ -379,7 +379,7 @@ std::vector<double> holm_adjust(const std::vector<double>& p) {
   for (std::size_t i = 0; i < p.size(); ++i)
     if (std::isfinite(p[i])) order.push_back(i);
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
-  std::vector<double> out(p.size(), nan);
+  std::vector<double> out(p.size(), kNaN);
   const std::size_t m = order.size();
   double running = 0.0;
   for (std::size_t k = 0; k < m; ++k) {

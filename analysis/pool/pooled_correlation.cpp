@@ -6,6 +6,7 @@
 #include <random>
 
 #include "analysis/stats/statistics.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam::pool {
 
@@ -13,7 +14,7 @@ using namespace stats;
 
 namespace {
 
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+using schema::kNaN;
 constexpr std::size_t bootstrap_resamples = 9999;
 
 std::optional<CaseNull> case_null(const PoolCase& c, const CorrelationParams& p, std::vector<std::string>& notes) {
@@ -115,7 +116,7 @@ std::optional<LagSeries> lag_series(const PoolCase& c, double bin, std::vector<s
     cnt[static_cast<std::size_t>(b)] += 1.0;
   }
   s.empty.resize(nb);
-  for (std::size_t b = 0; b < nb; ++b) s.empty[b] = cnt[b] > 0.0 ? sum[b] / cnt[b] : nan;
+  for (std::size_t b = 0; b < nb; ++b) s.empty[b] = cnt[b] > 0.0 ? sum[b] / cnt[b] : kNaN;
   std::fill(sum.begin(), sum.end(), 0.0);
   std::fill(cnt.begin(), cnt.end(), 0.0);
   std::size_t placed = 0;
@@ -133,7 +134,7 @@ std::optional<LagSeries> lag_series(const PoolCase& c, double bin, std::vector<s
     return std::nullopt;
   }
   s.force.resize(nb);
-  for (std::size_t b = 0; b < nb; ++b) s.force[b] = cnt[b] > 0.0 ? sum[b] / cnt[b] : nan;
+  for (std::size_t b = 0; b < nb; ++b) s.force[b] = cnt[b] > 0.0 ? sum[b] / cnt[b] : kNaN;
   detrend(s.force);
   detrend(s.empty);
   return s;
@@ -167,7 +168,7 @@ std::vector<double> pooled_r(const std::vector<const LagSeries*>& series, const 
       num += n * (sxy - sx * sy / n) / std::sqrt(vx * vy);
       weight += n;
     }
-    out.push_back(weight > 0 ? num / weight : nan);
+    out.push_back(weight > 0 ? num / weight : kNaN);
   }
   return out;
 }

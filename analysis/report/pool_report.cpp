@@ -190,10 +190,10 @@ PoolFiles write_pool_outputs(const fs::path& out, const PooledResult& r, const s
     throw IoError(out.string() + ": cannot create the output folder" + (ec ? " (" + ec.message() + ")" : ""));
   // Everything is rendered before the first byte is written.
   const std::string html = pooled_html(r, title, measured, out);
-  const std::string json = pooled_json(r).dump(2) + "\n";
+  const std::string json_text = pooled_json(r).dump(2) + "\n";
   PoolFiles files{out / "pooled.json", out / "pooled.html"};
   schema::write_file_atomically(files.html, html);
-  schema::write_file_atomically(files.json, json);
+  schema::write_file_atomically(files.json, json_text);
   return files;
 }
 

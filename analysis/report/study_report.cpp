@@ -33,7 +33,7 @@ using namespace plot;
 
 namespace {
 
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+using schema::kNaN;
 
 struct Case {
   fs::path dir;
@@ -42,13 +42,13 @@ struct Case {
 };
 
 double layer_value(const Case& c, const char* key) {
-  if (!c.summary) return nan;
+  if (!c.summary) return kNaN;
   const json& l = (*c.summary)["layer"];
-  return l.contains(key) && l[key].is_number() ? l[key].get<double>() : nan;
+  return l.contains(key) && l[key].is_number() ? l[key].get<double>() : kNaN;
 }
 
 struct Stat {
-  double mean = nan, sd = nan;
+  double mean = kNaN, sd = kNaN;
   std::size_t n = 0;
 };
 
@@ -65,7 +65,7 @@ Stat stat(const std::vector<double>& v) {
   double q = 0.0;
   for (double x : f) q += (x - m) * (x - m);
   s.mean = m;
-  s.sd = f.size() > 1 ? std::sqrt(q / static_cast<double>(f.size() - 1)) : nan;  // one seed: no spread known
+  s.sd = f.size() > 1 ? std::sqrt(q / static_cast<double>(f.size() - 1)) : kNaN;  // one seed: no spread known
   return s;
 }
 
@@ -118,8 +118,8 @@ Figure versus_gap(const std::vector<Group>& groups, const char* key, double scal
       x.push_back(gap_x(g, in_d90));
       y.push_back(s.mean);
       // The error bar as a vertical segment; NaN breaks the polyline between bars.
-      ex.insert(ex.end(), {x.back(), x.back(), nan});
-      ey.insert(ey.end(), {s.mean - s.sd, s.mean + s.sd, nan});
+      ex.insert(ex.end(), {x.back(), x.back(), kNaN});
+      ey.insert(ey.end(), {s.mean - s.sd, s.mean + s.sd, kNaN});
     }
     if (x.empty()) continue;
     const Color c = base_colour(base);
@@ -174,7 +174,7 @@ Figure psd_figure(const std::vector<Group>& groups) {
       for (const json& k : (*c->summary)["layer"]["size_classes"]) {
         d.push_back(k["diameter"].get<double>() * 1e6);
         heap.push_back(k["heap_fraction"].get<double>() * 100.0);
-        layer.push_back(k["layer_fraction"].is_number() ? k["layer_fraction"].get<double>() * 100.0 : nan);
+        layer.push_back(k["layer_fraction"].is_number() ? k["layer_fraction"].get<double>() * 100.0 : kNaN);
       }
       if (!heap_done) {
         ax.plot(d, heap, {palette::black, 2, Dash::dashed}, "heap");
@@ -378,8 +378,8 @@ StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& 
     auto jam_count = [&](const char* k) -> std::string {
       return s && (*s)["jamming"][k].is_number() ? std::to_string((*s)["jamming"][k].get<long>()) : "";
     };
-    const double p = s && (*s)["correlation"]["p_value"].is_number() ? (*s)["correlation"]["p_value"].get<double>() : nan;
-    const double st = s && (*s)["correlation"]["statistic"].is_number() ? (*s)["correlation"]["statistic"].get<double>() : nan;
+    const double p = s && (*s)["correlation"]["p_value"].is_number() ? (*s)["correlation"]["p_value"].get<double>() : kNaN;
+    const double st = s && (*s)["correlation"]["statistic"].is_number() ? (*s)["correlation"]["statistic"].get<double>() : kNaN;
     case_rows.push_back({name, c.record.failed ? "failed after " + c.record.state : c.record.state, fixed_or_dash(layer_value(c, "empty_area_fraction") * 100.0, 1),
                          fixed_or_dash(layer_value(c, "phi") * 1e6, 1), jam_count("short_count"), jam_count("long_count"),
                          std::isfinite(p) ? fixed(p, 3) : "-", fixed(c.record.simulate_seconds, 0),

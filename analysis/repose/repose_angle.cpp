@@ -16,7 +16,7 @@ namespace jam::repose {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using schema::kNaN;
 // The particles whose tops lie this close to the heap's top (a fraction of its height)
 // locate the axis: few enough to sit at the apex, many enough not to be one grain.
 constexpr double kApexFraction = 0.1;

@@ -6,10 +6,12 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "sim/schema/number_text.hpp"
+
 namespace jam::stats {
 
 namespace {
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+using schema::kNaN;
 
 // ln C(n, k)
 double log_choose(std::size_t n, std::size_t k) {
@@ -45,12 +47,12 @@ std::vector<double> ranks(std::span<const double> v) {
 }
 
 double mean(std::span<const double> v) {
-  if (v.empty()) return nan;
+  if (v.empty()) return kNaN;
   return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
 double sample_sd(std::span<const double> v) {
-  if (v.size() < 2) return nan;
+  if (v.size() < 2) return kNaN;
   const double m = mean(v);
   double ss = 0.0;
   for (double x : v) ss += (x - m) * (x - m);
@@ -61,7 +63,7 @@ double student_t_975(std::size_t df) {
   static constexpr double table[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
                                      2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
                                      2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
-  if (df == 0) return nan;
+  if (df == 0) return kNaN;
   if (df <= 30) return table[df - 1];
   const double z = 1.959964, n = static_cast<double>(df);
   return z + (z * z * z + z) / (4.0 * n) + (5.0 * std::pow(z, 5) + 16.0 * z * z * z + 3.0 * z) / (96.0 * n * n);
@@ -69,7 +71,7 @@ double student_t_975(std::size_t df) {
 
 double pearson(std::span<const double> x, std::span<const double> y) {
   if (x.size() != y.size()) throw std::invalid_argument("pearson: sizes differ");
-  if (x.size() < 3) return nan;
+  if (x.size() < 3) return kNaN;
   const double mx = mean(x), my = mean(y);
   double sxy = 0.0, sxx = 0.0, syy = 0.0;
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -77,7 +79,7 @@ double pearson(std::span<const double> x, std::span<const double> y) {
     sxx += (x[i] - mx) * (x[i] - mx);
     syy += (y[i] - my) * (y[i] - my);
   }
-  if (!(sxx > 0.0) || !(syy > 0.0)) return nan;
+  if (!(sxx > 0.0) || !(syy > 0.0)) return kNaN;
   return sxy / std::sqrt(sxx * syy);
 }
 
@@ -97,7 +99,7 @@ double mann_whitney_u(std::span<const double> a, std::span<const double> b) {
 }
 
 double mann_whitney_p_greater(std::span<const double> a, std::span<const double> b) {
-  if (a.empty() || b.empty()) return nan;
+  if (a.empty() || b.empty()) return kNaN;
   std::vector<double> all(a.begin(), a.end());
   all.insert(all.end(), b.begin(), b.end());
   std::sort(all.begin(), all.end());
@@ -111,14 +113,14 @@ double mann_whitney_p_greater(std::span<const double> a, std::span<const double>
     i = j + 1;
   }
   const double var = na * nb / 12.0 * ((n + 1.0) - ties / (n * (n - 1.0)));
-  if (!(var > 0.0)) return nan;
+  if (!(var > 0.0)) return kNaN;
   const double u = mann_whitney_u(a, b);
   const double z = (u - na * nb / 2.0 - 0.5) / std::sqrt(var);
   return 0.5 * std::erfc(z / std::sqrt(2.0));
 }
 
 double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return nan;
+  if (v.empty()) return kNaN;
   std::sort(v.begin(), v.end());
   const double h = (static_cast<double>(v.size()) - 1.0) * std::clamp(q, 0.0, 1.0);
   const auto lo = static_cast<std::size_t>(std::floor(h));
@@ -129,10 +131,10 @@ double quantile(std::vector<double> v, double q) {
 double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
 
 double fisher_combined_p(std::span<const double> p) {
-  if (p.empty()) return nan;
+  if (p.empty()) return kNaN;
   double x = 0.0;
   for (double v : p) {
-    if (!std::isfinite(v)) return nan;
+    if (!std::isfinite(v)) return kNaN;
     x += -2.0 * std::log(std::clamp(v, 1e-300, 1.0));
   }
   // The terms in logs, summed from the largest: no overflow for many small p.
@@ -162,7 +164,7 @@ std::optional<std::pair<double, double>> bootstrap_mean_interval(std::span<const
 
 double fisher_exact_greater(std::size_t a, std::size_t b, std::size_t c, std::size_t d) {
   const std::size_t row1 = a + b, successes = a + c, n = a + b + c + d;
-  if (n == 0) return nan;
+  if (n == 0) return kNaN;
   const std::size_t hi = std::min(row1, successes);
   const double denom = log_choose(n, row1);
   double p = 0.0;

@@ -4,9 +4,13 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 namespace jam::schema {
+
+// A missing number: written "-" for people (fixed_or_dash), null in JSON.
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Shortest text that reads back to the same double ("0.002", "1e-05", "nan"): what the
 // machine-read files (JSON, CSV, case records) hold.
