@@ -141,7 +141,7 @@ plot::Figure cluster_figure(const JammingAnalysis& a, const std::vector<ClusterV
              " s (peak " + fixed(ev.event.peak_force * 1e3, 1) + " mN): chain " + ids + ", d_max/d_min " +
              fixed(c.size_ratio, 2) + ", d_max/gap " + fixed(c.largest_to_gap, 2) + ", " +
              fixed(c.angle_from_vertical_deg, 0) + " deg from vertical" + (c.persistent ? ", persistent" : "") +
-             "; gap " + fixed(gap * um, 0) + " um");
+             "; gap " + fixed(gap * um, 0) + " µm");
   }
   return fig;
 }

@@ -85,7 +85,7 @@ void add_colour_bar(Figure& fig, const LayerAnalysis& a, double relative_height)
   for (const Color& c : cmap) bar.insert(bar.end(), {c.r, c.g, c.b});
   Axes& cb = fig.add_axes(relative_height);
   cb.image(d_lo * um, 0.0, d_hi * um, 1.0, 256, 1, bar).xlim(d_lo * um, d_hi * um).ylim(0.0, 1.0);
-  cb.grid(false).yticks(false).xlabel("particle diameter [um]");
+  cb.grid(false).yticks(false).xlabel("particle diameter [µm]");
 }
 
 std::string percent(double f) { return schema::fixed(100.0 * f, 1) + " %"; }
@@ -125,7 +125,7 @@ Figure layer_figure(const LayerAnalysis& a, const std::string& title, int width)
   ax.xlabel("x [mm] (spreading direction)");
   ax.title(std::to_string(a.particle_count) + " particles on the layer, empty " +
            percent(a.patches.empty_fraction) + " (exact " + percent(a.exact.empty_fraction) + "), phi " +
-           schema::fixed(a.phi * um, 1) + " um, t = " + schema::fixed(a.time, 4) + " s");
+           schema::fixed(a.phi * um, 1) + " µm, t = " + schema::fixed(a.time, 4) + " s");
   add_colour_bar(fig, a, 40.0);
   return fig;
 }
@@ -189,7 +189,7 @@ Figure patches_figure(const LayerAnalysis& a, const std::string& title, int widt
     be.insert(be.end(), {100.0 * a.profile_empty[b], 100.0 * a.profile_empty[b]});
   }
   prof.plot(cx, ce, {palette::light_grey, 1, Dash::solid}, "image column");
-  prof.plot(bx, be, {palette::blue, 2, Dash::solid}, "bin of " + schema::fixed(a.profile_bin * um, 0) + " um");
+  prof.plot(bx, be, {palette::blue, 2, Dash::solid}, "bin of " + schema::fixed(a.profile_bin * um, 0) + " µm");
   prof.hline(100.0 * a.patches.empty_fraction, {palette::vermillion, 1, Dash::dashed}, "whole layer");
   prof.xlim(a.region.x_min * mm, a.region.x_max * mm).ylim(0.0, 100.0);
   prof.xlabel("x [mm]").ylabel("empty [%]").legend(Corner::above, 3);

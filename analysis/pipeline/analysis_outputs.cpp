@@ -374,7 +374,7 @@ plot::Figure signal_figure(const JammingAnalysis& a, int width, int height) {
        true);
   // Above the panel: inside, a legend this long would hide some event.
   whole.xlabel("t [s]").legend(Corner::above, 3);
-  whole.title("noise sigma " + fixed(a.settings.noise * mN, 3) + " mN, baseline window " +
+  whole.title("noise σ " + fixed(a.settings.noise * mN, 3) + " mN, baseline window " +
               fixed(static_cast<double>(a.settings.baseline_window) * a.settings.dt * ms, 0) +
               " ms");
 

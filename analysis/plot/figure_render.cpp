@@ -40,15 +40,17 @@ std::mutex& plplot_lock() {
 constexpr double px_per_mm = 72.0 / 25.4;
 double mm(double px) { return px / px_per_mm; }
 
-// Text heights [px] and the mean advance of a DejaVu Sans glyph per height, for the layout's
-// estimates of text widths (PLplot measures text only while it draws).
+// Text heights as PLplot is given them [px at 72 dpi]. The cairo driver turns them into
+// points, and pango lays points out at 96 dpi, so the glyphs come out 4/3 as tall; with the
+// mean advance of a DejaVu Sans glyph (0.56 em) that gives the layout's estimates of text
+// widths (PLplot measures text only while it draws).
 constexpr double tick_px = 11.0, label_px = 12.0, title_px = 13.0, figure_title_px = 16.0;
-constexpr double glyph_advance = 0.56;
+constexpr double pango_scale = 96.0 / 72.0, glyph_advance = 0.56;
 
 double text_width_px(const std::string& s, double height_px) {
   std::size_t glyphs = 0;
   for (unsigned char c : s) glyphs += (c & 0xC0) != 0x80;  // UTF-8: count lead bytes only
-  return static_cast<double>(glyphs) * glyph_advance * height_px;
+  return static_cast<double>(glyphs) * glyph_advance * pango_scale * height_px;
 }
 
 // A title that fits max_width: down to 3/4 of its height, then cut with an ellipsis.

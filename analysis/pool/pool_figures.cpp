@@ -151,7 +151,7 @@ Figure sizes_figure(const PooledResult& r, int width) {
   ax.title("sizes below the gap; chains larger than the heap (over cases): " + p_short(l.p_chains_larger) +
            "; depletion in the layer vs over-representation in chains: rho " + fixed_or_dash(l.rho, 2) + ", " +
            p_short(l.p_rho_negative));
-  ax.xlabel("particle diameter [um]").ylabel("number share [%]").legend(Corner::upper_left);
+  ax.xlabel("particle diameter [µm]").ylabel("number share [%]").legend(Corner::upper_left);
   return fig;
 }
 

@@ -193,7 +193,7 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
       v.cases = v.n = c.cases;
       v.effect = c.r_max;
       v.detail = "pooled r peaks at " + fixed_or_dash(c.r_max, 3) + " at a lag of " + fixed_or_dash(c.lag_of_max * 1e3, 2) +
-                 " mm (the blade's bottom face spans 0 .. " + fixed_or_dash(t * 1e3, 2) + " mm, D90 " + fixed_or_dash(d * 1e6, 0) + " um)" +
+                 " mm (the blade's bottom face spans 0 .. " + fixed_or_dash(t * 1e3, 2) + " mm, D90 " + fixed_or_dash(d * 1e6, 0) + " µm)" +
                  (under_blade ? "" : "; the peak is not under the blade");
       if (!under_blade) v.verdict = "not shown";
     }

@@ -69,17 +69,17 @@ std::vector<std::pair<std::string, std::string>> headline(const CaseRecord& r, c
   const double gap = r.spec.gap_height;
   std::vector<std::pair<std::string, std::string>> h = {
       {"preset", r.spec.preset},
-      {"gap height", fixed(gap * 1e6, 1) + " um" + (r.d90 > 0 ? " (" + fixed(gap / r.d90, 2) + " D90)" : "")},
+      {"gap height", fixed(gap * 1e6, 1) + " µm" + (r.d90 > 0 ? " (" + fixed(gap / r.d90, 2) + " D90)" : "")},
       {"base", r.spec.base},
       {"seed", std::to_string(r.spec.seed)},
       {"particles on the layer", l("particle_count").is_number() ? std::to_string(l("particle_count").get<long>()) : "-"},
       {"empty area (image)", number_or_dash(l("empty_area_fraction"), 100.0, 1) + " %"},
       {"empty area (exact)", number_or_dash(l("empty_area_fraction_exact"), 100.0, 2) + " %"},
       {"empty patches", l("patch_count").is_number() ? std::to_string(l("patch_count").get<long>()) : "-"},
-      {"phi = V_p/(L W)", number_or_dash(l("phi"), 1e6, 1) + " um"},
+      {"phi = V_p/(L W)", number_or_dash(l("phi"), 1e6, 1) + " µm"},
       {"layer D50 / D90 / d_max", number_or_dash(l("d50"), 1e6, 0) + " / " + number_or_dash(l("d90"), 1e6, 0) +
-                                      " / " + number_or_dash(l("d_max"), 1e6, 0) + " um"},
-      {"heap D50 / D90", number_or_dash(l("heap_d50"), 1e6, 0) + " / " + number_or_dash(l("heap_d90"), 1e6, 0) + " um"},
+                                      " / " + number_or_dash(l("d_max"), 1e6, 0) + " µm"},
+      {"heap D50 / D90", number_or_dash(l("heap_d50"), 1e6, 0) + " / " + number_or_dash(l("heap_d90"), 1e6, 0) + " µm"},
       {"jams (short / long)", (at(s, "jamming", "short_count").is_number() ? std::to_string(at(s, "jamming", "short_count").get<long>()) : "-") +
                                   " / " +
                                   (at(s, "jamming", "long_count").is_number() ? std::to_string(at(s, "jamming", "long_count").get<long>()) : "-")},
@@ -102,7 +102,7 @@ std::string case_report_html(const fs::path& dir) {
   const std::string name = case_name(rec->spec);
   Html h("jamscope case " + name);
   h.h1("jamscope case " + name);
-  h.p("Preset " + rec->spec.preset + ", gap " + fixed(rec->spec.gap_height * 1e6, 1) + " um, " + rec->spec.base +
+  h.p("Preset " + rec->spec.preset + ", gap " + fixed(rec->spec.gap_height * 1e6, 1) + " µm, " + rec->spec.base +
       " base, seed " + std::to_string(rec->spec.seed) +
       (rec->spec.sets.empty() ? "" : "; overrides: " + [&] {
         std::string t;
@@ -170,7 +170,7 @@ std::string case_report_html(const fs::path& dir) {
                     number_or_dash(c["layer_fraction"], 100.0, 1)});
     }
   }
-  h.table({"diameter [um]", "heap", "layer", "heap [%]", "layer [%]"}, sz, {true, true, true, true, true});
+  h.table({"diameter [µm]", "heap", "layer", "heap [%]", "layer [%]"}, sz, {true, true, true, true, true});
 
   h.h2("Notes");
   std::vector<std::string> notes;

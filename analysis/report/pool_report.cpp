@@ -104,7 +104,7 @@ void add_pool_sections(formats::Html& h, const PooledResult& r) {
   for (const ClassRow& c : r.large.rows)
     sizes.push_back({fixed_or_dash(c.diameter * 1e6, 1), std::to_string(c.heap), std::to_string(c.layer), std::to_string(c.chains),
                      fixed_or_dash(c.layer_ratio, 2), fixed_or_dash(c.chain_ratio, 2)});
-  h.table({"diameter [um]", "heap", "layer", "primary chains", "layer / heap share", "chains / heap share"}, sizes,
+  h.table({"diameter [µm]", "heap", "layer", "primary chains", "layer / heap share", "chains / heap share"}, sizes,
           {true, true, true, true, true, true});
 
   h.h3("Regime of each case");

@@ -20,7 +20,7 @@ using nlohmann::json;
 namespace {
 
 
-std::string gap_text(double x, bool in_d90) { return in_d90 ? fixed(x, 2) + " D90" : fixed(x, 0) + " um"; }
+std::string gap_text(double x, bool in_d90) { return in_d90 ? fixed(x, 2) + " D90" : fixed(x, 0) + " µm"; }
 
 const char* spec_template = R"json({
   "$schema": "https://vega.github.io/schema/vega/v5.json",
@@ -128,11 +128,11 @@ json study_explorer_spec(const std::vector<StudyPoint>& cases, const std::vector
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const StudyPoint& c = cases[k];
     std::string first = c.name + ": " + c.base + " base, gap " + gap_text(c.x, in_d90) + " (" +
-                        fixed(c.gap_height * 1e6, 1) + " um), seed " + std::to_string(c.seed);
+                        fixed(c.gap_height * 1e6, 1) + " µm), seed " + std::to_string(c.seed);
     std::string second = "empty " + fixed(c.empty * 100.0, 1) + " %";
     if (std::isfinite(c.empty_exact)) second += " (exact " + fixed(c.empty_exact * 100.0, 2) + " %)";
     if (c.particles >= 0) second += ", " + std::to_string(c.particles) + " particles on the layer";
-    if (std::isfinite(c.phi)) second += ", phi " + fixed(c.phi * 1e6, 1) + " um";
+    if (std::isfinite(c.phi)) second += ", phi " + fixed(c.phi * 1e6, 1) + " µm";
     std::string third = c.short_jams >= 0 ? "jams: " + std::to_string(c.short_jams) + " short, " +
                                                 std::to_string(c.long_jams) + " long; click for the case report"
                                           : "click for the case report";
@@ -147,7 +147,7 @@ json study_explorer_spec(const std::vector<StudyPoint>& cases, const std::vector
                                            "source: " + m.source})}});
 
   json spec = json::parse(spec_template);
-  spec["signals"].push_back({{"name", "x_title"}, {"value", in_d90 ? "gap height / D90" : "gap height [um]"}});
+  spec["signals"].push_back({{"name", "x_title"}, {"value", in_d90 ? "gap height / D90" : "gap height [µm]"}});
   spec["signals"].push_back({{"name", "hint"}, {"value", json::array({"Hover a point for its numbers; click a seed's point for its case report."})}});
   for (json& d : spec["data"]) {
     const std::string n = d["name"];

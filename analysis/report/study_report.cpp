@@ -149,7 +149,7 @@ Figure versus_gap(const std::vector<Group>& groups, const char* key, double scal
   const auto [x_lo, x_hi] = ax.x_range();
   const double room = 0.05 * (x_hi > x_lo ? x_hi - x_lo : std::max(std::abs(x_lo), 1.0));
   ax.xlim(x_lo - room, x_hi + room);
-  ax.xlabel(in_d90 ? "gap height / D90" : "gap height [um]").ylabel(ylabel).legend(Corner::best);
+  ax.xlabel(in_d90 ? "gap height / D90" : "gap height [µm]").ylabel(ylabel).legend(Corner::best);
   return fig;
 }
 
@@ -181,11 +181,11 @@ Figure psd_figure(const std::vector<Group>& groups) {
         heap_done = true;
       }
       const Color col = cycle[colour++ % cycle.size()];
-      ax.plot(d, layer, {col, 2, Dash::solid}, "layer, gap " + fixed(g.gap * 1e6, 0) + " um" +
+      ax.plot(d, layer, {col, 2, Dash::solid}, "layer, gap " + fixed(g.gap * 1e6, 0) + " µm" +
                                                    (g.d90 > 0 ? " (" + fixed(g.gap / g.d90, 2) + " D90)" : ""));
       ax.scatter(d, layer, {MarkerShape::circle, col, 6, true});
     }
-    ax.title(base + " base").xlabel("particle diameter [um]").ylabel("number fraction [%]").legend(Corner::upper_right);
+    ax.title(base + " base").xlabel("particle diameter [µm]").ylabel("number fraction [%]").legend(Corner::upper_right);
   }
   return fig;
 }
@@ -324,8 +324,8 @@ StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& 
                            {"phi_mean", std::isfinite(phi.mean) ? json(phi.mean * 1e-6) : json(nullptr)},
                            {"paper_empty_area", paper(g)}});
   }
-  h.table({"base", "gap [um]", "gap / D90", "seeds analysed", "particles on layer", "empty [%] image",
-           "empty [%] exact", "paper (Fig. 3)", "phi [um]"},
+  h.table({"base", "gap [µm]", "gap / D90", "seeds analysed", "particles on layer", "empty [%] image",
+           "empty [%] exact", "paper (Fig. 3)", "phi [µm]"},
           rows, {false, true, true, true, true, true, true, false, true});
 
   const bool in_d90 = std::all_of(groups.begin(), groups.end(), [](const Group& g) { return g.d90 > 0.0; });
@@ -337,7 +337,7 @@ StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& 
            "Empty-area percentage against the gap height, rough and smooth base (mean +- sd over seeds), with the "
            "paper's values (paper Fig. 3)" + std::string(measured_points.empty() ? "" : " and the layers measured on photos"));
   h.figure(psd_figure(groups).encode_png(), "Number fraction per size class in the layer for each gap, against the heap (paper Fig. 4)");
-  h.figure(versus_gap(groups, "phi", 1e6, "phi = V_p / (L W) [um]", "Particle volume per area of the layer (paper Fig. 5)",
+  h.figure(versus_gap(groups, "phi", 1e6, "phi = V_p / (L W) [µm]", "Particle volume per area of the layer (paper Fig. 5)",
                       false)
                .encode_png(),
            "phi = V_p/(L W) against the gap height (paper Fig. 5)");
@@ -418,7 +418,7 @@ StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& 
     }
     cases_json.push_back(std::move(cj));
   }
-  h.table({"case", "state", "empty [%]", "phi [um]", "short jams", "long jams", "jam-layer p", "simulation [s]", "error"},
+  h.table({"case", "state", "empty [%]", "phi [µm]", "short jams", "long jams", "jam-layer p", "simulation [s]", "error"},
           case_rows, {false, false, true, true, true, true, true, true, false});
 
   for (const Case& c : cases) {

@@ -289,8 +289,8 @@ std::vector<std::uint8_t> calibration_png(const CalibrationMap& m) {
     }
     bool any = false;
     for (std::size_t i : idx) any = any || m.points[i].n > 0;
-    const std::string name = label.empty() ? "mean +/- sd over seeds"
-                                           : label + (any ? ": mean +/- sd" : ": every run arched, no angle");
+    const std::string name = label.empty() ? "mean ± sd over seeds"
+                                           : label + (any ? ": mean ± sd" : ": every run arched, no angle");
     if (numeric) angle.plot(x, a, {c, 1, plot::Dash::dashed});
     angle.scatter(x, a, {plot::MarkerShape::circle, c, 9, true}, name);
     angle.scatter(sx, sa, {plot::MarkerShape::circle, c, 6, false});

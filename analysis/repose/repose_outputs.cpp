@@ -137,7 +137,7 @@ std::vector<std::uint8_t> repose_profile_png(const Repose& r) {
   ax.xlabel("distance from the axis [mm]").ylabel("surface height above the base [mm]");
   ax.ylim(0.0, 1.1 * r.heap_height * kMm);
   ax.legend(plot::Corner::upper_right, r.fitted_directions > 4 ? 2 : 1);
-  ax.title("angle of repose " + fmt(r.angle_mean * kDeg, "%.1f") + " +/- " + fmt(r.angle_spread * kDeg, "%.1f") +
+  ax.title("angle of repose " + fmt(r.angle_mean * kDeg, "%.1f") + " ± " + fmt(r.angle_spread * kDeg, "%.1f") +
            " deg over " + std::to_string(r.fitted_directions) + " directions (" + r.geometry + ")");
   return fig.encode_png();
 }
@@ -205,7 +205,7 @@ std::string repose_page(const Repose& r, const FrameInfo& frame, const std::vect
            {"heap height", fmt(r.heap_height * kMm, "%.3f") + " mm"},
            {"base radius (fitted line at the base)", fmt(r.base_radius * kMm, "%.3f") + " mm"},
            {"fit window", fmt(r.fit_low, "%.2f") + " - " + fmt(r.fit_high, "%.2f") + " of the height, bins of " +
-                              fmt(r.bin_width * 1e6, "%.0f") + " um, " + fmt(r.fit_span_diameters, "%.1f") +
+                              fmt(r.bin_width * 1e6, "%.0f") + " µm, " + fmt(r.fit_span_diameters, "%.1f") +
                               " median diameters along the slope"},
            {"particles", std::to_string(r.particle_count)},
            {"solid fraction of the core", r.solid_fraction ? fmt(*r.solid_fraction, "%.3f") : "-"},
