@@ -41,16 +41,31 @@ constexpr double px_per_mm = 72.0 / 25.4;
 double mm(double px) { return px / px_per_mm; }
 
 // Text heights as PLplot is given them [px at 72 dpi]. The cairo driver turns them into
-// points, and pango lays points out at 96 dpi, so the glyphs come out 4/3 as tall; with the
-// mean advance of a DejaVu Sans glyph (0.56 em) that gives the layout's estimates of text
-// widths (PLplot measures text only while it draws).
+// points, and pango lays points out at 96 dpi, so the glyphs come out 4/3 as tall.
 constexpr double tick_px = 11.0, label_px = 12.0, title_px = 13.0, figure_title_px = 16.0;
-constexpr double pango_scale = 96.0 / 72.0, glyph_advance = 0.56;
+constexpr double pango_scale = 96.0 / 72.0;
+
+// The advance of a glyph of DejaVu Sans (Debian's sans) in em, by class: what the layout
+// needs to fit titles and margins, since PLplot measures text only while it draws.
+double advance_em(unsigned char c) {
+  if (c >= 0x80) return 0.62;  // a lead byte of µ, σ, ±...: about a lowercase letter
+  if (c == ' ' || c == '.' || c == ',' || c == ';' || c == ':' || c == '\'' || c == '!' || c == '|') return 0.32;
+  if (c == 'i' || c == 'j' || c == 'l' || c == 't' || c == 'f' || c == 'r' || c == '(' || c == ')' || c == '[' ||
+      c == ']' || c == '/' || c == '-')
+    return 0.38;
+  if (c == 'm' || c == 'w') return 0.95;
+  if (c == 'M' || c == 'W') return 0.90;
+  if (c >= 'a' && c <= 'z') return 0.61;
+  if (c >= '0' && c <= '9') return 0.64;
+  if (c >= 'A' && c <= 'Z') return 0.70;
+  return 0.84;  // = + % < > ...
+}
 
 double text_width_px(const std::string& s, double height_px) {
-  std::size_t glyphs = 0;
-  for (unsigned char c : s) glyphs += (c & 0xC0) != 0x80;  // UTF-8: count lead bytes only
-  return static_cast<double>(glyphs) * glyph_advance * pango_scale * height_px;
+  double em = 0.0;
+  for (unsigned char c : s)
+    if ((c & 0xC0) != 0x80) em += advance_em(c);  // UTF-8: count lead bytes only
+  return em * pango_scale * height_px;
 }
 
 // A title that fits max_width: down to 3/4 of its height, then cut with an ellipsis.
