@@ -45,6 +45,41 @@ std::vector<double> diameters_of(const std::vector<LayerParticle>& ps, const Reg
   return d;
 }
 
+// The measures' settings from the parameters, or from the layer itself (documented in
+// layer_analysis.hpp); none when no diameter is known to size the pixel and the cells by.
+std::optional<LayerMeasures> measures_of(const LayerAnalysis& a, const LayerParams& params,
+                                         std::vector<std::string>& notes) {
+  const std::optional<double> d_small = a.d10 ? a.d10 : a.heap_d10;
+  const std::optional<double> d_large = a.heap_d90 ? a.heap_d90 : a.d90;
+  if (!params.measure_pixel && !d_small) return std::nullopt;
+  if (!params.packing_cell && !d_large) return std::nullopt;
+  MeasureSettings s;
+  s.base_top_z = a.base_top_z;
+  s.bin = a.profile_bin;
+  s.heap_d50 = a.heap_d50;
+  s.cell = params.packing_cell ? *params.packing_cell : 2.0 * *d_large;
+  if (params.packing_height) {
+    s.height = *params.packing_height;
+  } else if (a.cut_z) {
+    s.height = *a.cut_z - a.base_top_z;
+  } else {
+    s.height = 2.0 * *d_large;
+    notes.push_back("layer measures: no height cut, so the packing field counts volume up to 2 x D90 = " +
+                    number_text(s.height) + " m above the base top");
+  }
+  constexpr double max_pixels = 2e6;  // 3 doubles a pixel: 48 MB at most
+  s.pixel = params.measure_pixel ? *params.measure_pixel : *d_small / 16.0;
+  if (!params.measure_pixel && a.region.area() / (s.pixel * s.pixel) > max_pixels) {
+    s.pixel = std::sqrt(a.region.area() / max_pixels);
+    notes.push_back("layer measures: the default pixel (D10/16) would give more than 2e6 pixels; enlarged to " +
+                    number_text(s.pixel) + " m");
+  }
+  std::vector<Sphere> spheres;
+  spheres.reserve(a.particles.size());
+  for (const LayerParticle& p : a.particles) spheres.push_back({p.x, p.y, p.z, p.r});
+  return layer_measures(spheres, a.region, s);
+}
+
 }  // namespace
 
 std::optional<LayerAnalysis> analyse_layer(const dump::Dump& dump, const LayerParams& params,
@@ -240,6 +275,9 @@ std::optional<LayerAnalysis> analyse_layer(const dump::Dump& dump, const LayerPa
     a.profile_empty[b] = columns[b] ? a.profile_empty[b] / static_cast<double>(columns[b])
                                     : (b > 0 ? a.profile_empty[b - 1] : a.patches.empty_fraction);
   }
+
+  // ---------------------------------------------------------------- layer-quality measures
+  a.measures = measures_of(a, params, notes);
   return a;
 }
 

@@ -25,6 +25,7 @@
 #include "analysis/layer/coverage_raster.hpp"
 #include "analysis/layer/empty_patches.hpp"
 #include "analysis/layer/exact_coverage.hpp"
+#include "analysis/layer/layer_measures.hpp"
 #include "analysis/layer/size_distribution.hpp"
 
 namespace jam::layer {
@@ -34,6 +35,11 @@ struct LayerParams {
   std::optional<double> height_cut;    // [m] above base_top_z; default gap_height
   std::optional<double> pixel_size;    // [m] image pixel; default D10 of the layer / 25
   std::optional<double> profile_bin;   // [m] x bins of layer_profile.csv; default heap D90
+  // The layer-quality measures (layer_measures.hpp):
+  std::optional<double> measure_pixel;   // [m] their sampling pixel; default D10 of the layer / 16
+  std::optional<double> packing_cell;    // [m] side of a packing cell; default 2 x heap D90
+  std::optional<double> packing_height;  // [m] packing counts volume up to this above the base top;
+                                         // default height_cut (the gap height)
   std::int64_t frame = -1;             // particle frame; -1: the last
   std::size_t max_pixels = 50'000'000; // a default pixel that would give more is enlarged, with a note
 };
@@ -79,6 +85,8 @@ struct LayerAnalysis {
   std::vector<double> profile_empty;      // empty fraction per bin
   std::vector<double> profile_phi;        // [m] particle volume per area per bin
   std::vector<double> column_empty;       // empty fraction of each image column
+
+  std::optional<LayerMeasures> measures;  // none when the layer has no particle to size them by
 
   double image_seconds = 0.0, exact_seconds = 0.0;
 };

@@ -196,4 +196,67 @@ Figure patches_figure(const LayerAnalysis& a, const std::string& title, int widt
   return fig;
 }
 
+Figure quality_figure(const LayerAnalysis& a, const std::string& title, int width) {
+  if (!a.measures) throw std::invalid_argument("quality_figure: the layer has no measures");
+  const LayerMeasures& m = *a.measures;
+  const PackingField& f = m.packing;
+  const int pw = plot_width_of(width);
+  const int ph = picture_size(a.region, pw).second;
+  Figure fig(width, std::max(500, figure_height({ph, 40, 200, 200}, true)));
+  fig.title(title);
+
+  // The field: one colour per cell, viridis from 0 to the densest cell.
+  double hi = 0.0;
+  for (double v : f.fraction) hi = std::max(hi, v);
+  if (!(hi > 0.0)) hi = 1.0;
+  const std::vector<Color> cmap = viridis();
+  std::vector<std::uint8_t> rgb;
+  for (int j = f.ny - 1; j >= 0; --j)  // image rows top to bottom: y from the top
+    for (int i = 0; i < f.nx; ++i) {
+      const double v = f.fraction[static_cast<std::size_t>(j) * static_cast<std::size_t>(f.nx) + static_cast<std::size_t>(i)];
+      const Color& c = cmap[static_cast<std::size_t>(std::clamp(v / hi, 0.0, 1.0) * 255.0)];
+      rgb.insert(rgb.end(), {c.r, c.g, c.b});
+    }
+  const double y0 = a.region.y_min * mm, y1 = (a.region.y_min + a.region.width) * mm;
+  Axes& field = fig.add_axes(static_cast<double>(ph));
+  field.image(a.region.x_min * mm, y0, a.region.x_max * mm, y1, f.nx, f.ny, rgb);
+  field.xlim(a.region.x_min * mm, a.region.x_max * mm).ylim(y0, y1).grid(false).ylabel("y [mm]");
+  field.title("solid fraction in cells of " + schema::fixed(f.cell_x * um, 0) + " x " + schema::fixed(f.cell_y * um, 0) +
+              " µm up to " + schema::fixed(f.height * um, 0) + " µm: mean " + schema::fixed(f.mean, 3) + ", sd " +
+              schema::fixed(f.sd, 3) + ", CV " + schema::fixed_or_dash(f.cv, 2));
+  std::vector<std::uint8_t> bar;
+  for (const Color& c : cmap) bar.insert(bar.end(), {c.r, c.g, c.b});
+  Axes& cb = fig.add_axes(40.0);
+  cb.image(0.0, 0.0, hi, 1.0, 256, 1, bar).xlim(0.0, hi).ylim(0.0, 1.0);
+  cb.grid(false).yticks(false).xlabel("solid fraction");
+
+  // Along x: the mean surface height and the effective depth, then the d50 of each bin.
+  std::vector<double> x, height, depth;
+  for (std::size_t i = 0; i < m.surface.profile_x.size(); ++i) {
+    x.push_back(m.surface.profile_x[i] * mm);
+    height.push_back(m.surface.profile_mean[i] * um);
+    depth.push_back(m.depth.depth[i] * um);
+  }
+  Axes& prof = fig.add_axes(200.0);
+  prof.plot(x, height, {palette::blue, 1, Dash::solid}, "mean surface height");
+  prof.plot(x, depth, {palette::vermillion, 1, Dash::solid}, "effective depth (volume per area)");
+  prof.xlim(a.region.x_min * mm, a.region.x_max * mm).ylabel("[µm]").legend(Corner::best);
+  prof.title("surface: Sa " + schema::fixed(m.surface.sa * um, 1) + " µm, Sq " + schema::fixed(m.surface.sq * um, 1) +
+             " µm, Sz " + schema::fixed(m.surface.sz * um, 0) + " µm" +
+             (m.depth.dominant_wavelength ? "; depth's strongest wavelength " + schema::fixed(*m.depth.dominant_wavelength * mm, 2) + " mm"
+                                          : std::string()));
+  std::vector<double> bx, d50;
+  for (const SegregationRow& r : m.segregation) {
+    bx.push_back(r.x * mm);
+    d50.push_back(r.d50 ? *r.d50 * um : std::nan(""));
+  }
+  Axes& seg = fig.add_axes(200.0);
+  seg.plot(bx, d50, {palette::green, 2, Dash::solid}, "layer d50 per bin");
+  seg.scatter(bx, d50, {MarkerShape::circle, palette::green, 6, true});
+  if (a.heap_d50) seg.hline(*a.heap_d50 * um, {palette::black, 1, Dash::dashed}, "heap d50");
+  seg.xlim(a.region.x_min * mm, a.region.x_max * mm).xlabel("x [mm] (spreading direction)").ylabel("d50 [µm]").legend(Corner::best);
+  seg.title("segregation along the layer: bins of " + schema::fixed(m.settings.bin * um, 0) + " µm");
+  return fig;
+}
+
 }  // namespace jam::layer

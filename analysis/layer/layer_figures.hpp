@@ -13,6 +13,10 @@ namespace jam::layer {
 
 plot::Figure layer_figure(const LayerAnalysis& a, const std::string& title, int width = 1400);
 plot::Figure patches_figure(const LayerAnalysis& a, const std::string& title, int width = 1400);
+// The layer-quality measures: the packing-fraction field with its colour bar, the mean
+// surface height and effective depth along x, and d50 along x. std::invalid_argument when
+// `a` has no measures.
+plot::Figure quality_figure(const LayerAnalysis& a, const std::string& title, int width = 1400);
 
 // The panels other figures stack with the layer (the jam strip of analysis/jam_layer).
 // The plot area's width in a figure `figure_width` px wide (the rest holds the labels).

@@ -1,6 +1,7 @@
 #include "analysis/layer/layer_outputs.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "analysis/layer/layer_render.hpp"
 #include "sim/schema/io_message.hpp"
@@ -14,6 +15,30 @@ namespace {
 using schema::number_text;
 
 json opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json measures_json(const std::optional<LayerMeasures>& m) {
+  if (!m) return nullptr;
+  const PackingField& f = m->packing;
+  const SurfaceHeight& h = m->surface;
+  double depth = 0.0;
+  for (double d : m->depth.depth) depth += d;
+  if (!m->depth.depth.empty()) depth /= static_cast<double>(m->depth.depth.size());
+  return {{"pixel", m->settings.pixel},
+          {"packing",
+           {{"cell", {f.cell_x, f.cell_y}},
+            {"height", f.height},
+            {"cells", {f.nx, f.ny}},
+            {"mean", f.mean},
+            {"sd", f.sd},
+            {"cv", std::isfinite(f.cv) ? json(f.cv) : json(nullptr)},
+            {"file", "layer_packing.csv"}}},
+          {"surface",
+           {{"mean_height", h.mean}, {"sa", h.sa}, {"sq", h.sq}, {"sz", h.sz}, {"file", "layer_surface_profile.csv"}}},
+          {"effective_depth",
+           {{"mean", depth}, {"dominant_wavelength", opt(m->depth.dominant_wavelength)}, {"file", "layer_depth_spectrum.csv"}}},
+          {"segregation",
+           {{"bin", m->settings.bin}, {"coarse_above", opt(m->settings.heap_d50)}, {"file", "layer_segregation.csv"}}}};
+}
 
 }  // namespace
 
@@ -86,6 +111,7 @@ json layer_json(const std::optional<LayerAnalysis>& la) {
   j["size_classes"] = std::move(classes);
   j["profile_bin"] = a.profile_bin;
   j["seconds"] = {{"image_and_patches", a.image_seconds}, {"exact", a.exact_seconds}};
+  j["measures"] = measures_json(a.measures);
   return j;
 }
 
@@ -128,6 +154,47 @@ std::string size_classes_csv(const LayerAnalysis& a) {
   std::string out = "diameter,heap_count,layer_count\n";
   for (const auto& c : a.class_counts)
     out += number_text(c.diameter) + "," + std::to_string(c.heap) + "," + std::to_string(c.layer) + "\n";
+  return out;
+}
+
+std::string packing_field_csv(const LayerAnalysis& a) {
+  std::string out = "i,j,x,y,solid_fraction\n";
+  if (!a.measures) return out;
+  const PackingField& f = a.measures->packing;
+  for (int j = 0; j < f.ny; ++j)
+    for (int i = 0; i < f.nx; ++i)
+      out += std::to_string(i) + "," + std::to_string(j) + "," + number_text(a.region.x_min + (i + 0.5) * f.cell_x) + "," +
+             number_text(a.region.y_min + (j + 0.5) * f.cell_y) + "," +
+             number_text(f.fraction[static_cast<std::size_t>(j) * static_cast<std::size_t>(f.nx) + static_cast<std::size_t>(i)]) +
+             "\n";
+  return out;
+}
+
+std::string surface_profile_csv(const LayerAnalysis& a) {
+  std::string out = "x,mean_height,effective_depth\n";
+  if (!a.measures) return out;
+  const SurfaceHeight& h = a.measures->surface;
+  for (std::size_t i = 0; i < h.profile_x.size(); ++i)
+    out += number_text(h.profile_x[i]) + "," + number_text(h.profile_mean[i]) + "," +
+           number_text(a.measures->depth.depth[i]) + "\n";
+  return out;
+}
+
+std::string depth_spectrum_csv(const LayerAnalysis& a) {
+  std::string out = "wavelength,power\n";
+  if (!a.measures) return out;
+  const DepthSpectrum& d = a.measures->depth;
+  for (std::size_t k = 0; k < d.wavelength.size(); ++k) out += number_text(d.wavelength[k]) + "," + number_text(d.power[k]) + "\n";
+  return out;
+}
+
+std::string segregation_csv(const LayerAnalysis& a) {
+  std::string out = "x,x_lo,x_hi,count,d50,coarse_fraction\n";
+  if (!a.measures) return out;
+  const auto cell = [](const std::optional<double>& v) { return v ? number_text(*v) : std::string(); };
+  for (const SegregationRow& r : a.measures->segregation)
+    out += number_text(r.x) + "," + number_text(r.x_lo) + "," + number_text(r.x_hi) + "," + std::to_string(r.count) + "," +
+           cell(r.d50) + "," + cell(r.coarse_fraction) + "\n";
   return out;
 }
 

@@ -26,4 +26,14 @@ std::string layer_columns_csv(const LayerAnalysis& a);
 // One row per size class: heap and layer counts (Figs. 4 and 5).
 std::string size_classes_csv(const LayerAnalysis& a);
 
+// The layer-quality measures' tables (empty, header only, when `a` has none):
+// one row per packing cell (its centre and solid fraction);
+std::string packing_field_csv(const LayerAnalysis& a);
+// one row per pixel column: centre x, mean surface height, effective depth;
+std::string surface_profile_csv(const LayerAnalysis& a);
+// one row per wavelength of the effective depth's periodogram;
+std::string depth_spectrum_csv(const LayerAnalysis& a);
+// one row per x bin: the layer's d50 and coarse share.
+std::string segregation_csv(const LayerAnalysis& a);
+
 }  // namespace jam::layer

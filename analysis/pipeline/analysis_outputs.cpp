@@ -412,12 +412,14 @@ OutputFiles write_outputs(const JammingAnalysis& a, const LayerResults& lr, cons
   if (options.plot && a.signal_available) {
     png = signal_figure(a, options.plot_width, options.plot_height).encode_png();
   }
-  std::vector<std::uint8_t> layer_png, patches_png, strip_png, render_png;
+  std::vector<std::uint8_t> layer_png, patches_png, strip_png, render_png, quality_png;
   const std::string file = fs::path(a.input).filename().string();
   if (options.plot && lr.layer) {
     layer_png = layer::layer_figure(*lr.layer, file + ": spread layer", options.plot_width).encode_png();
     patches_png = layer::patches_figure(*lr.layer, file + ": empty patches", options.plot_width).encode_png();
     render_png = layer::encode_grey_png(layer::render_layer(*lr.layer, layer::render_size(*lr.layer)));
+    if (lr.layer->measures)
+      quality_png = layer::quality_figure(*lr.layer, file + ": layer quality", options.plot_width).encode_png();
     if (a.signal_available && a.blade && a.case_parameters.blade_thickness) {
       strip_png = jam_layer::layer_strip_figure(a, *lr.layer, lr.jams, lr.correlation, options.plot_width).encode_png();
     }
@@ -439,7 +441,14 @@ OutputFiles write_outputs(const JammingAnalysis& a, const LayerResults& lr, cons
     files.size_classes = staging.add("size_classes.csv", layer::size_classes_csv(*lr.layer));
     const std::vector<std::uint8_t> mask = layer::encode_coverage_png(lr.layer->raster);
     files.layer_mask = staging.add("layer_mask.png", mask.data(), mask.size());
+    if (lr.layer->measures) {
+      files.packing = staging.add("layer_packing.csv", layer::packing_field_csv(*lr.layer));
+      files.surface_profile = staging.add("layer_surface_profile.csv", layer::surface_profile_csv(*lr.layer));
+      files.depth_spectrum = staging.add("layer_depth_spectrum.csv", layer::depth_spectrum_csv(*lr.layer));
+      files.segregation = staging.add("layer_segregation.csv", layer::segregation_csv(*lr.layer));
+    }
   }
+  if (!quality_png.empty()) files.quality_plot = staging.add("layer_quality.png", quality_png.data(), quality_png.size());
   if (!layer_png.empty()) files.layer_plot = staging.add("layer.png", layer_png.data(), layer_png.size());
   if (!patches_png.empty()) files.patches_plot = staging.add("patches.png", patches_png.data(), patches_png.size());
   if (!render_png.empty()) files.layer_render = staging.add("layer_render.png", render_png.data(), render_png.size());

@@ -94,6 +94,12 @@ std::vector<Field> fields(AnalysisParams& p) {
        "D10 of the layer / 25"},
       {"layer.profile_bin", "--profile-bin", "x bins of layer_profile.csv [m]", &l.profile_bin,
        "D90 of the heap"},
+      {"layer.measure_pixel", "--measure-pixel", "sampling pixel of the packing field and the surface map [m]",
+       &l.measure_pixel, "D10 of the layer / 16"},
+      {"layer.packing_cell", "--packing-cell", "side of a cell of the packing-fraction field [m]", &l.packing_cell,
+       "2 x D90 of the heap"},
+      {"layer.packing_height", "--packing-height", "the packing field counts volume up to this above the base top [m]",
+       &l.packing_height, "the layer's height cut"},
       {"layer.frame", "--layer-frame", "particle frame judged as the layer (-1: the last)", &l.frame},
       {"correlation.window_mode", "--window-mode",
        "layer held responsible for a jam: footprint ([x_front(t_start) - th, x_front(t_end)]) or after_peak "
@@ -341,6 +347,9 @@ std::vector<std::string> check_params(const AnalysisParams& params) {
   if (l.height_cut) positive(*l.height_cut, "layer.height_cut");
   if (l.pixel_size) positive(*l.pixel_size, "layer.pixel_size");
   if (l.profile_bin) positive(*l.profile_bin, "layer.profile_bin");
+  if (l.measure_pixel) positive(*l.measure_pixel, "layer.measure_pixel");
+  if (l.packing_cell) positive(*l.packing_cell, "layer.packing_cell");
+  if (l.packing_height) positive(*l.packing_height, "layer.packing_height");
   need(l.frame >= -1, "layer.frame", "must be a frame index >= 0, or -1 for the last");
   if (params.correlation.window) positive(*params.correlation.window, "correlation.window");
   need(params.correlation.permutations <= 10'000'000, "correlation.permutations", "must be <= 1e7");

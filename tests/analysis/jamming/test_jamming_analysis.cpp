@@ -468,9 +468,11 @@ TEST_F(Jamming, WritesEveryKeyOfTheOutputsDocumentAndIsFast) {
   for (const auto& e : fs::directory_iterator(out)) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   EXPECT_EQ(names, (std::vector<std::string>{"clusters.csv", "clusters.png", "events.csv", "layer.png",
-                                             "layer_columns.csv", "layer_mask.png", "layer_profile.csv", "layer_render.png", "layer_strip.png", "patches.csv",
-                                             "patches.png", "signal.csv", "signal.png", "size_classes.csv",
-                                             "summary.json"}));
+                                             "layer_columns.csv", "layer_depth_spectrum.csv", "layer_mask.png",
+                                             "layer_packing.csv", "layer_profile.csv", "layer_quality.png",
+                                             "layer_render.png", "layer_segregation.csv", "layer_strip.png",
+                                             "layer_surface_profile.csv", "patches.csv", "patches.png", "signal.csv",
+                                             "signal.png", "size_classes.csv", "summary.json"}));
   // signal.csv: one row per sample of the analysed signal, with the blade's front face.
   {
     const std::string sig = read_text(out / "signal.csv");

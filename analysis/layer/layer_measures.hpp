@@ -1,0 +1,83 @@
+#pragma once
+// The layer-quality measures of the spreading literature beyond the empty area and phi,
+// from the layer's spheres alone (so they apply to any code's dump):
+// - the packing-fraction field (Meier et al. 2019, He et al. 2020): the solid fraction of
+//   square cells over the base, the particle volume between the base top and `height`
+//   above it over the cell's volume (cell area x height); its mean, standard deviation and
+//   coefficient of variation over the cells;
+// - the surface-height map (Pöschel et al. 2024): per pixel, the height of the highest
+//   particle surface above the base top, 0 where the base shows; its areal roughness
+//   Sa, Sq, Sz (ISO 25178: mean absolute and RMS deviation from the mean plane, highest
+//   peak to deepest pit) and its mean along x;
+// - the effective depth along x (Penny et al. 2021): the particle volume per base area of
+//   each pixel column [m], whose mean over the region is phi, and its periodogram
+//   against wavelength (the waviness a blade leaves along the layer);
+// - segregation along x: per x bin, the layer's number-based d50 and its coarse share (the
+//   particles larger than the heap's d50).
+//
+// The spheres are sampled at pixel centres (pixel `pixel`): a sphere's volume comes out
+// within 0.5 % of 4/3 pi r^3 once r spans 8 pixels (the tests), so the default pixel is a
+// sixteenth of the layer's D10.
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "analysis/layer/layer_region.hpp"
+
+namespace jam::layer {
+
+struct Sphere {
+  double x = 0.0, y = 0.0, z = 0.0, r = 0.0;  // [m]
+};
+
+struct MeasureSettings {
+  double pixel = 0.0;        // [m] sampling pixel (square)
+  double cell = 0.0;         // [m] side of a packing cell (trimmed so whole cells tile the region)
+  double height = 0.0;       // [m] packing counts volume from the base top up to this height
+  double base_top_z = 0.0;   // [m]
+  double bin = 0.0;          // [m] x bins of the segregation profile
+  std::optional<double> heap_d50;  // [m] the coarse share's threshold; none: no coarse share
+};
+
+struct PackingField {
+  double cell_x = 0.0, cell_y = 0.0, height = 0.0;  // [m] as used
+  int nx = 0, ny = 0;
+  std::vector<double> fraction;  // solid fraction, cell (i, j) at j * nx + i; y rows from y_min
+  double mean = 0.0, sd = 0.0, cv = 0.0;  // over the cells (sd: population)
+};
+
+struct SurfaceHeight {
+  double pixel = 0.0;  // [m]
+  int nx = 0, ny = 0;
+  double sa = 0.0, sq = 0.0, sz = 0.0, mean = 0.0;  // [m]
+  std::vector<double> profile_x, profile_mean;       // [m] column centres, mean height per column
+};
+
+struct DepthSpectrum {
+  std::vector<double> depth;          // [m] effective depth per pixel column (profile_x's columns)
+  std::vector<double> wavelength;     // [m] L / k, k = 1 .. n/2
+  std::vector<double> power;          // [m^3] one-sided periodogram of depth - its mean
+  std::optional<double> dominant_wavelength;  // [m] where the power is largest
+};
+
+struct SegregationRow {
+  double x = 0.0, x_lo = 0.0, x_hi = 0.0;  // [m]
+  std::size_t count = 0;                   // layer particles with their centre in the bin
+  std::optional<double> d50;               // [m]
+  std::optional<double> coarse_fraction;   // share with diameter > heap d50
+};
+
+struct LayerMeasures {
+  MeasureSettings settings;
+  PackingField packing;
+  SurfaceHeight surface;
+  DepthSpectrum depth;
+  std::vector<SegregationRow> segregation;
+};
+
+// Throws std::invalid_argument when pixel, cell, height or bin is not positive, or the
+// region has no area.
+LayerMeasures layer_measures(std::span<const Sphere> spheres, const Region& region, const MeasureSettings& s);
+
+}  // namespace jam::layer
