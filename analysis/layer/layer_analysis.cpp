@@ -241,6 +241,10 @@ std::optional<LayerAnalysis> analyse_layer(const dump::Dump& dump, const LayerPa
     const double disc_area = 0.25 * 3.141592653589793 * *a.d10 * *a.d10;
     for (const Patch& pt : a.patches.patches) a.patches_larger_than_d10_disc += pt.area >= disc_area ? 1u : 0u;
   }
+  std::vector<std::pair<std::string, double>> disc_areas;
+  for (const auto& [name, d] : {std::pair{"D10 disc", a.d10}, std::pair{"D50 disc", a.d50}, std::pair{"D90 disc", a.d90}})
+    if (d) disc_areas.emplace_back(name, 0.25 * 3.141592653589793 * *d * *d);
+  a.patch_stats = patch_statistics(a.patches, a.region.length(), disc_areas);
   a.column_empty.assign(static_cast<std::size_t>(a.raster.nx), 0.0);
   for (int j = 0; j < a.raster.ny; ++j)
     for (int i = 0; i < a.raster.nx; ++i)

@@ -26,6 +26,7 @@
 #include "analysis/layer/empty_patches.hpp"
 #include "analysis/layer/exact_coverage.hpp"
 #include "analysis/layer/layer_measures.hpp"
+#include "analysis/layer/patch_statistics.hpp"
 #include "analysis/layer/size_distribution.hpp"
 
 namespace jam::layer {
@@ -71,6 +72,7 @@ struct LayerAnalysis {
   PatchMap patches;
   ExactCoverage exact;
   std::size_t patches_larger_than_d10_disc = 0;  // patches a D10 particle would fit in by area
+  PatchStatistics patch_stats;  // exceedance at the discs of the layer's D10, D50, D90 (those known)
 
   double phi = 0.0;  // [m] V_p / (L W), parts inside the region
 

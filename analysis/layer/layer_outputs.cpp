@@ -112,6 +112,16 @@ json layer_json(const std::optional<LayerAnalysis>& la) {
   j["profile_bin"] = a.profile_bin;
   j["seconds"] = {{"image_and_patches", a.image_seconds}, {"exact", a.exact_seconds}};
   j["measures"] = measures_json(a.measures);
+  json exceedance = json::array();
+  for (const PatchExceedance& e : a.patch_stats.exceedance)
+    exceedance.push_back({{"threshold", e.name}, {"area", e.area}, {"count", e.count}, {"per_metre", e.per_metre},
+                          {"probability_per_mm", e.probability_per_mm}});
+  j["patch_statistics"] = {{"count", a.patch_stats.count},
+                           {"mean_area", a.patch_stats.mean_area},
+                           {"mean_length", a.patch_stats.mean_length},
+                           {"mean_width", a.patch_stats.mean_width},
+                           {"longest", a.patch_stats.longest},
+                           {"at_least", std::move(exceedance)}};
   return j;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "analysis/layer/layer_measures.hpp"
+#include "analysis/layer/patch_statistics.hpp"
 
 namespace test_layer_quality {
 
@@ -146,3 +147,42 @@ TEST(LayerQuality, SettingsThatAreNotPositiveAreRefused) {
 }
 
 }  // namespace test_layer_quality
+
+namespace test_layer_quality_patches {
+
+using jam::layer::Patch;
+using jam::layer::PatchMap;
+
+Patch patch(double x0, double x1, double y0, double y1) {
+  Patch p;
+  p.x_min = x0;
+  p.x_max = x1;
+  p.y_min = y0;
+  p.y_max = y1;
+  p.area = (x1 - x0) * (y1 - y0);
+  return p;
+}
+
+TEST(PatchStatistics, CountsMeansAndRatesOfPlantedPatches) {
+  // Three rectangles on a 10 mm layer: 1 x 1, 2 x 0.5 and 0.1 x 0.1 mm.
+  PatchMap m;
+  m.patches = {patch(0, 1e-3, 0, 1e-3), patch(2e-3, 4e-3, 0, 0.5e-3), patch(5e-3, 5.1e-3, 0, 0.1e-3)};
+  const auto s = jam::layer::patch_statistics(m, 10e-3, {{"small", 0.5e-6}, {"large", 1e-6}, {"none", 2e-6}});
+  EXPECT_EQ(s.count, 3u);
+  EXPECT_NEAR(s.mean_area, (1e-6 + 1e-6 + 0.01e-6) / 3, 1e-18);
+  EXPECT_NEAR(s.mean_length, (1e-3 + 2e-3 + 0.1e-3) / 3, 1e-15);
+  EXPECT_NEAR(s.mean_width, (1e-3 + 0.5e-3 + 0.1e-3) / 3, 1e-15);
+  EXPECT_NEAR(s.longest, 2e-3, 1e-15);
+  ASSERT_EQ(s.exceedance.size(), 3u);
+  EXPECT_EQ(s.exceedance[0].count, 2u);
+  EXPECT_EQ(s.exceedance[1].count, 2u);  // "at least": the 1 mm2 patches count
+  EXPECT_EQ(s.exceedance[2].count, 0u);
+  EXPECT_NEAR(s.exceedance[0].per_metre, 200.0, 1e-9);  // 2 per 10 mm
+  EXPECT_NEAR(s.exceedance[0].probability_per_mm, 1.0 - std::exp(-0.2), 1e-12);
+  EXPECT_EQ(s.exceedance[2].probability_per_mm, 0.0);
+  EXPECT_THROW(jam::layer::patch_statistics(m, 0.0, {}), std::invalid_argument);
+  EXPECT_THROW(jam::layer::patch_statistics(m, 1.0, {{"bad", -1.0}}), std::invalid_argument);
+  EXPECT_EQ(jam::layer::patch_statistics(PatchMap{}, 1.0, {}).mean_length, 0.0);
+}
+
+}  // namespace test_layer_quality_patches
