@@ -23,13 +23,13 @@ PatchStatistics patch_statistics(const PatchMap& patches, double layer_length,
     s.mean_length /= n;
     s.mean_width /= n;
   }
-  for (const auto& [name, area] : thresholds) {
-    if (!(area >= 0.0)) throw std::invalid_argument("patch_statistics: threshold " + name + ": expected an area >= 0");
+  for (const auto& threshold : thresholds) {
     PatchExceedance e;
-    e.name = name;
-    e.area = area;
+    e.name = threshold.first;
+    e.area = threshold.second;
+    if (!(e.area >= 0.0)) throw std::invalid_argument("patch_statistics: threshold " + e.name + ": expected an area >= 0");
     e.count = static_cast<std::size_t>(
-        std::count_if(patches.patches.begin(), patches.patches.end(), [&](const Patch& p) { return p.area >= area; }));
+        std::count_if(patches.patches.begin(), patches.patches.end(), [&](const Patch& p) { return p.area >= e.area; }));
     e.per_metre = static_cast<double>(e.count) / layer_length;
     e.probability_per_mm = 1.0 - std::exp(-e.per_metre * 1e-3);
     s.exceedance.push_back(e);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <map>
 #include <set>
@@ -37,13 +36,6 @@ bool numeric_key(const CalibrationMap& m, std::size_t k) {
 
 json opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-std::string text_or_dash(double v, const char* f) {
-  if (!std::isfinite(v)) return "-";
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 // The iso-target crossings along one line of points (x ascending).
 void crossings(const std::vector<const CalibrationPoint*>& line, const std::vector<double>& x, double target,
@@ -167,10 +159,10 @@ void summarise_calibration(CalibrationMap& m) {
       const std::size_t before = m.iso.size();
       crossings(line, x, m.target_angle, m.iso_bars_pooled, along, two ? std::optional<double>(level) : std::nullopt, m.iso);
       if (m.iso.size() == before)
-        m.notes.push_back("the mean angle does not cross " + text_or_dash(m.target_angle, "%.1f") + " deg over " + m.keys[along] +
-                          (two ? " at " + m.keys[other] + " = " + text_or_dash(level, "%.4g") : std::string()) +
-                          " on this grid (from " + text_or_dash(line.front()->angle_mean, "%.1f") + " to " +
-                          text_or_dash(line.back()->angle_mean, "%.1f") + " deg)");
+        m.notes.push_back("the mean angle does not cross " + schema::fixed_or_dash(m.target_angle, 1) + " deg over " + m.keys[along] +
+                          (two ? " at " + m.keys[other] + " = " + schema::general_or_dash(level, 4) : std::string()) +
+                          " on this grid (from " + schema::fixed_or_dash(line.front()->angle_mean, 1) + " to " +
+                          schema::fixed_or_dash(line.back()->angle_mean, 1) + " deg)");
     }
   };
   trace(0);
@@ -232,13 +224,13 @@ std::string calibration_runs_csv(const CalibrationMap& m) {
   std::string s;
   for (const auto& k : m.keys) s += k + ",";
   s += "seed,done,angle_deg,spread_deg,bulk_density,end,retained_in_funnel,simulate_seconds,particle_steps_per_second\n";
-  const auto cell = [](const std::optional<double>& v) { return v ? text_or_dash(*v, "%.6g") : std::string(); };
+  const auto cell = [](const std::optional<double>& v) { return v ? schema::general_or_dash(*v, 6) : std::string(); };
   for (const CalibrationPoint& p : m.points)
     for (const CalibrationRun& r : p.runs) {
       for (const auto& [k, v] : p.values) s += v + ",";
       s += std::to_string(r.seed) + "," + (r.done ? "1" : "0") + "," + cell(r.angle_deg) + "," + cell(r.spread_deg) +
            "," + cell(r.bulk_density) + "," + r.end + "," + std::to_string(r.retained_in_funnel) + "," +
-           text_or_dash(r.simulate_seconds, "%.1f") + "," + text_or_dash(r.particle_steps_per_second, "%.4g") + "\n";
+           schema::fixed_or_dash(r.simulate_seconds, 1) + "," + schema::general_or_dash(r.particle_steps_per_second, 4) + "\n";
     }
   return s;
 }
@@ -297,7 +289,7 @@ std::vector<std::uint8_t> calibration_png(const CalibrationMap& m) {
     if (numeric) density.plot(x, d, {c, 1, plot::Dash::dashed});
     density.scatter(x, d, {plot::MarkerShape::circle, c, 9, true});
   }
-  angle.hline(m.target_angle, {plot::palette::black, 1, plot::Dash::dotted}, "target " + text_or_dash(m.target_angle, "%.1f") + " deg");
+  angle.hline(m.target_angle, {plot::palette::black, 1, plot::Dash::dotted}, "target " + schema::fixed_or_dash(m.target_angle, 1) + " deg");
   angle.ylabel("angle of repose [deg]").legend(plot::Corner::best);
   angle.title("funnel test: angle of repose over " + (m.keys.empty() ? std::string("the points") : m.keys[0]) +
               " (open circles: single seeds)");
@@ -335,7 +327,7 @@ std::vector<std::uint8_t> calibration_png(const CalibrationMap& m) {
       if (p.n > 0) {
         gx.push_back(px);
         gy.push_back(py);
-        iso.text(px, py, " " + text_or_dash(p.angle_mean, "%.1f"), plot::palette::grey);
+        iso.text(px, py, " " + schema::fixed_or_dash(p.angle_mean, 1), plot::palette::grey);
       } else if (p.clogged > 0) {
         ax.push_back(px);
         ay.push_back(py);
@@ -363,12 +355,12 @@ std::vector<std::uint8_t> calibration_png(const CalibrationMap& m) {
     }
     iso.plot(cx, cy, {plot::palette::black, 1, plot::Dash::dashed});
     iso.scatter(cx, cy, {plot::MarkerShape::square, plot::palette::black, 8, true},
-                "mean = " + text_or_dash(m.target_angle, "%.1f") + " deg (bars: the target inside the 95 % interval" +
+                "mean = " + schema::fixed_or_dash(m.target_angle, 1) + " deg (bars: the target inside the 95 % interval" +
                     (m.iso_bars_pooled ? " of the pooled seed SD" : "") + "; to a line's last point: beyond it too)");
     padded(1, [&](double lo, double hi) { iso.xlim(lo, hi); });
     padded(0, [&](double lo, double hi) { iso.ylim(lo, hi); });
     iso.xlabel(m.keys[1]).ylabel(m.keys[0]).legend(plot::Corner::above);
-    iso.title("iso-target curve: " + text_or_dash(m.target_angle, "%.1f") + " deg");
+    iso.title("iso-target curve: " + schema::fixed_or_dash(m.target_angle, 1) + " deg");
   }
   return fig.encode_png();
 }

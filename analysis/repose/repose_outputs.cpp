@@ -1,12 +1,12 @@
 #include "analysis/repose/repose_outputs.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 
 #include "analysis/plot/figure.hpp"
 #include "analysis/formats/html.hpp"
 #include "analysis/formats/vega_bundle.hpp"
+#include "sim/schema/number_text.hpp"
 
 namespace jam::repose {
 
@@ -16,12 +16,6 @@ namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 constexpr double kMm = 1e3;
-
-std::string fmt(double v, const char* f = "%.3g") {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 json or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
@@ -99,7 +93,7 @@ std::string repose_profile_csv(const Repose& r) {
   for (const DirectionFit& d : r.directions) {
     for (std::size_t b = 0; b < d.r.size(); ++b) {
       if (d.count[b] == 0) continue;
-      out += "\"" + d.name + "\"," + fmt(d.r[b], "%.9g") + "," + fmt(d.height[b], "%.9g") + "," +
+      out += "\"" + d.name + "\"," + schema::general(d.r[b], 9) + "," + schema::general(d.height[b], 9) + "," +
              std::to_string(d.count[b]) + "," + (in_fit(d, b) ? "1" : "0") + "\n";
     }
   }
@@ -130,14 +124,14 @@ std::vector<std::uint8_t> repose_profile_png(const Repose& r) {
     ax.scatter(x, y, {plot::MarkerShape::circle, colour, 6, true});
     const double lx[] = {0.0, d.base_radius * kMm};
     const double ly[] = {d.intercept * kMm, 0.0};
-    ax.plot(lx, ly, {colour, 1, plot::Dash::dashed}, d.name + ": " + fmt(d.angle * kDeg, "%.1f") + " deg");
+    ax.plot(lx, ly, {colour, 1, plot::Dash::dashed}, d.name + ": " + schema::fixed(d.angle * kDeg, 1) + " deg");
   }
   ax.hline(r.fit_low * r.heap_height * kMm, {plot::palette::grey, 1, plot::Dash::dotted}, "fit window");
   ax.hline(r.fit_high * r.heap_height * kMm, {plot::palette::grey, 1, plot::Dash::dotted});
   ax.xlabel("distance from the axis [mm]").ylabel("surface height above the base [mm]");
   ax.ylim(0.0, 1.1 * r.heap_height * kMm);
   ax.legend(plot::Corner::upper_right, r.fitted_directions > 4 ? 2 : 1);
-  ax.title("angle of repose " + fmt(r.angle_mean * kDeg, "%.1f") + " ± " + fmt(r.angle_spread * kDeg, "%.1f") +
+  ax.title("angle of repose " + schema::fixed(r.angle_mean * kDeg, 1) + " ± " + schema::fixed(r.angle_spread * kDeg, 1) +
            " deg over " + std::to_string(r.fitted_directions) + " directions (" + r.geometry + ")");
   return fig.encode_png();
 }
@@ -147,7 +141,7 @@ namespace {
 json vega_spec(const Repose& r) {
   json surface = json::array(), fits = json::array();
   for (const DirectionFit& d : r.directions) {
-    const std::string label = d.fitted ? d.name + ": " + fmt(d.angle * kDeg, "%.1f") + " deg" : d.name;
+    const std::string label = d.fitted ? d.name + ": " + schema::fixed(d.angle * kDeg, 1) + " deg" : d.name;
     for (std::size_t b = 0; b < d.r.size(); ++b)
       if (d.count[b] > 0)
         surface.push_back({{"direction", d.name},
@@ -196,24 +190,24 @@ std::string repose_page(const Repose& r, const FrameInfo& frame, const std::vect
   formats::Html h("jamscope repose: " + r.source);
   h.h1("Angle of repose");
   h.p(r.source + ", particle frame " + std::to_string(frame.index) + " of " + std::to_string(frame.frames) + " (t = " +
-      fmt(frame.time * 1e3, "%.4g") + " ms), a " + r.geometry + ".");
+      schema::general(frame.time * 1e3, 4) + " ms), a " + r.geometry + ".");
   h.table({"quantity", "value"},
-          {{"angle of repose", fmt(r.angle_mean * kDeg, "%.2f") + " deg"},
-           {"spread over directions (SD)", fmt(r.angle_spread * kDeg, "%.2f") + " deg over " +
+          {{"angle of repose", schema::fixed(r.angle_mean * kDeg, 2) + " deg"},
+           {"spread over directions (SD)", schema::fixed(r.angle_spread * kDeg, 2) + " deg over " +
                                                std::to_string(r.fitted_directions) + " directions"},
-           {"r squared (all windows, one line)", fmt(r.r_squared, "%.4f")},
-           {"heap height", fmt(r.heap_height * kMm, "%.3f") + " mm"},
-           {"base radius (fitted line at the base)", fmt(r.base_radius * kMm, "%.3f") + " mm"},
-           {"fit window", fmt(r.fit_low, "%.2f") + " - " + fmt(r.fit_high, "%.2f") + " of the height, bins of " +
-                              fmt(r.bin_width * 1e6, "%.0f") + " µm, " + fmt(r.fit_span_diameters, "%.1f") +
+           {"r squared (all windows, one line)", schema::fixed(r.r_squared, 4)},
+           {"heap height", schema::fixed(r.heap_height * kMm, 3) + " mm"},
+           {"base radius (fitted line at the base)", schema::fixed(r.base_radius * kMm, 3) + " mm"},
+           {"fit window", schema::fixed(r.fit_low, 2) + " - " + schema::fixed(r.fit_high, 2) + " of the height, bins of " +
+                              schema::fixed(r.bin_width * 1e6, 0) + " µm, " + schema::fixed(r.fit_span_diameters, 1) +
                               " median diameters along the slope"},
            {"particles", std::to_string(r.particle_count)},
-           {"solid fraction of the core", r.solid_fraction ? fmt(*r.solid_fraction, "%.3f") : "-"},
-           {"bulk density", r.bulk_density ? fmt(*r.bulk_density, "%.0f") + " kg/m3" : "-"}},
+           {"solid fraction of the core", r.solid_fraction ? schema::fixed(*r.solid_fraction, 3) : "-"},
+           {"bulk density", r.bulk_density ? schema::fixed(*r.bulk_density, 0) + " kg/m3" : "-"}},
           {false, true});
   std::vector<std::vector<std::string>> rows;
   for (const DirectionFit& d : r.directions)
-    rows.push_back({d.name, d.fitted ? fmt(d.angle * kDeg, "%.2f") : "-", d.fitted ? fmt(d.r_squared, "%.3f") : "-",
+    rows.push_back({d.name, d.fitted ? schema::fixed(d.angle * kDeg, 2) : "-", d.fitted ? schema::fixed(d.r_squared, 3) : "-",
                     d.fitted ? std::to_string(d.bins) : "-", d.fitted ? "" : d.why_not});
   h.h2("By direction");
   h.table({"direction", "angle [deg]", "r squared", "bins", "not fitted because"}, rows, {false, true, true, true, false});

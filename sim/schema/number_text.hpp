@@ -40,6 +40,11 @@ inline std::string fixed_or_dash(double v, int decimals) {
   return std::isfinite(v) ? fixed(v, decimals) : "-";
 }
 
+// general(), or "-" for a missing (non-finite) value in a table.
+inline std::string general_or_dash(double v, int digits) {
+  return std::isfinite(v) ? general(v, digits) : "-";
+}
+
 // A p-value in the style of papers: "0.012", "3.0e-05"; "-" when missing.
 inline std::string p_number(double p) {
   if (!std::isfinite(p)) return "-";
