@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "analysis/layer/packing.hpp"
@@ -237,14 +238,11 @@ std::optional<LayerAnalysis> analyse_layer(const dump::Dump& dump, const LayerPa
   }
   a.raster = rasterize(discs, a.region, a.pixel_size, std::max<std::size_t>(params.max_pixels, 1) * 4);
   a.patches = find_empty_patches(a.raster);
-  if (a.d10) {
-    const double disc_area = 0.25 * 3.141592653589793 * *a.d10 * *a.d10;
-    for (const Patch& pt : a.patches.patches) a.patches_larger_than_d10_disc += pt.area >= disc_area ? 1u : 0u;
-  }
   std::vector<std::pair<std::string, double>> disc_areas;
   for (const auto& [name, d] : {std::pair{"D10 disc", a.d10}, std::pair{"D50 disc", a.d50}, std::pair{"D90 disc", a.d90}})
-    if (d) disc_areas.emplace_back(name, 0.25 * 3.141592653589793 * *d * *d);
+    if (d) disc_areas.emplace_back(name, 0.25 * std::numbers::pi * *d * *d);
   a.patch_stats = patch_statistics(a.patches, a.region.length(), disc_areas);
+  if (a.d10) a.patches_larger_than_d10_disc = a.patch_stats.exceedance.front().count;  // the D10 disc comes first
   a.column_empty.assign(static_cast<std::size_t>(a.raster.nx), 0.0);
   for (int j = 0; j < a.raster.ny; ++j)
     for (int i = 0; i < a.raster.nx; ++i)
