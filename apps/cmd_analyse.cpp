@@ -132,8 +132,11 @@ void report(const pipeline::AnalyseRun& run, const std::string& dump) {
             << ", " << run.files.clusters.filename().string();
   if (!run.files.signal_table.empty()) std::cout << ", " << run.files.signal_table.filename().string();
   if (!run.files.signal_plot.empty()) std::cout << ", " << run.files.signal_plot.filename().string();
-  for (const auto* f : {&run.files.patches, &run.files.layer_profile, &run.files.layer_columns, &run.files.size_classes, &run.files.layer_mask, &run.files.layer_plot,
-                        &run.files.patches_plot, &run.files.strip_plot, &run.files.cluster_plot})
+  for (const auto* f : {&run.files.patches, &run.files.layer_profile, &run.files.layer_columns, &run.files.size_classes,
+                        &run.files.layer_mask, &run.files.packing, &run.files.surface_profile, &run.files.depth_spectrum,
+                        &run.files.segregation, &run.files.class_ratio, &run.files.laguerre, &run.files.layer_plot,
+                        &run.files.patches_plot, &run.files.quality_plot, &run.files.layer_render, &run.files.strip_plot,
+                        &run.files.cluster_plot})
     if (!f->empty()) std::cout << ", " << f->filename().string();
   std::cout << " (read and analysed in " << fixed(run.read_and_analyse_seconds, 2) << " s, written in "
             << fixed(run.write_seconds, 2) << " s)\n";

@@ -58,6 +58,11 @@ std::optional<LayerMeasures> measures_of(const LayerAnalysis& a, const LayerPara
   s.base_top_z = a.base_top_z;
   s.bin = a.profile_bin;
   s.heap_d50 = a.heap_d50;
+  if (a.heap_particles > 0) {
+    s.classes = a.classes;
+    for (const SizeClassRow& c : a.class_counts)
+      s.heap_share.push_back(static_cast<double>(c.heap) / static_cast<double>(a.heap_particles));
+  }
   s.cell = params.packing_cell ? *params.packing_cell : 2.0 * *d_large;
   if (params.packing_height) {
     s.height = *params.packing_height;

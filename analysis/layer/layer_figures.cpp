@@ -202,7 +202,7 @@ Figure quality_figure(const LayerAnalysis& a, const std::string& title, int widt
   const PackingField& f = m.packing;
   const int pw = plot_width_of(width);
   const int ph = picture_size(a.region, pw).second;
-  Figure fig(width, std::max(500, figure_height({ph, 40, 200, 200}, true)));
+  Figure fig(width, std::max(500, figure_height({ph, 40, 200, 200, 200}, true)));
   fig.title(title);
 
   // The field: one colour per cell, viridis from 0 to the densest cell.
@@ -256,6 +256,22 @@ Figure quality_figure(const LayerAnalysis& a, const std::string& title, int widt
   if (a.heap_d50) seg.hline(*a.heap_d50 * um, {palette::black, 1, Dash::dashed}, "heap d50");
   seg.xlim(a.region.x_min * mm, a.region.x_max * mm).xlabel("x [mm] (spreading direction)").ylabel("d50 [µm]").legend(Corner::best);
   seg.title("segregation along the layer: bins of " + schema::fixed(m.settings.bin * um, 0) + " µm");
+
+  // Each reported particle's Laguerre local packing at its x.
+  const LaguerrePacking& lag = m.laguerre;
+  std::vector<double> lx, lp;
+  for (const LaguerreCell& c : lag.cells) {
+    lx.push_back(a.particles[c.sphere].x * mm);
+    lp.push_back(c.local_packing);
+  }
+  Axes& loc = fig.add_axes(200.0);
+  loc.scatter(lx, lp, {MarkerShape::circle, palette::blue, 5, true}, "one particle");
+  if (lag.mean) loc.hline(*lag.mean, {palette::black, 1, Dash::dashed}, "mean");
+  loc.xlim(a.region.x_min * mm, a.region.x_max * mm).ylim(0.0, 1.0).xlabel("x [mm]").ylabel("local packing");
+  loc.legend(Corner::best);
+  loc.title("Laguerre local packing in the slab up to " + schema::fixed(lag.height * um, 0) + " µm: " +
+            std::to_string(lag.cells.size()) + " cells" +
+            (lag.mean ? ", mean " + schema::fixed(*lag.mean, 3) + ", sd " + schema::fixed(*lag.sd, 3) : std::string()));
   return fig;
 }
 

@@ -180,8 +180,53 @@ std::vector<SegregationRow> segregation(std::span<const Sphere> spheres, const R
       const auto coarse = std::count_if(diameters[b].begin(), diameters[b].end(), [&](double d) { return d > *s.heap_d50; });
       r.coarse_fraction = static_cast<double>(coarse) / static_cast<double>(r.count);
     }
+    if (s.classes.size() == 0) continue;
+    r.class_count = s.classes.counts(diameters[b]);
+    for (std::size_t c = 0; c < s.classes.size(); ++c)
+      r.class_ratio.push_back(r.count > 0 && s.heap_share[c] > 0.0
+                                  ? std::optional(static_cast<double>(r.class_count[c]) / static_cast<double>(r.count) / s.heap_share[c])
+                                  : std::nullopt);
   }
   return rows;
+}
+
+// The class ratio over the whole region, and its slope along x: bins weigh by their
+// particle count, so a bin with a single particle (ratio 0 or 1/share) cannot tilt it.
+std::vector<ClassTrend> class_trend(const std::vector<SegregationRow>& rows, const MeasureSettings& s) {
+  std::vector<ClassTrend> out;
+  std::size_t total = 0;
+  for (const SegregationRow& r : rows) total += r.count;
+  for (std::size_t c = 0; c < s.classes.size(); ++c) {
+    ClassTrend t;
+    t.diameter = s.classes.diameter[c];
+    t.heap_share = s.heap_share[c];
+    double w = 0.0, wx = 0.0, wy = 0.0;
+    std::size_t used = 0;
+    for (const SegregationRow& r : rows) {
+      t.layer_count += r.class_count[c];
+      if (!r.class_ratio[c]) continue;
+      const auto n = static_cast<double>(r.count);
+      w += n;
+      wx += n * r.x;
+      wy += n * *r.class_ratio[c];
+      ++used;
+    }
+    if (total > 0 && t.heap_share > 0.0)
+      t.ratio = static_cast<double>(t.layer_count) / static_cast<double>(total) / t.heap_share;
+    if (used >= 2) {
+      const double mx = wx / w, my = wy / w;
+      double sxx = 0.0, sxy = 0.0;
+      for (const SegregationRow& r : rows) {
+        if (!r.class_ratio[c]) continue;
+        const auto n = static_cast<double>(r.count);
+        sxx += n * (r.x - mx) * (r.x - mx);
+        sxy += n * (r.x - mx) * (*r.class_ratio[c] - my);
+      }
+      if (sxx > 0.0) t.ratio_slope = sxy / sxx;
+    }
+    out.push_back(t);
+  }
+  return out;
 }
 
 }  // namespace
@@ -192,6 +237,9 @@ LayerMeasures layer_measures(std::span<const Sphere> spheres, const Region& regi
   require_positive(s.height, "height");
   require_positive(s.bin, "bin");
   if (!(region.area() > 0.0)) throw std::invalid_argument("layer measures: expected a region with area");
+  if (s.heap_share.size() != s.classes.size())
+    throw std::invalid_argument("layer measures: expected one heap share per size class, got " +
+                                std::to_string(s.heap_share.size()) + " for " + std::to_string(s.classes.size()));
   LayerMeasures m;
   m.settings = s;
   const Columns c = sample(spheres, region, s);
@@ -199,6 +247,8 @@ LayerMeasures layer_measures(std::span<const Sphere> spheres, const Region& regi
   m.surface = surface_height(c, region);
   m.depth = depth_spectrum(c);
   m.segregation = segregation(spheres, region, s);
+  m.class_trend = class_trend(m.segregation, s);
+  m.laguerre = laguerre_packing(spheres, region, s.base_top_z, s.height);
   return m;
 }
 

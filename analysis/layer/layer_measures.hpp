@@ -13,7 +13,12 @@
 //   each pixel column [m], whose mean over the region is phi, and its periodogram
 //   against wavelength (the waviness a blade leaves along the layer);
 // - segregation along x: per x bin, the layer's number-based d50 and its coarse share (the
-//   particles larger than the heap's d50).
+//   particles larger than the heap's d50), and each size class's layer/heap ratio: its
+//   number share in the bin over its share in the heap (1: the bin holds the class as the
+//   heap does; the paper's Fig. 4 ratio, resolved along the layer), with the count-weighted
+//   least-squares slope of that ratio along x per class;
+// - local packing from the layer's Laguerre diagram, cut by the packing field's slab
+//   (laguerre_packing.hpp).
 //
 // The spheres are sampled at pixel centres (pixel `pixel`): a sphere's volume comes out
 // within 0.5 % of 4/3 pi r^3 once r spans 8 pixels (the tests), so the default pixel is a
@@ -23,13 +28,11 @@
 #include <span>
 #include <vector>
 
+#include "analysis/layer/laguerre_packing.hpp"
 #include "analysis/layer/layer_region.hpp"
+#include "analysis/layer/size_distribution.hpp"
 
 namespace jam::layer {
-
-struct Sphere {
-  double x = 0.0, y = 0.0, z = 0.0, r = 0.0;  // [m]
-};
 
 struct MeasureSettings {
   double pixel = 0.0;        // [m] sampling pixel (square)
@@ -38,6 +41,10 @@ struct MeasureSettings {
   double base_top_z = 0.0;   // [m]
   double bin = 0.0;          // [m] x bins of the segregation profile
   std::optional<double> heap_d50;  // [m] the coarse share's threshold; none: no coarse share
+  // The heap's size classes and each one's number share of the heap (same length); none
+  // (empty): no class ratios.
+  SizeClasses classes;
+  std::vector<double> heap_share;
 };
 
 struct PackingField {
@@ -66,6 +73,18 @@ struct SegregationRow {
   std::size_t count = 0;                   // layer particles with their centre in the bin
   std::optional<double> d50;               // [m]
   std::optional<double> coarse_fraction;   // share with diameter > heap d50
+  std::vector<std::size_t> class_count;     // per heap class (settings.classes)
+  std::vector<std::optional<double>> class_ratio;  // (class_count / count) / heap_share; none in an empty bin
+};
+
+// One heap class over the whole layer region.
+struct ClassTrend {
+  double diameter = 0.0;                // [m] the class's representative diameter
+  double heap_share = 0.0;              // number share in the heap
+  std::size_t layer_count = 0;          // layer particles of the class (centre in the region)
+  std::optional<double> ratio;          // layer share / heap share over the region
+  std::optional<double> ratio_slope;    // [1/m] d ratio / dx, bins weighted by their count; none
+                                        // with fewer than two non-empty bins
 };
 
 struct LayerMeasures {
@@ -74,10 +93,12 @@ struct LayerMeasures {
   SurfaceHeight surface;
   DepthSpectrum depth;
   std::vector<SegregationRow> segregation;
+  std::vector<ClassTrend> class_trend;  // per heap class, empty without settings.classes
+  LaguerrePacking laguerre;             // slab: the base top up to settings.height
 };
 
-// Throws std::invalid_argument when pixel, cell, height or bin is not positive, or the
-// region has no area.
+// Throws std::invalid_argument when pixel, cell, height or bin is not positive, the
+// region has no area, or heap_share does not match the classes.
 LayerMeasures layer_measures(std::span<const Sphere> spheres, const Region& region, const MeasureSettings& s);
 
 }  // namespace jam::layer

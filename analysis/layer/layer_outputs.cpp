@@ -16,6 +16,32 @@ using schema::number_text;
 
 json opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
+json class_trend_json(const std::vector<ClassTrend>& trend) {
+  json out = json::array();
+  for (const ClassTrend& t : trend)
+    out.push_back({{"diameter", t.diameter},
+                   {"heap_share", t.heap_share},
+                   {"layer_count", t.layer_count},
+                   {"ratio", opt(t.ratio)},
+                   {"ratio_slope", opt(t.ratio_slope)}});
+  return out;
+}
+
+json laguerre_json(const LaguerrePacking& l) {
+  return {{"slab", {l.base_top_z, l.base_top_z + l.height}},
+          {"cells", l.cells.size()},
+          {"outside_slab", l.outside_slab},
+          {"at_region_ends", l.at_region_ends},
+          {"hidden", l.hidden},
+          {"mean", opt(l.mean)},
+          {"sd", opt(l.sd)},
+          {"p10", opt(l.p10)},
+          {"p50", opt(l.p50)},
+          {"p90", opt(l.p90)},
+          {"global", opt(l.global)},
+          {"file", "layer_laguerre.csv"}};
+}
+
 json measures_json(const std::optional<LayerMeasures>& m) {
   if (!m) return nullptr;
   const PackingField& f = m->packing;
@@ -36,8 +62,13 @@ json measures_json(const std::optional<LayerMeasures>& m) {
            {{"mean_height", h.mean}, {"sa", h.sa}, {"sq", h.sq}, {"sz", h.sz}, {"file", "layer_surface_profile.csv"}}},
           {"effective_depth",
            {{"mean", depth}, {"dominant_wavelength", opt(m->depth.dominant_wavelength)}, {"file", "layer_depth_spectrum.csv"}}},
+          {"laguerre", laguerre_json(m->laguerre)},
           {"segregation",
-           {{"bin", m->settings.bin}, {"coarse_above", opt(m->settings.heap_d50)}, {"file", "layer_segregation.csv"}}}};
+           {{"bin", m->settings.bin},
+            {"coarse_above", opt(m->settings.heap_d50)},
+            {"file", "layer_segregation.csv"},
+            {"class_ratio_file", "layer_class_ratio.csv"},
+            {"classes", class_trend_json(m->class_trend)}}}};
 }
 
 }  // namespace
@@ -205,6 +236,31 @@ std::string segregation_csv(const LayerAnalysis& a) {
   for (const SegregationRow& r : a.measures->segregation)
     out += number_text(r.x) + "," + number_text(r.x_lo) + "," + number_text(r.x_hi) + "," + std::to_string(r.count) + "," +
            cell(r.d50) + "," + cell(r.coarse_fraction) + "\n";
+  return out;
+}
+
+std::string class_ratio_csv(const LayerAnalysis& a) {
+  std::string out = "x,x_lo,x_hi,class_diameter,heap_share,bin_count,class_count,ratio\n";
+  if (!a.measures) return out;
+  const LayerMeasures& m = *a.measures;
+  for (const SegregationRow& r : m.segregation)
+    for (std::size_t c = 0; c < r.class_count.size(); ++c)
+      out += number_text(r.x) + "," + number_text(r.x_lo) + "," + number_text(r.x_hi) + "," +
+             number_text(m.settings.classes.diameter[c]) + "," + number_text(m.settings.heap_share[c]) + "," +
+             std::to_string(r.count) + "," + std::to_string(r.class_count[c]) + "," +
+             (r.class_ratio[c] ? number_text(*r.class_ratio[c]) : std::string()) + "\n";
+  return out;
+}
+
+std::string laguerre_csv(const LayerAnalysis& a) {
+  std::string out = "id,x,y,z,radius,cell_volume,solid_volume,local_packing\n";
+  if (!a.measures) return out;
+  for (const LaguerreCell& c : a.measures->laguerre.cells) {
+    const LayerParticle& p = a.particles[c.sphere];
+    out += std::to_string(p.id) + "," + number_text(p.x) + "," + number_text(p.y) + "," + number_text(p.z) + "," +
+           number_text(p.r) + "," + number_text(c.cell_volume) + "," + number_text(c.solid_volume) + "," +
+           number_text(c.local_packing) + "\n";
+  }
   return out;
 }
 

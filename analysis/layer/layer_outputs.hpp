@@ -35,5 +35,9 @@ std::string surface_profile_csv(const LayerAnalysis& a);
 std::string depth_spectrum_csv(const LayerAnalysis& a);
 // one row per x bin: the layer's d50 and coarse share.
 std::string segregation_csv(const LayerAnalysis& a);
+// one row per x bin and heap size class: the class's count and its layer/heap ratio.
+std::string class_ratio_csv(const LayerAnalysis& a);
+// one row per Laguerre cell reported: the particle, its cell's volume and local packing.
+std::string laguerre_csv(const LayerAnalysis& a);
 
 }  // namespace jam::layer

@@ -17,6 +17,11 @@ struct Region {
   double area() const { return length() * width; }
 };
 
+// A layer particle in 3D, for the measures that need its height.
+struct Sphere {
+  double x = 0.0, y = 0.0, z = 0.0, r = 0.0;  // [m]
+};
+
 // A sphere seen from above: its centre on the base plane and its radius.
 struct Disc {
   double x = 0.0, y = 0.0, r = 0.0;  // [m]

@@ -446,6 +446,8 @@ OutputFiles write_outputs(const JammingAnalysis& a, const LayerResults& lr, cons
       files.surface_profile = staging.add("layer_surface_profile.csv", layer::surface_profile_csv(*lr.layer));
       files.depth_spectrum = staging.add("layer_depth_spectrum.csv", layer::depth_spectrum_csv(*lr.layer));
       files.segregation = staging.add("layer_segregation.csv", layer::segregation_csv(*lr.layer));
+      files.class_ratio = staging.add("layer_class_ratio.csv", layer::class_ratio_csv(*lr.layer));
+      files.laguerre = staging.add("layer_laguerre.csv", layer::laguerre_csv(*lr.layer));
     }
   }
   if (!quality_png.empty()) files.quality_plot = staging.add("layer_quality.png", quality_png.data(), quality_png.size());

@@ -63,7 +63,7 @@ struct OutputFiles {
   // Empty without a layer analysis (no particle frame, no region).
   std::filesystem::path patches, layer_profile, layer_columns, size_classes, layer_mask, layer_plot, patches_plot, layer_render;
   // Empty without the layer measures (no diameter to size them by).
-  std::filesystem::path packing, surface_profile, depth_spectrum, segregation, quality_plot;
+  std::filesystem::path packing, surface_profile, depth_spectrum, segregation, class_ratio, laguerre, quality_plot;
   std::filesystem::path strip_plot;  // also empty without a signal or blade path
   std::filesystem::path cluster_plot;  // empty without jammed clusters to draw
 };

@@ -468,7 +468,7 @@ TEST_F(Jamming, WritesEveryKeyOfTheOutputsDocumentAndIsFast) {
   for (const auto& e : fs::directory_iterator(out)) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   EXPECT_EQ(names, (std::vector<std::string>{"clusters.csv", "clusters.png", "events.csv", "layer.png",
-                                             "layer_columns.csv", "layer_depth_spectrum.csv", "layer_mask.png",
+                                             "layer_class_ratio.csv", "layer_columns.csv", "layer_depth_spectrum.csv", "layer_laguerre.csv", "layer_mask.png",
                                              "layer_packing.csv", "layer_profile.csv", "layer_quality.png",
                                              "layer_render.png", "layer_segregation.csv", "layer_strip.png",
                                              "layer_surface_profile.csv", "patches.csv", "patches.png", "signal.csv",

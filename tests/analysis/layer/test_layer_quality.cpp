@@ -12,6 +12,7 @@
 
 #include "analysis/layer/layer_measures.hpp"
 #include "analysis/layer/patch_statistics.hpp"
+#include "analysis/layer/size_distribution.hpp"
 
 namespace test_layer_quality {
 
@@ -135,6 +136,50 @@ TEST(LayerQuality, APlantedD50GradientAlongXIsRecovered) {
   ASSERT_TRUE(m.segregation.front().coarse_fraction && m.segregation.back().coarse_fraction);
   EXPECT_LT(*m.segregation.front().coarse_fraction, 0.05);
   EXPECT_GT(*m.segregation.back().coarse_fraction, 0.95);
+}
+
+TEST(LayerQuality, EachClassLayerToHeapRatioFollowsAPlantedTrendAlongX) {
+  // Two size classes, equal in the heap (shares 1/2 each). Along the layer the coarse class's
+  // share rises linearly from 0.2 at x = 0 to 0.8 at x = L, so its layer/heap ratio runs from
+  // 0.4 to 1.6: slope 1.2 / L, and 1 over the whole layer. The fine class mirrors it.
+  std::mt19937_64 rng(11);
+  const double length = 10e-3, width = 1e-3, fine = 80e-6, coarse = 160e-6;
+  std::uniform_real_distribution<double> ux(0.0, length), uy(0.0, width), u(0.0, 1.0);
+  std::vector<Sphere> s;
+  std::vector<double> heap{fine, coarse};
+  for (int k = 0; k < 6000; ++k) {
+    const double x = ux(rng);
+    const double d = u(rng) < 0.2 + 0.6 * x / length ? coarse : fine;
+    s.push_back({x, uy(rng), 0.5 * d, 0.5 * d});
+  }
+  MeasureSettings st = settings(25e-6, 0.5e-3, 0.3e-3, 1e-3);
+  st.classes = jam::layer::size_classes(heap);
+  st.heap_share = {0.5, 0.5};
+  const LayerMeasures m = jam::layer::layer_measures(s, region_of(length, width), st);
+  ASSERT_EQ(m.class_trend.size(), 2u);
+  const auto& f = m.class_trend[0];
+  const auto& c = m.class_trend[1];
+  EXPECT_DOUBLE_EQ(f.diameter, fine);
+  EXPECT_DOUBLE_EQ(c.diameter, coarse);
+  EXPECT_EQ(f.layer_count + c.layer_count, 6000u);
+  ASSERT_TRUE(c.ratio && c.ratio_slope && f.ratio_slope);
+  EXPECT_NEAR(*c.ratio, 1.0, 0.05);
+  // The binomial noise of 600 particles a bin gives the slope an SD of about 2 % of 1.2 / L.
+  EXPECT_NEAR(*c.ratio_slope, 1.2 / length, 0.1 * 1.2 / length);
+  EXPECT_NEAR(*f.ratio_slope, -1.2 / length, 0.1 * 1.2 / length);
+  // Per bin: the shares of the two classes add to 1, so their ratios add to 2.
+  for (const auto& row : m.segregation) {
+    ASSERT_EQ(row.class_ratio.size(), 2u);
+    ASSERT_TRUE(row.class_ratio[0] && row.class_ratio[1]);
+    EXPECT_NEAR(*row.class_ratio[0] + *row.class_ratio[1], 2.0, 1e-12);
+    EXPECT_EQ(row.class_count[0] + row.class_count[1], row.count);
+  }
+  // The first and last bins sit at x = L/20 and 19 L/20: ratios 0.46 and 1.54 expected.
+  EXPECT_NEAR(*m.segregation.front().class_ratio[1], 0.46, 0.12);
+  EXPECT_NEAR(*m.segregation.back().class_ratio[1], 1.54, 0.12);
+  // A share list that does not match the classes is refused.
+  st.heap_share = {1.0};
+  EXPECT_THROW(jam::layer::layer_measures(s, region_of(length, width), st), std::invalid_argument);
 }
 
 TEST(LayerQuality, SettingsThatAreNotPositiveAreRefused) {
