@@ -73,6 +73,12 @@ void run_layer_image(const LayerImageOptions& o) {
     std::printf(", %.3f flat-field; fitted light varies %.2fx", l.separability_flat, l.illumination_range);
   std::printf(")\n  particles      %s, about %.0f um across; specks below %.0f um removed: %zu filled, %zu cleared\n",
               o.particles.c_str(), l.particle_diameter * 1e6, l.speck_size * 1e6, l.specks_filled, l.specks_cleared);
+  if (l.blur_sigma_found) {
+    std::printf("  edge blur      sigma %.2f px (%.3g um) from %zu edge pixels%s\n", *l.blur_sigma_found,
+                *l.blur_sigma_found * o.pixel_size * 1e6, l.blur_edges,
+                *l.blur_sigma_found >= 1.0 ? ": gaps narrower than about 2 sigma read as particle, so the empty area reads low"
+                                           : "");
+  }
   std::printf("  empty area     %.2f %% in %zu patches (largest %.4g mm2)\n", 100.0 * l.patches.empty_fraction,
               l.patches.patches.size(), l.patches.patches.empty() ? 0.0 : l.patches.patches.front().area * 1e6);
   std::printf("  wrote          %s/{summary.json, patches.csv, layer_profile.csv, overlay.png}\n", o.out.c_str());

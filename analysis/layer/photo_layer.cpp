@@ -187,6 +187,90 @@ void refine_edges(const cv::Mat& grey, const cv::Mat& band, cv::Mat& mask, doubl
   }
 }
 
+// The steepest central-difference slope, per unit step, of a unit step edge blurred by a
+// Gaussian of `sigma` px and then averaged over 1 px (the sensor's pixel), averaged over
+// where the edge falls within a pixel. The box integral of the normal CDF has the closed
+// form sigma [F(b / sigma) - F(a / sigma)], F(u) = u Phi(u) + phi(u). It falls from 1/2 (a
+// sharp edge) towards 1 / (sigma sqrt(2 pi)).
+double box_blur_slope(double sigma) {
+  const auto pixel = [sigma](double k, double x0) {
+    const double a = k - 0.5 - x0, b = k + 0.5 - x0;
+    if (sigma < 1e-6) return std::clamp(b, 0.0, 1.0);
+    const auto F = [](double u) {
+      return u * 0.5 * std::erfc(-u / std::numbers::sqrt2) + std::exp(-0.5 * u * u) / std::sqrt(2.0 * std::numbers::pi);
+    };
+    return sigma * (F(b / sigma) - F(a / sigma));
+  };
+  constexpr int offsets = 16;
+  double sum = 0.0;
+  for (int o = 0; o < offsets; ++o) {
+    const double x0 = (o + 0.5) / offsets;
+    double best = 0.0;
+    for (int k = -2; k <= 3; ++k) best = std::max(best, 0.5 * (pixel(k + 1, x0) - pixel(k - 1, x0)));
+    sum += best;
+  }
+  return sum / offsets;
+}
+
+// The blur of the edges along the class boundary `band`: at each band pixel, the steepest
+// Sobel slope within 1 px over the grey step between the two sides (the extremes within
+// `reach` px), whose median is inverted through box_blur_slope. Edges with less than half
+// the median step are another edge's shoulder or a grain's shading, and left out.
+struct BlurFound {
+  std::optional<double> sigma;
+  std::size_t edges = 0;
+};
+
+BlurFound blur_from_edges(const cv::Mat& grey, const cv::Mat& band) {
+  constexpr int reach = 6;  // px: both plateaus of an edge up to sigma = 2 lie within it
+  cv::Mat f, gx, gy, slope, peak, lo, hi;
+  grey.convertTo(f, CV_32F);
+  cv::Sobel(f, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
+  cv::Sobel(f, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
+  cv::magnitude(gx, gy, slope);
+  cv::dilate(slope, peak, cv::Mat::ones(3, 3, CV_8U));
+  const cv::Mat window = cv::Mat::ones(2 * reach + 1, 2 * reach + 1, CV_8U);
+  cv::erode(f, lo, window);
+  cv::dilate(f, hi, window);
+  std::vector<float> steps;
+  for (int j = 0; j < grey.rows; ++j) {
+    const auto* b = band.ptr<std::uint8_t>(j);
+    for (int i = 0; i < grey.cols; ++i)
+      if (b[i]) steps.push_back(hi.at<float>(j, i) - lo.at<float>(j, i));
+  }
+  BlurFound out;
+  if (steps.empty()) return out;
+  std::vector<float> sorted = steps;
+  auto mid = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), mid, sorted.end());
+  const float min_step = 0.5f * *mid;
+  std::vector<double> ratios;
+  for (int j = 0; j < grey.rows; ++j) {
+    const auto* b = band.ptr<std::uint8_t>(j);
+    for (int i = 0; i < grey.cols; ++i) {
+      if (!b[i]) continue;
+      const float step = hi.at<float>(j, i) - lo.at<float>(j, i);
+      if (step > 0.0f && step >= min_step) ratios.push_back(peak.at<float>(j, i) / step);
+    }
+  }
+  if (ratios.empty()) return out;
+  out.edges = ratios.size();
+  auto r = ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2);
+  std::nth_element(ratios.begin(), r, ratios.end());
+  // box_blur_slope falls monotonically; bisect for the sigma that gives the median slope.
+  double a = 0.0, z = 20.0;
+  if (*r >= box_blur_slope(0.0)) {
+    out.sigma = 0.0;
+    return out;
+  }
+  for (int it = 0; it < 60; ++it) {
+    const double m = 0.5 * (a + z);
+    (box_blur_slope(m) > *r ? a : z) = m;
+  }
+  out.sigma = 0.5 * (a + z);
+  return out;
+}
+
 // Components of `phase` (255) smaller than `min_pixels` become the other phase.
 std::size_t remove_specks(cv::Mat& mask, bool phase_is_particles, double min_pixels) {
   cv::Mat phase = phase_is_particles ? mask.clone() : (mask == 0);
@@ -347,6 +431,9 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
       out.threshold_grey = *edge;
       refine_edges(thresholded, band, mask, *edge);
     }
+    const BlurFound blur = blur_from_edges(thresholded, band);
+    out.blur_sigma_found = blur.sigma;
+    out.blur_edges = blur.edges;
   }
   // Two equal classes D apart under noise sigma put D^2 / (D^2 + 4 sigma^2) of the variance
   // between them: 0.7 is D = 3 sigma, below which a pixel's class is a guess (a single

@@ -16,6 +16,12 @@
 //   Otsu's level itself;
 // - the particle size: twice the area-weighted median inscribed radius of the grains (distance-transform
 //   maxima of the particle phase that lie outside the grains already counted);
+// - blur: the Gaussian blur of the edges, estimated from the edges themselves: at each
+//   boundary pixel, the steepest grey slope nearby over the step between the two sides,
+//   whose median is inverted through the slope a step blurred by sigma and averaged over a
+//   pixel would show (box_blur_slope in the .cpp). It is reported, not corrected: a blur
+//   closes the gaps between grains narrower than about two sigmas, so the empty fraction
+//   reads low (on the synthetic photos of the tests, 0.5-1.6 points at sigma = 1.5-2 px);
 // - specks: components of either phase smaller than a disc of speck_size (default a
 //   quarter of that diameter: highlights on a grain, dust on the base, pixels noise put on
 //   the wrong side) join the other phase.
@@ -65,6 +71,8 @@ struct PhotoLayer {
   double separability_flat = 0.0;         // the same after the flat-field correction
   double illumination_range = 1.0;        // max / min of the fitted light over the roi
   int flat_field_iterations = 0;
+  std::optional<double> blur_sigma_found; // [px] from the edges; none without edges to measure
+  std::size_t blur_edges = 0;             // boundary pixels the estimate came from
   double particle_diameter = 0.0;         // [m] found (twice the area-weighted median inscribed radius)
   std::size_t particle_maxima = 0;        // distance maxima it came from
   double speck_size = 0.0;                // [m] used

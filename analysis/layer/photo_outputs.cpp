@@ -53,6 +53,11 @@ nlohmann::json photo_summary_json(const PhotoLayer& l, const PhotoChoices& o, do
       {"particle_diameter", l.particle_diameter},
       {"particle_diameter_from", "twice the area-weighted median inscribed radius of " + std::to_string(l.particle_maxima) +
                                      " grains (distance-transform maxima)"},
+      {"blur_sigma", l.blur_sigma_found ? nlohmann::json(*l.blur_sigma_found * pixel) : nlohmann::json()},
+      {"blur_sigma_px", l.blur_sigma_found ? nlohmann::json(*l.blur_sigma_found) : nlohmann::json()},
+      {"blur_sigma_from", "the steepest slope over the step at " + std::to_string(l.blur_edges) +
+                              " boundary pixels (median), as a Gaussian blur of a pixel-averaged step; reported, "
+                              "not corrected"},
       {"speck_size", l.speck_size},
       {"speck_size_from", o.speck_given ? "--speck-size" : "a quarter of particle_diameter"},
       {"specks_filled", l.specks_filled},

@@ -160,6 +160,29 @@ INSTANTIATE_TEST_SUITE_P(
                       PhotoCase{"light_grains", 0.5, {.noise_sigma = 6.0, .jpeg_quality = 80, .light_particles = true}}),
     [](const ::testing::TestParamInfo<PhotoCase>& i) { return std::string(i.param.name); });
 
+TEST(PhotoLayer, TheBlurIsMeasuredFromTheEdges) {
+  // A sharp photo reads below the pixel's own averaging (0.29 px); a Gaussian blur of 1 to
+  // 2.5 px is found within 10 % + 0.05 px (it reads a little low: the grains' shading
+  // steepens their edges), in a sparse, a half-covered and a dense layer, and through noise.
+  for (double cover : {0.25, 0.6, 0.9}) {
+    const Scene s = make_scene(480, 320, cover, 11);
+    const PhotoLayer sharp = analyse_photo(photograph(s, {}, 5), params(), "sharp");
+    ASSERT_TRUE(sharp.blur_sigma_found.has_value());
+    EXPECT_LT(*sharp.blur_sigma_found, 0.29) << "cover " << cover;
+    EXPECT_GT(sharp.blur_edges, 1000u);
+    for (double sigma : {1.0, 1.5, 2.0, 2.5}) {
+      const PhotoLayer l = analyse_photo(photograph(s, {.blur_sigma = sigma}, 5), params(), "blurred");
+      ASSERT_TRUE(l.blur_sigma_found.has_value());
+      EXPECT_NEAR(*l.blur_sigma_found, sigma, 0.1 * sigma + 0.05) << "cover " << cover;
+    }
+  }
+  const Scene s = make_scene(480, 320, 0.6, 12);
+  const PhotoLayer noisy = analyse_photo(photograph(s, {.blur_sigma = 1.5, .noise_sigma = 8.0, .jpeg_quality = 70}, 3),
+                                         params(), "noisy");
+  ASSERT_TRUE(noisy.blur_sigma_found.has_value());
+  EXPECT_NEAR(*noisy.blur_sigma_found, 1.5, 0.2);
+}
+
 TEST(PhotoLayer, UnevenLightNeedsTheFlatField) {
   // Light falling to 45 % across the image: one global level misreads the dark side, and
   // auto picks the flat field because it separates the classes better.
@@ -294,3 +317,4 @@ TEST(LayerRender, LayerImageOfTheRenderAgreesWithTheAnalysis) {
 }
 
 }  // namespace test_photo_layer
+
