@@ -14,6 +14,8 @@
 # jamscope::analysis is all of them.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(CGAL REQUIRED)
+# Boost.Math (header-only) gives the stats folder its incomplete gamma and chi-square.
+find_package(Boost REQUIRED)
 # PLplot draws the line and scatter figures (plot/figure_render.cpp) through its cairo
 # driver's memcairo device; Debian's libplplot-dev has a pkg-config file, no CMake package.
 find_package(PkgConfig REQUIRED)
@@ -63,6 +65,7 @@ endfunction()
 jamscope_analysis_folder(network)
 jamscope_analysis_folder(signal)
 jamscope_analysis_folder(stats)
+target_link_libraries(jamscope_analysis_stats PUBLIC Boost::headers)
 jamscope_analysis_folder(plot OPENCV)
 target_link_libraries(jamscope_analysis_plot PRIVATE PkgConfig::PLPLOT)
 jamscope_analysis_folder(formats)

@@ -97,6 +97,10 @@ void add_pool_command(CLI::App& app) {
                   "power curve: numbers of cases to draw, comma-separated (default half, once, twice and four times "
                   "the given)")
       ->delimiter(',');
+  cmd->add_option("--survival-floor", o->params.survival.floor,
+                  "jam survival: fit durations at or above this [s] (the confirmatory 1 ms of docs/pipeline.md)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_flag("!--no-power", o->params.power_curve, "skip the power curve");
   cmd->add_option("--title", o->title, "title of pooled.html")->capture_default_str();
   cmd->add_option("--measured", o->measured,

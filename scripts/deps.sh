@@ -5,7 +5,7 @@ JAMSCOPE_PACKAGES=(
   build-essential cmake pkg-config time
   libeigen3-dev libhdf5-dev zlib1g-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libopencv-dev libcgal-dev libplplot-dev plplot-driver-cairo fonts-dejavu-core
+  libopencv-dev libcgal-dev libboost-dev libplplot-dev plplot-driver-cairo fonts-dejavu-core
   lammps openmpi-bin
   libjs-vega chromium-headless-shell python3-mdanalysis
   python3-h5py python3-matplotlib python3-nbformat jupyter-nbconvert python3-ipykernel

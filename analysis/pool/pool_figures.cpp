@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 
 #include "sim/schema/number_text.hpp"
 
@@ -189,6 +190,96 @@ Figure power_figure(const PooledResult& r, int width) {
   ax.xlabel("planted depth: share of the cover removed in the jam windows [%]").ylabel("detection rate");
   ax.legend(Corner::above, 3);
   if (r.power.curves.empty()) ax.title("no case with 2D jam windows: no power curve");
+  return fig;
+}
+
+Figure survival_figure(const PooledResult& r, int width) {
+  const SurvivalPool& sv = r.survival;
+  Figure fig(width, 560);
+  fig.title("How long jams last: ln S(t), the share of jams at constant speed lasting longer than t");
+  Axes& ax = fig.add_axes();
+  double t_max = 0.0;
+  for (const SurvivalGroup& g : sv.by_base) {
+    const Color col = base_colour(g.base);
+    std::vector<double> t, ln_s;
+    for (const stats::SurvivalPoint& q : g.survival) {
+      if (!(q.surviving > 0.0)) continue;  // ln 0: the longest jam has no point
+      t.push_back(q.t * 1e3);
+      ln_s.push_back(std::log(q.surviving));
+      t_max = std::max(t_max, q.t * 1e3);
+    }
+    ax.scatter(t, ln_s, {MarkerShape::circle, col, 6, true},
+               g.base + " base: " + std::to_string(g.durations.size()) + " jams in " + std::to_string(g.cases) + " cases");
+    if (!g.fit) continue;
+    // Above the floor the exponential's survival is S(t0) exp(-rate (t - t0)).
+    double s0 = 0.0;
+    for (double d : g.durations) s0 += d >= g.fit->t0 ? 1.0 : 0.0;
+    s0 /= static_cast<double>(g.durations.size());
+    const double t1 = g.durations.back();
+    const std::vector<double> fx{g.fit->t0 * 1e3, t1 * 1e3},
+        fy{std::log(s0), std::log(s0) - g.fit->rate * (t1 - g.fit->t0)};
+    ax.plot(fx, fy, {col, 2, Dash::dashed},
+            "fit: rate " + fixed_or_dash(g.fit->rate, 0) + " /s (" + fixed_or_dash(g.fit->rate_lo, 0) + " .. " +
+                fixed_or_dash(g.fit->rate_hi, 0) + "), Weibull k " + fixed_or_dash(g.fit->weibull_shape, 2) +
+                ", heavier tail " + p_short(g.fit->heavier_tail_p));
+  }
+  ax.xlabel("t [ms]").ylabel("ln S(t)").legend(Corner::upper_right);
+  if (t_max > 0.0) ax.xlim(0.0, 1.05 * t_max);
+  ax.title("floor t0 = " + fixed_or_dash(sv.params.floor * 1e3, 2) + " ms" +
+           (sv.heterogeneity_p ? "; one rate for all " + std::to_string(sv.heterogeneity_cases) +
+                                     " cases with a fit: " + p_short(*sv.heterogeneity_p)
+                               : std::string()) +
+           (sv.by_base.empty() ? "; no jams" : std::string()));
+  return fig;
+}
+
+Figure gap_figure(const PooledResult& r, int width) {
+  Figure fig(width, 1000);
+  fig.title("The layer and its jams against the gap, per base (mean +- sd over the cases of each gap)");
+  struct Panel {
+    const char* ylabel;
+    double scale;
+    const OverCases GapRow::*field;
+  };
+  Axes& jams = fig.add_axes();
+  Axes* axes[4] = {&jams, &fig.add_axes(), &fig.add_axes(), &fig.add_axes()};
+  const Panel panels[3] = {{"P(patch >= D50 disc in 1 mm)", 1.0, &GapRow::patch_probability_d50},
+                           {"mean patch length [µm]", 1e6, &GapRow::patch_mean_length},
+                           {"Laguerre local packing", 1.0, &GapRow::laguerre_mean}};
+  std::map<std::string, std::vector<const GapRow*>> by_base;
+  for (const GapRow& g : r.by_gap) by_base[g.base].push_back(&g);
+  for (const auto& [base, rows] : by_base) {
+    const Color col = base_colour(base);
+    std::vector<double> x, f;
+    for (const GapRow* g : rows) {
+      if (!g->per_mm) continue;
+      x.push_back(g->gap_over_d90);
+      f.push_back(*g->per_mm);
+      const std::vector<double> bx{g->gap_over_d90, g->gap_over_d90}, by{*g->per_mm_lo, *g->per_mm_hi};
+      jams.plot(bx, by, {col, 2, Dash::solid});
+    }
+    jams.plot(x, f, {col, 1, Dash::dashed});
+    jams.scatter(x, f, {MarkerShape::circle, col, 9, true}, base + " base");
+    for (int k = 0; k < 3; ++k) {
+      std::vector<double> px, py;
+      for (const GapRow* g : rows) {
+        const OverCases& o = g->*(panels[k].field);
+        if (!o.mean) continue;
+        px.push_back(g->gap_over_d90);
+        py.push_back(*o.mean * panels[k].scale);
+        if (o.sd) {
+          const std::vector<double> bx{g->gap_over_d90, g->gap_over_d90},
+              by{(*o.mean - *o.sd) * panels[k].scale, (*o.mean + *o.sd) * panels[k].scale};
+          axes[k + 1]->plot(bx, by, {col, 2, Dash::solid});
+        }
+      }
+      axes[k + 1]->plot(px, py, {col, 1, Dash::dashed});
+      axes[k + 1]->scatter(px, py, {MarkerShape::circle, col, 9, true}, base + " base");
+    }
+  }
+  jams.ylabel("jams per mm").title("jam frequency at constant speed, with its exact 95 % Poisson interval").legend(Corner::best);
+  for (int k = 0; k < 3; ++k) axes[k + 1]->ylabel(panels[k].ylabel).legend(Corner::best);
+  axes[3]->xlabel("gap / D90");
   return fig;
 }
 

@@ -66,6 +66,35 @@ struct Reader {
   }
 };
 
+// layer.measures and layer.patch_statistics, where the summary has them (from issue 31 on).
+LayerQuality read_quality(const Reader& rd, const json& layer) {
+  LayerQuality q;
+  if (layer.contains("measures") && layer["measures"].is_object()) {
+    const json& m = layer["measures"];
+    if (m.contains("packing") && m["packing"].is_object()) {
+      q.packing_mean = rd.number_or_null(m["packing"], "mean", "layer.measures.packing.mean");
+      q.packing_cv = rd.number_or_null(m["packing"], "cv", "layer.measures.packing.cv");
+    }
+    if (m.contains("surface") && m["surface"].is_object()) {
+      q.sa = rd.number_or_null(m["surface"], "sa", "layer.measures.surface.sa");
+      q.sq = rd.number_or_null(m["surface"], "sq", "layer.measures.surface.sq");
+    }
+    if (m.contains("laguerre") && m["laguerre"].is_object())
+      q.laguerre_mean = rd.number_or_null(m["laguerre"], "mean", "layer.measures.laguerre.mean");
+  }
+  if (layer.contains("patch_statistics") && layer["patch_statistics"].is_object()) {
+    const json& p = layer["patch_statistics"];
+    if (rd.count(p, "count", "layer.patch_statistics.count") > 0)
+      q.patch_mean_length = rd.number_or_null(p, "mean_length", "layer.patch_statistics.mean_length");
+    if (p.contains("at_least") && p["at_least"].is_array())
+      for (const json& a : p["at_least"])
+        if (a.is_object() && a.contains("threshold") && a["threshold"] == "D50 disc")
+          q.patch_probability_d50 =
+              rd.number(a, "probability_per_mm", "layer.patch_statistics.at_least[D50 disc].probability_per_mm");
+  }
+  return q;
+}
+
 void read_columns(PoolCase& c) {
   const fs::path p = c.dir / "layer_columns.csv";
   const formats::NumericTable t = formats::read_numeric_csv(p);
@@ -292,6 +321,8 @@ PoolCase read_pool_case(const fs::path& dir, const std::string& name) {
                            rd.count(sc, "layer_count", p + ".layer_count")});
     }
   }
+
+  c.quality = read_quality(rd, l);
 
   const json& jm = rd.object(s, "jamming", "jamming");
   const json& events = rd.at(jm, "events", "jamming.events");

@@ -57,6 +57,17 @@ struct SizeClassCount {
   std::size_t heap = 0, layer = 0;
 };
 
+// The layer-quality measures of the case's summary (layer.measures, layer.patch_statistics);
+// each nullopt where the summary has none (older jamscope, or a layer with nothing to
+// measure).
+struct LayerQuality {
+  std::optional<double> packing_mean, packing_cv;     // solid fraction of the cells
+  std::optional<double> sa, sq;                       // [m] surface roughness
+  std::optional<double> laguerre_mean;                // Laguerre local packing
+  std::optional<double> patch_mean_length;            // [m] along x
+  std::optional<double> patch_probability_d50;        // P(a patch >= the D50 disc in 1 mm)
+};
+
 struct PoolCase {
   std::string name;                // the case's name (case.json), else the folder's
   std::filesystem::path dir;       // the analysis folder
@@ -87,6 +98,7 @@ struct PoolCase {
   // layer_profile.csv: bins [lo, hi) and particle volume per area [m].
   std::vector<double> bin_lo, bin_hi, bin_volume;
   std::vector<SizeClassCount> classes;
+  LayerQuality quality;
 
   bool signal_available = false;  // jamming.events not null
   std::vector<PoolEvent> events;

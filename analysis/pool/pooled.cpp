@@ -414,6 +414,9 @@ std::vector<std::string> check_pool_params(const PoolParams& p) {
     if (n < 1 || n > 100000) out.push_back("--power-cases: each must be in 1 .. 100000");
   for (double d : p.power.depths)
     if (!(std::isfinite(d) && d > 0.0 && d <= 1.0)) out.push_back("--power-depths: each must be in (0, 1]");
+  if (!(std::isfinite(p.survival.floor) && p.survival.floor >= 0.0))
+    out.push_back("--survival-floor: must be a finite duration >= 0 [s]");
+  if (!(p.survival.level > 0.0 && p.survival.level < 1.0)) out.push_back("survival level: must be in (0, 1)");
   return out;
 }
 
@@ -477,9 +480,76 @@ PooledResult pool_cases(const PoolInputs& inputs, const PoolParams& params) {
   r.stability_two = jam_stability(cases, params.permutations, params.seed, StabilityFilter{true});
   r.large = large_particles(cases, params.permutations, params.seed);
   r.jam_rate = jam_rate_by_base(cases, r.regimes, params.permutations, params.seed);
+  r.survival = jam_survival(cases, params.survival);
+  r.by_gap = layer_vs_gap(cases, r.regimes, params.survival.level);
   r.verdicts = verdicts(r, cases);
   return r;
 }
+
+namespace {
+
+json fit_json(const std::optional<stats::ExponentialFit>& f) {
+  if (!f) return nullptr;
+  return {{"n", f->n},
+          {"t0", f->t0},
+          {"rate", f->rate},
+          {"rate_interval", {f->rate_lo, f->rate_hi}},
+          {"level", f->level},
+          {"mean_excess", 1.0 / f->rate},
+          {"weibull_shape", f->weibull_shape},
+          {"heavier_tail_z", f->heavier_tail_z},
+          {"heavier_tail_p", f->heavier_tail_p}};
+}
+
+json group_json(const SurvivalGroup& g) {
+  json s = json::array();
+  for (const stats::SurvivalPoint& q : g.survival) s.push_back({q.t, q.surviving});
+  return {{"name", g.name}, {"base", g.base},         {"cases", g.cases},    {"durations", g.durations.size()},
+          {"censored", g.censored}, {"fit", fit_json(g.fit)}, {"survival", std::move(s)}};
+}
+
+json survival_json(const SurvivalPool& s) {
+  json per_case = json::array(), by_base = json::array();
+  for (const SurvivalGroup& g : s.per_case) per_case.push_back(group_json(g));
+  for (const SurvivalGroup& g : s.by_base) by_base.push_back(group_json(g));
+  return {{"floor", s.params.floor},
+          {"level", s.params.level},
+          {"method",
+           "durations of the events at constant speed, those cut by the end of the signal left out; exponential "
+           "above the floor: rate = n / sum(t - t0) with its exact Gamma(n, 1) interval; heavier tail: Weibull shape "
+           "by maximum likelihood, one-sided signed-root likelihood-ratio p; equal rates across cases: likelihood "
+           "ratio, chi^2 with cases - 1 degrees of freedom"},
+          {"all", group_json(s.all)},
+          {"by_base", std::move(by_base)},
+          {"per_case", std::move(per_case)},
+          {"heterogeneity", {{"cases", s.heterogeneity_cases}, {"lr", opt(s.heterogeneity_lr)}, {"p_value", opt(s.heterogeneity_p)}}}};
+}
+
+json over_json(const OverCases& o) { return {{"n", o.n}, {"mean", opt(o.mean)}, {"sd", opt(o.sd)}}; }
+
+json by_gap_json(const std::vector<GapRow>& rows) {
+  json out = json::array();
+  for (const GapRow& g : rows)
+    out.push_back({{"base", g.base},
+                   {"gap_over_d90", g.gap_over_d90},
+                   {"cases", g.cases},
+                   {"jam_frequency",
+                    {{"cases", g.counted_cases},
+                     {"jams", g.jams},
+                     {"layer_length", g.length},
+                     {"per_mm", opt(g.per_mm)},
+                     {"interval_per_mm", g.per_mm ? json::array({*g.per_mm_lo, *g.per_mm_hi}) : json(nullptr)}}},
+                   {"empty_area_fraction", over_json(g.empty)},
+                   {"packing_mean", over_json(g.packing_mean)},
+                   {"packing_cv", over_json(g.packing_cv)},
+                   {"sa", over_json(g.sa)},
+                   {"laguerre_mean", over_json(g.laguerre_mean)},
+                   {"patch_mean_length", over_json(g.patch_mean_length)},
+                   {"patch_probability_d50_per_mm", over_json(g.patch_probability_d50)}});
+  return out;
+}
+
+}  // namespace
 
 json pooled_json(const PooledResult& r) {
   json cases = json::array();
@@ -617,6 +687,8 @@ json pooled_json(const PooledResult& r) {
 
   const PoolParams& p = r.params;
   return {{"schema", "jamscope.pooled/1"},
+          {"survival", survival_json(r.survival)},
+          {"by_gap", by_gap_json(r.by_gap)},
           {"notes", r.notes},
           {"cases", std::move(cases)},
           {"events", all_events},
@@ -656,6 +728,7 @@ json pooled_json(const PooledResult& r) {
             {"power_resamples", p.power.resamples},
             {"power_permutations", p.power.permutations},
             {"power_plantings", p.power.plantings},
+            {"survival_floor", p.survival.floor},
             {"regime", {{"front_length", p.regime.front_length}, {"slip_max_coverage", p.regime.slip_max_coverage},
                         {"free_min_coverage", p.regime.free_min_coverage}}}}}};
 }

@@ -13,6 +13,9 @@
 //   regime          full slip / jamming-limited / free flow per case
 //                   (case_regime.hpp)
 //   jam_rate        rough against smooth base, same gaps
+//   survival        how long jams last, per case, base and all (jam_survival.hpp)
+//   by_gap          jam frequency and layer quality against gap/D90 per base
+//                   (layer_vs_gap.hpp)
 //   verdicts        one line per claim: verdict, p-value, cases
 //
 // Verdicts (a family, adjusted for its size): each claim's two one-sided p
@@ -37,7 +40,9 @@
 #include "analysis/pool/jam_layer_power.hpp"
 #include "analysis/pool/jam_windows_2d.hpp"
 #include "analysis/pool/jam_stability.hpp"
+#include "analysis/pool/jam_survival.hpp"
 #include "analysis/pool/large_particles.hpp"
+#include "analysis/pool/layer_vs_gap.hpp"
 #include "analysis/pool/pool_inputs.hpp"
 #include "analysis/pool/pooled_correlation.hpp"
 
@@ -50,6 +55,7 @@ struct PoolParams {
   bool power_curve = true;
   LagParams lag;
   RegimeParams regime;
+  SurvivalParams survival;
   std::size_t permutations = 9999;  // stability, large particles, jam rate
   std::uint64_t seed = 1;
   double alpha = 0.05;
@@ -108,6 +114,8 @@ struct PooledResult {
   LargeParticles large;
   std::vector<CaseRegime> regimes;
   JamRateByBase jam_rate;
+  SurvivalPool survival;
+  std::vector<GapRow> by_gap;
   std::vector<Verdict> verdicts;
 };
 

@@ -98,6 +98,61 @@ void add_pool_sections(formats::Html& h, const PooledResult& r) {
   h.figure(stability_figure(r).encode_png(),
            "Size ratio of each event's primary chain against its duration, short and long jams");
 
+  h.h3("How long jams last");
+  h.figure(survival_figure(r).encode_png(),
+           "ln S(t) of the jam durations at constant speed per base (dots), and the exponential fitted above the "
+           "floor t0 (dashed): a straight line is an exponential, a curve bending up a heavier tail");
+  {
+    std::vector<std::vector<std::string>> survival_rows;
+    const auto row = [&](const SurvivalGroup& g) {
+      const auto& f = g.fit;
+      survival_rows.push_back({g.name, std::to_string(g.cases), std::to_string(g.durations.size()), std::to_string(g.censored),
+                      f ? std::to_string(f->n) : "-", f ? fixed_or_dash(f->rate, 0) : "-",
+                      f ? fixed_or_dash(f->rate_lo, 0) + " .. " + fixed_or_dash(f->rate_hi, 0) : "-",
+                      f ? fixed_or_dash(1e3 / f->rate, 2) : "-", f ? fixed_or_dash(f->weibull_shape, 2) : "-",
+                      f ? p_number(f->heavier_tail_p) : "-"});
+    };
+    for (const SurvivalGroup& g : r.survival.by_base) row(g);
+    row(r.survival.all);
+    h.table({"group", "cases", "jams", "cut by the run's end", "above t0", "rate [1/s]", "95 % interval",
+             "mean excess [ms]", "Weibull shape", "p (heavier tail)"},
+            survival_rows, {false, true, true, true, true, true, false, true, true, true});
+    h.p("Floor t0 = " + fixed_or_dash(r.survival.params.floor * 1e3, 2) +
+        " ms, fixed in docs/pipeline.md (\"Jam survival\") before the paper-scale data. The rate is n / sum(t - t0) "
+        "with its exact interval; the heavier-tail p is the one-sided likelihood-ratio test of a Weibull of shape "
+        "below 1 against the exponential. " +
+        (r.survival.heterogeneity_p
+             ? "One rate for the " + std::to_string(r.survival.heterogeneity_cases) +
+                   " cases with a fit: likelihood ratio " + fixed_or_dash(*r.survival.heterogeneity_lr, 2) +
+                   ", p = " + p_number(*r.survival.heterogeneity_p) + " (chi-square)."
+             : std::string("Fewer than 2 cases have a fit: no test of one rate for all.")) +
+        " These are measurements beside the verdicts, not in Holm's family.");
+  }
+
+  h.h3("The layer and its jams against the gap");
+  h.figure(gap_figure(r).encode_png(),
+           "Per base against gap/D90: jams per mm of layer (exact 95 % Poisson interval), the probability that 1 mm "
+           "of layer holds a patch at least as large as the D50 disc, the mean patch length and the mean Laguerre "
+           "local packing (mean +- sd over the cases of each gap)");
+  {
+    std::vector<std::vector<std::string>> gap_rows;
+    const auto mean_sd = [](const OverCases& o, double scale, int digits) {
+      return o.mean ? fixed_or_dash(*o.mean * scale, digits) + (o.sd ? " +- " + fixed_or_dash(*o.sd * scale, digits) : "")
+                    : std::string("-");
+    };
+    for (const GapRow& g : r.by_gap)
+      gap_rows.push_back({g.base, fixed_or_dash(g.gap_over_d90, 2), std::to_string(g.cases), std::to_string(g.jams),
+                      g.per_mm ? fixed_or_dash(*g.per_mm, 3) + " (" + fixed_or_dash(*g.per_mm_lo, 3) + " .. " +
+                                     fixed_or_dash(*g.per_mm_hi, 3) + ")"
+                               : "-",
+                      mean_sd(g.empty, 100.0, 1), mean_sd(g.patch_probability_d50, 1.0, 2),
+                      mean_sd(g.patch_mean_length, 1e6, 0), mean_sd(g.packing_mean, 1.0, 3), mean_sd(g.packing_cv, 1.0, 2),
+                      mean_sd(g.sa, 1e6, 1), mean_sd(g.laguerre_mean, 1.0, 3)});
+    h.table({"base", "gap / D90", "cases", "jams", "jams per mm (95 %)", "empty [%]", "P(patch >= D50 disc per mm)",
+             "mean patch length [µm]", "packing mean", "packing CV", "Sa [µm]", "Laguerre packing"},
+            gap_rows, {false, true, true, true, false, false, false, false, false, false, false, false});
+  }
+
   h.h3("Which sizes jam");
   h.figure(sizes_figure(r).encode_png(), "Number share per size class in the heaps, the layers and the primary chains");
   std::vector<std::vector<std::string>> sizes;

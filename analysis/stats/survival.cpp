@@ -1,5 +1,7 @@
 #include "analysis/stats/survival.hpp"
 
+#include <boost/math/special_functions/gamma.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -19,32 +21,6 @@ std::vector<SurvivalPoint> survival_function(std::span<const double> durations) 
     out.push_back({t[i], static_cast<double>(t.size() - i - 1) / n});
   }
   return out;
-}
-
-double gamma_integer_cdf(std::size_t n, double x) {
-  if (n == 0) throw std::invalid_argument("gamma_integer_cdf: expected n >= 1");
-  if (!(x > 0.0)) return 0.0;
-  // The Poisson tail sum_{k < n} e^-x x^k / k!, term by term in logs (no overflow for large
-  // n or x), summed from the largest term.
-  std::vector<double> logs(n);
-  for (std::size_t k = 0; k < n; ++k)
-    logs[k] = -x + static_cast<double>(k) * std::log(x) - std::lgamma(static_cast<double>(k) + 1.0);
-  const double top = *std::max_element(logs.begin(), logs.end());
-  double sum = 0.0;
-  for (double l : logs) sum += std::exp(l - top);
-  return std::clamp(1.0 - std::exp(top + std::log(sum)), 0.0, 1.0);
-}
-
-double gamma_integer_quantile(std::size_t n, double p) {
-  if (!(p > 0.0 && p < 1.0)) throw std::invalid_argument("gamma_integer_quantile: expected 0 < p < 1");
-  const double m = static_cast<double>(n);
-  double lo = 0.0, hi = m + 10.0 * std::sqrt(m) + 50.0;
-  while (gamma_integer_cdf(n, hi) < p) hi *= 2.0;
-  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (gamma_integer_cdf(n, mid) < p ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
 }
 
 namespace {
@@ -87,8 +63,9 @@ std::optional<ExponentialFit> fit_exponential(std::span<const double> durations,
   f.t0 = t0;
   f.level = level;
   f.rate = static_cast<double>(f.n) / sum;
-  f.rate_lo = gamma_integer_quantile(f.n, 0.5 * (1.0 - level)) / sum;
-  f.rate_hi = gamma_integer_quantile(f.n, 0.5 * (1.0 + level)) / sum;
+  const auto n = static_cast<double>(f.n);
+  f.rate_lo = boost::math::gamma_p_inv(n, 0.5 * (1.0 - level)) / sum;
+  f.rate_hi = boost::math::gamma_p_inv(n, 0.5 * (1.0 + level)) / sum;
 
   // The Weibull needs positive excesses: a duration exactly at t0 has no logarithm.
   std::vector<double> pos;

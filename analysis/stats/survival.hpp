@@ -6,7 +6,8 @@
 //
 // - Exponential: durations above a threshold t0 (the shortest a detector can see), excess
 //   e = t - t0. The rate's MLE is n / sum(e); its exact interval comes from
-//   2 n rate_hat / rate ~ chi^2(2n), i.e. rate * sum(e) ~ Gamma(n, 1).
+//   2 n rate_hat / rate ~ chi^2(2n), i.e. rate * sum(e) ~ Gamma(n, 1) (Boost.Math's
+//   regularized incomplete gamma inverts it).
 // - Heavier tail: the Weibull's shape k by maximum likelihood on the excesses; the likelihood
 //   ratio against k = 1 gives a signed root z = sign(1 - k) sqrt(LR), about N(0, 1) under the
 //   exponential, and the one-sided p = P(Z > z): small when the tail is heavier.
@@ -39,10 +40,5 @@ struct ExponentialFit {
 // nullopt with fewer than 3 durations at or above t0, or when their excesses are all 0.
 // std::invalid_argument for a level outside (0, 1) or a t0 that is negative or not finite.
 std::optional<ExponentialFit> fit_exponential(std::span<const double> durations, double t0 = 0.0, double level = 0.95);
-
-// P(X <= x) for X ~ Gamma(n, 1), n >= 1 whole: 1 - e^-x sum_{k < n} x^k / k!.
-double gamma_integer_cdf(std::size_t n, double x);
-// Its inverse by bisection (to 1e-12 relative).
-double gamma_integer_quantile(std::size_t n, double p);
 
 }  // namespace jam::stats

@@ -29,15 +29,17 @@ std::vector<double> weibull(std::mt19937_64& rng, std::size_t n, double shape, d
   return v;
 }
 
-TEST(Survival, GammaOfWholeShapeHasItsClosedForm) {
-  EXPECT_NEAR(jam::stats::gamma_integer_cdf(1, 0.7), 1.0 - std::exp(-0.7), 1e-14);
-  EXPECT_NEAR(jam::stats::gamma_integer_cdf(3, 2.0), 1.0 - 5.0 * std::exp(-2.0), 1e-14);
-  EXPECT_EQ(jam::stats::gamma_integer_cdf(4, 0.0), 0.0);
-  for (std::size_t n : {1u, 5u, 60u, 900u})
-    for (double p : {0.025, 0.5, 0.975})
-      EXPECT_NEAR(jam::stats::gamma_integer_cdf(n, jam::stats::gamma_integer_quantile(n, p)), p, 1e-9);
-  // Gamma(n, 1) has mean n: the median sits just below it.
-  EXPECT_NEAR(jam::stats::gamma_integer_quantile(900, 0.5), 900.0 - 1.0 / 3.0, 0.01);
+TEST(Survival, TheRateIntervalOfThreeDurationsHasItsClosedForm) {
+  // rate * sum(e) ~ Gamma(3, 1), whose CDF is 1 - e^-x (1 + x + x^2 / 2): the interval's ends
+  // put 2.5 % below and above.
+  const std::vector<double> t{0.002, 0.003, 0.006};  // excesses over t0 = 1 ms: 1, 2, 5 ms
+  const auto f = jam::stats::fit_exponential(t, 0.001);
+  ASSERT_TRUE(f.has_value());
+  const double sum = 0.008;
+  EXPECT_NEAR(f->rate, 3.0 / sum, 1e-9);
+  const auto cdf = [](double x) { return 1.0 - std::exp(-x) * (1.0 + x + 0.5 * x * x); };
+  EXPECT_NEAR(cdf(f->rate_lo * sum), 0.025, 1e-10);
+  EXPECT_NEAR(cdf(f->rate_hi * sum), 0.975, 1e-10);
 }
 
 TEST(Survival, TheSurvivalFunctionStepsAtEachDistinctDuration) {
