@@ -235,7 +235,7 @@ Figure survival_figure(const PooledResult& r, int width) {
 
 Figure gap_figure(const PooledResult& r, int width) {
   Figure fig(width, 1000);
-  fig.title("The layer and its jams against the gap, per base (mean +- sd over the cases of each gap)");
+  fig.title("The layer and its jams against the gap, per base (mean ± sd over the cases of each gap)");
   struct Panel {
     const char* ylabel;
     double scale;
@@ -279,6 +279,15 @@ Figure gap_figure(const PooledResult& r, int width) {
   }
   jams.ylabel("jams per mm").title("jam frequency at constant speed, with its exact 95 % Poisson interval").legend(Corner::best);
   for (int k = 0; k < 3; ++k) axes[k + 1]->ylabel(panels[k].ylabel).legend(Corner::best);
+  // Room beside the first and last gap, so their markers and bars show whole.
+  double lo = 0.0, hi = 0.0;
+  for (std::size_t k = 0; k < r.by_gap.size(); ++k) {
+    lo = k == 0 ? r.by_gap[k].gap_over_d90 : std::min(lo, r.by_gap[k].gap_over_d90);
+    hi = k == 0 ? r.by_gap[k].gap_over_d90 : std::max(hi, r.by_gap[k].gap_over_d90);
+  }
+  const double pad = 0.08 * std::max(hi - lo, 0.5);
+  if (!r.by_gap.empty())
+    for (Axes* a : axes) a->xlim(lo - pad, hi + pad);
   axes[3]->xlabel("gap / D90");
   return fig;
 }
