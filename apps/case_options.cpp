@@ -41,7 +41,13 @@ const SettingTable<SpreadingCase>& table() {
              {"contact_interval", &SpreadingCase::contact_interval},
              {"contact_region", &SpreadingCase::contact_region},
              {"full_contact_interval", &SpreadingCase::full_contact_interval},
-             {"signal_interval", &SpreadingCase::signal_interval}})
+             {"signal_interval", &SpreadingCase::signal_interval},
+             {"capture_interval", &SpreadingCase::capture_interval},
+             {"capture_sigmas", &SpreadingCase::capture_sigmas},
+             {"capture_off_sigmas", &SpreadingCase::capture_off_sigmas},
+             {"capture_pre", &SpreadingCase::capture_pre},
+             {"capture_post", &SpreadingCase::capture_post},
+             {"capture_baseline_span", &SpreadingCase::capture_baseline_span}})
       s.real(key, field);
     s.count("heap_particles", &SpreadingCase::heap_particles);
     s.seed("seed", &SpreadingCase::seed);

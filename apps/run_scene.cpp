@@ -69,12 +69,14 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
   std::printf("jamscope: %s: %zu particles, %zu walls, dt = %.4g s (%.3f t_R), %.4g s to simulate\n",
               scene.source_file.c_str(), world.p.size(), world.walls.size(), world.dt, world.dt / t_r, end_time);
 
+  CheckpointTags resumed;
   DumpWriter dump = [&] {
     if (!rq.resume) {
       remove_companions(files);
       return DumpWriter::create(out, scene, world, rq.spreading ? spreading_dump_meta(*rq.spreading) : DumpMeta{});
     }
-    const CheckpointTags tags = load_checkpoint(ckpt, world);
+    resumed = load_checkpoint(ckpt, world);
+    const CheckpointTags& tags = resumed;
     std::printf("jamscope: resuming %s from %s at t = %.6g s (step %lld)\n", out.c_str(), ckpt.c_str(), world.time,
                 static_cast<long long>(world.step));
     return DumpWriter::resume(out, scene, dump_counts_from(tags.counters, ckpt));
@@ -85,6 +87,10 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
   DumpRunOptions o;
   o.checkpoint_path = ckpt;
   o.fingerprint = fingerprint;
+  if (rq.resume) {
+    o.resumed = &resumed;
+    o.resumed_from = ckpt;
+  }
   o.on_particle_frame = [&](const World& ww) { trace.record(ww); };
   if (rq.progress) o.on_progress = [&](const World& ww, double el) { print_progress(ww, end_time, el); };
   DumpRunResult res;
@@ -124,6 +130,11 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
               out.c_str(), file_megabytes(out), static_cast<long long>(counts.particle_frames),
               static_cast<long long>(counts.contact_frames), static_cast<long long>(counts.contact_rows),
               static_cast<long long>(counts.samples));
+  if (res.capture)
+    std::printf("  capture             %lld captures from %lld samples of the base force every %.3g s: %lld dense "
+                "frames kept (this session)\n",
+                static_cast<long long>(res.capture->captures), static_cast<long long>(res.capture->samples),
+                schedule.capture.interval, static_cast<long long>(res.capture->frames_written));
   std::printf("  beside it           %s (ParaView), %s (its legacy XDMF Reader, VisIt), %s (%lld checkpoints this "
               "session)\n",
               xdmf.c_str(), xdmf2.c_str(), ckpt.c_str(), static_cast<long long>(res.checkpoints));

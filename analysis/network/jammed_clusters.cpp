@@ -396,6 +396,10 @@ EventJams group_event_clusters(std::vector<FrameJams> frames, const JamClusterPa
     JammedCluster c = out.frames[grp.best_frame].clusters[grp.best_cluster];
     c.frames_jammed = grp.frames.size();
     c.event_frames = total;
+    c.first_seen = out.frames[grp.frames.front()].time;
+    c.last_seen = out.frames[grp.frames.back()].time;
+    if (grp.frames.front() > 0) c.formed_after = out.frames[grp.frames.front() - 1].time;
+    if (grp.frames.back() + 1 < total) c.gone_by = out.frames[grp.frames.back() + 1].time;
     c.persistent = total >= params.min_persistent_frames &&
                    static_cast<double>(c.frames_jammed) >=
                        params.persistent_fraction * static_cast<double>(total) - tolerance;

@@ -106,6 +106,13 @@ struct JammedCluster {
   bool persistent = false;
   std::size_t frames_jammed = 1;  // frames of the event in which this jam was seen
   std::size_t event_frames = 1;   // frames in the event
+  // When the jam formed and broke, as far as the event's frames tell: it was seen from
+  // first_seen to last_seen [s], and not in the frames just before (formed_after) and just
+  // after (gone_by); nullopt where the event has no frame on that side. Its lifetime lies
+  // between last_seen - first_seen and gone_by - formed_after: tight with dense frames
+  // (jam-triggered capture), loose with a frame every 0.5 ms.
+  double first_seen = 0.0, last_seen = 0.0;
+  std::optional<double> formed_after, gone_by;
 };
 
 // The region and threshold as resolved from the data, for a caller to echo.

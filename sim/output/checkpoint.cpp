@@ -19,6 +19,7 @@ namespace {
 constexpr const char* kFormat = "jamscope-checkpoint";
 constexpr std::int64_t kVersion = 2;  // 2: the deepest-overlap record
 constexpr const char* kCounters = "/counters";
+constexpr const char* kOutputState = "/output_state";
 
 // ------------------------------------------------------------------ writing
 
@@ -152,6 +153,12 @@ CheckpointTags read_tags(const h5::File& f) {
   CheckpointTags t;
   t.fingerprint = f.read_string_attribute("/", "fingerprint");
   for (const auto& name : f.attribute_names(kCounters)) t.counters[name] = f.read_int_attribute(kCounters, name);
+  if (f.exists(kOutputState)) {
+    for (const auto& name : f.read_strings_attribute(kOutputState, "reals"))
+      t.reals[name] = f.read_doubles(std::string(kOutputState) + "/reals_" + name);
+    for (const auto& name : f.read_strings_attribute(kOutputState, "ints"))
+      t.ints[name] = f.read_ints(std::string(kOutputState) + "/ints_" + name);
+  }
   return t;
 }
 
@@ -183,6 +190,20 @@ void write_checkpoint_file(const std::string& tmp, const World& world, const Che
     f.write_string_attribute("/", "fingerprint", tags.fingerprint);
     f.create_group(kCounters);
     for (const auto& [name, value] : tags.counters) f.write_int_attribute(kCounters, name, value);
+    if (!tags.reals.empty() || !tags.ints.empty()) {
+      f.create_group(kOutputState);
+      std::vector<std::string> reals, ints;
+      for (const auto& [name, v] : tags.reals) {
+        reals.push_back(name);
+        f.write_dataset(std::string(kOutputState) + "/reals_" + name, {v.size()}, std::span<const double>(v));
+      }
+      for (const auto& [name, v] : tags.ints) {
+        ints.push_back(name);
+        f.write_dataset(std::string(kOutputState) + "/ints_" + name, {v.size()}, std::span<const std::int64_t>(v));
+      }
+      f.write_strings_attribute(kOutputState, "reals", reals);
+      f.write_strings_attribute(kOutputState, "ints", ints);
+    }
 
     const Particles& p = world.p;
     put(f, "/particles/x", p.x);

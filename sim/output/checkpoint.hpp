@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "sim/core/world.hpp"
 
@@ -26,6 +27,10 @@ namespace jam {
 struct CheckpointTags {
   std::map<std::string, std::int64_t> counters;
   std::string fingerprint;
+  // State of what writes the run's outputs (contact_capture.hpp: the trigger's window and
+  // the frames held back), so a resumed run continues it; empty for runs without one.
+  std::map<std::string, std::vector<double>> reals;
+  std::map<std::string, std::vector<std::int64_t>> ints;
 };
 
 // What a checkpoint says about itself, read without loading the state.

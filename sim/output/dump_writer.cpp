@@ -41,8 +41,12 @@ using sc::value_of;
 
 const std::string k_region_limited = std::string(sc::contacts) + "/region_limited";  // int32 [C]
 const std::string k_region = std::string(sc::contacts) + "/region";                  // float64 [C,4] m
+// Why each contact frame was written (CaptureCode), in dumps of runs with capture on.
+const std::string k_capture = std::string(sc::contacts) + "/capture";                // int32 [C]
 
-int wall_named(const std::vector<WallSpec>& walls, const char* name) {
+// The index of the wall called `name` (a scene's WallSpec or a World's Wall), -1 if none.
+template <class WallList>
+int wall_named(const WallList& walls, const char* name) {
   for (std::size_t k = 0; k < walls.size(); ++k)
     if (walls[k].name == name) return static_cast<int>(k);
   return -1;
@@ -131,6 +135,7 @@ struct DumpWriter::State {
   Vec3 box_lower = Vec3::Zero(), box_upper = Vec3::Zero();
   int base_wall = -1, blade_wall = -1;  // indices into World::walls (scene order)
   bool signals = false;
+  bool capture = false;  // /contacts/capture exists: every frame says why it was written
   DumpCounts counts;  // on file (signals: appended, not buffered)
   std::int64_t last_particle_step = -1;
   std::vector<double> frame_times;  // for the sidecar
@@ -300,6 +305,17 @@ DumpWriter DumpWriter::create(const std::string& path, const Scene& scene, const
   if (s.signals) sc::create_timeseries(f);
 
   write_parameters(f, scene, world, meta);
+  if (scene.capture.enabled()) {
+    s.capture = true;
+    f.create_extendible(k_capture, h5::Type::int32, {}, kSmallRowChunk);
+    const char* p = sc::parameters;
+    f.write_double_attribute(p, "capture_interval", scene.capture.interval);
+    f.write_double_attribute(p, "capture_sigmas", scene.capture.sigmas);
+    f.write_double_attribute(p, "capture_off_sigmas", scene.capture.off_sigmas);
+    f.write_double_attribute(p, "capture_pre", scene.capture.pre);
+    f.write_double_attribute(p, "capture_post", scene.capture.post);
+    f.write_double_attribute(p, "capture_baseline_span", scene.capture.baseline_span);
+  }
   s.flush();
   s.sidecar();
   return DumpWriter(std::move(st));
@@ -329,6 +345,8 @@ DumpWriter DumpWriter::resume(const std::string& path, const Scene& scene, const
   };
   cut(particle_row_datasets(), want.particle_frames);
   cut(contact_frame_datasets(), want.contact_frames);
+  s.capture = f.exists(k_capture);
+  if (s.capture) cut({k_capture}, want.contact_frames);
   cut({sc::contacts_offset}, want.contact_frames + 1);
   cut(contact_row_datasets(), want.contact_rows);
   if (s.signals) cut(sample_datasets(), want.samples);
@@ -386,17 +404,33 @@ void DumpWriter::write_particle_frame(const World& world) {
 }
 
 void DumpWriter::write_contact_frame(const World& world, const std::optional<XzRegion>& region) {
+  std::vector<ContactRecord> rows;
+  {
+    Timed timed{live().write_seconds};  // the writer's time has always included collecting
+    rows = collect_contacts(world, region);
+  }
+  write_contact_records(world.step, world.time, rows, region, CaptureCode::scheduled);
   State& s = live();
   Timed timed{s.write_seconds};
-  const std::vector<ContactRecord> rows = collect_contacts(world, region);
+  s.flush();
+}
+
+void DumpWriter::write_contact_records(std::int64_t step, double time, const std::vector<ContactRecord>& rows,
+                                       const std::optional<XzRegion>& region, CaptureCode why) {
+  State& s = live();
+  Timed timed{s.write_seconds};
   h5::File& f = s.file;
   const std::int32_t limited = region ? 1 : 0;
   const double bounds[4] = {region ? region->x_min : s.box_lower.x(), region ? region->x_max : s.box_upper.x(),
                             region ? region->z_min : s.box_lower.z(), region ? region->z_max : s.box_upper.z()};
-  f.append(sc::contacts_step, std::span<const std::int64_t>(&world.step, 1));
-  f.append(sc::contacts_time, std::span<const double>(&world.time, 1));
+  f.append(sc::contacts_step, std::span<const std::int64_t>(&step, 1));
+  f.append(sc::contacts_time, std::span<const double>(&time, 1));
   f.append(k_region_limited, std::span<const std::int32_t>(&limited, 1));
   f.append(k_region, std::span<const double>(bounds));
+  if (s.capture) {
+    const auto code = static_cast<std::int32_t>(why);
+    f.append(k_capture, std::span<const std::int32_t>(&code, 1));
+  }
   if (!rows.empty()) {
     const std::size_t m = rows.size();
     std::vector<std::int64_t> pair(2 * m);
@@ -420,7 +454,6 @@ void DumpWriter::write_contact_frame(const World& world, const std::optional<XzR
   s.counts.contact_rows += static_cast<std::int64_t>(rows.size());
   f.append(sc::contacts_offset, std::span<const std::int64_t>(&s.counts.contact_rows, 1));
   ++s.counts.contact_frames;
-  s.flush();
 }
 
 void DumpWriter::write_signals(const World& world) {
@@ -498,6 +531,7 @@ DumpSchedule spreading_schedule(const SpreadingCase& c, double dt) {
   s.signal_every = steps_of(c.signal_interval, dt);
   s.contact_region = c.contact_region;
   s.base_top_z = 0.0;  // build_spreading_scene puts the base top at z = 0
+  s.capture = capture_settings(c);
   return s;
 }
 
@@ -525,14 +559,29 @@ std::optional<XzRegion> blade_edge_region(const World& world, const DumpSchedule
   return std::nullopt;
 }
 
-bool write_due_outputs(DumpWriter& dump, const World& world, const DumpSchedule& schedule) {
+bool write_due_outputs(DumpWriter& dump, const World& world, const DumpSchedule& schedule, ContactCapture* capture) {
   const std::int64_t step = world.step;
   if (schedule.signals_due(step)) dump.write_signals(world);
+  // The scheduled contact frame, with its region (none: a full frame). Without a blade there
+  // is no edge to limit to: a limited frame is then a full one.
+  std::optional<std::optional<XzRegion>> frame;
   if (schedule.full_contact_frame_due(step)) {
-    dump.write_contact_frame(world);
+    frame.emplace(std::nullopt);
   } else if (schedule.limited_contact_frame_due(step)) {
-    // Without a blade there is no edge to limit to: the frame is then a full one.
-    dump.write_contact_frame(world, blade_edge_region(world, schedule));
+    frame.emplace(blade_edge_region(world, schedule));
+  }
+  if (capture) {
+    const bool sample = capture->sample_due(step);
+    if (sample || frame) {
+      const int b = wall_named(world.walls, sc::base_wall_name);
+      // The push of the particles on the base, positive under load (the detector's signal):
+      // the wall's force points down then.
+      const double push = b >= 0 ? -world.walls[static_cast<std::size_t>(b)].force.z() : 0.0;
+      capture->on_step(dump, world, push, sample, frame, blade_edge_region(world, schedule));
+    }
+    if (step == schedule.end_step) capture->drain(dump);
+  } else if (frame) {
+    dump.write_contact_frame(world, *frame);
   }
   if (!schedule.particle_frame_due(step)) return false;
   dump.write_particle_frame(world);
@@ -544,18 +593,25 @@ bool write_due_outputs(DumpWriter& dump, const World& world, const DumpSchedule&
 DumpRunResult run_with_dump(World& world, DumpWriter& dump, const DumpSchedule& schedule, const DumpRunOptions& o) {
   DumpRunResult res;
   const auto t0 = Clock::now();
+  std::optional<ContactCapture> capture;
+  if (schedule.capture.enabled()) {
+    capture.emplace(schedule.capture, world.dt);
+    if (o.resumed) capture->restore(*o.resumed, o.resumed_from);
+  }
   std::int64_t checkpointed = -1;
   const auto checkpoint = [&] {
     if (o.checkpoint_path.empty()) return;
     dump.flush();  // the counts saved must be on disk
     const auto c0 = Clock::now();
-    save_checkpoint(o.checkpoint_path, world, CheckpointTags{dump_counters(dump.counts()), o.fingerprint});
+    CheckpointTags tags{dump_counters(dump.counts()), o.fingerprint, {}, {}};
+    if (capture) capture->save(tags);
+    save_checkpoint(o.checkpoint_path, world, tags);
     res.checkpoint_seconds += seconds_since(c0);
     ++res.checkpoints;
     checkpointed = world.step;
   };
   const auto outputs = [&] {
-    if (!write_due_outputs(dump, world, schedule)) return false;
+    if (!write_due_outputs(dump, world, schedule, capture ? &*capture : nullptr)) return false;
     if (o.on_particle_frame) o.on_particle_frame(world);
     checkpoint();
     return true;
@@ -574,12 +630,17 @@ DumpRunResult run_with_dump(World& world, DumpWriter& dump, const DumpSchedule& 
   if (res.stopped) {
     dump.flush();
     if (checkpointed != world.step) checkpoint();
+    // The frames held back, after the checkpoint (which keeps them for a resume): the stopped
+    // dump is whole up to here.
+    if (capture) capture->drain(dump);
     // Off the schedule, so after the checkpoint: a resume drops it again.
     if (dump.last_particle_step() != world.step) {
       dump.write_particle_frame(world);
       if (o.on_particle_frame) o.on_particle_frame(world);
     }
   }
+  if (res.finished_early && capture) capture->drain(dump);
+  if (capture) res.capture = capture->counts();
   dump.flush();
   res.stats.wall_seconds = seconds_since(t0);  // the final flush and checkpoint included
   return res;

@@ -15,6 +15,9 @@
 #include <optional>
 #include <string>
 
+#include "sim/output/capture_trigger.hpp"
+#include "sim/output/checkpoint.hpp"
+#include "sim/output/contact_capture.hpp"
 #include "sim/output/contact_records.hpp"
 #include "sim/core/run_loop.hpp"
 #include "sim/scene/scene.hpp"
@@ -53,6 +56,8 @@ class DumpWriter {
  public:
   // Creates (truncates) the dump and writes everything fixed: /h5md, box origin, radius
   // and species by slot, /parameters and its walls, and the empty extendible datasets.
+  // With the scene's capture on, /contacts/capture says why each frame was written and
+  // /parameters holds the settings (capture_*).
   static DumpWriter create(const std::string& path, const Scene& scene, const World& world, const DumpMeta& meta);
   // Reopens a dump read-write to continue it: cuts every extendible dataset back to
   // `counts` (rows written after the checkpoint are dropped) and rewrites the sidecar.
@@ -69,6 +74,10 @@ class DumpWriter {
   // The contacts of this step (all, or those whose point lies in the region), with
   // /contacts/region_limited = 1 for a limited frame and /contacts/region its bounds; then flush().
   void write_contact_frame(const World& world, const std::optional<XzRegion>& region = std::nullopt);
+  // A contact frame collected earlier (contact_capture.hpp holds frames back until it knows
+  // whether a capture wants them), with why it is written; no flush.
+  void write_contact_records(std::int64_t step, double time, const std::vector<ContactRecord>& rows,
+                             const std::optional<XzRegion>& region, CaptureCode why);
   // One row of wall signals (base and blade force, blade position), buffered in memory and
   // appended in blocks: at every flush(), and at least every 0.05 s of wall-clock time.
   void write_signals(const World& world);
@@ -104,6 +113,7 @@ struct DumpSchedule {
   std::int64_t signal_every = 0;
   double contact_region = 0.0;          // half-size of the region around the blade's bottom edge [m]
   double base_top_z = 0.0;              // the region's floor lies 0.1 mm below it [m]
+  CaptureSettings capture;              // jam-triggered dense frames near the blade edge (contact_capture.hpp)
 
   bool particle_frame_due(std::int64_t step) const;
   bool full_contact_frame_due(std::int64_t step) const;
@@ -122,8 +132,12 @@ DumpSchedule scene_schedule(const Scene& s, double dt);
 // [base_top - 0.1 mm, bottom + h] (h = schedule.contact_region). Empty without a blade.
 std::optional<XzRegion> blade_edge_region(const World& world, const DumpSchedule& schedule);
 
-// Writes whatever the schedule has for world.step. Returns true when that included a particle frame.
-bool write_due_outputs(DumpWriter& dump, const World& world, const DumpSchedule& schedule);
+class ContactCapture;
+
+// Writes whatever the schedule has for world.step. Returns true when that included a particle
+// frame. With a capture, contact frames go through it (and it is drained at the end step).
+bool write_due_outputs(DumpWriter& dump, const World& world, const DumpSchedule& schedule,
+                       ContactCapture* capture = nullptr);
 
 struct DumpRunOptions {
   std::string checkpoint_path;  // empty: no checkpoints
@@ -136,6 +150,9 @@ struct DumpRunOptions {
   std::function<void(const World&)> on_particle_frame;
   std::function<void(const World&, double elapsed_s)> on_progress;
   double progress_period = 1.0;  // [s] wall clock
+  // The checkpoint a resumed run loaded (its capture state continues); null for a new run.
+  const CheckpointTags* resumed = nullptr;
+  std::string resumed_from;  // its file, for messages
 };
 
 struct DumpRunResult {
@@ -144,6 +161,7 @@ struct DumpRunResult {
   bool finished_early = false;     // finished() said so before the end
   double checkpoint_seconds = 0.0;  // wall-clock time spent writing checkpoints [s]
   std::int64_t checkpoints = 0;
+  std::optional<CaptureCounts> capture;  // with capture on
 };
 
 // Runs world to schedule.end_step writing the dump. A fresh dump (no particle frame yet) first

@@ -115,6 +115,14 @@ std::string run_fingerprint(const Scene& s, const std::optional<SpreadingCase>& 
     f.add(c->full_contact_interval);
     f.add(c->signal_interval);
   }
+  if (s.capture.enabled()) {  // only then: runs without capture keep their fingerprints
+    f.add(s.capture.interval);
+    f.add(s.capture.sigmas);
+    f.add(s.capture.off_sigmas);
+    f.add(s.capture.pre);
+    f.add(s.capture.post);
+    f.add(s.capture.baseline_span);
+  }
   if (!finished_rule.empty()) f.add(finished_rule);  // only then: older runs keep their fingerprints
   return hex(f.h);
 }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/scene/capture_settings.hpp"
 #include "sim/scene/kinematic_path.hpp"
 #include "sim/geometry/vec.hpp"
 
@@ -163,6 +164,7 @@ struct Scene {
   std::string source_text;  // the full input, stored with every dump
   DomainSpec domain;
   RunSpec run;
+  CaptureSettings capture;  // [output.capture]; off by default
   ContactModelSpec contact;
   std::vector<MaterialSpec> materials;
   InteractionSpec default_interaction;

@@ -222,6 +222,21 @@ RunSpec parse_run(const Section& s) {
   return r;
 }
 
+// [output.capture]: jam-triggered contact capture (capture_settings.hpp); off without it.
+CaptureSettings parse_output(const Section& output) {
+  output.allow_only({"capture"});
+  const Section s = output.table("capture");
+  s.allow_only({"interval", "sigmas", "off_sigmas", "pre", "post", "baseline_span"});
+  CaptureSettings c;
+  c.interval = s.number("interval", c.interval);
+  c.sigmas = s.number("sigmas", c.sigmas);
+  c.off_sigmas = s.number("off_sigmas", c.off_sigmas);
+  c.pre = s.number("pre", c.pre);
+  c.post = s.number("post", c.post);
+  c.baseline_span = s.number("baseline_span", c.baseline_span);
+  return c;
+}
+
 DomainSpec parse_domain(const Section& s) {
   s.allow_only({"lower", "upper"});
   DomainSpec d;
@@ -377,9 +392,10 @@ ParticleSpec parse_particle(const Section& s) {
 
 Scene parse_scene(const toml::table& root, const std::string& file) {
   const Section top(&root, "", file);
-  top.allow_only({"run", "domain", "contact", "materials", "interaction", "interactions", "walls", "particles"});
+  top.allow_only({"run", "output", "domain", "contact", "materials", "interaction", "interactions", "walls", "particles"});
   Scene scene;
   scene.run = parse_run(top.table("run"));
+  scene.capture = parse_output(top.table("output"));
   scene.domain = parse_domain(top.table("domain"));
   scene.contact = parse_contact(top.table("contact"));
   for (const Section& m : top.tables("materials")) scene.materials.push_back(parse_material(m));

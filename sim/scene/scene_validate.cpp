@@ -408,6 +408,9 @@ void check_particles(const Scene& s, const MaterialNames& names, const Checker& 
 void validate_scene(const Scene& scene) {
   const Checker c(scene.source_file);
   check_run(scene.run, c);
+  if (const auto problems = check_capture_settings(scene.capture); !problems.empty())
+    throw ConfigError(scene.source_file, "output.capture." + problems.front().substr(std::string("capture_").size()),
+                      problems.front().substr(problems.front().find(": ") + 2));
   check_domain(scene.domain, c);  // before the particles, which are placed in it
   check_contact(scene.contact, c);
   const MaterialNames names(scene.materials, c);

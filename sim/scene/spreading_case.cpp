@@ -44,6 +44,10 @@ double mean_volume(const std::vector<SizeClass>& psd) {
 
 }  // namespace
 
+CaptureSettings capture_settings(const SpreadingCase& c) {
+  return {c.capture_interval, c.capture_sigmas, c.capture_off_sigmas, c.capture_pre, c.capture_post, c.capture_baseline_span};
+}
+
 SpreadingCase spreading_preset(const std::string& name) {
   SpreadingCase c;
   c.preset = name;
@@ -112,6 +116,11 @@ std::vector<std::string> check_spreading_case(const SpreadingCase& c) {
   positive("frame_interval", c.frame_interval);
   positive("contact_interval", c.contact_interval);
   positive("signal_interval", c.signal_interval);
+  if (const auto problems = check_capture_settings(capture_settings(c)); !problems.empty()) {
+    const std::string& first = problems.front();
+    const std::size_t colon = first.find(": ");
+    throw ConfigError(f, first.substr(0, colon), first.substr(colon + 2));
+  }
   positive("rolling_stiffness_factor", c.contact.rolling_stiffness_factor);
   if (c.settle_time < 0.0) throw ConfigError(f, "settle_time", "expected >= 0, got " + general(c.settle_time));
   if (c.heap_particles < 1)
@@ -267,6 +276,7 @@ Scene build_spreading_scene(const SpreadingCase& c) {
   b.motion.segments.push_back({l.motion_start_time, l.constant_speed_time, Vec3::Zero(), u});
   b.motion.segments.push_back({l.constant_speed_time, std::numeric_limits<double>::infinity(), u, u});
   s.walls.push_back(b);
+  s.capture = capture_settings(c);
 
   std::ostringstream text;
   text << "# spreading case (jamscope simulate), SI units\n"
@@ -279,6 +289,10 @@ Scene build_spreading_scene(const SpreadingCase& c) {
        << "\nlift_time = " << c.lift_time << "\naccel_time = " << c.accel_time << "\nseed = " << c.seed
        << "\nsurface_energy = " << c.surface_energy << "\nrolling_friction = " << c.rolling_friction << "\n"
        << contact_model_lines(c.contact);
+  if (c.capture_interval > 0.0)  // only then: the text of runs without capture stays as it was
+    text << "capture_interval = " << c.capture_interval << "\ncapture_sigmas = " << c.capture_sigmas
+         << "\ncapture_off_sigmas = " << c.capture_off_sigmas << "\ncapture_pre = " << c.capture_pre
+         << "\ncapture_post = " << c.capture_post << "\ncapture_baseline_span = " << c.capture_baseline_span << "\n";
   s.source_text = text.str();
   return s;
 }

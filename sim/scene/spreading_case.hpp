@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/scene/capture_settings.hpp"
 #include "sim/scene/psd.hpp"
 #include "sim/scene/scene.hpp"
 
@@ -50,11 +51,18 @@ struct SpreadingCase {
   double contact_region = 1.5e-3;         // half-size of that region around the blade's bottom edge [m]
   double full_contact_interval = 20e-3;   // all contacts
   double signal_interval = 1e-4;          // wall forces and blade position
+  // Jam-triggered capture (capture_settings.hpp): dense contact frames near the blade edge
+  // while the base force is above its running baseline; off while capture_interval is 0.
+  double capture_interval = 0.0, capture_sigmas = 5.0, capture_off_sigmas = 2.0, capture_pre = 0.5e-3,
+         capture_post = 0.5e-3, capture_baseline_span = 0.1;
   std::uint64_t seed = 1;
   // The model choices (scene.hpp ContactModelSpec): the adhesion convention, the
   // friction and rolling caps, the rolling stiffness factor.
   ContactModelSpec contact;
 };
+
+// The capture settings of a case.
+CaptureSettings capture_settings(const SpreadingCase& c);
 
 // The preset's values ("smoke", "quick", "paper"); throws ConfigError for another name.
 SpreadingCase spreading_preset(const std::string& name);

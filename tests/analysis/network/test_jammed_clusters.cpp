@@ -702,4 +702,37 @@ TEST(JammedEvents, StreamedFramesGroupLikeTheWholeEvent) {
   EXPECT_THROW(group_event_clusters({}, bad), std::invalid_argument);
 }
 
+TEST(JamFormation, FirstAndLastSightingsBracketWhenAChainFormedAndBroke) {
+  // Frames every 20 us (captured) from 1.000 to 1.180 ms; chain A is seen from the 3rd to the
+  // 7th frame, chain B only in the last. A formed after 1.020 and by 1.040 ms, broke after
+  // 1.120 and by 1.140 ms: its lifetime lies in [80, 120] us. B has no frame after it.
+  const auto chain = [](std::vector<std::int64_t> ids, double bottleneck) {
+    JammedCluster c;
+    c.particle_ids = ids;
+    c.min_contact_force = bottleneck;
+    return c;
+  };
+  std::vector<FrameJams> frames(10);
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    frames[f].time = 1.0e-3 + 20e-6 * static_cast<double>(f);
+    if (f >= 2 && f <= 6) frames[f].clusters.push_back(chain({1, 2, 3}, 1.0));
+    if (f == 9) frames[f].clusters.push_back(chain({7, 8, 9}, 0.5));
+  }
+  const EventJams jams = group_event_clusters(std::move(frames));
+  ASSERT_EQ(jams.clusters.size(), 2u);
+  const JammedCluster& a = jams.clusters[0];
+  EXPECT_EQ(a.particle_ids, (std::vector<std::int64_t>{1, 2, 3}));
+  EXPECT_DOUBLE_EQ(a.first_seen, 1.04e-3);
+  EXPECT_DOUBLE_EQ(a.last_seen, 1.12e-3);
+  ASSERT_TRUE(a.formed_after && a.gone_by);
+  EXPECT_DOUBLE_EQ(*a.formed_after, 1.02e-3);
+  EXPECT_DOUBLE_EQ(*a.gone_by, 1.14e-3);
+  EXPECT_NEAR(a.last_seen - a.first_seen, 80e-6, 1e-12);
+  EXPECT_NEAR(*a.gone_by - *a.formed_after, 120e-6, 1e-12);
+  const JammedCluster& b = jams.clusters[1];
+  EXPECT_DOUBLE_EQ(b.first_seen, 1.18e-3);
+  ASSERT_TRUE(b.formed_after.has_value());
+  EXPECT_FALSE(b.gone_by.has_value());  // still there at the event's last frame
+}
+
 }  // namespace test_jammed_clusters

@@ -8,11 +8,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -99,6 +102,7 @@ struct Outcome {
   DumpCounts counts;
   DumpSchedule schedule;
   bool stopped = false;
+  std::optional<CaptureCounts> capture;
 };
 
 struct RunSetup {
@@ -113,13 +117,18 @@ Outcome run(const RunSetup& r, bool resume) {
   const Scene scene = build_spreading_scene(r.c);
   World world = make_world(scene);
   const DumpSchedule schedule = spreading_schedule(r.c, world.dt);
+  CheckpointTags tags;
   DumpWriter dump = [&] {
     if (!resume) return DumpWriter::create(r.dump, scene, world, spreading_dump_meta(r.c));
-    const CheckpointTags tags = load_checkpoint(r.checkpoint, world);
+    tags = load_checkpoint(r.checkpoint, world);
     return DumpWriter::resume(r.dump, scene, dump_counts_from(tags.counters, r.checkpoint));
   }();
   DumpRunOptions o;
   o.checkpoint_path = r.checkpoint;
+  if (resume) {
+    o.resumed = &tags;
+    o.resumed_from = r.checkpoint;
+  }
   if (r.stop) o.stop = [&](const World& ww) { return r.stop(ww, dump); };
   o.on_particle_frame = r.on_particle_frame;
   const DumpRunResult res = run_with_dump(world, dump, schedule, o);
@@ -129,6 +138,7 @@ Outcome run(const RunSetup& r, bool resume) {
   out.final = state_of(world);
   out.schedule = schedule;
   out.stopped = res.stopped;
+  out.capture = res.capture;
   return out;
 }
 
@@ -355,7 +365,7 @@ TEST_F(DumpWriterTest, ACheckpointContinuesBitForBit) {
   World a = make_world(scene);
   advance(a, 9000);
   const std::string path = file("state.checkpoint");
-  save_checkpoint(path, a, CheckpointTags{{{"answer", 42}}, "fp"});
+  save_checkpoint(path, a, CheckpointTags{{{"answer", 42}}, "fp", {}, {}});
   for (const auto& e : fs::directory_iterator(fs::path(path).parent_path()))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "a temporary was left: " << e.path();
   advance(a, 4000);
@@ -435,6 +445,62 @@ TEST_F(DumpWriterTest, AStoppedAndResumedRunWritesTheSameDumpAsAnUninterruptedOn
   EXPECT_EQ(third.counts, a.counts);
   expect_same_state(a.final, third.final);
   expect_same_dump(file("run.h5"), ref.dump);
+}
+
+// With jam-triggered capture on: dense frames near the blade while the push on the base is
+// above its running baseline, in time order among the scheduled ones, each saying why; and a
+// run stopped between frames (the delay line then holds frames) and resumed writes the same
+// dump, /contacts/capture included.
+TEST_F(DumpWriterTest, CapturedFramesAreInTimeOrderAndSurviveAStopAndResume) {
+  RunSetup ref;
+  ref.c.capture_interval = 20e-6;
+  ref.c.capture_baseline_span = 2e-3;  // the short run is 13 ms long: a window it can fill
+  ref.c.capture_sigmas = 3.0;
+  ref.c.capture_pre = 0.3e-3;
+  ref.c.capture_post = 0.2e-3;
+  ref.dump = file("ref.h5");
+  ref.checkpoint = file("ref.h5.checkpoint");
+  const Outcome a = run(ref, false);
+  ASSERT_TRUE(a.capture.has_value());
+  EXPECT_GT(a.capture->captures, 0);
+  EXPECT_GT(a.capture->frames_written, 0);
+  ASSERT_TRUE(sc::check_dump(ref.dump).ok());
+  {
+    const auto f = h5::File::open(ref.dump);
+    const std::vector<double> t = f.read_doubles(sc::contacts_time);
+    const std::vector<std::int64_t> why = f.read_ints("/contacts/capture");
+    ASSERT_EQ(why.size(), t.size());
+    EXPECT_TRUE(std::is_sorted(t.begin(), t.end()));
+    EXPECT_EQ(std::adjacent_find(t.begin(), t.end()), t.end()) << "a step written twice";
+    std::map<std::int64_t, std::int64_t> by_code;
+    for (std::int64_t w : why) ++by_code[w];
+    const Expected e = expected_counts(a.schedule);
+    EXPECT_EQ(by_code[0], e.contact_frames);  // the schedule's frames, all of them
+    EXPECT_GT(by_code[1], 0);                 // before the rise
+    EXPECT_GT(by_code[2], 0);                 // above the threshold
+    EXPECT_EQ(by_code[1] + by_code[2] + by_code[3], a.capture->frames_written);
+    EXPECT_DOUBLE_EQ(f.read_double_attribute(sc::parameters, "capture_interval"), 20e-6);
+  }
+  // The same physics as without capture: the frames are only read from the state.
+  RunSetup plain;
+  plain.dump = file("plain.h5");
+  plain.checkpoint = file("plain.h5.checkpoint");
+  expect_same_state(run(plain, false).final, a.final);
+
+  const std::int64_t stop_at = 2 * a.schedule.particle_every + 1234;
+  RunSetup r = ref;
+  r.dump = file("run.h5");
+  r.checkpoint = file("run.h5.checkpoint");
+  r.stop = [&](const World& world, const DumpWriter&) { return world.step == stop_at; };
+  ASSERT_TRUE(run(r, false).stopped);
+  EXPECT_TRUE(sc::check_dump(r.dump).ok());
+  r.stop = nullptr;
+  const Outcome second = run(r, true);
+  expect_same_state(a.final, second.final);
+  EXPECT_EQ(a.counts, second.counts);
+  expect_same_dump(ref.dump, r.dump);
+  const auto fa = h5::File::open(ref.dump), fb = h5::File::open(r.dump);
+  EXPECT_EQ(fa.read_ints("/contacts/capture"), fb.read_ints("/contacts/capture"));
 }
 
 // The child half of the SIGKILL test: writes the short run's dump and tells its parent

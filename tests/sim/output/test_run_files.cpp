@@ -47,7 +47,7 @@ TEST_F(RunFilesTest, AResumeNeedsTheCheckpointOfTheSameInputs) {
   EXPECT_NE(io_error_of([&] { check_resume(f, fp); }).find("run.h5.checkpoint: no checkpoint to resume from"),
             std::string::npos);
   const World w = make_world(scene_);
-  save_checkpoint(f.checkpoint, w, CheckpointTags{{}, fp});
+  save_checkpoint(f.checkpoint, w, CheckpointTags{{}, fp, {}, {}});
   EXPECT_EQ(check_resume(f, fp).tags.fingerprint, fp);
   // Other inputs: a changed friction is another run, and the message names both fingerprints.
   Scene other = scene_;

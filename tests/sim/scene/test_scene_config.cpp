@@ -312,6 +312,28 @@ TEST(SceneConfig, DefaultsOfAMinimalScene) {
   EXPECT_TRUE(s.particles.empty());
 }
 
+TEST(SceneConfig, OutputCaptureIsReadAndCheckedWithItsKey) {
+  SceneText t;
+  EXPECT_FALSE(jam::load_scene_string(t.str()).capture.enabled());  // off without [output.capture]
+  t.tail = "[output.capture]\ninterval = 2e-5\nsigmas = 4\noff_sigmas = 1.5\npre = 3e-4\npost = 2e-4\nbaseline_span = 0.05\n";
+  const jam::Scene s = jam::load_scene_string(t.str());
+  EXPECT_EQ(s.capture.interval, 2e-5);
+  EXPECT_EQ(s.capture.sigmas, 4.0);
+  EXPECT_EQ(s.capture.off_sigmas, 1.5);
+  EXPECT_EQ(s.capture.pre, 3e-4);
+  EXPECT_EQ(s.capture.post, 2e-4);
+  EXPECT_EQ(s.capture.baseline_span, 0.05);
+  t.tail = "[output.capture]\ninterval = 2e-5\noff_sigmas = 9\n";
+  try {
+    jam::load_scene_string(t.str());
+    FAIL() << "no error";
+  } catch (const jam::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("output.capture.off_sigmas"), std::string::npos) << e.what();
+  }
+  t.tail = "[output.capture]\nintervall = 2e-5\n";
+  EXPECT_THROW(jam::load_scene_string(t.str()), jam::ConfigError);
+}
+
 TEST(SceneConfig, PlaneDefaultsAndInlineParticleTables) {
   SceneText t;
   // Top-level keys must come before the first table header.
@@ -471,8 +493,8 @@ std::string segment(const std::string& body) { return "[[walls.motion]]\n" + bod
 
 const BadCase kFormatCases[] = {
     {"SyntaxError", [](SceneText& t) { t.top = "x = [1, 2\n"; }, "line 2, column 1", "array"},
-    {"UnknownTopLevelKey", [](SceneText& t) { t.tail = "[output]\n"; }, "output",
-     "unknown key; expected one of run, domain, contact, materials, interaction, interactions, walls, particles"},
+    {"UnknownTopLevelKey", [](SceneText& t) { t.tail = "[outputs]\n"; }, "outputs",
+     "unknown key; expected one of run, output, domain, contact, materials, interaction, interactions, walls, particles"},
     {"UnknownRunKey", [](SceneText& t) { t.run += "durration = 1\n"; }, "run.durration",
      "unknown key; expected one of time_step, time_step_fraction, force_time_step, duration"},
     {"UnknownPlaneKey",

@@ -1,0 +1,111 @@
+// The online trigger of jam-triggered capture (capture_trigger.hpp) on signals with known
+// answers: planted pulses 20 noise levels high start a capture at their first sample, hold
+// it to their end and add `post` after; Gaussian noise alone never starts one; a state saved
+// and restored continues bit for bit; bad settings are named.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "sim/output/capture_trigger.hpp"
+
+namespace test_capture_trigger {
+
+using jam::CaptureSettings;
+using jam::CaptureTrigger;
+using Phase = CaptureTrigger::Phase;
+
+CaptureSettings settings() {
+  CaptureSettings s;
+  s.interval = 1e-4;
+  s.baseline_span = 0.1;  // 1000 samples
+  s.post = 0.5e-3;        // 5 samples
+  return s;
+}
+
+// 1 s at 0.1 ms: a load of 1 mN with 10 uN of noise, and pulses of 200 uN for 2 ms.
+std::vector<double> signal(const std::vector<double>& pulse_starts, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1e-5);
+  std::vector<double> f(10000);
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    const double t = 1e-4 * static_cast<double>(k);
+    f[k] = 1e-3 + noise(rng);
+    for (double t0 : pulse_starts)
+      if (t >= t0 - 1e-9 && t < t0 + 2e-3 - 1e-9) f[k] += 2e-4;
+  }
+  return f;
+}
+
+TEST(CaptureTrigger, PlantedPulsesStartAndEndCaptures) {
+  const std::vector<double> starts{0.3, 0.5, 0.7};
+  const std::vector<double> f = signal(starts, 1);
+  CaptureTrigger trig(settings());
+  std::vector<Phase> phase;
+  std::vector<std::size_t> started;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    phase.push_back(trig.feed(f[k]));
+    if (trig.started()) started.push_back(k);
+  }
+  ASSERT_EQ(started.size(), 3u);
+  EXPECT_EQ(trig.captures(), 3);
+  for (std::size_t p = 0; p < 3; ++p) {
+    const auto k0 = static_cast<std::size_t>(std::lround(starts[p] / 1e-4));
+    EXPECT_EQ(started[p], k0);  // the pulse's first sample
+    for (std::size_t k = k0; k < k0 + 20; ++k) EXPECT_EQ(phase[k], Phase::active) << "sample " << k;
+    for (std::size_t k = k0 + 20; k < k0 + 25; ++k) EXPECT_EQ(phase[k], Phase::post) << "sample " << k;
+    EXPECT_EQ(phase[k0 + 25], Phase::idle);
+  }
+  // The noise estimate is the planted 10 uN within 10 %, the baseline the 1 mN load.
+  EXPECT_NEAR(trig.noise(), 1e-5, 1e-6);
+  EXPECT_NEAR(trig.baseline(), 1e-3, 2e-6);
+}
+
+TEST(CaptureTrigger, NoiseAloneStartsNothingAndTheWarmUpWaits) {
+  for (unsigned seed : {2u, 3u, 4u}) {
+    const std::vector<double> f = signal({}, seed);
+    CaptureTrigger trig(settings());
+    for (double v : f) trig.feed(v);
+    EXPECT_EQ(trig.captures(), 0) << "seed " << seed;
+  }
+  // A pulse within the first quarter of the window comes before the median can be trusted.
+  const std::vector<double> f = signal({0.01}, 5);
+  CaptureTrigger trig(settings());
+  for (std::size_t k = 0; k < 300; ++k) trig.feed(f[k]);
+  EXPECT_EQ(trig.captures(), 0);
+}
+
+TEST(CaptureTrigger, ARestoredStateContinuesBitForBit) {
+  const std::vector<double> f = signal({0.3, 0.31, 0.6}, 6);
+  CaptureTrigger whole(settings()), first(settings());
+  std::vector<Phase> a, b;
+  for (std::size_t k = 0; k < f.size(); ++k) a.push_back(whole.feed(f[k]));
+  for (std::size_t k = 0; k < 3005; ++k) b.push_back(first.feed(f[k]));  // stops inside the first pulse
+  CaptureTrigger second(settings());
+  second.restore(first.state_reals(), first.state_ints());
+  for (std::size_t k = 3005; k < f.size(); ++k) b.push_back(second.feed(f[k]));
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(whole.captures(), second.captures());
+  EXPECT_EQ(whole.baseline(), second.baseline());
+  EXPECT_EQ(whole.noise(), second.noise());
+  EXPECT_THROW(second.restore({1.0}, {1, 2}), std::invalid_argument);
+}
+
+TEST(CaptureTrigger, BadSettingsAreNamed) {
+  EXPECT_TRUE(jam::check_capture_settings(CaptureSettings{}).empty());  // off
+  CaptureSettings s = settings();
+  EXPECT_TRUE(jam::check_capture_settings(s).empty());
+  s.off_sigmas = 6.0;
+  ASSERT_FALSE(jam::check_capture_settings(s).empty());
+  EXPECT_EQ(jam::check_capture_settings(s).front().rfind("capture_off_sigmas", 0), 0u);
+  s = settings();
+  s.baseline_span = 5e-4;
+  EXPECT_EQ(jam::check_capture_settings(s).front().rfind("capture_baseline_span", 0), 0u);
+  s = settings();
+  s.interval = -1.0;
+  EXPECT_EQ(jam::check_capture_settings(s).front().rfind("capture_interval", 0), 0u);
+  EXPECT_THROW(CaptureTrigger(CaptureSettings{}), std::invalid_argument);
+}
+
+}  // namespace test_capture_trigger
