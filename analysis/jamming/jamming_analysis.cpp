@@ -291,6 +291,29 @@ void event_clusters(const ClusterContext& ctx, EventAnalysis& ev, SkipCounts& sk
                   sc::number_text(ev.event.t_peak) + " s: " + e.what());
   }
   ev.peak_chain = network::chain_nearest(jams, ev.event.t_peak);
+  // When the jams formed and broke: followed through the frames before and after the event
+  // (jam-triggered capture keeps them) until each is gone, at most kFollow frames each way.
+  constexpr std::size_t kFollow = 64;
+  for (const bool before : {true, false}) {
+    std::vector<bool> following;
+    for (const auto& c : jams.clusters) following.push_back(before ? !c.formed_after : !c.gone_by);
+    std::size_t at = before ? first : last;  // before: the frame below `at`
+    for (std::size_t walked = 0; walked < kFollow && std::find(following.begin(), following.end(), true) != following.end();
+         ++walked) {
+      if (before ? at == 0 : at >= times.size()) break;
+      const std::size_t k = before ? at - 1 : at;
+      at = before ? at - 1 : at + 1;
+      const network::ContactFrame f = dump.read_contact_frame(k);
+      const network::GapGeometry g = geometry_at(ctx, f.time);
+      if (!(g.gap_height > 0.0) || !table_covers_contacts(f)) continue;
+      try {
+        network::follow_jams(jams.clusters, following, network::find_jammed_clusters(f, g, ctx.params), before, ctx.params);
+      } catch (const std::exception& e) {
+        throw IoError(dump.path() + ": " + sc::contacts + ": following the jams of the event at t = " +
+                      sc::number_text(ev.event.t_peak) + " s: " + e.what());
+      }
+    }
+  }
   ev.clusters = std::move(jams.clusters);
   for (const auto& c : *ev.clusters) {
     double threshold = 0.0;

@@ -286,6 +286,31 @@ double jaccard(std::vector<std::int64_t> a, std::vector<std::int64_t> b) {
   return static_cast<double>(common.size()) / static_cast<double>(united);
 }
 
+bool follow_jams(std::vector<JammedCluster>& clusters, std::vector<bool>& following, const FrameJams& frame,
+                 bool before, const JamClusterParams& params) {
+  if (following.size() != clusters.size()) throw std::invalid_argument("follow_jams: one flag per jam is needed");
+  constexpr double tolerance = 1e-12;  // as in group_event_clusters
+  bool any = false;
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    if (!following[k]) continue;
+    bool seen = false;
+    for (const JammedCluster& c : frame.clusters)
+      if (jaccard(c.particle_ids, clusters[k].particle_ids) >= params.min_jaccard - tolerance) {
+        seen = true;
+        break;
+      }
+    JammedCluster& jam = clusters[k];
+    if (seen) {
+      (before ? jam.first_seen : jam.last_seen) = frame.time;
+      any = true;
+    } else {
+      (before ? jam.formed_after : jam.gone_by) = frame.time;
+      following[k] = false;
+    }
+  }
+  return any;
+}
+
 FrameJams find_jammed_clusters(const ContactFrame& frame, const GapGeometry& geometry,
                                const JamClusterParams& params) {
   check_params(geometry, params);

@@ -106,10 +106,11 @@ struct JammedCluster {
   bool persistent = false;
   std::size_t frames_jammed = 1;  // frames of the event in which this jam was seen
   std::size_t event_frames = 1;   // frames in the event
-  // When the jam formed and broke, as far as the event's frames tell: it was seen from
-  // first_seen to last_seen [s], and not in the frames just before (formed_after) and just
-  // after (gone_by); nullopt where the event has no frame on that side. Its lifetime lies
-  // between last_seen - first_seen and gone_by - formed_after: tight with dense frames
+  // When the jam formed and broke: it was seen from first_seen to last_seen [s], and not
+  // in the frames just before (formed_after) and just after (gone_by); nullopt where no
+  // frame on that side lacks it. group_event_clusters fills them from the event's frames;
+  // follow_jams carries them on through the frames before and after the event. Its lifetime
+  // lies between last_seen - first_seen and gone_by - formed_after: tight with dense frames
   // (jam-triggered capture), loose with a frame every 0.5 ms.
   double first_seen = 0.0, last_seen = 0.0;
   std::optional<double> formed_after, gone_by;
@@ -168,6 +169,15 @@ EventJams find_event_clusters(std::span<const ContactFrame> frames,
 // find_jammed_clusters (in time order): a caller that streams a long event from a dump
 // holds one frame at a time, and gets the same result.
 EventJams group_event_clusters(std::vector<FrameJams> frames, const JamClusterParams& params = {});
+
+// Follows the event's jams one frame further out from the event: `frame` lies before the
+// event (before = true, frames nearest first) or after it. A jam still being followed
+// (following[k]) that is seen in the frame (a chain with Jaccard >= min_jaccard) moves its
+// first_seen (last_seen) there; one that is not gets formed_after (gone_by) = the frame's
+// time and is no longer followed. Returns true while some jam is still followed. Start with
+// following[k] = !formed_after (!gone_by): the jams seen at the event's first (last) frame.
+bool follow_jams(std::vector<JammedCluster>& clusters, std::vector<bool>& following, const FrameJams& frame,
+                 bool before, const JamClusterParams& params = {});
 
 // |a ∩ b| / |a ∪ b| of two id sets (any order, duplicates ignored); 1 for two
 // empty sets.

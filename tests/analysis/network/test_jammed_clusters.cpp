@@ -735,4 +735,49 @@ TEST(JamFormation, FirstAndLastSightingsBracketWhenAChainFormedAndBroke) {
   EXPECT_FALSE(b.gone_by.has_value());  // still there at the event's last frame
 }
 
+TEST(JamFormation, AJamSeenAtTheEventsEdgesIsFollowedUntilItIsGone) {
+  // The event's frames all hold chain A: it formed before and broke after them. The two
+  // frames before still hold it (the second with one particle swapped: Jaccard 5/7, above
+  // the 2/3 that makes two sightings one jam), the third does not; after the event it is
+  // gone at once.
+  const auto chain = [](std::vector<std::int64_t> ids) {
+    JammedCluster c;
+    c.particle_ids = ids;
+    c.min_contact_force = 1.0;
+    return c;
+  };
+  std::vector<FrameJams> event(3);
+  for (std::size_t f = 0; f < 3; ++f) {
+    event[f].time = 2.0e-3 + 20e-6 * static_cast<double>(f);
+    event[f].clusters.push_back(chain({1, 2, 3, 4, 5, 6}));
+  }
+  EventJams jams = group_event_clusters(std::move(event));
+  ASSERT_EQ(jams.clusters.size(), 1u);
+  EXPECT_FALSE(jams.clusters[0].formed_after.has_value());
+  EXPECT_FALSE(jams.clusters[0].gone_by.has_value());
+  std::vector<bool> following{true};
+  FrameJams f1, f2, f3, after;
+  f1.time = 1.98e-3;
+  f1.clusters.push_back(chain({1, 2, 3, 4, 5, 6}));
+  f2.time = 1.96e-3;
+  f2.clusters.push_back(chain({1, 2, 3, 4, 5, 7}));  // 5 of 7: Jaccard 5/7, still the same jam
+  f3.time = 1.94e-3;
+  f3.clusters.push_back(chain({8, 9, 10}));
+  EXPECT_TRUE(follow_jams(jams.clusters, following, f1, true));
+  EXPECT_TRUE(follow_jams(jams.clusters, following, f2, true));
+  EXPECT_FALSE(follow_jams(jams.clusters, following, f3, true));
+  const JammedCluster& a = jams.clusters[0];
+  EXPECT_DOUBLE_EQ(a.first_seen, 1.96e-3);
+  ASSERT_TRUE(a.formed_after.has_value());
+  EXPECT_DOUBLE_EQ(*a.formed_after, 1.94e-3);
+  std::vector<bool> forward{true};
+  after.time = 2.06e-3;
+  EXPECT_FALSE(follow_jams(jams.clusters, forward, after, false));
+  EXPECT_DOUBLE_EQ(jams.clusters[0].last_seen, 2.04e-3);
+  ASSERT_TRUE(jams.clusters[0].gone_by.has_value());
+  EXPECT_DOUBLE_EQ(*jams.clusters[0].gone_by, 2.06e-3);
+  std::vector<bool> wrong;
+  EXPECT_THROW(follow_jams(jams.clusters, wrong, after, false), std::invalid_argument);
+}
+
 }  // namespace test_jammed_clusters
