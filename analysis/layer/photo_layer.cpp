@@ -141,6 +141,46 @@ FlatField flat_field(const cv::Mat& grey, cv::Mat mask) {
   return out;
 }
 
+// A first guess of the particles that needs no global level: the light taken as the
+// brightest grey of each of 8 x 8 tiles (its 90th percentile: base, where a tile shows any),
+// a quadratic surface fitted to their logarithms, and Otsu's classes of the image divided by
+// it. Under light falling by half across a sparse layer one global level puts the whole
+// dark side's base among the particles, and the flat field's iteration cannot recover from
+// that start; from this one it can.
+cv::Mat tile_light_mask(const cv::Mat& grey) {
+  constexpr int tiles = 8;
+  const int w = grey.cols, h = grey.rows;
+  Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
+  const auto terms = [&](double x, double y) {
+    const double u = w > 1 ? 2.0 * x / (w - 1) - 1.0 : 0.0, v = h > 1 ? 2.0 * y / (h - 1) - 1.0 : 0.0;
+    Eigen::Matrix<double, 6, 1> a;
+    a << 1.0, u, v, u * u, u * v, v * v;
+    return a;
+  };
+  for (int ty = 0; ty < tiles; ++ty)
+    for (int tx = 0; tx < tiles; ++tx) {
+      const int x0 = tx * w / tiles, x1 = (tx + 1) * w / tiles, y0 = ty * h / tiles, y1 = (ty + 1) * h / tiles;
+      if (x1 <= x0 || y1 <= y0) continue;
+      const cv::Mat tile = grey(cv::Rect(x0, y0, x1 - x0, y1 - y0));
+      std::vector<std::uint8_t> v;
+      for (int j = 0; j < tile.rows; ++j) v.insert(v.end(), tile.ptr<std::uint8_t>(j), tile.ptr<std::uint8_t>(j) + tile.cols);
+      auto k = v.begin() + static_cast<std::ptrdiff_t>(0.9 * static_cast<double>(v.size() - 1));
+      std::nth_element(v.begin(), k, v.end());
+      const Eigen::Matrix<double, 6, 1> a = terms(0.5 * (x0 + x1 - 1), 0.5 * (y0 + y1 - 1));
+      ata.noalias() += a * a.transpose();
+      atb.noalias() += a * std::log(static_cast<double>(*k) + 1.0);
+    }
+  const Eigen::Matrix<double, 6, 1> c = ata.ldlt().solve(atb);
+  cv::Mat flat(h, w, CV_32F);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i)
+      flat.at<float>(j, i) = static_cast<float>((grey.at<std::uint8_t>(j, i) + 1.0) / std::exp(terms(i, j).dot(c)));
+  cv::Mat flat8;
+  cv::normalize(flat, flat8, 0, 255, cv::NORM_MINMAX, CV_8U);
+  return particles_at_or_below(flat8, otsu(flat8).level);
+}
+
 // The grey level of the phase boundary itself: along the boundary of Otsu's classes, the
 // midpoint between the darkest and brightest grey within 2 px (the two sides of the edge),
 // and the median of those midpoints. A pixel the edge cuts in half (anti-aliasing, blur)
@@ -229,9 +269,13 @@ BlurFound blur_from_edges(const cv::Mat& grey, const cv::Mat& band) {
   cv::Sobel(f, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
   cv::magnitude(gx, gy, slope);
   cv::dilate(slope, peak, cv::Mat::ones(3, 3, CV_8U));
+  // The two sides from a 3x3 median of the image: noise would widen its bare extremes.
+  cv::Mat median8, median;
+  cv::medianBlur(grey, median8, 3);
+  median8.convertTo(median, CV_32F);
   const cv::Mat window = cv::Mat::ones(2 * reach + 1, 2 * reach + 1, CV_8U);
-  cv::erode(f, lo, window);
-  cv::dilate(f, hi, window);
+  cv::erode(median, lo, window);
+  cv::dilate(median, hi, window);
   std::vector<float> steps;
   for (int j = 0; j < grey.rows; ++j) {
     const auto* b = band.ptr<std::uint8_t>(j);
@@ -412,7 +456,11 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
   out.threshold_used = PhotoThreshold::otsu;
   cv::Mat flat8;
   if (params.threshold != PhotoThreshold::otsu) {
-    const FlatField ff = flat_field(grey, mask);
+    // Two starts for the flat field's iteration, the raw classes and the tiles' light; the
+    // one whose classes end better separated is kept.
+    const FlatField from_raw = flat_field(grey, mask);
+    const FlatField from_tiles = flat_field(grey, tile_light_mask(grey));
+    const FlatField& ff = from_tiles.otsu.separability > from_raw.otsu.separability ? from_tiles : from_raw;
     out.separability_flat = ff.otsu.separability;
     out.illumination_range = ff.range;
     out.flat_field_iterations = ff.iterations;

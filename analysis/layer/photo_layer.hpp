@@ -9,8 +9,12 @@
 // - the classes: Otsu on the grey levels, or Otsu after a flat-field correction. The
 //   flat field is fitted, not guessed: log I = quadratic surface in x, y (the light) + an
 //   offset on the particle pixels (their reflectance), by least squares over both phases,
-//   with the phases re-classified until they stop changing. "auto" keeps the one whose
-//   classes are better separated (Otsu's between-class share of the variance);
+//   with the phases re-classified until they stop changing. The iteration starts twice: from
+//   Otsu's classes of the raw image, and from those of the image divided by a quadratic fitted
+//   to the brightest grey of each of 8 x 8 tiles (a sparse layer under light falling by half
+//   never leaves the first start); the better separated result is kept. "auto" keeps the
+//   raw image or the flat field, whichever has its classes better separated (Otsu's
+//   between-class share of the variance);
 // - the level: the grey of the boundary between those classes, the median midpoint between
 //   the two sides of the edge along it (a pixel half covered is half-way between them), not
 //   Otsu's level itself;

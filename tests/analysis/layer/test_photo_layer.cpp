@@ -157,7 +157,12 @@ INSTANTIATE_TEST_SUITE_P(
                       PhotoCase{"everything", 0.6,
                                 {.blur_sigma = 1.2, .light_left = 0.5, .light_right = 1.1, .light_bow = 0.25,
                                  .noise_sigma = 8.0, .jpeg_quality = 70}},
-                      PhotoCase{"light_grains", 0.5, {.noise_sigma = 6.0, .jpeg_quality = 80, .light_particles = true}}),
+                      PhotoCase{"light_grains", 0.5, {.noise_sigma = 6.0, .jpeg_quality = 80, .light_particles = true}},
+                      // A sparse layer under light falling by half: the flat field's second start.
+                      PhotoCase{"sparse_uneven_light", 0.25, {.light_left = 0.5, .light_right = 1.1, .light_bow = 0.25}},
+                      PhotoCase{"very_sparse_uneven_light", 0.1, {.light_left = 0.5, .light_right = 1.1}},
+                      PhotoCase{"sparse_uneven_noisy", 0.25,
+                                {.light_left = 0.5, .light_right = 1.1, .light_bow = 0.25, .noise_sigma = 8.0, .jpeg_quality = 70}}),
     [](const ::testing::TestParamInfo<PhotoCase>& i) { return std::string(i.param.name); });
 
 TEST(PhotoLayer, TheBlurIsMeasuredFromTheEdges) {
@@ -317,4 +322,3 @@ TEST(LayerRender, LayerImageOfTheRenderAgreesWithTheAnalysis) {
 }
 
 }  // namespace test_photo_layer
-
