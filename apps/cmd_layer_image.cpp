@@ -11,6 +11,7 @@
 #include "analysis/layer/photo_layer.hpp"
 #include "analysis/layer/photo_outputs.hpp"
 #include "apps/commands.hpp"
+#include "sim/schema/number_text.hpp"
 #include "apps/number_option.hpp"
 #include "sim/schema/errors.hpp"
 
@@ -20,8 +21,8 @@ namespace {
 
 struct LayerImageOptions {
   std::string photo, out, roi_text, particles = "dark", threshold = "auto";
-  double pixel_size = 0.0, speck_size = -1.0, profile_bin = -1.0;
-  bool speck_given = false, bin_given = false;
+  double pixel_size = 0.0, speck_size = -1.0, profile_bin = -1.0, blur_sigma = -1.0;
+  bool speck_given = false, bin_given = false, blur_given = false;
 };
 
 std::array<int, 4> parse_roi(const std::string& text) {
@@ -53,6 +54,7 @@ void run_layer_image(const LayerImageOptions& o) {
                                                    : layer::PhotoThreshold::automatic;
   if (o.speck_given) params.speck_size = o.speck_size;
   if (o.bin_given) params.profile_bin = o.profile_bin;
+  if (o.blur_given) params.blur_sigma = o.blur_sigma;
 
   const layer::GreyImage image = layer::read_grey_image(o.photo);
   layer::PhotoLayer l;
@@ -74,10 +76,11 @@ void run_layer_image(const LayerImageOptions& o) {
   std::printf(")\n  particles      %s, about %.0f um across; specks below %.0f um removed: %zu filled, %zu cleared\n",
               o.particles.c_str(), l.particle_diameter * 1e6, l.speck_size * 1e6, l.specks_filled, l.specks_cleared);
   if (l.blur_sigma_found) {
-    std::printf("  edge blur      sigma %.2f px (%.3g um) from %zu edge pixels%s\n", *l.blur_sigma_found,
-                *l.blur_sigma_found * o.pixel_size * 1e6, l.blur_edges,
-                *l.blur_sigma_found >= 1.0 ? ": gaps narrower than about 2 sigma read as particle, so the empty area reads low"
-                                           : "");
+    const std::string what = l.blur_sigma_used > 0.0
+                                 ? "deconvolved (Wiener) with sigma " + schema::fixed(l.blur_sigma_used, 2) + " px"
+                                 : std::string("below 0.5 px or switched off: not deconvolved");
+    std::printf("  edge blur      sigma %.2f px (%.3g um) from %zu edge pixels; %s\n", *l.blur_sigma_found,
+                *l.blur_sigma_found * o.pixel_size * 1e6, l.blur_edges, what.c_str());
   }
   std::printf("  empty area     %.2f %% in %zu patches (largest %.4g mm2)\n", 100.0 * l.patches.empty_fraction,
               l.patches.patches.size(), l.patches.patches.empty() ? 0.0 : l.patches.patches.front().area * 1e6);
@@ -112,6 +115,9 @@ void add_layer_image_command(CLI::App& app) {
                    "components of either phase smaller than a disc this wide are removed [m]; default a quarter "
                    "of the particle size found")
       ->each([o](const std::string&) { o->speck_given = true; });
+  add_exact_number(cmd, "--blur-sigma", o->blur_sigma,
+                   "Gaussian blur of the photo to deconvolve [px]; default the one measured on its edges (0: none)")
+      ->each([o](const std::string&) { o->blur_given = true; });
   add_exact_number(cmd, "--profile-bin", o->profile_bin, "x bin of layer_profile.csv [m]; default twice the particle size found")
       ->each([o](const std::string&) { o->bin_given = true; });
   cmd->add_option("--out", o->out, "output folder (created when missing)")->required();

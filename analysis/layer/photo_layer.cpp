@@ -315,6 +315,58 @@ BlurFound blur_from_edges(const cv::Mat& grey, const cv::Mat& band) {
   return out;
 }
 
+// The noise of the photo: 1.4826 x the median absolute deviation of the base's grey more
+// than `clear` px from any grain (the base is flat, so what varies there is noise, JPEG's
+// blocks included); at least the 8-bit rounding's 1/sqrt 12.
+double base_noise(const cv::Mat& grey, const cv::Mat& mask, int clear) {
+  cv::Mat base = mask == 0, inner;
+  cv::erode(base, inner, cv::Mat::ones(2 * clear + 1, 2 * clear + 1, CV_8U));
+  std::vector<float> v;
+  for (int j = 0; j < grey.rows; ++j)
+    for (int i = 0; i < grey.cols; ++i)
+      if (inner.at<std::uint8_t>(j, i)) v.push_back(grey.at<std::uint8_t>(j, i));
+  const double floor = 1.0 / std::sqrt(12.0);
+  if (v.size() < 100) return floor;
+  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  const float med = *mid;
+  for (float& x : v) x = std::abs(x - med);
+  std::nth_element(v.begin(), mid, v.end());
+  return std::max(floor, 1.4826 * static_cast<double>(*mid));
+}
+
+// Wiener deconvolution by a Gaussian of `sigma` px: W = H / (H^2 + K), H = exp(-2 pi^2
+// sigma^2 |f|^2), K = noise^2 / the image's variance. Mirrored at its edges first, so the
+// DFT's wrap-around sees no step there.
+cv::Mat wiener_deblur(const cv::Mat& grey, double sigma, double noise) {
+  const int pad = static_cast<int>(std::ceil(4.0 * sigma)) + 2;
+  cv::Mat f, padded;
+  grey.convertTo(f, CV_32F);
+  cv::copyMakeBorder(f, padded, pad, pad, pad, pad, cv::BORDER_REFLECT);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(padded, mean, sd);
+  padded -= mean[0];
+  const double k = noise * noise / std::max(1e-9, sd[0] * sd[0]);
+  cv::Mat spectrum;
+  cv::dft(padded, spectrum, cv::DFT_COMPLEX_OUTPUT);
+  const int rows = spectrum.rows, cols = spectrum.cols;
+  const double c = 2.0 * std::numbers::pi * std::numbers::pi * sigma * sigma;
+  for (int j = 0; j < rows; ++j) {
+    const double fy = (j <= rows / 2 ? j : j - rows) / static_cast<double>(rows);
+    auto* row = spectrum.ptr<cv::Vec2f>(j);
+    for (int i = 0; i < cols; ++i) {
+      const double fx = (i <= cols / 2 ? i : i - cols) / static_cast<double>(cols);
+      const double h = std::exp(-c * (fx * fx + fy * fy));
+      row[i] *= static_cast<float>(h / (h * h + k));
+    }
+  }
+  cv::Mat back, out;
+  cv::idft(spectrum, back, cv::DFT_SCALE | cv::DFT_REAL_OUTPUT);
+  back += mean[0];
+  back(cv::Rect(pad, pad, grey.cols, grey.rows)).convertTo(out, CV_8U);
+  return out;
+}
+
 // Components of `phase` (255) smaller than `min_pixels` become the other phase.
 std::size_t remove_specks(cv::Mat& mask, bool phase_is_particles, double min_pixels) {
   cv::Mat phase = phase_is_particles ? mask.clone() : (mask == 0);
@@ -431,6 +483,8 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
   }
   if (params.speck_size && !(std::isfinite(*params.speck_size) && *params.speck_size >= 0.0))
     throw std::invalid_argument("--speck-size: expected a finite length >= 0 [m], got " + general(*params.speck_size));
+  if (params.blur_sigma && !(std::isfinite(*params.blur_sigma) && *params.blur_sigma >= 0.0))
+    throw std::invalid_argument("--blur-sigma: expected a finite width >= 0 [px], got " + general(*params.blur_sigma));
   if (params.profile_bin && !(std::isfinite(*params.profile_bin) && *params.profile_bin > 0.0))
     throw std::invalid_argument("--profile-bin: expected a finite length > 0 [m], got " + general(*params.profile_bin));
 
@@ -482,6 +536,18 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
     const BlurFound blur = blur_from_edges(thresholded, band);
     out.blur_sigma_found = blur.sigma;
     out.blur_edges = blur.edges;
+    const double sigma = params.blur_sigma ? *params.blur_sigma : blur.sigma.value_or(0.0);
+    if (sigma >= 0.5) {
+      out.blur_sigma_used = sigma;
+      const cv::Mat sharp =
+          wiener_deblur(thresholded, sigma, base_noise(thresholded, mask, static_cast<int>(std::ceil(3.0 * sigma)) + 2));
+      mask = particles_at_or_below(sharp, otsu(sharp).level);
+      const cv::Mat b2 = boundary_band(mask);
+      if (const auto edge = edge_level(sharp, b2)) {
+        out.threshold_grey = *edge;
+        refine_edges(sharp, b2, mask, *edge);
+      }
+    }
   }
   // Two equal classes D apart under noise sigma put D^2 / (D^2 + 4 sigma^2) of the variance
   // between them: 0.7 is D = 3 sigma, below which a pixel's class is a guess (a single

@@ -23,9 +23,11 @@
 // - blur: the Gaussian blur of the edges, estimated from the edges themselves: at each
 //   boundary pixel, the steepest grey slope nearby over the step between the two sides,
 //   whose median is inverted through the slope a step blurred by sigma and averaged over a
-//   pixel would show (box_blur_slope in the .cpp). It is reported, not corrected: a blur
-//   closes the gaps between grains narrower than about two sigmas, so the empty fraction
-//   reads low (on the synthetic photos of the tests, 0.5-1.6 points at sigma = 1.5-2 px);
+//   pixel would show (box_blur_slope in the .cpp). A blur closes the gaps between grains
+//   narrower than about two sigmas, so the empty fraction reads low (1-1.5 points at
+//   sigma = 1.5-2 px on the tests' photos). From half a pixel on, the image is therefore
+//   deconvolved (Wiener, with the noise measured on the open base) before the classes and
+//   the edges' level are found again;
 // - specks: components of either phase smaller than a disc of speck_size (default a
 //   quarter of that diameter: highlights on a grain, dust on the base, pixels noise put on
 //   the wrong side) join the other phase.
@@ -54,6 +56,7 @@ struct PhotoParams {
   PhotoThreshold threshold = PhotoThreshold::automatic;
   std::optional<double> speck_size;         // [m] diameter; default a quarter of the particle size found
   std::optional<double> profile_bin;        // [m] x bins of the profile; default twice the particle size found
+  std::optional<double> blur_sigma;         // [px] Gaussian blur to undo; default estimated from the edges; 0: none
 };
 
 struct GreyImage {
@@ -77,6 +80,7 @@ struct PhotoLayer {
   int flat_field_iterations = 0;
   std::optional<double> blur_sigma_found; // [px] from the edges; none without edges to measure
   std::size_t blur_edges = 0;             // boundary pixels the estimate came from
+  double blur_sigma_used = 0.0;           // [px] deconvolved; 0: not
   double particle_diameter = 0.0;         // [m] found (twice the area-weighted median inscribed radius)
   std::size_t particle_maxima = 0;        // distance maxima it came from
   double speck_size = 0.0;                // [m] used
@@ -91,7 +95,7 @@ GreyImage read_grey_image(const std::filesystem::path& path);
 
 // Throws std::invalid_argument naming the option ("--pixel-size", "--roi", ...) for a pixel
 // size that is not finite and > 0, an ROI outside the image or empty, a speck size or bin
-// that is not > 0, and jam::IoError naming `source` for an image with no contrast (one
+// that is not > 0, a blur sigma that is not finite and >= 0, and jam::IoError naming `source` for an image with no contrast (one
 // grey level, or grey levels that do not fall into two classes).
 PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, const std::string& source);
 

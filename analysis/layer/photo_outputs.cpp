@@ -56,8 +56,10 @@ nlohmann::json photo_summary_json(const PhotoLayer& l, const PhotoChoices& o, do
       {"blur_sigma", l.blur_sigma_found ? nlohmann::json(*l.blur_sigma_found * pixel) : nlohmann::json()},
       {"blur_sigma_px", l.blur_sigma_found ? nlohmann::json(*l.blur_sigma_found) : nlohmann::json()},
       {"blur_sigma_from", "the steepest slope over the step at " + std::to_string(l.blur_edges) +
-                              " boundary pixels (median), as a Gaussian blur of a pixel-averaged step; reported, "
-                              "not corrected"},
+                              " boundary pixels (median), as a Gaussian blur of a pixel-averaged step"},
+      {"deblur_sigma_px", l.blur_sigma_used},
+      {"deblur", l.blur_sigma_used > 0.0 ? "Wiener deconvolution by this Gaussian before the classes"
+                                         : "none (blur below 0.5 px, or --blur-sigma 0)"},
       {"speck_size", l.speck_size},
       {"speck_size_from", o.speck_given ? "--speck-size" : "a quarter of particle_diameter"},
       {"specks_filled", l.specks_filled},

@@ -162,7 +162,13 @@ INSTANTIATE_TEST_SUITE_P(
                       PhotoCase{"sparse_uneven_light", 0.25, {.light_left = 0.5, .light_right = 1.1, .light_bow = 0.25}},
                       PhotoCase{"very_sparse_uneven_light", 0.1, {.light_left = 0.5, .light_right = 1.1}},
                       PhotoCase{"sparse_uneven_noisy", 0.25,
-                                {.light_left = 0.5, .light_right = 1.1, .light_bow = 0.25, .noise_sigma = 8.0, .jpeg_quality = 70}}),
+                                {.light_left = 0.5, .light_right = 1.1, .light_bow = 0.25, .noise_sigma = 8.0, .jpeg_quality = 70}},
+                      // Blur up to 2 px: measured on the edges and deconvolved.
+                      PhotoCase{"blurred_1_5", 0.6, {.blur_sigma = 1.5}}, PhotoCase{"blurred_2", 0.6, {.blur_sigma = 2.0}},
+                      PhotoCase{"sparse_blurred_2", 0.25, {.blur_sigma = 2.0}},
+                      PhotoCase{"blurred_uneven_noisy", 0.6,
+                                {.blur_sigma = 1.5, .light_left = 0.5, .light_right = 1.1, .light_bow = 0.25, .noise_sigma = 8.0,
+                                 .jpeg_quality = 70}}),
     [](const ::testing::TestParamInfo<PhotoCase>& i) { return std::string(i.param.name); });
 
 TEST(PhotoLayer, TheBlurIsMeasuredFromTheEdges) {
@@ -186,6 +192,31 @@ TEST(PhotoLayer, TheBlurIsMeasuredFromTheEdges) {
                                          params(), "noisy");
   ASSERT_TRUE(noisy.blur_sigma_found.has_value());
   EXPECT_NEAR(*noisy.blur_sigma_found, 1.5, 0.2);
+}
+
+TEST(PhotoLayer, DeconvolutionCutsTheBlursBias) {
+  // At sigma = 2 px on half-covered layers the empty fraction reads 1.3-1.4 points low
+  // without the deconvolution; with it, within 0.8 and at most 0.7 of that. Switched off
+  // (--blur-sigma 0) the old reading comes back; a sharp photo is left alone.
+  for (unsigned seed : {11u, 12u}) {
+    const Scene s = make_scene(480, 320, 0.6, seed);
+    const GreyImage img = photograph(s, {.blur_sigma = 2.0}, 5);
+    PhotoParams off = params();
+    off.blur_sigma = 0.0;
+    const PhotoLayer raw = analyse_photo(img, off, "off");
+    const PhotoLayer corrected = analyse_photo(img, params(), "on");
+    EXPECT_EQ(raw.blur_sigma_used, 0.0);
+    EXPECT_NEAR(corrected.blur_sigma_used, 2.0, 0.25);
+    const double before = std::abs(raw.patches.empty_fraction - s.empty_truth);
+    const double after = std::abs(corrected.patches.empty_fraction - s.empty_truth);
+    EXPECT_GT(before, 0.012) << "seed " << seed;
+    EXPECT_LT(after, 0.008) << "seed " << seed;
+    EXPECT_LT(after, 0.7 * before) << "seed " << seed;
+    EXPECT_EQ(analyse_photo(photograph(s, {}, 5), params(), "sharp").blur_sigma_used, 0.0);
+  }
+  PhotoParams bad = params();
+  bad.blur_sigma = -1.0;
+  EXPECT_THROW(analyse_photo(photograph(make_scene(120, 80, 0.5, 1), {}, 1), bad, "bad"), std::invalid_argument);
 }
 
 TEST(PhotoLayer, UnevenLightNeedsTheFlatField) {
