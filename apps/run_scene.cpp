@@ -132,7 +132,7 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
               static_cast<long long>(counts.samples));
   if (res.capture)
     std::printf("  capture             %lld captures from %lld samples of the base force every %.3g s: %lld dense "
-                "frames kept (this session)\n",
+                "frames kept (the whole run, resumed sessions included)\n",
                 static_cast<long long>(res.capture->captures), static_cast<long long>(res.capture->samples),
                 schedule.capture.interval, static_cast<long long>(res.capture->frames_written));
   std::printf("  beside it           %s (ParaView), %s (its legacy XDMF Reader, VisIt), %s (%lld checkpoints this "

@@ -483,8 +483,9 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
   }
   if (params.speck_size && !(std::isfinite(*params.speck_size) && *params.speck_size >= 0.0))
     throw std::invalid_argument("--speck-size: expected a finite length >= 0 [m], got " + general(*params.speck_size));
-  if (params.blur_sigma && !(std::isfinite(*params.blur_sigma) && *params.blur_sigma >= 0.0))
-    throw std::invalid_argument("--blur-sigma: expected a finite width >= 0 [px], got " + general(*params.blur_sigma));
+  if (params.blur_sigma && !(std::isfinite(*params.blur_sigma) && *params.blur_sigma >= 0.0 && *params.blur_sigma <= 20.0))
+    throw std::invalid_argument("--blur-sigma: expected a width in [0, 20] px (0: no deconvolution), got " +
+                                general(*params.blur_sigma));
   if (params.profile_bin && !(std::isfinite(*params.profile_bin) && *params.profile_bin > 0.0))
     throw std::invalid_argument("--profile-bin: expected a finite length > 0 [m], got " + general(*params.profile_bin));
 
@@ -536,12 +537,18 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
     const BlurFound blur = blur_from_edges(thresholded, band);
     out.blur_sigma_found = blur.sigma;
     out.blur_edges = blur.edges;
-    const double sigma = params.blur_sigma ? *params.blur_sigma : blur.sigma.value_or(0.0);
-    if (sigma >= 0.5) {
+    // Found: deconvolved from half a pixel (below it the pixel's own averaging dominates)
+    // up to 3 px (the steps are measured within 6 px: a wider blur is beyond what they
+    // see). Given: as given, 0 for none.
+    const double found = blur.sigma.value_or(0.0);
+    const double sigma = params.blur_sigma ? *params.blur_sigma : (found >= 0.5 && found <= 3.0 ? found : 0.0);
+    if (sigma > 0.0) {
       out.blur_sigma_used = sigma;
       const cv::Mat sharp =
           wiener_deblur(thresholded, sigma, base_noise(thresholded, mask, static_cast<int>(std::ceil(3.0 * sigma)) + 2));
-      mask = particles_at_or_below(sharp, otsu(sharp).level);
+      const Otsu sharp_otsu = otsu(sharp);
+      out.threshold_otsu = out.threshold_grey = sharp_otsu.level;
+      mask = particles_at_or_below(sharp, sharp_otsu.level);
       const cv::Mat b2 = boundary_band(mask);
       if (const auto edge = edge_level(sharp, b2)) {
         out.threshold_grey = *edge;

@@ -25,9 +25,10 @@
 //   whose median is inverted through the slope a step blurred by sigma and averaged over a
 //   pixel would show (box_blur_slope in the .cpp). A blur closes the gaps between grains
 //   narrower than about two sigmas, so the empty fraction reads low (1-1.5 points at
-//   sigma = 1.5-2 px on the tests' photos). From half a pixel on, the image is therefore
+//   sigma = 1.5-2 px on the tests' photos). A blur found between 0.5 and 3 px is therefore
 //   deconvolved (Wiener, with the noise measured on the open base) before the classes and
-//   the edges' level are found again;
+//   the edges' level are found again (below 0.5 px the pixel's own averaging dominates; past
+//   3 px the 6 px over which steps are measured cannot see it);
 // - specks: components of either phase smaller than a disc of speck_size (default a
 //   quarter of that diameter: highlights on a grain, dust on the base, pixels noise put on
 //   the wrong side) join the other phase.
@@ -56,7 +57,7 @@ struct PhotoParams {
   PhotoThreshold threshold = PhotoThreshold::automatic;
   std::optional<double> speck_size;         // [m] diameter; default a quarter of the particle size found
   std::optional<double> profile_bin;        // [m] x bins of the profile; default twice the particle size found
-  std::optional<double> blur_sigma;         // [px] Gaussian blur to undo; default estimated from the edges; 0: none
+  std::optional<double> blur_sigma;         // [px] Gaussian blur to undo, in [0, 20]; default the one found (0.5-3 px); 0: none
 };
 
 struct GreyImage {
@@ -95,7 +96,7 @@ GreyImage read_grey_image(const std::filesystem::path& path);
 
 // Throws std::invalid_argument naming the option ("--pixel-size", "--roi", ...) for a pixel
 // size that is not finite and > 0, an ROI outside the image or empty, a speck size or bin
-// that is not > 0, a blur sigma that is not finite and >= 0, and jam::IoError naming `source` for an image with no contrast (one
+// that is not > 0, a blur sigma outside [0, 20] px, and jam::IoError naming `source` for an image with no contrast (one
 // grey level, or grey levels that do not fall into two classes).
 PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, const std::string& source);
 

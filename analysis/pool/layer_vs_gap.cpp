@@ -40,7 +40,8 @@ std::vector<GapRow> layer_vs_gap(const std::vector<const PoolCase*>& cases, cons
                                  double level) {
   if (!(level > 0.0 && level < 1.0)) throw std::invalid_argument("layer_vs_gap: expected 0 < level < 1");
   if (cases.size() != regimes.size()) throw std::invalid_argument("layer_vs_gap: one regime per case expected");
-  // Gaps within 1e-6 of each other (a study's 1.5 D90 read back from metres) are one row.
+  // Gaps are one row when they round to the same 1e-6 of D90 (a study's 1.5 D90 read back
+  // from metres lands within 1e-9 of it).
   std::map<std::pair<std::string, long long>, std::pair<GapRow, Values>> rows;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const CaseRegime& g = regimes[i];

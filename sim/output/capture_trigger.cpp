@@ -27,16 +27,18 @@ void push(std::deque<double>& order, std::vector<double>& sorted, double v, std:
 
 }  // namespace
 
-CaptureTrigger::CaptureTrigger(const CaptureSettings& s)
-    : window_(static_cast<std::size_t>(std::max(8.0, std::round(s.baseline_span / s.interval)))),
-      post_samples_(static_cast<std::size_t>(std::round(s.post / s.interval))),
-      sigmas_(s.sigmas),
-      off_sigmas_(s.off_sigmas) {
-  if (!s.enabled()) throw std::invalid_argument("CaptureTrigger: capture is off (interval 0)");
+CaptureTrigger::CaptureTrigger(const CaptureSettings& s) : sigmas_(s.sigmas), off_sigmas_(s.off_sigmas) {
+  // Checked before any division by the interval.
+  if (!s.enabled() || !std::isfinite(s.interval)) throw std::invalid_argument("CaptureTrigger: capture is off (interval 0)");
+  window_ = static_cast<std::size_t>(std::max(8.0, std::round(s.baseline_span / s.interval)));
+  post_samples_ = static_cast<std::size_t>(std::max(0.0, std::round(s.post / s.interval)));
 }
 
 CaptureTrigger::Phase CaptureTrigger::feed(double force) {
   started_ = false;
+  // A force that is not finite (a run that diverged) would break the sorted windows: it is
+  // not a sample, and the phase stays as it was.
+  if (!std::isfinite(force)) return phase_;
   push(forces_, sorted_forces_, force, window_);
   baseline_ = median(sorted_forces_);
   const double r = force - baseline_;
@@ -91,9 +93,12 @@ std::vector<std::int64_t> CaptureTrigger::state_ints() const {
 }
 
 void CaptureTrigger::restore(const std::vector<double>& reals, const std::vector<std::int64_t>& ints) {
-  if (ints.size() != 7 || ints[5] < 0 || ints[6] < 0 || ints[2] < 0 || ints[2] > 2 ||
+  if (ints.size() != 7 || ints[0] < 1 || ints[1] < 0 || ints[2] < 0 || ints[2] > 2 || ints[3] < 0 || ints[3] > ints[1] ||
+      ints[4] < 0 || ints[5] < 0 || ints[5] != ints[6] || ints[5] > ints[0] ||
       reals.size() != 4 + static_cast<std::size_t>(ints[5] + ints[6]))
-    throw std::invalid_argument("capture trigger state: expected 7 integers and 4 + samples reals");
+    throw std::invalid_argument(
+        "capture trigger state: expected 7 integers (window >= 1, post, phase 0-2, post left <= post, captures, and as "
+        "many forces as residuals, at most the window) and 4 + 2 x samples reals");
   window_ = static_cast<std::size_t>(ints[0]);
   post_samples_ = static_cast<std::size_t>(ints[1]);
   phase_ = static_cast<Phase>(ints[2]);

@@ -18,11 +18,21 @@ constexpr std::size_t kFrameInts = 7, kFrameReals = 5, kRowInts = 2, kRowReals =
 
 }  // namespace
 
+namespace {
+
+// The settings with the interval the samples really come at: a whole number of steps.
+CaptureSettings on_steps(CaptureSettings s, std::int64_t every, double dt) {
+  s.interval = static_cast<double>(every) * dt;
+  return s;
+}
+
+}  // namespace
+
 ContactCapture::ContactCapture(const CaptureSettings& settings, double dt)
     : settings_(settings),
       every_(std::max<std::int64_t>(1, std::llround(settings.interval / dt))),
       dt_(dt),
-      trigger_(settings) {}
+      trigger_(on_steps(settings, every_, dt)) {}
 
 void ContactCapture::write(DumpWriter& dump, const Pending& p) {
   dump.write_contact_records(p.step, p.time, p.rows, p.region, p.code);

@@ -546,6 +546,7 @@ DumpSchedule scene_schedule(const Scene& scene, double dt) {
   for (const auto& ws : scene.walls)
     if (ws.name == sc::base_wall_name)
       s.base_top_z = ws.kind == WallKind::rough_plane ? ws.top_z : ws.point.z();
+  s.capture = scene.capture;
   return s;
 }
 

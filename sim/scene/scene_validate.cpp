@@ -408,9 +408,12 @@ void check_particles(const Scene& s, const MaterialNames& names, const Checker& 
 void validate_scene(const Scene& scene) {
   const Checker c(scene.source_file);
   check_run(scene.run, c);
-  if (const auto problems = check_capture_settings(scene.capture); !problems.empty())
-    throw ConfigError(scene.source_file, "output.capture." + problems.front().substr(std::string("capture_").size()),
-                      problems.front().substr(problems.front().find(": ") + 2));
+  if (const auto problems = check_capture_settings(scene.capture); !problems.empty()) {
+    // "capture_<key>: <problem>" names the spreading case's key; the file's is output.capture.<key>.
+    const std::string& first = problems.front();
+    const std::size_t prefix = std::string("capture_").size(), colon = first.find(": ");
+    throw ConfigError(scene.source_file, "output.capture." + first.substr(prefix, colon - prefix), first.substr(colon + 2));
+  }
   check_domain(scene.domain, c);  // before the particles, which are placed in it
   check_contact(scene.contact, c);
   const MaterialNames names(scene.materials, c);

@@ -90,6 +90,27 @@ TEST(CaptureTrigger, ARestoredStateContinuesBitForBit) {
   EXPECT_EQ(whole.baseline(), second.baseline());
   EXPECT_EQ(whole.noise(), second.noise());
   EXPECT_THROW(second.restore({1.0}, {1, 2}), std::invalid_argument);
+  std::vector<std::int64_t> ints = first.state_ints();
+  ints[3] = -1;  // a negative count of post samples left (a damaged checkpoint)
+  EXPECT_THROW(second.restore(first.state_reals(), ints), std::invalid_argument);
+}
+
+TEST(CaptureTrigger, ASampleThatIsNotFiniteIsNoSample) {
+  // b gets a NaN before every sample of a's signal: the NaN leaves its phase as it was, and
+  // b stays in step with a throughout, the planted pulse included.
+  const std::vector<double> f = signal({0.3}, 7);
+  CaptureTrigger a(settings()), b(settings());
+  Phase last = Phase::idle;
+  for (double v : f) {
+    EXPECT_EQ(b.feed(std::nan("")), last);
+    EXPECT_FALSE(b.started());
+    last = a.feed(v);
+    EXPECT_EQ(b.feed(v), last);
+  }
+  EXPECT_EQ(a.captures(), 1);
+  EXPECT_EQ(b.captures(), 1);
+  EXPECT_EQ(a.baseline(), b.baseline());
+  EXPECT_EQ(a.noise(), b.noise());
 }
 
 TEST(CaptureTrigger, BadSettingsAreNamed) {

@@ -503,6 +503,18 @@ TEST_F(DumpWriterTest, CapturedFramesAreInTimeOrderAndSurviveAStopAndResume) {
   EXPECT_EQ(fa.read_ints("/contacts/capture"), fb.read_ints("/contacts/capture"));
 }
 
+TEST(DumpSchedule, AScenesCaptureSettingsReachItsSchedule) {
+  Scene scene;
+  scene.run.duration = 1e-3;
+  scene.capture.interval = 2e-5;
+  scene.capture.pre = 3e-4;
+  const DumpSchedule s = scene_schedule(scene, 1e-7);
+  EXPECT_TRUE(s.capture.enabled());
+  EXPECT_EQ(s.capture.interval, 2e-5);
+  EXPECT_EQ(s.capture.pre, 3e-4);
+  EXPECT_FALSE(scene_schedule(Scene{}, 1e-7).capture.enabled());
+}
+
 // The child half of the SIGKILL test: writes the short run's dump and tells its parent
 // (through a pipe) when it has flushed rows beyond its last checkpoint; the parent then
 // kills it. Skipped unless started by that test.

@@ -328,7 +328,10 @@ TEST(SceneConfig, OutputCaptureIsReadAndCheckedWithItsKey) {
     jam::load_scene_string(t.str());
     FAIL() << "no error";
   } catch (const jam::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("output.capture.off_sigmas"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("output.capture.off_sigmas: expected a number in [0, capture_sigmas], got 9"),
+              std::string::npos)
+        << e.what();
+    EXPECT_EQ(std::string(e.what()).find("got 9"), std::string(e.what()).rfind("got 9")) << e.what();  // said once
   }
   t.tail = "[output.capture]\nintervall = 2e-5\n";
   EXPECT_THROW(jam::load_scene_string(t.str()), jam::ConfigError);
