@@ -47,7 +47,9 @@ const SettingTable<SpreadingCase>& table() {
              {"capture_off_sigmas", &SpreadingCase::capture_off_sigmas},
              {"capture_pre", &SpreadingCase::capture_pre},
              {"capture_post", &SpreadingCase::capture_post},
-             {"capture_baseline_span", &SpreadingCase::capture_baseline_span}})
+             {"capture_baseline_span", &SpreadingCase::capture_baseline_span},
+             {"time_step_fraction", &SpreadingCase::time_step_fraction},
+             {"skin", &SpreadingCase::skin}})
       s.real(key, field);
     s.count("heap_particles", &SpreadingCase::heap_particles);
     s.seed("seed", &SpreadingCase::seed);

@@ -2,6 +2,8 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -11,6 +13,7 @@
 #include "sim/output/dump_writer.hpp"
 #include "sim/output/run_files.hpp"
 #include "sim/output/run_identity.hpp"
+#include "sim/output/run_profile.hpp"
 #include "sim/schema/errors.hpp"
 #include "sim/core/world.hpp"
 
@@ -44,6 +47,33 @@ double file_megabytes(const std::string& path) {
   std::error_code ec;
   const auto bytes = fs::file_size(path, ec);
   return ec ? 0.0 : static_cast<double>(bytes) / 1e6;
+}
+
+// A sample every simulated millisecond: some 600 in the paper case, each one pass over the list.
+constexpr double kProfileInterval = 1e-3;
+
+std::int64_t step_at(double t, double dt) { return static_cast<std::int64_t>(std::llround(t / dt)); }
+
+// A spreading case's phases from its timeline; the end begins once 1 % of the particles have
+// left the box during the spreading (the heap pushed off the far end), if they did.
+std::vector<ProfilePhase> profile_phases(const std::optional<SpreadingCase>& c, const std::vector<ProfileSample>& s,
+                                         double end_time) {
+  if (!c) return {{"run", 0.0, end_time}};
+  const SpreadingLayout l = spreading_layout(*c);
+  const double start_count = s.empty() ? 0.0 : s.front().particles + s.front().removed;
+  const double end_start = std::min(end_time, time_removed_reached(s, l.constant_speed_time, 0.01 * start_count));
+  std::vector<ProfilePhase> p{{"settle", 0.0, l.lift_start_time},
+                              {"lift", l.lift_start_time, l.motion_start_time},
+                              {"accelerate", l.motion_start_time, l.constant_speed_time},
+                              {"spread", l.constant_speed_time, end_start}};
+  if (end_start < end_time) p.push_back({"end", end_start, end_time});
+  return p;
+}
+
+std::vector<std::int64_t> phase_steps(const std::optional<SpreadingCase>& c, double dt) {
+  if (!c) return {};
+  const SpreadingLayout l = spreading_layout(*c);
+  return {step_at(l.lift_start_time, dt), step_at(l.motion_start_time, dt), step_at(l.constant_speed_time, dt)};
 }
 
 }  // namespace
@@ -84,7 +114,9 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
   std::fflush(stdout);  // before the progress bar on stderr
 
   WallTrace trace;
+  RunProfile profile(std::max<std::int64_t>(1, step_at(kProfileInterval, world.dt)), phase_steps(rq.spreading, world.dt));
   DumpRunOptions o;
+  o.profile = &profile;
   o.checkpoint_path = ckpt;
   o.fingerprint = fingerprint;
   if (rq.resume) {
@@ -124,6 +156,11 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
 
   if (rq.progress) print_progress(world, end_time, res.stats.wall_seconds);
   print_summary(world, res.stats, trace, t_r);
+  const std::vector<PhaseCost> phases = phase_costs(profile.samples(), profile_phases(rq.spreading, profile.samples(), end_time));
+  write_profile_csv(files.profile_csv, profile.samples());
+  write_profile_json(files.profile_json, phases, profile.samples());
+  std::printf("  where the time went (c/p contacts, e/p list entries per particle; st/reb steps per rebuild; %s):\n%s",
+              files.profile_json.c_str(), phase_table(phases).c_str());
   if (rq.spreading) print_spread_layer(world, *rq.spreading);
   std::printf("  dump                %s, %.3g MB: %lld particle frames, %lld contact frames (%lld contacts), "
               "%lld wall samples\n",

@@ -278,7 +278,9 @@ void compute_forces(World& world) {
   Particles& p = world.p;
   const std::size_t n = p.size();
   std::size_t bad = std::numeric_limits<std::size_t>::max();
+  const double t0 = omp_get_wtime();
   pair_forces(world, bad);
+  world.timers.pairs += omp_get_wtime() - t0;
   if (bad != std::numeric_limits<std::size_t>::max())
     throw SimulationError(world.step, p.id[bad], "overlap past the smaller particle radius (time step too large?)");
 

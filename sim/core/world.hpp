@@ -34,6 +34,7 @@ struct WallContacts {
 
 struct Timers {
   double neighbor = 0.0, force = 0.0, integrate = 0.0;  // wall-clock [s]
+  double pairs = 0.0;  // the particle-pair part of `force` [s]
   std::int64_t rebuilds = 0;
 };
 

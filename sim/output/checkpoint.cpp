@@ -154,10 +154,13 @@ CheckpointTags read_tags(const h5::File& f) {
   t.fingerprint = f.read_string_attribute("/", "fingerprint");
   for (const auto& name : f.attribute_names(kCounters)) t.counters[name] = f.read_int_attribute(kCounters, name);
   if (f.exists(kOutputState)) {
-    for (const auto& name : f.read_strings_attribute(kOutputState, "reals"))
-      t.reals[name] = f.read_doubles(std::string(kOutputState) + "/reals_" + name);
-    for (const auto& name : f.read_strings_attribute(kOutputState, "ints"))
-      t.ints[name] = f.read_ints(std::string(kOutputState) + "/ints_" + name);
+    // Each list is written only when it has a name in it (HDF5 holds no empty string list).
+    if (f.has_attribute(kOutputState, "reals"))
+      for (const auto& name : f.read_strings_attribute(kOutputState, "reals"))
+        t.reals[name] = f.read_doubles(std::string(kOutputState) + "/reals_" + name);
+    if (f.has_attribute(kOutputState, "ints"))
+      for (const auto& name : f.read_strings_attribute(kOutputState, "ints"))
+        t.ints[name] = f.read_ints(std::string(kOutputState) + "/ints_" + name);
   }
   return t;
 }
@@ -182,6 +185,7 @@ void write_checkpoint_file(const std::string& tmp, const World& world, const Che
     f.write_double_attribute("/", "timer_neighbor", world.timers.neighbor);
     f.write_double_attribute("/", "timer_force", world.timers.force);
     f.write_double_attribute("/", "timer_integrate", world.timers.integrate);
+    f.write_double_attribute("/", "timer_pairs", world.timers.pairs);
     // What the World it loads into must agree on (it comes from the Scene, not from here).
     f.write_int_attribute("/", "particles_at_start", particles_at_start(world));
     f.write_int_attribute("/", "walls", static_cast<std::int64_t>(world.walls.size()));
@@ -201,8 +205,8 @@ void write_checkpoint_file(const std::string& tmp, const World& world, const Che
         ints.push_back(name);
         f.write_dataset(std::string(kOutputState) + "/ints_" + name, {v.size()}, std::span<const std::int64_t>(v));
       }
-      f.write_strings_attribute(kOutputState, "reals", reals);
-      f.write_strings_attribute(kOutputState, "ints", ints);
+      if (!reals.empty()) f.write_strings_attribute(kOutputState, "reals", reals);
+      if (!ints.empty()) f.write_strings_attribute(kOutputState, "ints", ints);
     }
 
     const Particles& p = world.p;
@@ -378,6 +382,8 @@ CheckpointTags load_checkpoint(const std::string& path, World& world) {
   world.timers.neighbor = f.read_double_attribute("/", "timer_neighbor");
   world.timers.force = f.read_double_attribute("/", "timer_force");
   world.timers.integrate = f.read_double_attribute("/", "timer_integrate");
+  // Checkpoints from before the pair timer: the pairs' share then counts from the resume.
+  world.timers.pairs = f.has_attribute("/", "timer_pairs") ? f.read_double_attribute("/", "timer_pairs") : 0.0;
   // Derived from the state at the last rebuild; any conservative mask gives the same bits.
   mark_walls_near(world);
   return read_tags(f);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sim/output/checkpoint.hpp"
+#include "sim/output/run_profile.hpp"
 #include "sim/schema/errors.hpp"
 #include "sim/core/integrate.hpp"
 #include "sim/scene/psd.hpp"
@@ -599,6 +600,11 @@ DumpRunResult run_with_dump(World& world, DumpWriter& dump, const DumpSchedule& 
     capture.emplace(schedule.capture, world.dt);
     if (o.resumed) capture->restore(*o.resumed, o.resumed_from);
   }
+  if (o.profile) {
+    if (o.resumed) o.profile->restore(*o.resumed, o.resumed_from);
+    o.profile->start(0.0);
+    o.profile->sample(world, 0.0);
+  }
   std::int64_t checkpointed = -1;
   const auto checkpoint = [&] {
     if (o.checkpoint_path.empty()) return;
@@ -606,6 +612,10 @@ DumpRunResult run_with_dump(World& world, DumpWriter& dump, const DumpSchedule& 
     const auto c0 = Clock::now();
     CheckpointTags tags{dump_counters(dump.counts()), o.fingerprint, {}, {}};
     if (capture) capture->save(tags);
+    if (o.profile) {
+      o.profile->sample(world, seconds_since(t0));
+      o.profile->save(tags);
+    }
     save_checkpoint(o.checkpoint_path, world, tags);
     res.checkpoint_seconds += seconds_since(c0);
     ++res.checkpoints;
@@ -621,7 +631,10 @@ DumpRunResult run_with_dump(World& world, DumpWriter& dump, const DumpSchedule& 
   if (dump.counts().particle_frames == 0) outputs();
   StepLoop loop;
   loop.stop = o.stop;
-  loop.after_step = [&](const World& ww) { return outputs() && o.finished && o.finished(ww); };
+  loop.after_step = [&](const World& ww) {
+    if (o.profile) o.profile->after_step(ww, seconds_since(t0));
+    return outputs() && o.finished && o.finished(ww);
+  };
   loop.on_progress = o.on_progress;
   loop.progress_period = o.progress_period;
   const StepLoopResult steps = run_steps(world, schedule.end_step, loop);
@@ -644,6 +657,7 @@ DumpRunResult run_with_dump(World& world, DumpWriter& dump, const DumpSchedule& 
   if (capture) res.capture = capture->counts();
   dump.flush();
   res.stats.wall_seconds = seconds_since(t0);  // the final flush and checkpoint included
+  if (o.profile) o.profile->sample(world, res.stats.wall_seconds);
   return res;
 }
 

@@ -133,6 +133,7 @@ DumpSchedule scene_schedule(const Scene& s, double dt);
 std::optional<XzRegion> blade_edge_region(const World& world, const DumpSchedule& schedule);
 
 class ContactCapture;
+class RunProfile;
 
 // Writes whatever the schedule has for world.step. Returns true when that included a particle
 // frame. With a capture, contact frames go through it (and it is drained at the end step).
@@ -153,6 +154,9 @@ struct DumpRunOptions {
   // The checkpoint a resumed run loaded (its capture state continues); null for a new run.
   const CheckpointTags* resumed = nullptr;
   std::string resumed_from;  // its file, for messages
+  // Sampled after every step it asks for, at every checkpoint and at the end; saved in the
+  // checkpoints (a resume restores it). Null: no profile.
+  RunProfile* profile = nullptr;
 };
 
 struct DumpRunResult {

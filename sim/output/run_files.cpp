@@ -29,7 +29,9 @@ void require_writable(const std::string& path) {
 }  // namespace
 
 RunFiles run_files_for(const std::string& dump) {
-  return {dump, xdmf_path_for(dump), xdmf2_path_for(dump), dump + ".checkpoint"};
+  const fs::path stem = fs::path(dump).replace_extension();
+  return {dump, xdmf_path_for(dump), xdmf2_path_for(dump), dump + ".checkpoint", stem.string() + ".profile.csv",
+          stem.string() + ".profile.json"};
 }
 
 CheckpointInfo check_resume(const RunFiles& f, const std::string& fingerprint) {
@@ -61,6 +63,8 @@ void remove_companions(const RunFiles& f) {
   fs::remove(f.checkpoint, ec);
   fs::remove(f.xdmf, ec);
   fs::remove(f.xdmf2, ec);
+  fs::remove(f.profile_csv, ec);
+  fs::remove(f.profile_json, ec);
 }
 
 }  // namespace jam

@@ -11,8 +11,9 @@ namespace jam {
 
 struct RunFiles {
   std::string dump, xdmf, xdmf2, checkpoint;
+  std::string profile_csv, profile_json;  // where the run spent its time (run_profile.hpp)
 };
-// "run.h5" -> run.h5, run.xdmf, run.xdmf2, run.h5.checkpoint.
+// "run.h5" -> run.h5, run.xdmf, run.xdmf2, run.h5.checkpoint, run.profile.csv, run.profile.json.
 RunFiles run_files_for(const std::string& dump);
 
 // A resume: the dump and its checkpoint exist, the dump is writable and the checkpoint was

@@ -116,6 +116,9 @@ std::vector<std::string> check_spreading_case(const SpreadingCase& c) {
   positive("frame_interval", c.frame_interval);
   positive("contact_interval", c.contact_interval);
   positive("signal_interval", c.signal_interval);
+  positive("time_step_fraction", c.time_step_fraction);
+  if (!(c.skin >= 0.0) || !std::isfinite(c.skin))
+    throw ConfigError(f, "skin", "expected a finite value >= 0 (0: automatic), got " + general(c.skin));
   if (const auto problems = check_capture_settings(capture_settings(c)); !problems.empty()) {
     const std::string& first = problems.front();
     const std::size_t colon = first.find(": ");
@@ -247,6 +250,8 @@ Scene build_spreading_scene(const SpreadingCase& c) {
   Scene s;
   s.source_file = where(c);
   s.run.seed = c.seed;
+  s.run.time_step_fraction = c.time_step_fraction;
+  s.run.skin = c.skin;
   s.run.duration = l.end_time;
   s.run.output_interval = c.frame_interval;
   add_sand_and_steel(s,
@@ -289,6 +294,9 @@ Scene build_spreading_scene(const SpreadingCase& c) {
        << "\nlift_time = " << c.lift_time << "\naccel_time = " << c.accel_time << "\nseed = " << c.seed
        << "\nsurface_energy = " << c.surface_energy << "\nrolling_friction = " << c.rolling_friction << "\n"
        << contact_model_lines(c.contact);
+  // Only when set: the text (and fingerprint) of runs at the defaults stays as it was.
+  if (c.time_step_fraction != 0.2) text << "time_step_fraction = " << c.time_step_fraction << "\n";
+  if (c.skin != 0.0) text << "skin = " << c.skin << "\n";
   if (c.capture_interval > 0.0)  // only then: the text of runs without capture stays as it was
     text << "capture_interval = " << c.capture_interval << "\ncapture_sigmas = " << c.capture_sigmas
          << "\ncapture_off_sigmas = " << c.capture_off_sigmas << "\ncapture_pre = " << c.capture_pre

@@ -56,6 +56,10 @@ struct SpreadingCase {
   double capture_interval = 0.0, capture_sigmas = 5.0, capture_off_sigmas = 2.0, capture_pre = 0.5e-3,
          capture_post = 0.5e-3, capture_baseline_span = 0.1;
   std::uint64_t seed = 1;
+  // Solver: the time step as a fraction of the smallest particle's Rayleigh time, and the
+  // Verlet skin [m] (0: automatic, half the smallest radius); scene.hpp RunSpec.
+  double time_step_fraction = 0.2;
+  double skin = 0.0;
   // The model choices (scene.hpp ContactModelSpec): the adhesion convention, the
   // friction and rolling caps, the rolling stiffness factor.
   ContactModelSpec contact;

@@ -23,6 +23,7 @@
 
 #include "sim/output/checkpoint.hpp"
 #include "sim/output/dump_writer.hpp"
+#include "sim/output/run_profile.hpp"
 #include "sim/schema/errors.hpp"
 #include "sim/core/integrate.hpp"
 #include "sim/schema/h5_file.hpp"
@@ -110,6 +111,7 @@ struct RunSetup {
   std::string dump, checkpoint;
   std::function<bool(const World&, const DumpWriter&)> stop;  // nullptr: to the end
   std::function<void(const World&)> on_particle_frame;
+  RunProfile* profile = nullptr;
 };
 
 // Fresh: a new dump from step 0. Resumed: make_world, load_checkpoint, reopen the dump.
@@ -131,6 +133,7 @@ Outcome run(const RunSetup& r, bool resume) {
   }
   if (r.stop) o.stop = [&](const World& ww) { return r.stop(ww, dump); };
   o.on_particle_frame = r.on_particle_frame;
+  o.profile = r.profile;
   const DumpRunResult res = run_with_dump(world, dump, schedule, o);
   Outcome out;
   out.counts = dump.counts();
@@ -501,6 +504,52 @@ TEST_F(DumpWriterTest, CapturedFramesAreInTimeOrderAndSurviveAStopAndResume) {
   expect_same_dump(ref.dump, r.dump);
   const auto fa = h5::File::open(ref.dump), fb = h5::File::open(r.dump);
   EXPECT_EQ(fa.read_ints("/contacts/capture"), fb.read_ints("/contacts/capture"));
+}
+
+// The run profile of a run stopped and resumed covers the whole run: the same samples (steps,
+// particles, contacts, particle-steps) as the run that went through, its wall clock going on.
+TEST_F(DumpWriterTest, TheProfileOfAResumedRunCoversTheWholeRun) {
+  RunSetup ref;
+  ref.dump = file("ref.h5");
+  ref.checkpoint = file("ref.h5.checkpoint");
+  RunProfile whole(500, {777});
+  ref.profile = &whole;
+  const Outcome a = run(ref, false);
+  RunSetup r;
+  r.dump = file("run.h5");
+  r.checkpoint = file("run.h5.checkpoint");
+  const std::int64_t stop_at = 2 * a.schedule.particle_every + 1234;
+  r.stop = [&](const World& world, const DumpWriter&) { return world.step == stop_at; };
+  RunProfile first(500, {777});
+  r.profile = &first;
+  ASSERT_TRUE(run(r, false).stopped);
+  r.stop = nullptr;
+  RunProfile second(500, {777});  // restored from the checkpoint
+  r.profile = &second;
+  run(r, true);
+  const auto& s = second.samples();
+  const auto& w = whole.samples();
+  // The stopped run sampled the step it stopped at; the whole run did not.
+  std::vector<ProfileSample> resumed_without_stop;
+  for (const auto& x : s)
+    if (x.step != stop_at) resumed_without_stop.push_back(x);
+  ASSERT_EQ(resumed_without_stop.size(), w.size());
+  EXPECT_EQ(w.front().step, 0);
+  EXPECT_EQ(w.back().step, a.schedule.end_step);
+  EXPECT_TRUE(std::any_of(w.begin(), w.end(), [](const ProfileSample& x) { return x.step == 777; }));
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    EXPECT_EQ(resumed_without_stop[k].step, w[k].step);
+    EXPECT_EQ(resumed_without_stop[k].particles, w[k].particles);
+    EXPECT_EQ(resumed_without_stop[k].contacts, w[k].contacts);
+    EXPECT_EQ(resumed_without_stop[k].particle_steps, w[k].particle_steps);
+    if (k > 0) {
+      EXPECT_GE(resumed_without_stop[k].wall, resumed_without_stop[k - 1].wall);
+    }
+  }
+  // Every step counted once: between the particles at the end and at the start, per step.
+  const double steps = static_cast<double>(a.schedule.end_step);
+  EXPECT_LE(w.back().particle_steps, steps * (w.front().particles + w.front().removed));
+  EXPECT_GE(w.back().particle_steps, steps * w.back().particles);
 }
 
 TEST(DumpSchedule, AScenesCaptureSettingsReachItsSchedule) {

@@ -37,6 +37,8 @@ TEST_F(RunFilesTest, TheFilesOfADump) {
   EXPECT_EQ(f.xdmf, "out/run.xdmf");
   EXPECT_EQ(f.xdmf2, "out/run.xdmf2");
   EXPECT_EQ(f.checkpoint, "out/run.h5.checkpoint");
+  EXPECT_EQ(f.profile_csv, "out/run.profile.csv");
+  EXPECT_EQ(f.profile_json, "out/run.profile.json");
 }
 
 TEST_F(RunFilesTest, AResumeNeedsTheCheckpointOfTheSameInputs) {
