@@ -123,6 +123,7 @@ World make_world(const Scene& s) {
   update_walls(w);
   rebuild_neighbors(w);
   compute_forces(w);
+  w.timers.pairs = 0.0;  // the timers count the steps (advance), not this set-up
   return w;
 }
 

@@ -37,7 +37,8 @@ struct SpreadingCase {
   double heap_length = 0.0;        // along x; 0: from the particle count (square-ish heap)
   std::vector<SizeClass> psd = paper_psd();
   // Timeline [s], [m s-1]
-  double settle_time = 0.02;       // heap at rest before the lift starts (cut short once still)
+  double settle_time = 0.02;       // the heap settles this long before the lift (a fixed time: a large
+                                   // heap is still compacting then, see docs/solver.md)
   double lift_time = 0.005;
   double accel_time = 0.02;
   double blade_speed = 0.08;

@@ -119,3 +119,29 @@ TEST(SpreadingCase, BadInputIsRefusedBeforeAnyWork) {
   c.gap_height = 600e-6;
   EXPECT_TRUE(check_spreading_case(c).empty());
 }
+
+// The solver settings of a case reach its scene, and its text (so a resume with another step
+// or skin is refused by the fingerprint); bad ones are refused naming the key.
+TEST(SpreadingCase, TimeStepAndSkinReachTheScene) {
+  SpreadingCase c = spreading_preset("smoke");
+  c.time_step_fraction = 0.25;
+  c.skin = 30e-6;
+  const Scene s = build_spreading_scene(c);
+  EXPECT_EQ(s.run.time_step_fraction, 0.25);
+  EXPECT_EQ(s.run.skin, 30e-6);
+  EXPECT_NE(s.source_text.find("time_step_fraction = 0.25"), std::string::npos);
+  EXPECT_NE(s.source_text.find("skin = 3e-05"), std::string::npos);
+  const Scene d = build_spreading_scene(spreading_preset("smoke"));
+  EXPECT_EQ(d.run.skin, 0.0);  // automatic
+  EXPECT_EQ(d.source_text.find("skin ="), std::string::npos);
+  for (const auto& [key, bad] : std::vector<std::pair<std::string, double>>{{"time_step_fraction", 0.0}, {"skin", -1e-6}}) {
+    SpreadingCase b = spreading_preset("smoke");
+    (key == "skin" ? b.skin : b.time_step_fraction) = bad;
+    try {
+      check_spreading_case(b);
+      FAIL() << key;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos);
+    }
+  }
+}
