@@ -52,30 +52,6 @@ double file_megabytes(const std::string& path) {
 // A sample every simulated millisecond: some 600 in the paper case, each one pass over the list.
 constexpr double kProfileInterval = 1e-3;
 
-std::int64_t step_at(double t, double dt) { return static_cast<std::int64_t>(std::llround(t / dt)); }
-
-// A spreading case's phases from its timeline; the end begins once 1 % of the particles have
-// left the box during the spreading (the heap pushed off the far end), if they did.
-std::vector<ProfilePhase> profile_phases(const std::optional<SpreadingCase>& c, const std::vector<ProfileSample>& s,
-                                         double end_time) {
-  if (!c) return {{"run", 0.0, end_time}};
-  const SpreadingLayout l = spreading_layout(*c);
-  const double start_count = s.empty() ? 0.0 : s.front().particles + s.front().removed;
-  const double end_start = std::min(end_time, time_removed_reached(s, l.constant_speed_time, 0.01 * start_count));
-  std::vector<ProfilePhase> p{{"settle", 0.0, l.lift_start_time},
-                              {"lift", l.lift_start_time, l.motion_start_time},
-                              {"accelerate", l.motion_start_time, l.constant_speed_time},
-                              {"spread", l.constant_speed_time, end_start}};
-  if (end_start < end_time) p.push_back({"end", end_start, end_time});
-  return p;
-}
-
-std::vector<std::int64_t> phase_steps(const std::optional<SpreadingCase>& c, double dt) {
-  if (!c) return {};
-  const SpreadingLayout l = spreading_layout(*c);
-  return {step_at(l.lift_start_time, dt), step_at(l.motion_start_time, dt), step_at(l.constant_speed_time, dt)};
-}
-
 }  // namespace
 
 bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
@@ -114,7 +90,9 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
   std::fflush(stdout);  // before the progress bar on stderr
 
   WallTrace trace;
-  RunProfile profile(std::max<std::int64_t>(1, step_at(kProfileInterval, world.dt)), phase_steps(rq.spreading, world.dt));
+  RunProfile profile(std::max<std::int64_t>(1, std::llround(kProfileInterval / world.dt)),
+                     rq.spreading ? spreading_phase_steps(spreading_layout(*rq.spreading), world.dt)
+                                  : std::vector<std::int64_t>{});
   DumpRunOptions o;
   o.profile = &profile;
   o.checkpoint_path = ckpt;
@@ -156,11 +134,23 @@ bool run_scene_to_dump(const Scene& scene, const DumpRunRequest& rq) {
 
   if (rq.progress) print_progress(world, end_time, res.stats.wall_seconds);
   print_summary(world, res.stats, trace, t_r);
-  const std::vector<PhaseCost> phases = phase_costs(profile.samples(), profile_phases(rq.spreading, profile.samples(), end_time));
-  write_profile_csv(files.profile_csv, profile.samples());
-  write_profile_json(files.profile_json, phases, profile.samples());
-  std::printf("  where the time went (c/p contacts, e/p list entries per particle; st/reb steps per rebuild; %s):\n%s",
-              files.profile_json.c_str(), phase_table(phases).c_str());
+  const auto& samples = profile.samples();
+  const std::vector<PhaseCost> phases = phase_costs(
+      samples, rq.spreading ? spreading_phases(spreading_layout(*rq.spreading), samples, end_time, world.dt)
+                            : std::vector<ProfilePhase>{{"run", 0.0, end_time}});
+  try {
+    write_profile_csv(files.profile_csv, samples);
+    write_profile_json(files.profile_json, phases, samples);
+    std::printf("  where the time went (c/p touching pairs, e/p list entries per particle; st/reb steps per rebuild; "
+                "%s):\n%s",
+                files.profile_json.c_str(), phase_table(phases).c_str());
+    if (!samples.empty() && samples.front().step > 0)
+      std::printf("  (the profile starts at step %lld: the run was resumed from a checkpoint written before profiles)\n",
+                  static_cast<long long>(samples.front().step));
+  } catch (const IoError& e) {
+    // The dump is whole; a profile that cannot be written does not make the run a failure.
+    std::fprintf(stderr, "jamscope: warning: %s\n", e.what());
+  }
   if (rq.spreading) print_spread_layer(world, *rq.spreading);
   std::printf("  dump                %s, %.3g MB: %lld particle frames, %lld contact frames (%lld contacts), "
               "%lld wall samples\n",

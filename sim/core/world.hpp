@@ -88,7 +88,5 @@ World make_world(const Scene& scene);
 
 // Rayleigh time of the smallest particle, minimum over materials in use [s].
 double rayleigh_time(const Scene& scene);
-// Largest time step accepted without force_time_step, as a fraction of the Rayleigh time.
-inline constexpr double kMaxTimeStepFraction = 0.35;
 
 }  // namespace jam

@@ -657,7 +657,7 @@ DumpRunResult run_with_dump(World& world, DumpWriter& dump, const DumpSchedule& 
   if (capture) res.capture = capture->counts();
   dump.flush();
   res.stats.wall_seconds = seconds_since(t0);  // the final flush and checkpoint included
-  if (o.profile) o.profile->sample(world, res.stats.wall_seconds);
+  if (o.profile) o.profile->finish(world, res.stats.wall_seconds);
   return res;
 }
 

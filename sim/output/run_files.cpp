@@ -29,9 +29,11 @@ void require_writable(const std::string& path) {
 }  // namespace
 
 RunFiles run_files_for(const std::string& dump) {
-  const fs::path stem = fs::path(dump).replace_extension();
-  return {dump, xdmf_path_for(dump), xdmf2_path_for(dump), dump + ".checkpoint", stem.string() + ".profile.csv",
-          stem.string() + ".profile.json"};
+  // Named as the XDMF sidecars are: "run.h5" -> "run.profile.csv", anything else + ".profile.csv".
+  const fs::path p(dump);
+  const std::string stem = p.extension() == ".h5" ? fs::path(p).replace_extension().string() : dump;
+  return {dump, xdmf_path_for(dump), xdmf2_path_for(dump), dump + ".checkpoint", stem + ".profile.csv",
+          stem + ".profile.json"};
 }
 
 CheckpointInfo check_resume(const RunFiles& f, const std::string& fingerprint) {
@@ -50,7 +52,7 @@ CheckpointInfo check_resume(const RunFiles& f, const std::string& fingerprint) {
 }
 
 void check_new_run(const RunFiles& f, bool overwrite) {
-  for (const std::string& p : {f.dump, f.xdmf, f.xdmf2, f.checkpoint}) {
+  for (const std::string& p : {f.dump, f.xdmf, f.xdmf2, f.checkpoint, f.profile_csv, f.profile_json}) {
     std::error_code ec;
     if (fs::exists(p, ec) && !overwrite)
       throw IoError(p + ": already exists (pass --overwrite to replace it, or --resume to continue that run)");

@@ -37,13 +37,15 @@ std::size_t count_set(const std::vector<std::uint8_t>& v) {
   return static_cast<std::size_t>(std::count_if(v.begin(), v.end(), [](std::uint8_t a) { return a != 0; }));
 }
 
-// The last sample at or before time t (the first one when t precedes them all).
+// The last sample at or before time t (the first one when t precedes them all). Boundaries
+// are given as their step's time (spreading_phases), which equals the sample's bit for bit.
 std::size_t at_or_before(const std::vector<ProfileSample>& s, double t) {
   std::size_t k = 0;
-  // A hair of tolerance: a boundary step's time is t within rounding.
-  while (k + 1 < s.size() && s[k + 1].time <= t * (1.0 + 1e-12) + 1e-15) ++k;
+  while (k + 1 < s.size() && s[k + 1].time <= t) ++k;
   return k;
 }
+
+double step_time(double t, double dt) { return static_cast<double>(std::llround(t / dt)) * dt; }
 
 double share(double part, double whole) { return whole > 0.0 ? part / whole : 0.0; }
 
@@ -89,6 +91,11 @@ void RunProfile::sample(const World& world, double wall_now) {
   samples_.push_back(profile_sample(world, wall_offset_ + (wall_now - session_start_), particle_steps_));
 }
 
+void RunProfile::finish(const World& world, double wall_now) {
+  if (!samples_.empty() && samples_.back().step == world.step) samples_.pop_back();
+  sample(world, wall_now);
+}
+
 void RunProfile::save(CheckpointTags& tags) const {
   std::vector<double> v;
   v.reserve(samples_.size() * kColumns);
@@ -118,9 +125,28 @@ void RunProfile::restore(const CheckpointTags& tags, const std::string& file) {
 }
 
 double time_removed_reached(const std::vector<ProfileSample>& samples, double t0, double count) {
+  if (samples.empty()) return std::numeric_limits<double>::infinity();
+  const double before = samples[at_or_before(samples, t0)].removed;
   for (const auto& s : samples)
-    if (s.time >= t0 && s.removed >= count) return s.time;
+    if (s.time >= t0 && s.removed - before >= count) return s.time;
   return std::numeric_limits<double>::infinity();
+}
+
+std::vector<ProfilePhase> spreading_phases(const SpreadingLayout& l, const std::vector<ProfileSample>& s,
+                                           double end_time, double dt) {
+  const double lift = step_time(l.lift_start_time, dt), motion = step_time(l.motion_start_time, dt),
+               steady = step_time(l.constant_speed_time, dt);
+  const double start_count = s.empty() ? 0.0 : s.front().particles + s.front().removed;
+  const double end_start = std::min(end_time, time_removed_reached(s, steady, 0.01 * start_count));
+  std::vector<ProfilePhase> p{
+      {"settle", 0.0, lift}, {"lift", lift, motion}, {"accelerate", motion, steady}, {"spread", steady, end_start}};
+  if (end_start < end_time) p.push_back({"end", end_start, end_time});
+  return p;
+}
+
+std::vector<std::int64_t> spreading_phase_steps(const SpreadingLayout& l, double dt) {
+  const auto at = [&](double t) { return static_cast<std::int64_t>(std::llround(t / dt)); };
+  return {at(l.lift_start_time), at(l.motion_start_time), at(l.constant_speed_time)};
 }
 
 std::vector<PhaseCost> phase_costs(const std::vector<ProfileSample>& s, const std::vector<ProfilePhase>& phases) {
@@ -137,7 +163,8 @@ std::vector<PhaseCost> phase_costs(const std::vector<ProfileSample>& s, const st
     c.speed = c.wall > 0.0 ? c.particle_steps / c.wall : 0.0;
     c.rebuilds = s[b].rebuilds - s[a].rebuilds;
     c.steps_per_rebuild = c.rebuilds > 0.0 ? static_cast<double>(c.steps) / c.rebuilds : 0.0;
-    // Means over the stretch, each sample standing for the steps up to the next one.
+    // Means over the stretch: the counts at the end of each interval between samples, weighted
+    // by its steps.
     double w = 0.0, np = 0.0, nc = 0.0, nwc = 0.0, ne = 0.0;
     for (std::size_t k = a; k < b; ++k) {
       const double n = static_cast<double>(s[k + 1].step - s[k].step);
@@ -164,11 +191,13 @@ void write_profile_csv(const std::string& path, const std::vector<ProfileSample>
   std::ostringstream t;
   t << "step,time_s,wall_s,particles,removed,contacts,wall_contacts,list_entries,rebuilds,neighbor_s,pairs_s,walls_s,"
        "integrate_s,particle_steps\n";
-  t.precision(10);
+  // Shortest round-trip text: a reader can find the boundary samples by their exact times.
+  const auto n = [](double v) { return schema::number_text(v); };
   for (const auto& s : samples)
-    t << s.step << ',' << s.time << ',' << s.wall << ',' << s.particles << ',' << s.removed << ',' << s.contacts << ','
-      << s.wall_contacts << ',' << s.entries << ',' << s.rebuilds << ',' << s.neighbor << ',' << s.pairs << ','
-      << s.walls << ',' << s.integrate << ',' << s.particle_steps << '\n';
+    t << s.step << ',' << n(s.time) << ',' << n(s.wall) << ',' << n(s.particles) << ',' << n(s.removed) << ','
+      << n(s.contacts) << ',' << n(s.wall_contacts) << ',' << n(s.entries) << ',' << n(s.rebuilds) << ','
+      << n(s.neighbor) << ',' << n(s.pairs) << ',' << n(s.walls) << ',' << n(s.integrate) << ','
+      << n(s.particle_steps) << '\n';
   schema::write_file_atomically(path, t.str(), "run profile");
 }
 
@@ -178,6 +207,7 @@ void write_profile_json(const std::string& path, const std::vector<PhaseCost>& p
   j["schema"] = "jamscope.profile/1";
   j["units"] = "SI; shares are fractions of each phase's wall time; speed in particle-steps per wall second";
   j["samples"] = samples.size();
+  j["first_step"] = samples.empty() ? 0 : samples.front().step;  // > 0: resumed from a checkpoint without a profile
   nlohmann::json arr = nlohmann::json::array();
   for (const auto& c : phases)
     arr.push_back({{"name", c.name},

@@ -12,17 +12,19 @@
 
 #include "sim/core/world.hpp"
 #include "sim/output/checkpoint.hpp"
+#include "sim/scene/spreading_case.hpp"
 
 namespace jam {
 
-// The run's cumulative state at one step (wall-clock seconds summed over sessions).
+// The run at one step: counters and timers since the start (wall clock summed over the
+// sessions up to their last checkpoint), the counts of particles, contacts and entries now.
 struct ProfileSample {
   std::int64_t step = 0;
   double time = 0.0;         // [s] simulated
   double wall = 0.0;         // [s] since the run started
   double particles = 0.0;    // in the box
   double removed = 0.0;      // left the box so far
-  double contacts = 0.0;     // touching particle pairs
+  double contacts = 0.0;     // touching particle pairs (half the mean coordination number times particles)
   double wall_contacts = 0.0;  // touching particle-wall and particle-cap pairs
   double entries = 0.0;      // neighbour-list entries
   double rebuilds = 0.0;     // since the start
@@ -53,7 +55,7 @@ struct PhaseCost {
 };
 
 // Samples every `every` steps, at every step in `extra` (phase boundaries) and whenever
-// asked (particle frames, the end).
+// asked (every checkpoint, the end).
 class RunProfile {
  public:
   RunProfile(std::int64_t every, std::vector<std::int64_t> extra);
@@ -62,6 +64,9 @@ class RunProfile {
   // After every step: counts its particle-steps and samples when the step is due.
   void after_step(const World& world, double wall_now);
   void sample(const World& world, double wall_now);
+  // The last sample: the run's end, with everything up to `wall_now` (the final checkpoint and
+  // flush) in its wall clock even when a checkpoint sampled the same step.
+  void finish(const World& world, double wall_now);
   // Into / out of a checkpoint's tags ("profile"); restore throws IoError naming `file` when
   // the stored samples are damaged.
   void save(CheckpointTags& tags) const;
@@ -78,15 +83,26 @@ class RunProfile {
 // The world's counts and timers now, at `wall` seconds into the run.
 ProfileSample profile_sample(const World& world, double wall, double particle_steps);
 
-// The time of the first sample at or after t0 by which at least `count` particles had left the
-// box (infinity when none): where a heap pushed off the far end starts to cost differently.
+// The time of the first sample at or after t0 by which at least `count` more particles had left
+// the box than at t0 (infinity when none): where a heap pushed off the far end starts to cost
+// differently.
 double time_removed_reached(const std::vector<ProfileSample>& samples, double t0, double count);
+
+// A spreading case's phases: settle, lift, accelerate, spread and, once 1 % of the particles
+// have left the box after the constant speed is reached, the end. Each boundary is the time of
+// the step it falls on (step * dt, as the world counts it), so it meets its sample exactly.
+std::vector<ProfilePhase> spreading_phases(const SpreadingLayout& layout, const std::vector<ProfileSample>& samples,
+                                           double end_time, double dt);
+// The steps of those boundaries, to sample there.
+std::vector<std::int64_t> spreading_phase_steps(const SpreadingLayout& layout, double dt);
 
 // Each phase's cost. A phase whose ends fall on the same sample has zero steps.
 std::vector<PhaseCost> phase_costs(const std::vector<ProfileSample>& samples, const std::vector<ProfilePhase>& phases);
 
 // The time series (one row per sample, SI units) and the phases as JSON
-// ("jamscope.profile/1"); both written atomically, IoError naming the file.
+// ("jamscope.profile/1", with the step the samples start from: above 0 when the run was
+// resumed from a checkpoint written before profiles); both written atomically, IoError naming
+// the file.
 void write_profile_csv(const std::string& path, const std::vector<ProfileSample>& samples);
 void write_profile_json(const std::string& path, const std::vector<PhaseCost>& phases,
                         const std::vector<ProfileSample>& samples);

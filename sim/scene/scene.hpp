@@ -147,6 +147,10 @@ struct DomainSpec {
   Vec3 upper = Vec3::Zero();  // [m]; y is periodic with width upper.y - lower.y
 };
 
+// Largest time step accepted without force_time_step, as a fraction of the Rayleigh time
+// (make_world; a spreading case checks its own before any work).
+inline constexpr double kMaxTimeStepFraction = 0.35;
+
 struct RunSpec {
   double time_step = 0.0;        // [s]; 0: automatic, time_step_fraction * Rayleigh time
   double time_step_fraction = 0.2;

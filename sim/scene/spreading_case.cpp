@@ -117,6 +117,10 @@ std::vector<std::string> check_spreading_case(const SpreadingCase& c) {
   positive("contact_interval", c.contact_interval);
   positive("signal_interval", c.signal_interval);
   positive("time_step_fraction", c.time_step_fraction);
+  if (c.time_step_fraction > kMaxTimeStepFraction)
+    throw ConfigError(f, "time_step_fraction",
+                      "expected at most " + general(kMaxTimeStepFraction) + " (of the Rayleigh time), got " +
+                          general(c.time_step_fraction));
   if (!(c.skin >= 0.0) || !std::isfinite(c.skin))
     throw ConfigError(f, "skin", "expected a finite value >= 0 (0: automatic), got " + general(c.skin));
   if (const auto problems = check_capture_settings(capture_settings(c)); !problems.empty()) {
@@ -295,8 +299,9 @@ Scene build_spreading_scene(const SpreadingCase& c) {
        << "\nsurface_energy = " << c.surface_energy << "\nrolling_friction = " << c.rolling_friction << "\n"
        << contact_model_lines(c.contact);
   // Only when set: the text (and fingerprint) of runs at the defaults stays as it was.
-  if (c.time_step_fraction != 0.2) text << "time_step_fraction = " << c.time_step_fraction << "\n";
-  if (c.skin != 0.0) text << "skin = " << c.skin << "\n";
+  if (c.time_step_fraction != SpreadingCase{}.time_step_fraction)
+    text << "time_step_fraction = " << schema::number_text(c.time_step_fraction) << "\n";
+  if (c.skin != 0.0) text << "skin = " << schema::number_text(c.skin) << "\n";
   if (c.capture_interval > 0.0)  // only then: the text of runs without capture stays as it was
     text << "capture_interval = " << c.capture_interval << "\ncapture_sigmas = " << c.capture_sigmas
          << "\ncapture_off_sigmas = " << c.capture_off_sigmas << "\ncapture_pre = " << c.capture_pre

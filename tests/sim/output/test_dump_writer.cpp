@@ -542,6 +542,7 @@ TEST_F(DumpWriterTest, TheProfileOfAResumedRunCoversTheWholeRun) {
     EXPECT_EQ(resumed_without_stop[k].particles, w[k].particles);
     EXPECT_EQ(resumed_without_stop[k].contacts, w[k].contacts);
     EXPECT_EQ(resumed_without_stop[k].particle_steps, w[k].particle_steps);
+    EXPECT_EQ(resumed_without_stop[k].rebuilds, w[k].rebuilds);
     if (k > 0) {
       EXPECT_GE(resumed_without_stop[k].wall, resumed_without_stop[k - 1].wall);
     }

@@ -39,6 +39,7 @@ TEST_F(RunFilesTest, TheFilesOfADump) {
   EXPECT_EQ(f.checkpoint, "out/run.h5.checkpoint");
   EXPECT_EQ(f.profile_csv, "out/run.profile.csv");
   EXPECT_EQ(f.profile_json, "out/run.profile.json");
+  EXPECT_EQ(run_files_for("out/run.dump").profile_csv, "out/run.dump.profile.csv");
 }
 
 TEST_F(RunFilesTest, AResumeNeedsTheCheckpointOfTheSameInputs) {
@@ -73,6 +74,10 @@ TEST_F(RunFilesTest, ANewRunReplacesOnlyWhenAsked) {
             std::string::npos);
   check_new_run(f, true);
   remove_companions(f);
+  std::ofstream(f.profile_json) << "{}";  // the profile of an earlier run is not replaced unasked either
+  EXPECT_NE(io_error_of([&] { check_new_run(f, false); }).find("run.profile.json: already exists"), std::string::npos);
+  remove_companions(f);
+  EXPECT_FALSE(fs::exists(f.profile_json));
   EXPECT_FALSE(fs::exists(f.xdmf));
   EXPECT_NE(io_error_of([&] { check_new_run(run_files_for(dir_.string()), true); }).find("got a directory"),
             std::string::npos);

@@ -60,10 +60,13 @@ TEST(RunProfile, EachPhaseGetsItsWallTimeSpeedSharesAndContacts) {
   EXPECT_DOUBLE_EQ(c[1].speed, 500.0 * 100.0 / 1.25);
   EXPECT_DOUBLE_EQ(c[1].contacts_per_particle, 1.0);
   EXPECT_DOUBLE_EQ(c[1].steps_per_rebuild, 25.0);
-  EXPECT_NEAR(c[1].neighbor + c[1].pairs + c[1].walls + c[1].integrate + c[1].other, 1.0, 1e-12);
-  // Where 100 particles had left the box.
+  EXPECT_NEAR(c[1].neighbor, 0.1, 1e-12);
+  EXPECT_NEAR(c[1].walls, 0.2, 1e-12);
+  EXPECT_NEAR(c[1].integrate, 0.1, 1e-12);
+  // Where 100 particles had left the box (counted from t0 on).
   EXPECT_DOUBLE_EQ(time_removed_reached(s, 0.0, 100.0), 600e-6);
   EXPECT_TRUE(std::isinf(time_removed_reached(s, 0.0, 101.0)));
+  EXPECT_TRUE(std::isinf(time_removed_reached(s, 700e-6, 1.0)));  // all 100 had gone by then
 }
 
 TEST(RunProfile, APhaseBetweenSamplesEndsOnTheSampleBeforeIt) {
@@ -78,6 +81,59 @@ TEST(RunProfile, APhaseBetweenSamplesEndsOnTheSampleBeforeIt) {
   EXPECT_EQ(none[0].steps, 0);
   EXPECT_EQ(none[0].wall, 0.0);
   EXPECT_EQ(none[0].other, 0.0);
+}
+
+// A spreading case's boundaries fall on the steps nearest the layout's times, also where that
+// step lies just after the time (rounded up): each phase then has exactly its steps.
+TEST(RunProfile, SpreadingPhasesMeetTheirBoundarySamplesExactly) {
+  SpreadingLayout l{};
+  l.lift_start_time = 0.05, l.motion_start_time = 0.055, l.constant_speed_time = 0.075, l.end_time = 0.1;
+  const double dt = 3.16507e-7;
+  const auto steps = spreading_phase_steps(l, dt);
+  ASSERT_EQ(steps.size(), 3u);
+  // 0.055 / dt = 173,771.6...: rounded up, so that step's time lies above 0.055.
+  EXPECT_EQ(steps[1], 173772);
+  EXPECT_GT(static_cast<double>(steps[1]) * dt, 0.055);
+  const std::int64_t end_step = std::llround(l.end_time / dt);
+  World w;
+  w.dt = dt;
+  w.p.x.resize(10);
+  RunProfile p(3159, steps);
+  p.start(0.0);
+  p.sample(w, 0.0);
+  for (std::int64_t k = 1; k <= end_step; ++k) {
+    w.step = k;
+    w.time = static_cast<double>(k) * dt;  // as advance counts it
+    if (k == steps[2] + 20000) w.removed = 1;  // 1 of 10 gone during the spreading: the end begins
+    p.after_step(w, 1e-6 * static_cast<double>(k));
+  }
+  p.finish(w, 1.0);
+  const double end_time = static_cast<double>(end_step) * dt;
+  const auto phases = spreading_phases(l, p.samples(), end_time, dt);
+  ASSERT_EQ(phases.size(), 5u);
+  const auto c = phase_costs(p.samples(), phases);
+  EXPECT_EQ(c[0].steps, steps[0]);
+  EXPECT_EQ(c[1].steps, steps[1] - steps[0]);
+  EXPECT_EQ(c[2].steps, steps[2] - steps[1]);
+  // The end starts at the first sample after the removal.
+  const std::int64_t end_from = (steps[2] + 20000 + 3158) / 3159 * 3159;
+  EXPECT_EQ(c[3].steps, end_from - steps[2]);
+  EXPECT_EQ(c[4].steps, end_step - end_from);
+  EXPECT_DOUBLE_EQ(c[4].t1, end_time);
+  // finish() put the whole session's wall clock on the last sample.
+  EXPECT_DOUBLE_EQ(p.samples().back().wall, 1.0);
+  // No removal after the constant speed: no end phase.
+  World quiet;
+  quiet.dt = dt;
+  quiet.p.x.resize(10);
+  quiet.removed = 3;  // before the spreading: not the end
+  RunProfile q(3159, steps);
+  q.start(0.0);
+  q.sample(quiet, 0.0);
+  quiet.step = end_step;
+  quiet.time = end_time;
+  q.finish(quiet, 1.0);
+  EXPECT_EQ(spreading_phases(l, q.samples(), end_time, dt).size(), 4u);
 }
 
 TEST(RunProfile, SamplesAtItsCadenceAndAtTheExtraStepsAndRoundTripsThroughTags) {

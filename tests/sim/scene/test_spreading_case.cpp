@@ -134,7 +134,7 @@ TEST(SpreadingCase, TimeStepAndSkinReachTheScene) {
   const Scene d = build_spreading_scene(spreading_preset("smoke"));
   EXPECT_EQ(d.run.skin, 0.0);  // automatic
   EXPECT_EQ(d.source_text.find("skin ="), std::string::npos);
-  for (const auto& [key, bad] : std::vector<std::pair<std::string, double>>{{"time_step_fraction", 0.0}, {"skin", -1e-6}}) {
+  for (const auto& [key, bad] : std::vector<std::pair<std::string, double>>{{"time_step_fraction", 0.0}, {"time_step_fraction", 0.4}, {"skin", -1e-6}}) {
     SpreadingCase b = spreading_preset("smoke");
     (key == "skin" ? b.skin : b.time_step_fraction) = bad;
     try {
