@@ -45,7 +45,8 @@ std::size_t at_or_before(const std::vector<ProfileSample>& s, double t) {
   return k;
 }
 
-double step_time(double t, double dt) { return static_cast<double>(std::llround(t / dt)) * dt; }
+std::int64_t step_of(double t, double dt) { return static_cast<std::int64_t>(std::llround(t / dt)); }
+double step_time(double t, double dt) { return static_cast<double>(step_of(t, dt)) * dt; }
 
 double share(double part, double whole) { return whole > 0.0 ? part / whole : 0.0; }
 
@@ -145,8 +146,7 @@ std::vector<ProfilePhase> spreading_phases(const SpreadingLayout& l, const std::
 }
 
 std::vector<std::int64_t> spreading_phase_steps(const SpreadingLayout& l, double dt) {
-  const auto at = [&](double t) { return static_cast<std::int64_t>(std::llround(t / dt)); };
-  return {at(l.lift_start_time), at(l.motion_start_time), at(l.constant_speed_time)};
+  return {step_of(l.lift_start_time, dt), step_of(l.motion_start_time, dt), step_of(l.constant_speed_time, dt)};
 }
 
 std::vector<PhaseCost> phase_costs(const std::vector<ProfileSample>& s, const std::vector<ProfilePhase>& phases) {
