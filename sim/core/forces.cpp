@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "sim/contact/contact_batch.hpp"
+#include "sim/core/neighbor_update.hpp"
 #include "sim/core/simulation_error.hpp"
 
 namespace jam {
@@ -136,18 +137,27 @@ void pair_forces(World& world, std::size_t& bad) {
     // Heap, not stack: a batch is some 40 KB, more than a worker thread may have to spare.
     auto batcher = std::make_unique<PairBatcher>(world);
     PairBatcher& pb = *batcher;
+    // Local copies: the batch's stores could alias the vectors' own members, and the
+    // compiler would reload every pointer and the box for each entry.
+    const Box box = world.box;
+    const Vec3* const x = p.x.data();
+    const double* const radius = p.radius.data();
+    const std::uint32_t* const start = nl.start.data();
+    const std::uint32_t* const partner = nl.j.data();
+    const std::uint8_t* const active = nl.active.data();
 #pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
       p.force[i] = Vec3::Zero();
       p.torque[i] = Vec3::Zero();
-      const Vec3 xi = p.x[i];
-      const double ri = p.radius[i];
-      for (std::uint32_t k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-        const std::uint32_t j = nl.j[k];
-        const Vec3 d = world.box.separation(xi, p.x[j]);
-        const double rsum = ri + p.radius[j];
+      const Vec3 xi = x[i];
+      const double ri = radius[i];
+      const std::uint32_t end = start[i + 1];
+      for (std::uint32_t k = start[i]; k < end; ++k) {
+        const std::uint32_t j = partner[k];
+        const Vec3 d = box.separation(xi, x[j]);
+        const double rsum = ri + radius[j];
         const double d2 = d.squaredNorm();
-        pb.add(i, k, j, d, d2, rsum, (nl.active[k] != 0) | (d2 < rsum * rsum));
+        pb.add(i, k, j, d, d2, rsum, (active[k] != 0) | (d2 < rsum * rsum));
       }
     }
     pb.flush();
@@ -272,11 +282,14 @@ void wall_contacts_of_block(World& world, std::size_t begin, std::size_t end, Wa
   wb.flush();
 }
 
-}  // namespace
-
-void compute_forces(World& world) {
+// kClose: also the step's closing half kick, done in the same pass over the particles as
+// their sums (the same operations in the same order as a separate pass), and the first
+// particle by index whose state is not finite.
+template <bool kClose>
+std::size_t forces_and_sums(World& world) {
   Particles& p = world.p;
   const std::size_t n = p.size();
+  refresh_moving_wall_marks(world);
   std::size_t bad = std::numeric_limits<std::size_t>::max();
   const double t0 = omp_get_wtime();
   pair_forces(world, bad);
@@ -288,12 +301,14 @@ void compute_forces(World& world) {
   const std::size_t nw = world.walls.size();
   const std::size_t nblocks = (n + kBlock - 1) / kBlock;
   std::vector<Vec3> block_force(nblocks * nw, Vec3::Zero());
+  const double half_dt = 0.5 * world.dt;
+  std::size_t not_finite = std::numeric_limits<std::size_t>::max();
 
 #pragma omp parallel if (n >= kParallelMin)
   {
     auto batcher = std::make_unique<WallBatcher>(world);
     WallBatcher& wb = *batcher;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) reduction(min : not_finite)
     for (std::size_t b = 0; b < nblocks; ++b) {
       Vec3* wall_force = block_force.data() + b * nw;
       const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
@@ -315,6 +330,12 @@ void compute_forces(World& world) {
         }
         p.force[i] = f;
         p.torque[i] = t;
+        if constexpr (kClose) {
+          p.v[i] += (half_dt * p.inv_mass[i]) * f;
+          p.omega[i] += (half_dt * p.inv_inertia[i]) * t;
+          if (!(p.x[i].allFinite() && p.v[i].allFinite() && p.omega[i].allFinite()))
+            not_finite = std::min(not_finite, i);
+        }
       }
     }
   }
@@ -323,6 +344,13 @@ void compute_forces(World& world) {
     for (std::size_t b = 0; b < nblocks; ++b) total += block_force[b * nw + wi];
     world.walls[wi].force = total;
   }
+  return not_finite;
 }
+
+}  // namespace
+
+void compute_forces(World& world) { forces_and_sums<false>(world); }
+
+std::size_t compute_forces_and_close_step(World& world) { return forces_and_sums<true>(world); }
 
 }  // namespace jam

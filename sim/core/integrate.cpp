@@ -22,20 +22,6 @@ void update_walls(World& world) {
 
 namespace {
 
-// The closing half kick, which also looks for a non-finite state in the same
-// pass (the first bad particle by index, whatever the thread count).
-std::size_t half_kick_and_check(Particles& p, double half_dt) {
-  const std::size_t n = p.size();
-  std::size_t first = std::numeric_limits<std::size_t>::max();
-#pragma omp parallel for schedule(static) if (n >= kParallelMin) reduction(min : first)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.v[i] += (half_dt * p.inv_mass[i]) * p.force[i];
-    p.omega[i] += (half_dt * p.inv_inertia[i]) * p.torque[i];
-    if (!(p.x[i].allFinite() && p.v[i].allFinite() && p.omega[i].allFinite())) first = std::min(first, i);
-  }
-  return first;
-}
-
 [[noreturn]] void throw_not_finite(const World& world, std::int64_t step, std::size_t i) {
   throw SimulationError(step, world.p.id[i], "position or velocity is not finite");
 }
@@ -83,13 +69,11 @@ void advance(World& world) {
     world.timers.neighbor += t2 - t1;
     t1 = t2;
   }
-  compute_forces(world);
-  const double t2 = omp_get_wtime();
-  world.timers.force += t2 - t1;
-  const std::size_t bad = half_kick_and_check(world.p, 0.5 * world.dt);
+  // The closing half kick is part of the per-particle sums (counted in the force timer).
+  const std::size_t bad = compute_forces_and_close_step(world);
+  world.timers.force += omp_get_wtime() - t1;
   ++world.step;
   if (bad != std::numeric_limits<std::size_t>::max()) throw_not_finite(world, world.step, bad);
-  world.timers.integrate += omp_get_wtime() - t2;
 }
 
 void advance(World& world, std::int64_t n) {

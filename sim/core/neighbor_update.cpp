@@ -104,20 +104,43 @@ void build_cap_list(const World& world, const CapList* old, const std::vector<st
 
 }  // namespace
 
-// A static wall (plane, cone) farther than the skin cannot be reached before the next
-// rebuild (particles move at most (skin - |delta_c|) / 2 until then).
+// A wall farther than the skin at a rebuild cannot be reached before the next one: particles
+// move at most (skin - |delta_c|) / 2 until then. A moving wall (block, cone with a path) only
+// translates, so its distance to a point changes by at most its own displacement: it is marked
+// with a slack of one more skin, and marked anew (refresh_moving_wall_marks) once it has moved
+// that far. A skipped wall is one whose contact would have returned at once (not active, no
+// overlap), so the marks change no result, only the work.
+namespace {
+double moving_wall_slack(const World& world) { return world.skin; }
+}  // namespace
+
 void mark_walls_near(World& world) {
   const std::size_t n = world.p.size(), nw = world.walls.size();
   world.wall_near.assign(n, 0);
+  world.wall_mark_offset.resize(nw);
+  const double slack = moving_wall_slack(world);
   for (std::size_t k = 0; k < nw; ++k) {
-    const std::uint64_t bit = k < 64 ? std::uint64_t{1} << k : 0;
     const Wall& wall = world.walls[k];
+    world.wall_mark_offset[k] = wall.offset;
+    if (wall.kind == WallKind::rough_plane) continue;
+    const std::uint64_t bit = k < 64 ? std::uint64_t{1} << k : 0;
+    const double reach = is_static_surface(wall) ? world.skin : world.skin + slack;
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
-      const bool near = k >= 64 || !is_static_surface(wall) || world.wall_contacts.active[k * n + i] ||
-                        wall_hit(wall, world.x_at_build[i]).dist - world.p.radius[i] < world.skin;
+      const bool near = k >= 64 || world.wall_contacts.active[k * n + i] ||
+                        wall_hit(wall, world.x_at_build[i]).dist - world.p.radius[i] < reach;
       if (near) world.wall_near[i] |= bit;
     }
   }
+}
+
+void refresh_moving_wall_marks(World& world) {
+  const double slack = moving_wall_slack(world);
+  bool stale = world.wall_mark_offset.size() != world.walls.size();
+  for (std::size_t k = 0; !stale && k < world.walls.size(); ++k)
+    stale = !is_static_surface(world.walls[k]) &&
+            (world.walls[k].offset - world.wall_mark_offset[k]).squaredNorm() > slack * slack;
+  if (stale) mark_walls_near(world);
 }
 
 void rebuild_neighbors(World& world) {

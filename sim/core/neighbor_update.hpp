@@ -11,5 +11,7 @@ double rebuild_threshold(const World& world);
 void rebuild_neighbors(World& world);
 // Which walls each particle may reach before the next rebuild (World::wall_near).
 void mark_walls_near(World& world);
+// Marks them anew when a moving wall has used up its slack since the last marking.
+void refresh_moving_wall_marks(World& world);
 
 }  // namespace jam

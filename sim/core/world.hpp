@@ -70,9 +70,11 @@ struct World {
   double detach_margin = 0.0;  // largest |delta_c| of any pair type [m]
   double max_radius = 0.0;
   std::vector<Vec3> x_at_build;  // positions at the last neighbour build
-  // Bit k set: particle i may touch wall k before the next rebuild (static
-  // planes far away are skipped; moving blocks and the rough base always count).
+  // Bit k set: particle i may touch wall k before the next rebuild, or, for a moving
+  // wall, before that wall has moved more than the skin since wall_mark_offset[k]
+  // (mark_walls_near). The rough base's caps have lists of their own.
   std::vector<std::uint64_t> wall_near;
+  std::vector<Vec3> wall_mark_offset;  // each wall's offset when wall_near was marked
   bool needs_rebuild = true;
 
   std::int64_t removed = 0;  // particles that left the box, since the start

@@ -24,7 +24,10 @@ struct Box {
   }
   double wrap_y(double y) const {
     const double width = width_y();
-    double r = std::fmod(y - lower.y(), width);
+    // Inside the box fmod would return its argument exactly: skip it (every particle, every step).
+    const double inside = y - lower.y();
+    if (inside >= 0.0 && inside < width) return lower.y() + inside;
+    double r = std::fmod(inside, width);
     if (r < 0.0) r += width;
     return lower.y() + r;
   }
