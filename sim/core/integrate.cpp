@@ -34,6 +34,7 @@ bool kick_drift(World& world) {
   Particles& p = world.p;
   const std::size_t n = p.size();
   const double dt = world.dt, half_dt = 0.5 * world.dt;
+  const Box box = world.box;
   double max_d2 = 0.0;
   int left = 0;
   std::size_t bad = std::numeric_limits<std::size_t>::max();
@@ -44,10 +45,10 @@ bool kick_drift(World& world) {
     p.omega[i] += (half_dt * p.inv_inertia[i]) * p.torque[i];
     if (!p.v[i].allFinite()) bad = std::min(bad, i);
     Vec3 x = p.x[i] + dt * p.v[i];
-    x.y() = world.box.wrap_y(x.y());
+    x.y() = box.wrap_y(x.y());
     p.x[i] = x;
-    max_d2 = std::max(max_d2, world.box.separation(x, world.x_at_build[i]).squaredNorm());
-    left |= world.box.contains_xz(x) ? 0 : 1;
+    max_d2 = std::max(max_d2, box.separation(x, world.x_at_build[i]).squaredNorm());
+    left |= box.contains_xz(x) ? 0 : 1;
   }
   if (bad != std::numeric_limits<std::size_t>::max()) throw_not_finite(world, world.step + 1, bad);  // the step being taken
   const double thr = rebuild_threshold(world);

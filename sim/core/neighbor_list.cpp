@@ -37,14 +37,21 @@ CellGrid make_cell_grid(const Box& box, double min_cell) {
   return g;
 }
 
+namespace {
+std::vector<int> cells_of(const Particles& p, const CellGrid& grid) {
+  const std::size_t n = p.size();
+  std::vector<int> cell(n);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) cell[i] = grid.cell_of(p.x[i]);
+  return cell;
+}
+}  // namespace
+
 std::vector<std::size_t> cell_order(const Particles& p, const CellGrid& grid) {
   const std::size_t ncell = static_cast<std::size_t>(grid.nx) * grid.ny * grid.nz;
   std::vector<std::uint32_t> count(ncell + 1, 0);
-  std::vector<int> cell(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    cell[i] = grid.cell_of(p.x[i]);
-    ++count[static_cast<std::size_t>(cell[i]) + 1];
-  }
+  const std::vector<int> cell = cells_of(p, grid);
+  for (std::size_t i = 0; i < p.size(); ++i) ++count[static_cast<std::size_t>(cell[i]) + 1];
   for (std::size_t c = 0; c < ncell; ++c) count[c + 1] += count[c];
   std::vector<std::size_t> order(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) order[count[static_cast<std::size_t>(cell[i])]++] = i;
@@ -56,11 +63,8 @@ void build_pair_list(const Particles& p, const Box& box, const CellGrid& g, doub
   const std::size_t ncell = static_cast<std::size_t>(g.nx) * g.ny * g.nz;
   // Bin particles (their current order is kept inside each cell).
   std::vector<std::uint32_t> cell_start(ncell + 1, 0), cell_items(n);
-  std::vector<int> cell(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    cell[i] = g.cell_of(p.x[i]);
-    ++cell_start[static_cast<std::size_t>(cell[i]) + 1];
-  }
+  const std::vector<int> cell = cells_of(p, g);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start[static_cast<std::size_t>(cell[i]) + 1];
   for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
   {
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
@@ -157,8 +161,8 @@ void build_pair_list(const Particles& p, const Box& box, const CellGrid& g, doub
   }
 
   const std::size_t m = out.j.size();
-  out.hist.assign(m, ContactHistory{});
-  out.active.assign(m, 0);
+  parallel_fill(out.hist, m, ContactHistory{});
+  parallel_fill(out.active, m, std::uint8_t{0});
   index_reverse_slots(out);
 }
 
@@ -172,8 +176,8 @@ bool index_reverse_slots(PairList& nl) {
     if (k >= m || nl.rev_slot[k] != kUnset) return false;
     nl.rev_slot[k] = static_cast<std::uint32_t>(q);
   }
-  nl.force.assign(m, PairList::no_force());
-  nl.torque_j.assign(m, PairList::no_torque());
+  parallel_fill(nl.force, m, PairList::no_force());
+  parallel_fill(nl.torque_j, m, PairList::no_torque());
   return true;
 }
 

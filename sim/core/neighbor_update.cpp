@@ -161,6 +161,7 @@ void rebuild_neighbors(World& world) {
     if (keep[i]) order.push_back(i);
 
   PairList old_nl = std::move(world.nl);
+  world.nl = std::move(world.nl_spare);  // build_pair_list sets every field anew
   CapList old_caps = std::move(world.caps);
   WallContacts old_walls = std::move(world.wall_contacts);
   const bool had_lists = !old_nl.start.empty();
@@ -178,12 +179,14 @@ void rebuild_neighbors(World& world) {
   world.wall_contacts.force.assign(nw * n, Vec3::Zero());
   if (had_lists && !old_walls.hist.empty())
     for (std::size_t k = 0; k < nw; ++k)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
       for (std::size_t i = 0; i < n; ++i) {
         world.wall_contacts.hist[k * n + i] = old_walls.hist[k * n_old + order[i]];
         world.wall_contacts.active[k * n + i] = old_walls.active[k * n_old + order[i]];
         world.wall_contacts.force[k * n + i] = old_walls.force[k * n_old + order[i]];
       }
   mark_walls_near(world);
+  world.nl_spare = std::move(old_nl);
   world.needs_rebuild = false;
   ++world.timers.rebuilds;
 }

@@ -1,3 +1,4 @@
+#include "sim/core/parallel.hpp"
 #include "sim/core/particles.hpp"
 
 #include <numbers>
@@ -24,9 +25,10 @@ void Particles::resize(std::size_t n) {
 namespace {
 template <class T>
 void permute_one(std::vector<T>& a, const std::vector<std::size_t>& order) {
-  std::vector<T> out;
-  out.reserve(order.size());
-  for (std::size_t k : order) out.push_back(a[k]);
+  std::vector<T> out(order.size());
+  const std::size_t m = order.size();
+#pragma omp parallel for schedule(static) if (m >= kParallelMin)
+  for (std::size_t k = 0; k < m; ++k) out[k] = a[order[k]];
   a.swap(out);
 }
 }  // namespace

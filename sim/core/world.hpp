@@ -58,6 +58,7 @@ struct World {
   RoughBase rough;
   Particles p;
   PairList nl;
+  PairList nl_spare;  // the list before the last rebuild: its buffers are reused by the next
   CapList caps;
   WallContacts wall_contacts;
   CellGrid grid;
