@@ -153,6 +153,7 @@ void BM_Settled10k_NoCohesionNoRolling(benchmark::State& state) {
 }
 void BM_Bed5k(benchmark::State& state) { run(state, bed_scene(1, true, Law::full)); }
 void BM_Bed20k(benchmark::State& state) { run(state, bed_scene(2, false, Law::full)); }
+void BM_Bed30k(benchmark::State& state) { run(state, bed_scene(3, false, Law::full)); }  // the paper case's size
 void BM_Bed80k(benchmark::State& state) { run(state, bed_scene(8, false, Law::full)); }
 
 // One neighbour-list rebuild of the 10k bed (sort, list, history carry-over).
@@ -171,6 +172,7 @@ BENCHMARK(BM_Settled10k)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillis
 BENCHMARK(BM_Settled10k_NoCohesionNoRolling)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(6);
 BENCHMARK(BM_Bed5k)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(6);
 BENCHMARK(BM_Bed20k)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(6);
+BENCHMARK(BM_Bed30k)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(6);
 BENCHMARK(BM_Bed80k)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(6);
 
 BENCHMARK_MAIN();
