@@ -112,6 +112,16 @@ void build_cap_list(const World& world, const CapList* old, const std::vector<st
 // overlap), so the marks change no result, only the work.
 namespace {
 double moving_wall_slack(const World& world) { return world.skin; }
+
+// The displacement since the rebuild is bounded as a minimum image, but walls are met at
+// raw positions: a particle that crossed the periodic boundary in y is a width away from
+// where it was built. So the nearest of the three images counts.
+double nearest_image_distance(const World& world, const Wall& wall, const Vec3& x) {
+  const double width = world.box.width_y();
+  double d = wall_hit(wall, x).dist;
+  for (const double shift : {-width, width}) d = std::min(d, wall_hit(wall, x + Vec3(0, shift, 0)).dist);
+  return d;
+}
 }  // namespace
 
 void mark_walls_near(World& world) {
@@ -128,7 +138,7 @@ void mark_walls_near(World& world) {
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
       const bool near = k >= 64 || world.wall_contacts.active[k * n + i] ||
-                        wall_hit(wall, world.x_at_build[i]).dist - world.p.radius[i] < reach;
+                        nearest_image_distance(world, wall, world.x_at_build[i]) - world.p.radius[i] < reach;
       if (near) world.wall_near[i] |= bit;
     }
   }
