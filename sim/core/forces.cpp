@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <memory>
 
@@ -265,13 +266,19 @@ void wall_contacts_of_block(World& world, std::size_t begin, std::size_t end, Wa
       wb.add(i, static_cast<std::int32_t>(wi), pp, hit.n, ri - hit.dist, ri, 0.0, vel, world.wall_contacts.hist[slot],
              world.wall_contacts.active[slot], world.wall_contacts.force[slot]);
     }
-    if (rough_wall >= 0) {
+    if (rough_wall >= 0 && world.caps.start[i] != world.caps.start[i + 1]) {
       const RoughBase& rb = world.rough;
       const PairParams& pp = world.pairs(p.species[i], world.walls[static_cast<std::size_t>(rough_wall)].material);
       const double r_eff = reduced(ri, rb.cap_radius);
+      // Most caps in reach do not touch: |d|^2 clearly past (r + R)^2 (by far more than the
+      // rounding of the square root) is a cap that the exact test below would skip too.
+      const double touch = ri + rb.cap_radius;
+      const double clear2 = touch * touch * (1.0 + 1e-12);
       for (std::uint32_t k = world.caps.start[i]; k < world.caps.start[i + 1]; ++k) {
         const Vec3 d = world.box.separation(p.x[i], rb.centres[world.caps.cap[k]]);
-        const double dist = d.norm();
+        const double d2 = d.squaredNorm();
+        if (!world.caps.active[k] && d2 > clear2) continue;
+        const double dist = std::sqrt(d2);
         const double overlap = ri + rb.cap_radius - dist;
         if (!world.caps.active[k] && overlap <= 0.0) continue;
         wb.add(i, rough_wall, pp, d / dist, overlap, r_eff, rb.cap_radius - 0.5 * overlap, Vec3::Zero(),

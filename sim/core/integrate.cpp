@@ -30,7 +30,12 @@ namespace {
 // largest squared displacement since the last neighbour build and whether
 // anyone left the box. A non-finite particle is reported here, before the
 // rebuild could mistake it for one that left.
-bool kick_drift(World& world) {
+struct Drift {
+  bool stale = false;  // a particle moved far enough to need a new list
+  bool left = false;   // a particle left the box (x or z)
+};
+
+Drift kick_drift(World& world) {
   Particles& p = world.p;
   const std::size_t n = p.size();
   const double dt = world.dt, half_dt = 0.5 * world.dt;
@@ -52,20 +57,26 @@ bool kick_drift(World& world) {
   }
   if (bad != std::numeric_limits<std::size_t>::max()) throw_not_finite(world, world.step + 1, bad);  // the step being taken
   const double thr = rebuild_threshold(world);
-  return left != 0 || max_d2 > thr * thr;
+  return {max_d2 > thr * thr, left != 0};
 }
 
 }  // namespace
 
 void advance(World& world) {
   double t0 = omp_get_wtime();
-  const bool stale = kick_drift(world);
+  const Drift drift = kick_drift(world);
   world.time = static_cast<double>(world.step + 1) * world.dt;
   update_walls(world);
   double t1 = omp_get_wtime();
   world.timers.integrate += t1 - t0;
-  if (stale || world.needs_rebuild) {
-    rebuild_neighbors(world);
+  // A particle that left the box is removed from the lists as they are (remove_departed);
+  // a new list is built only when one is due anyway. Particles leave often while the heap
+  // falls off the far end (a rebuild every 15 steps when each departure forced one).
+  if (drift.stale || world.needs_rebuild || drift.left) {
+    if (drift.stale || world.needs_rebuild)
+      rebuild_neighbors(world);
+    else
+      remove_departed(world);
     const double t2 = omp_get_wtime();
     world.timers.neighbor += t2 - t1;
     t1 = t2;

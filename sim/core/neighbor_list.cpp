@@ -150,7 +150,15 @@ void build_pair_list(const Particles& p, const Box& box, const CellGrid& g, doub
   out.j.reserve(out.start[n]);
   for (const auto& buf : buffers) out.j.insert(out.j.end(), buf.begin(), buf.end());
 
-  // Reverse index by counting sort over partners; entries stay in increasing order.
+  const std::size_t m = out.j.size();
+  parallel_fill(out.hist, m, ContactHistory{});
+  parallel_fill(out.active, m, std::uint8_t{0});
+  index_partners(out);
+}
+
+void index_partners(PairList& out) {
+  // Counting sort over partners; entries stay in increasing order.
+  const std::size_t n = out.start.size() - 1;
   out.rev_start.assign(n + 1, 0);
   for (std::uint32_t jj : out.j) ++out.rev_start[jj + 1];
   for (std::size_t i = 0; i < n; ++i) out.rev_start[i + 1] += out.rev_start[i];
@@ -159,10 +167,6 @@ void build_pair_list(const Particles& p, const Box& box, const CellGrid& g, doub
     std::vector<std::uint32_t> fill(out.rev_start.begin(), out.rev_start.end() - 1);
     for (std::size_t e = 0; e < out.j.size(); ++e) out.rev_entry[fill[out.j[e]]++] = static_cast<std::uint32_t>(e);
   }
-
-  const std::size_t m = out.j.size();
-  parallel_fill(out.hist, m, ContactHistory{});
-  parallel_fill(out.active, m, std::uint8_t{0});
   index_reverse_slots(out);
 }
 

@@ -73,6 +73,10 @@ void build_pair_list(const Particles& p, const Box& box, const CellGrid& grid, d
 // a permutation of the entries.
 bool index_reverse_slots(PairList& nl);
 
+// The reverse index (rev_start, rev_entry, rev_slot) of rows start/j, every entry's results
+// cleared.
+void index_partners(PairList& nl);
+
 // O(N^2) reference for the tests: all pairs (i < j) closer than r_i + r_j + skin.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& p, const Box& box,
                                                                        double skin);

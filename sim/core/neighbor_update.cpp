@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace jam {
 
@@ -151,6 +152,122 @@ void refresh_moving_wall_marks(World& world) {
     stale = !is_static_surface(world.walls[k]) &&
             (world.walls[k].offset - world.wall_mark_offset[k]).squaredNorm() > slack * slack;
   if (stale) mark_walls_near(world);
+}
+
+namespace {
+
+template <class T>
+void keep_rows(std::vector<T>& a, const std::vector<std::size_t>& order) {
+  std::vector<T> out(order.size());
+#pragma omp parallel for schedule(static) if (order.size() >= kParallelMin)
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = a[order[k]];
+  a.swap(out);
+}
+
+// Rows of the kept particles, without the entries of removed partners (map: old index ->
+// new, or kGone). map is increasing, so rows stay sorted and partners stay above their row.
+constexpr std::uint32_t kGone = std::numeric_limits<std::uint32_t>::max();
+
+void keep_pairs(const PairList& old, const std::vector<std::size_t>& order, const std::vector<std::uint32_t>& map,
+                PairList& out) {
+  const std::size_t n = order.size();
+  out.start.assign(n + 1, 0);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t count = 0;
+    for (std::uint32_t k = old.start[order[i]]; k < old.start[order[i] + 1]; ++k) count += map[old.j[k]] != kGone;
+    out.start[i + 1] = count;
+  }
+  for (std::size_t i = 0; i < n; ++i) out.start[i + 1] += out.start[i];
+  const std::size_t m = out.start[n];
+  out.j.resize(m);
+  out.hist.resize(m);
+  out.active.resize(m);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t e = out.start[i];
+    for (std::uint32_t k = old.start[order[i]]; k < old.start[order[i] + 1]; ++k) {
+      const std::uint32_t jj = map[old.j[k]];
+      if (jj == kGone) continue;
+      out.j[e] = jj;
+      out.hist[e] = old.hist[k];
+      out.active[e] = old.active[k];
+      ++e;
+    }
+  }
+  // Every touching entry's results are written again by the next force pass; the others
+  // hold the cleared values, as after a rebuild.
+  index_partners(out);
+}
+
+void keep_caps(CapList& caps, const std::vector<std::size_t>& order) {
+  if (caps.start.empty()) return;
+  CapList out;
+  const std::size_t n = order.size();
+  out.start.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) out.start[i + 1] = out.start[i] + caps.start[order[i] + 1] - caps.start[order[i]];
+  const std::size_t m = out.start[n];
+  out.cap.resize(m);
+  out.hist.resize(m);
+  out.active.resize(m);
+  out.force.resize(m);
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t e = out.start[i];
+    for (std::uint32_t k = caps.start[order[i]]; k < caps.start[order[i] + 1]; ++k, ++e) {
+      out.cap[e] = caps.cap[k];
+      out.hist[e] = caps.hist[k];
+      out.active[e] = caps.active[k];
+      out.force[e] = caps.force[k];
+    }
+  }
+  caps = std::move(out);
+}
+
+void keep_wall_contacts(WallContacts& wc, std::size_t nw, std::size_t n_old, const std::vector<std::size_t>& order) {
+  if (wc.hist.empty()) return;
+  WallContacts out;
+  const std::size_t n = order.size();
+  out.hist.resize(nw * n);
+  out.active.resize(nw * n);
+  out.force.resize(nw * n);
+  for (std::size_t k = 0; k < nw; ++k)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+    for (std::size_t i = 0; i < n; ++i) {
+      out.hist[k * n + i] = wc.hist[k * n_old + order[i]];
+      out.active[k * n + i] = wc.active[k * n_old + order[i]];
+      out.force[k * n + i] = wc.force[k * n_old + order[i]];
+    }
+  wc = std::move(out);
+}
+
+}  // namespace
+
+std::size_t remove_departed(World& world) {
+  const std::size_t n_old = world.p.size();
+  std::vector<std::size_t> order;
+  order.reserve(n_old);
+  std::vector<std::uint32_t> map(n_old, kGone);
+  for (std::size_t i = 0; i < n_old; ++i) {
+    if (world.box.contains_xz(world.p.x[i])) {
+      map[i] = static_cast<std::uint32_t>(order.size());
+      order.push_back(i);
+    } else {
+      ++world.removed;
+      world.removed_ids.push_back(world.p.id[i]);
+    }
+  }
+  if (order.size() == n_old) return 0;
+  world.p.permute(order);
+  keep_rows(world.x_at_build, order);
+  keep_rows(world.wall_near, order);
+  PairList out = std::move(world.nl_spare);
+  keep_pairs(world.nl, order, map, out);
+  world.nl_spare = std::move(world.nl);
+  world.nl = std::move(out);
+  keep_caps(world.caps, order);
+  keep_wall_contacts(world.wall_contacts, world.walls.size(), n_old, order);
+  return n_old - order.size();
 }
 
 void rebuild_neighbors(World& world) {
