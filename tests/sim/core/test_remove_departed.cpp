@@ -1,8 +1,9 @@
 // Particles that leave the box are taken out of the lists as they are (remove_departed)
-// instead of by a rebuild. Followed by a rebuild, that gives the bits of the rebuild alone;
-// without one, the same contacts with the same histories and the same forces up to the
-// order of the sums; and a run in which particles leave all the time keeps the same bits
-// at one and two threads with far fewer rebuilds than departures.
+// instead of by a rebuild. Every list entry, cap, wall slot and mark stays with its particle;
+// followed by a rebuild, that gives the bits of the rebuild alone; without one, the same
+// contacts with the same histories and the same forces up to the order of the sums; and a
+// run in which particles leave all the time keeps the same bits at one and two threads with
+// far fewer rebuilds than departures.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -13,6 +14,7 @@
 #include "sim/core/forces.hpp"
 #include "sim/core/integrate.hpp"
 #include "sim/core/neighbor_update.hpp"
+#include "sim/core/parallel.hpp"
 #include "sim/core/world.hpp"
 #include "tests/support/scenes.hpp"
 
@@ -23,8 +25,8 @@ namespace test_remove_departed {
 
 // A cohesive bed of slightly overlapping spheres on a rough base, with a blade behind it;
 // drifting at `drift` towards the end of the box at x = 2 mm, where it leaves.
-Scene drifting_bed(double drift) {
-  Scene s = sand_scene(Vec3(0, 0, -4e-4), Vec3(2e-3, 1e-3, 1.5e-3));
+Scene drifting_bed(double drift, int layers = 9) {
+  Scene s = sand_scene(Vec3(0, 0, -4e-4), Vec3(2e-3, 1e-3, 0.2e-3 + 0.124e-3 * layers));
   WallSpec rough;
   rough.kind = WallKind::rough_plane;
   rough.name = "base";
@@ -38,23 +40,25 @@ Scene drifting_bed(double drift) {
   b.name = "blade";
   b.material = "sand";
   b.lower = Vec3(-0.3e-3, -1e-3, 0.15e-3);
-  b.upper = Vec3(-5e-6, 2e-3, 1.5e-3);
+  b.upper = Vec3(0.0, 2e-3, 3e-3);  // touching the first column's larger spheres
   b.motion.segments.push_back({0.0, 1.0, Vec3(drift, 0, 0), Vec3(drift, 0, 0)});
   s.walls.push_back(b);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> ur(58e-6, 64e-6), uv(-0.02, 0.02);
   for (int i = 0; i < 16; ++i)
     for (int j = 0; j < 8; ++j)
-      for (int k = 0; k < 9; ++k)
+      for (int k = 0; k < layers; ++k)
         add_particle(s, Vec3(0.062e-3 + 0.124e-3 * i, 0.062e-3 + 0.124e-3 * j, 0.062e-3 + 0.124e-3 * k), ur(rng),
                      Vec3(drift + uv(rng), uv(rng), uv(rng)));
   return s;
 }
 
-// Moves the particles of the last column out of the box, as if they had just left it.
-void push_out(World& w, double beyond_x) {
-  for (std::size_t i = 0; i < w.p.size(); ++i)
-    if (w.p.x[i].x() > beyond_x) w.p.x[i].x() = w.box.upper.x() + 1e-4;
+// Moves every seventh particle of the list's order out of the box (below it), as if it had
+// just left: the removed slots are spread over the whole order, so every index is remapped.
+std::size_t push_out(World& w) {
+  std::size_t moved = 0;
+  for (std::size_t i = 3; i < w.p.size(); i += 7, ++moved) w.p.x[i].z() = w.box.lower.z() - 1e-5;
+  return moved;
 }
 
 template <class T>
@@ -80,11 +84,11 @@ World settled(double drift) {
 
 TEST(RemoveDeparted, FollowedByARebuildItGivesTheBitsOfTheRebuildAlone) {
   World base = settled(0.0);
-  push_out(base, 1.5e-3);
+  const std::size_t moved = push_out(base);
   World alone = base, compacted = base;
   rebuild_neighbors(alone);
   const std::size_t gone = remove_departed(compacted);
-  ASSERT_GT(gone, 50u);
+  ASSERT_EQ(gone, moved);
   rebuild_neighbors(compacted);
   EXPECT_EQ(alone.removed, compacted.removed);
   expect_equal(alone.removed_ids, compacted.removed_ids, "removed_ids");
@@ -101,16 +105,72 @@ TEST(RemoveDeparted, FollowedByARebuildItGivesTheBitsOfTheRebuildAlone) {
   expect_equal(alone.wall_contacts.active, compacted.wall_contacts.active, "wall contacts active");
   expect_same_history(alone.wall_contacts.hist, compacted.wall_contacts.hist, "wall contacts hist");
   // The contacts are there to be carried: the test would show nothing on a dry bed.
-  std::size_t pair_contacts = 0, cap_contacts = 0;
+  std::size_t pair_contacts = 0, cap_contacts = 0, wall_contacts = 0;
   for (auto a : alone.nl.active) pair_contacts += a;
   for (auto a : alone.caps.active) cap_contacts += a;
+  for (auto a : alone.wall_contacts.active) wall_contacts += a;
   EXPECT_GT(pair_contacts, alone.p.size() / 4);
   EXPECT_GT(cap_contacts, 10u);
+  EXPECT_GT(wall_contacts, 3u);
+}
+
+// What a rebuild recomputes is checked here on its own: the compacted list, caps, wall slots,
+// build positions and marks are those of the particles they belonged to.
+TEST(RemoveDeparted, EveryListAndMarkStaysWithItsParticle) {
+  World before = settled(0.0);
+  push_out(before);
+  World after = before;
+  remove_departed(after);
+  std::map<std::int64_t, std::size_t> was;
+  for (std::size_t i = 0; i < before.p.size(); ++i) was[before.p.id[i]] = i;
+  const std::size_t n = after.p.size(), n_old = before.p.size(), nw = after.walls.size();
+  std::size_t checked_pairs = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t o = was.at(after.p.id[i]);
+    ASSERT_TRUE(after.x_at_build[i] == before.x_at_build[o]);
+    ASSERT_EQ(after.wall_near[i], before.wall_near[o]);
+    for (std::size_t k = 0; k < nw; ++k) {
+      ASSERT_EQ(after.wall_contacts.active[k * n + i], before.wall_contacts.active[k * n_old + o]);
+      ASSERT_TRUE(after.wall_contacts.force[k * n + i] == before.wall_contacts.force[k * n_old + o]);
+    }
+    ASSERT_EQ(after.caps.start[i + 1] - after.caps.start[i], before.caps.start[o + 1] - before.caps.start[o]);
+    for (std::uint32_t k = after.caps.start[i], q = before.caps.start[o]; k < after.caps.start[i + 1]; ++k, ++q) {
+      ASSERT_EQ(after.caps.cap[k], before.caps.cap[q]);
+      ASSERT_EQ(after.caps.active[k], before.caps.active[q]);
+      ASSERT_TRUE(after.caps.force[k] == before.caps.force[q]);
+      ASSERT_TRUE(after.caps.hist[k].xi == before.caps.hist[q].xi);
+    }
+    // Pair rows: sorted, partners above the row, each entry the old one of the same two ids.
+    for (std::uint32_t k = after.nl.start[i]; k < after.nl.start[i + 1]; ++k) {
+      const std::uint32_t j = after.nl.j[k];
+      ASSERT_GT(j, i);
+      if (k > after.nl.start[i]) {
+        ASSERT_GT(j, after.nl.j[k - 1]);
+      }
+      const std::int64_t e = before.nl.find(static_cast<std::uint32_t>(o), static_cast<std::uint32_t>(was.at(after.p.id[j])));
+      ASSERT_GE(e, 0);
+      ASSERT_EQ(after.nl.active[k], before.nl.active[static_cast<std::size_t>(e)]);
+      ASSERT_TRUE(after.nl.hist[k].xi == before.nl.hist[static_cast<std::size_t>(e)].xi);
+      ASSERT_EQ(after.nl.hist[k].sqrt_a, before.nl.hist[static_cast<std::size_t>(e)].sqrt_a);
+      // Results cleared until the next force pass; the reverse index points back at k.
+      ASSERT_TRUE(after.nl.force_of(k) == PairList::no_force());
+      ASSERT_EQ(after.nl.rev_entry[after.nl.rev_slot[k]], k);
+      ++checked_pairs;
+    }
+  }
+  // Every old entry between two kept particles is there.
+  std::size_t kept_entries = 0;
+  std::vector<bool> kept(n_old, false);
+  for (std::size_t i = 0; i < n; ++i) kept[was.at(after.p.id[i])] = true;
+  for (std::size_t o = 0; o < n_old; ++o)
+    for (std::uint32_t k = before.nl.start[o]; k < before.nl.start[o + 1]; ++k) kept_entries += kept[o] && kept[before.nl.j[k]];
+  EXPECT_EQ(checked_pairs, kept_entries);
+  EXPECT_EQ(after.nl.entries(), kept_entries);
 }
 
 TEST(RemoveDeparted, WithoutARebuildTheSameContactsGiveTheSameForcesUpToTheOrderOfTheSums) {
   World base = settled(0.0);
-  push_out(base, 1.5e-3);
+  push_out(base);
   World alone = base, compacted = base;
   rebuild_neighbors(alone);
   remove_departed(compacted);
@@ -143,21 +203,26 @@ TEST(RemoveDeparted, WithoutARebuildTheSameContactsGiveTheSameForcesUpToTheOrder
   for (std::size_t i = 0; i < alone.p.size(); ++i) {
     const std::size_t c = at.at(alone.p.id[i]);
     EXPECT_LE((alone.p.force[i] - compacted.p.force[c]).norm(), 1e-12 * f_scale) << "id " << alone.p.id[i];
+    EXPECT_LE((alone.p.torque[i] - compacted.p.torque[c]).norm(), 1e-12 * f_scale * 1e-4) << "id " << alone.p.id[i];
   }
   for (std::size_t k = 0; k < alone.walls.size(); ++k)
     EXPECT_LE((alone.walls[k].force - compacted.walls[k].force).norm(), 1e-12 * f_scale) << alone.walls[k].name;
 }
 
+// 2,304 particles, of which some 500 leave: the loops stay above kParallelMin throughout.
 std::vector<double> drift_run(int threads, std::int64_t& removed, std::int64_t& rebuilds, std::int64_t& departure_steps) {
+  const int threads_before = omp_get_max_threads();
   omp_set_num_threads(threads);
-  World w = make_world(drifting_bed(1.0));
+  World w = make_world(drifting_bed(1.0, 18));
   const std::int64_t r0 = w.timers.rebuilds;
   departure_steps = 0;
-  for (int s = 0; s < 4000; ++s) {
+  for (int s = 0; s < 1000; ++s) {
     const std::size_t before = w.p.size();
     advance(w);
     departure_steps += w.p.size() < before;
   }
+  omp_set_num_threads(threads_before);
+  EXPECT_GT(w.p.size(), kParallelMin);
   removed = w.removed;
   rebuilds = w.timers.rebuilds - r0;
   std::vector<double> out;
