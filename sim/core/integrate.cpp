@@ -72,8 +72,9 @@ void advance(World& world) {
   // A particle that left the box is removed from the lists as they are (remove_departed);
   // a new list is built only when one is due anyway. Particles leave often while the heap
   // falls off the far end (a rebuild every 15 steps when each departure forced one).
-  if (drift.stale || world.needs_rebuild || drift.left) {
-    if (drift.stale || world.needs_rebuild)
+  const bool rebuild = drift.stale || world.needs_rebuild;
+  if (rebuild || drift.left) {
+    if (rebuild)
       rebuild_neighbors(world);
     else
       remove_departed(world);

@@ -156,17 +156,24 @@ void refresh_moving_wall_marks(World& world) {
 
 namespace {
 
-template <class T>
-void keep_rows(std::vector<T>& a, const std::vector<std::size_t>& order) {
-  std::vector<T> out(order.size());
-#pragma omp parallel for schedule(static) if (order.size() >= kParallelMin)
-  for (std::size_t k = 0; k < order.size(); ++k) out[k] = a[order[k]];
-  a.swap(out);
-}
 
 // Rows of the kept particles, without the entries of removed partners (map: old index ->
 // new, or kGone). map is increasing, so rows stay sorted and partners stay above their row.
 constexpr std::uint32_t kGone = std::numeric_limits<std::uint32_t>::max();
+
+// Which particles are still in the box (x or z; y is periodic); the others are counted as
+// removed, in index order.
+std::vector<std::uint8_t> count_departed(World& world) {
+  const std::size_t n = world.p.size();
+  std::vector<std::uint8_t> keep(n, 1);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!world.box.contains_xz(world.p.x[i])) {
+      keep[i] = 0;
+      ++world.removed;
+      world.removed_ids.push_back(world.p.id[i]);
+    }
+  return keep;
+}
 
 void keep_pairs(const PairList& old, const std::vector<std::size_t>& order, const std::vector<std::uint32_t>& map,
                 PairList& out) {
@@ -245,22 +252,19 @@ void keep_wall_contacts(WallContacts& wc, std::size_t nw, std::size_t n_old, con
 
 std::size_t remove_departed(World& world) {
   const std::size_t n_old = world.p.size();
+  const std::vector<std::uint8_t> keep = count_departed(world);
   std::vector<std::size_t> order;
   order.reserve(n_old);
   std::vector<std::uint32_t> map(n_old, kGone);
-  for (std::size_t i = 0; i < n_old; ++i) {
-    if (world.box.contains_xz(world.p.x[i])) {
+  for (std::size_t i = 0; i < n_old; ++i)
+    if (keep[i]) {
       map[i] = static_cast<std::uint32_t>(order.size());
       order.push_back(i);
-    } else {
-      ++world.removed;
-      world.removed_ids.push_back(world.p.id[i]);
     }
-  }
   if (order.size() == n_old) return 0;
   world.p.permute(order);
-  keep_rows(world.x_at_build, order);
-  keep_rows(world.wall_near, order);
+  gather_rows(world.x_at_build, order);
+  gather_rows(world.wall_near, order);
   PairList out = std::move(world.nl_spare);
   keep_pairs(world.nl, order, map, out);
   world.nl_spare = std::move(world.nl);
@@ -272,16 +276,8 @@ std::size_t remove_departed(World& world) {
 
 void rebuild_neighbors(World& world) {
   const std::size_t n_old = world.p.size();
-  // Particles that left the box (x or z; y is periodic) are removed here, at
-  // the next rebuild, and counted.
-  std::vector<std::uint8_t> keep(n_old, 1);
-  for (std::size_t i = 0; i < n_old; ++i) {
-    if (!world.box.contains_xz(world.p.x[i])) {
-      keep[i] = 0;
-      ++world.removed;
-      world.removed_ids.push_back(world.p.id[i]);
-    }
-  }
+  // A particle that left the box in this step is removed (and counted) here too.
+  const std::vector<std::uint8_t> keep = count_departed(world);
   std::vector<std::size_t> order;
   order.reserve(n_old);
   for (std::size_t i : cell_order(world.p, world.grid))
@@ -301,17 +297,14 @@ void rebuild_neighbors(World& world) {
   build_cap_list(world, had_lists ? &old_caps : nullptr, order, world.caps);
 
   const std::size_t nw = world.walls.size();
-  world.wall_contacts.hist.assign(nw * n, ContactHistory{});
-  world.wall_contacts.active.assign(nw * n, 0);
-  world.wall_contacts.force.assign(nw * n, Vec3::Zero());
-  if (had_lists && !old_walls.hist.empty())
-    for (std::size_t k = 0; k < nw; ++k)
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-      for (std::size_t i = 0; i < n; ++i) {
-        world.wall_contacts.hist[k * n + i] = old_walls.hist[k * n_old + order[i]];
-        world.wall_contacts.active[k * n + i] = old_walls.active[k * n_old + order[i]];
-        world.wall_contacts.force[k * n + i] = old_walls.force[k * n_old + order[i]];
-      }
+  if (had_lists && !old_walls.hist.empty()) {
+    world.wall_contacts = std::move(old_walls);
+    keep_wall_contacts(world.wall_contacts, nw, n_old, order);
+  } else {
+    world.wall_contacts.hist.assign(nw * n, ContactHistory{});
+    world.wall_contacts.active.assign(nw * n, 0);
+    world.wall_contacts.force.assign(nw * n, Vec3::Zero());
+  }
   mark_walls_near(world);
   world.nl_spare = std::move(old_nl);
   world.needs_rebuild = false;

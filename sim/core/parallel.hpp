@@ -16,4 +16,13 @@ void parallel_fill(std::vector<T>& a, std::size_t m, const T& value) {
 #pragma omp parallel for schedule(static) if (m >= kParallelMin)
   for (std::size_t k = 0; k < m; ++k) out[k] = value;
 }
+// a[k] = a[order[k]] for every k of order (which may drop rows), on all threads.
+template <class T>
+void gather_rows(std::vector<T>& a, const std::vector<std::size_t>& order) {
+  std::vector<T> out(order.size());
+  const std::size_t m = order.size();
+#pragma omp parallel for schedule(static) if (m >= kParallelMin)
+  for (std::size_t k = 0; k < m; ++k) out[k] = a[order[k]];
+  a.swap(out);
+}
 }  // namespace jam

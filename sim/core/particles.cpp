@@ -23,31 +23,23 @@ void Particles::resize(std::size_t n) {
 }
 
 namespace {
-template <class T>
-void permute_one(std::vector<T>& a, const std::vector<std::size_t>& order) {
-  std::vector<T> out(order.size());
-  const std::size_t m = order.size();
-#pragma omp parallel for schedule(static) if (m >= kParallelMin)
-  for (std::size_t k = 0; k < m; ++k) out[k] = a[order[k]];
-  a.swap(out);
-}
 }  // namespace
 
 void Particles::permute(const std::vector<std::size_t>& order) {
-  permute_one(x, order);
-  permute_one(v, order);
-  permute_one(omega, order);
-  permute_one(force, order);
-  permute_one(torque, order);
-  permute_one(radius, order);
-  permute_one(mass, order);
-  permute_one(inv_mass, order);
-  permute_one(inertia, order);
-  permute_one(inv_inertia, order);
-  permute_one(inv_radius, order);
-  permute_one(inv_roll_mass, order);
-  permute_one(species, order);
-  permute_one(id, order);
+  gather_rows(x, order);
+  gather_rows(v, order);
+  gather_rows(omega, order);
+  gather_rows(force, order);
+  gather_rows(torque, order);
+  gather_rows(radius, order);
+  gather_rows(mass, order);
+  gather_rows(inv_mass, order);
+  gather_rows(inertia, order);
+  gather_rows(inv_inertia, order);
+  gather_rows(inv_radius, order);
+  gather_rows(inv_roll_mass, order);
+  gather_rows(species, order);
+  gather_rows(id, order);
 }
 
 void add_sphere(Particles& p, std::int64_t id, const Vec3& x, const Vec3& v, const Vec3& omega, double radius,
