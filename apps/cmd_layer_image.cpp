@@ -73,8 +73,10 @@ void run_layer_image(const LayerImageOptions& o) {
               l.threshold_grey, l.separability_grey);
   if (o.threshold != "otsu")
     std::printf(", %.3f flat-field; fitted light varies %.2fx", l.separability_flat, l.illumination_range);
-  std::printf(")\n  particles      %s, about %.0f um across; specks below %.0f um removed: %zu filled, %zu cleared\n",
-              o.particles.c_str(), l.particle_diameter * 1e6, l.speck_size * 1e6, l.specks_filled, l.specks_cleared);
+  std::printf(")\n  particles      %s, about %.0f um across; specks below %.0f um removed: %zu filled, %zu cleared"
+              " (%zu small patches that look like the base kept)\n",
+              o.particles.c_str(), l.particle_diameter * 1e6, l.speck_size * 1e6, l.specks_filled, l.specks_cleared,
+              l.small_patches_kept);
   if (l.blur_sigma_found) {
     const std::string what = l.blur_sigma_used > 0.0
                                  ? "deconvolved (Wiener) with sigma " + schema::fixed(l.blur_sigma_used, 2) + " px"
@@ -96,7 +98,8 @@ void add_layer_image_command(CLI::App& app) {
                      "(area, size, elongation, orientation), the empty fraction along x, an overlay");
   cmd->footer(
       "Thresholding is automatic: Otsu, or Otsu after a fitted flat-field correction when that separates the two "
-      "phases better (uneven light); specks smaller than a quarter of the particle size found are removed. Every "
+      "phases better (uneven light); specks smaller than a quarter of the particle size found are removed, except small "
+      "empty components that look like the open base (patches between dense grains). Every "
       "choice and its value is in summary.json (docs/layer-image.md).\n"
       "Examples:\n"
       "  jamscope layer-image layer.jpg --pixel-size 5e-6 --out photo1\n"
@@ -113,7 +116,7 @@ void add_layer_image_command(CLI::App& app) {
       ->default_str("auto");
   add_exact_number(cmd, "--speck-size", o->speck_size,
                    "components of either phase smaller than a disc this wide are removed [m]; default a quarter "
-                   "of the particle size found")
+                   "of the particle size found, keeping small empty components that look like the open base")
       ->each([o](const std::string&) { o->speck_given = true; });
   add_exact_number(cmd, "--blur-sigma", o->blur_sigma,
                    "Gaussian blur of the photo to deconvolve [px]; default the one measured on its edges (0: none)")

@@ -315,24 +315,30 @@ BlurFound blur_from_edges(const cv::Mat& grey, const cv::Mat& band) {
   return out;
 }
 
-// The noise of the photo: 1.4826 x the median absolute deviation of the base's grey more
-// than `clear` px from any grain (the base is flat, so what varies there is noise, JPEG's
-// blocks included); at least the 8-bit rounding's 1/sqrt 12.
-double base_noise(const cv::Mat& grey, const cv::Mat& mask, int clear) {
+// The open base's grey: the median and the noise (1.4826 x the median absolute deviation)
+// of the base more than `clear` px from any grain. The base is flat, so what varies there is
+// noise, JPEG's blocks included; the noise is at least the 8-bit rounding's 1/sqrt 12.
+// None when fewer than 100 such pixels are left (a dense layer).
+struct BaseGrey {
+  double median = 0.0, noise = 0.0;
+};
+
+std::optional<BaseGrey> open_base_grey(const cv::Mat& grey, const cv::Mat& mask, int clear) {
   cv::Mat base = mask == 0, inner;
   cv::erode(base, inner, cv::Mat::ones(2 * clear + 1, 2 * clear + 1, CV_8U));
   std::vector<float> v;
   for (int j = 0; j < grey.rows; ++j)
     for (int i = 0; i < grey.cols; ++i)
       if (inner.at<std::uint8_t>(j, i)) v.push_back(grey.at<std::uint8_t>(j, i));
-  const double floor = 1.0 / std::sqrt(12.0);
-  if (v.size() < 100) return floor;
+  if (v.size() < 100) return std::nullopt;
   auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
-  const float med = *mid;
-  for (float& x : v) x = std::abs(x - med);
+  BaseGrey out;
+  out.median = *mid;
+  for (float& x : v) x = std::abs(x - static_cast<float>(out.median));
   std::nth_element(v.begin(), mid, v.end());
-  return std::max(floor, 1.4826 * static_cast<double>(*mid));
+  out.noise = std::max(1.0 / std::sqrt(12.0), 1.4826 * static_cast<double>(*mid));
+  return out;
 }
 
 // Wiener deconvolution by a Gaussian of `sigma` px: W = H / (H^2 + K), H = exp(-2 pi^2
@@ -367,27 +373,50 @@ cv::Mat wiener_deblur(const cv::Mat& grey, double sigma, double noise) {
   return out;
 }
 
-// Components of `phase` (255) smaller than `min_pixels` become the other phase.
-std::size_t remove_specks(cv::Mat& mask, bool phase_is_particles, double min_pixels) {
+struct Specks {
+  std::size_t removed = 0, kept = 0;
+};
+
+// Components of `phase` (255) smaller than `min_pixels` become the other phase, except
+// those whose brightest grey in `grey` lies in `keep` (inclusive): there, small empty
+// components that look like the open base (real patches between grains) stay.
+
+Specks remove_specks(cv::Mat& mask, bool phase_is_particles, double min_pixels, const cv::Mat& grey,
+                     std::optional<std::pair<double, double>> keep) {
   cv::Mat phase = phase_is_particles ? mask.clone() : (mask == 0);
   cv::Mat labels, stats, centroids;
   // Empty patches are 4-connected (empty_patches.hpp), so particles are 8-connected.
   const int n = cv::connectedComponentsWithStats(phase, labels, stats, centroids, phase_is_particles ? 8 : 4, CV_32S);
-  std::vector<std::uint8_t> small(static_cast<std::size_t>(n), 0);
-  std::size_t removed = 0;
-  for (int c = 1; c < n; ++c)
-    if (stats.at<int>(c, cv::CC_STAT_AREA) < min_pixels) {
-      small[static_cast<std::size_t>(c)] = 1;
-      ++removed;
+  std::vector<int> brightest(static_cast<std::size_t>(n), -1);
+  if (keep)
+    for (int j = 0; j < mask.rows; ++j) {
+      const int* lrow = labels.ptr<int>(j);
+      const auto* g = grey.ptr<std::uint8_t>(j);
+      for (int i = 0; i < mask.cols; ++i) {
+        int& b = brightest[static_cast<std::size_t>(lrow[i])];
+        b = std::max(b, static_cast<int>(g[i]));
+      }
     }
-  if (removed == 0) return 0;
+  std::vector<std::uint8_t> small(static_cast<std::size_t>(n), 0);
+  Specks out;
+  for (int c = 1; c < n; ++c) {
+    if (stats.at<int>(c, cv::CC_STAT_AREA) >= min_pixels) continue;
+    const int b = brightest[static_cast<std::size_t>(c)];
+    if (keep && b >= keep->first && b <= keep->second) {
+      ++out.kept;
+      continue;
+    }
+    small[static_cast<std::size_t>(c)] = 1;
+    ++out.removed;
+  }
+  if (out.removed == 0) return out;
   for (int j = 0; j < mask.rows; ++j) {
     const int* lrow = labels.ptr<int>(j);
     auto* mrow = mask.ptr<std::uint8_t>(j);
     for (int i = 0; i < mask.cols; ++i)
       if (small[static_cast<std::size_t>(lrow[i])]) mrow[i] = phase_is_particles ? 0 : 255;
   }
-  return removed;
+  return out;
 }
 
 // Twice the area-weighted median inscribed radius of the grains [px]: the distance-transform maxima of
@@ -509,7 +538,7 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
   out.separability_grey = raw.separability;
   out.threshold_grey = raw.level;
   out.threshold_used = PhotoThreshold::otsu;
-  cv::Mat flat8;
+  cv::Mat flat8, measured;  // measured: the image the classes were finally taken from
   if (params.threshold != PhotoThreshold::otsu) {
     // Two starts for the flat field's iteration, the raw classes and the tiles' light; the
     // one whose classes end better separated is kept.
@@ -528,6 +557,7 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
   }
   {
     const cv::Mat& thresholded = out.threshold_used == PhotoThreshold::flat_field ? flat8 : grey;
+    measured = thresholded;
     out.threshold_otsu = out.threshold_grey;
     const cv::Mat band = boundary_band(mask);
     if (const auto edge = edge_level(thresholded, band)) {
@@ -544,8 +574,10 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
     const double sigma = params.blur_sigma ? *params.blur_sigma : (found >= 0.5 && found <= 3.0 ? found : 0.0);
     if (sigma > 0.0) {
       out.blur_sigma_used = sigma;
+      const auto base = open_base_grey(thresholded, mask, static_cast<int>(std::ceil(3.0 * sigma)) + 2);
       const cv::Mat sharp =
-          wiener_deblur(thresholded, sigma, base_noise(thresholded, mask, static_cast<int>(std::ceil(3.0 * sigma)) + 2));
+          wiener_deblur(thresholded, sigma, base.value_or(BaseGrey{0.0, 1.0 / std::sqrt(12.0)}).noise);
+      measured = sharp;
       const Otsu sharp_otsu = otsu(sharp);
       out.threshold_otsu = out.threshold_grey = sharp_otsu.level;
       mask = particles_at_or_below(sharp, sharp_otsu.level);
@@ -570,8 +602,19 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
   out.speck_size = params.speck_size.value_or(0.25 * out.particle_diameter);
   const double speck_px = out.speck_size / params.pixel_size;
   const double speck_pixels = std::numbers::pi * 0.25 * speck_px * speck_px;
-  out.specks_filled = remove_specks(mask, false, speck_pixels);
-  out.specks_cleared = remove_specks(mask, true, speck_pixels);
+  // A small empty component whose brightest pixel stands 5 noise sigmas above the level and
+  // is no brighter than the open base (5 sigmas above its median) is a patch between grains
+  // and stays: at 90 % cover the grain size found is that of clumps, and its quarter (the
+  // speck disc) is larger than many real patches, which were filled (1 point of empty area).
+  // Components at the level (noise) or brighter than the base (highlights on a grain) go.
+  // A --speck-size that was given removes every component below it.
+  std::optional<std::pair<double, double>> looks_like_base;
+  if (const auto base = params.speck_size ? std::nullopt : open_base_grey(measured, mask, 2))
+    looks_like_base = std::pair{out.threshold_grey + 5.0 * base->noise, base->median + 5.0 * base->noise};
+  const Specks empty_specks = remove_specks(mask, false, speck_pixels, measured, looks_like_base);
+  out.specks_filled = empty_specks.removed;
+  out.small_patches_kept = empty_specks.kept;
+  out.specks_cleared = remove_specks(mask, true, speck_pixels, measured, std::nullopt).removed;
 
   Raster& r = out.raster;
   r.region.x_min = roi[0] * params.pixel_size;

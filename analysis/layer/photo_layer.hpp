@@ -86,6 +86,7 @@ struct PhotoLayer {
   std::size_t particle_maxima = 0;        // distance maxima it came from
   double speck_size = 0.0;                // [m] used
   std::size_t specks_filled = 0;          // empty specks that became particle
+  std::size_t small_patches_kept = 0;     // empty components below the speck size kept: they look like the base
   std::size_t specks_cleared = 0;         // particle specks that became empty
   double profile_bin = 0.0;               // [m]
   std::vector<double> profile_x, profile_empty;  // bin centres [m], empty fraction per bin

@@ -63,6 +63,7 @@ nlohmann::json photo_summary_json(const PhotoLayer& l, const PhotoChoices& o, do
       {"speck_size", l.speck_size},
       {"speck_size_from", o.speck_given ? "--speck-size" : "a quarter of particle_diameter"},
       {"specks_filled", l.specks_filled},
+      {"small_patches_kept", l.small_patches_kept},
       {"specks_cleared", l.specks_cleared},
       {"patch_connectivity", 4},
       {"profile_bin_from", o.bin_given ? "--profile-bin" : "twice particle_diameter"}};

@@ -166,6 +166,12 @@ INSTANTIATE_TEST_SUITE_P(
                       // Blur up to 2 px: measured on the edges and deconvolved.
                       PhotoCase{"blurred_1_5", 0.6, {.blur_sigma = 1.5}}, PhotoCase{"blurred_2", 0.6, {.blur_sigma = 2.0}},
                       PhotoCase{"sparse_blurred_2", 0.25, {.blur_sigma = 2.0}},
+                      // Dense: the small patches between grains are smaller than the speck disc.
+                      PhotoCase{"dense_blurred_1_5", 0.9, {.blur_sigma = 1.5}},
+                      PhotoCase{"dense_blurred_2", 0.9, {.blur_sigma = 2.0}},
+                      PhotoCase{"dense_uneven_noisy", 0.9,
+                                {.blur_sigma = 1.5, .light_left = 0.5, .light_right = 1.1, .light_bow = 0.25, .noise_sigma = 8.0,
+                                 .jpeg_quality = 70}},
                       PhotoCase{"blurred_uneven_noisy", 0.6,
                                 {.blur_sigma = 1.5, .light_left = 0.5, .light_right = 1.1, .light_bow = 0.25, .noise_sigma = 8.0,
                                  .jpeg_quality = 70}}),
@@ -194,8 +200,46 @@ TEST(PhotoLayer, TheBlurIsMeasuredFromTheEdges) {
   EXPECT_NEAR(*noisy.blur_sigma_found, 1.5, 0.2);
 }
 
+TEST(PhotoLayer, ErrorAgainstBlurCoverAndCamera) {
+  // The table of docs/layer-image.md: the error of the empty fraction in points for dark
+  // grains (blur alone; with light 50-110 % and a bow, noise 8 and JPEG 70) and light grains
+  // (noise 6, JPEG 80), at 25, 60 and 90 % cover, blur 0 to 2 px, two scenes each. Within
+  // 1 point where docs/layer-image.md says so; the cells it lists as not yet within 1 point
+  // within 2, so that a change that makes them worse is seen.
+  struct Row {
+    const char* name;
+    Camera camera;
+  };
+  const Row rows[] = {
+      {"blur", {}},
+      {"uneven", {.light_left = 0.5, .light_right = 1.1, .light_bow = 0.25, .noise_sigma = 8.0, .jpeg_quality = 70}},
+      {"light", {.noise_sigma = 6.0, .jpeg_quality = 80, .light_particles = true}}};
+  const auto open = [](const std::string& row, double cover, double sigma) {
+    return (row == "light" && sigma >= 1.5 && cover > 0.5) || (row == "light" && sigma >= 2.0) ||
+           (row == "uneven" && sigma >= 2.0 && cover > 0.5 && cover < 0.8);
+  };
+  for (const Row& row : rows)
+    for (double cover : {0.25, 0.6, 0.9}) {
+      std::string line = std::string(row.name) + " " + std::to_string(cover).substr(0, 4) + ":";
+      for (double sigma : {0.0, 1.0, 1.5, 2.0})
+        for (unsigned seed : {11u, 12u}) {
+          const Scene s = make_scene(480, 320, cover, seed);
+          Camera c = row.camera;
+          c.blur_sigma = sigma;
+          const PhotoLayer l = analyse_photo(photograph(s, c, 5), params(!c.light_particles), row.name);
+          const double error = 100.0 * (l.patches.empty_fraction - s.empty_truth);
+          char cell[32];
+          std::snprintf(cell, sizeof cell, " %+.2f", error);
+          line += cell;
+          EXPECT_LE(std::abs(error), open(row.name, cover, sigma) ? 2.0 : 1.0)
+              << row.name << ", cover " << cover << ", sigma " << sigma << " px, scene " << seed;
+        }
+      std::printf("%s\n", line.c_str());
+    }
+}
+
 TEST(PhotoLayer, DeconvolutionCutsTheBlursBias) {
-  // At sigma = 2 px on half-covered layers the empty fraction reads 1.3-1.4 points low
+  // At sigma = 2 px on half-covered layers the empty fraction reads 1.1-1.4 points low
   // without the deconvolution; with it, within 0.8 and at most 0.7 of that. Switched off
   // (--blur-sigma 0) the old reading comes back; a sharp photo is left alone.
   for (unsigned seed : {11u, 12u}) {
@@ -209,7 +253,7 @@ TEST(PhotoLayer, DeconvolutionCutsTheBlursBias) {
     EXPECT_NEAR(corrected.blur_sigma_used, 2.0, 0.25);
     const double before = std::abs(raw.patches.empty_fraction - s.empty_truth);
     const double after = std::abs(corrected.patches.empty_fraction - s.empty_truth);
-    EXPECT_GT(before, 0.012) << "seed " << seed;
+    EXPECT_GT(before, 0.010) << "seed " << seed;
     EXPECT_LT(after, 0.008) << "seed " << seed;
     EXPECT_LT(after, 0.7 * before) << "seed " << seed;
     EXPECT_EQ(analyse_photo(photograph(s, {}, 5), params(), "sharp").blur_sigma_used, 0.0);
@@ -261,6 +305,24 @@ TEST(PhotoLayer, SpecksAreRemovedAndCounted) {
   PhotoParams none = params();
   none.speck_size = 0.0;
   EXPECT_GT(analyse_photo(img, none, "specks").patches.patches.size(), l.patches.patches.size() + 100);
+}
+
+TEST(PhotoLayer, SmallPatchesBetweenDenseGrainsStay) {
+  // At 90 % cover the grains merge into clumps, the grain size found is theirs (212 um for
+  // 70-180 um grains) and its speck disc (a quarter of it) is larger than many of the real
+  // patches between the grains. They look like the open base, so they stay: before
+  // 2026-12-24 they were filled and the sharp photo read 1.0 point low.
+  for (unsigned seed : {11u, 12u}) {
+    const Scene s = make_scene(480, 320, 0.9, seed);
+    const PhotoLayer l = analyse_photo(photograph(s, {}, 5), params(), "dense");
+    EXPECT_NEAR(l.patches.empty_fraction, s.empty_truth, 0.004) << "seed " << seed;
+    EXPECT_GT(l.small_patches_kept, 20u) << "seed " << seed;
+    const double speck_px = l.speck_size / 5e-6;
+    const auto below = std::count_if(l.patches.patches.begin(), l.patches.patches.end(), [&](const Patch& p) {
+      return p.area / 25e-12 < 0.25 * std::numbers::pi * speck_px * speck_px;
+    });
+    EXPECT_EQ(static_cast<std::size_t>(below), l.small_patches_kept) << "seed " << seed;
+  }
 }
 
 TEST(PhotoLayer, RoiAndProfile) {
