@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path rewrite_study_report(const fs::path& dir, const std::string& measured_csv) {
+fs::path rewrite_study_report(const fs::path& dir, const std::string& measured_csv, const std::string& beside) {
   const fs::path p = dir / "study.json";
   std::ifstream in(p);
   nlohmann::json j;
@@ -42,7 +42,11 @@ fs::path rewrite_study_report(const fs::path& dir, const std::string& measured_c
   const std::vector<report::MeasuredLayer> measured =
       measured_csv.empty() ? report::measured_from_json(j.contains("measured") ? j["measured"] : nlohmann::json(), p.string())
                            : report::read_measured_layers(measured_csv);
-  return report::write_study_report(dir, cases, title, measured).html;
+  // The same for the study drawn beside.
+  const std::optional<report::ReferenceStudy> reference =
+      beside.empty() ? report::reference_from_json(j.contains("reference") ? j["reference"] : nlohmann::json(), p.string())
+                     : std::optional<report::ReferenceStudy>(report::read_reference_study(beside));
+  return report::write_study_report(dir, cases, title, measured, reference).html;
 }
 
 }  // namespace
@@ -55,23 +59,30 @@ void add_report_command(CLI::App& app) {
       "  jamscope report jamscope-run        (a case folder: case.json + analysis/)\n"
       "  jamscope report paper-matrix        (a study folder: study.json and its cases)\n"
       "  jamscope report paper-matrix --measured photos.csv   (with empty areas measured on photos)\n"
+      "  jamscope report paper8 --beside quick24   (another study's means +- sd drawn beside, dashed)\n"
       "The interactive figures draw with Vega from Debian's libjs-vega, inlined into the page\n"
       "(JAMSCOPE_VEGA_DIR points elsewhere); the page loads nothing from outside.");
   auto dir = std::make_shared<std::string>();
   auto measured = std::make_shared<std::string>();
+  auto beside = std::make_shared<std::string>();
   cmd->add_option("DIR", *dir, "case folder (with case.json) or study folder (with study.json)")->required();
   cmd->add_option("--measured", *measured,
                   "study folders: CSV of empty areas measured on photos, drawn beside the cases (replaces those "
                   "of the last report; format in docs/pipeline.md)")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--beside", *beside,
+                  "study folders: another study folder whose (base, gap) means +- sd are drawn beside the cases in "
+                  "the gap figures and the headline table (replaces the one of the last report)")
+      ->check(CLI::ExistingDirectory);
   cmd->callback([=] {
     const fs::path d(*dir);
     fs::path written;
     if (fs::exists(d / "case.json")) {
       if (!measured->empty()) throw Error("--measured: for a study folder; " + d.string() + " is a case folder");
+      if (!beside->empty()) throw Error("--beside: for a study folder; " + d.string() + " is a case folder");
       written = report::write_case_report(d);
     } else if (fs::exists(d / "study.json")) {
-      written = rewrite_study_report(d, *measured);
+      written = rewrite_study_report(d, *measured, *beside);
     } else {
       throw IoError(d.string() + ": neither case.json nor study.json in it (expected a folder of 'jamscope run' or "
                                  "'jamscope study')");

@@ -106,8 +106,11 @@ ReanalyseOutcome reanalyse_study(const fs::path& dir, const std::string& self, c
                                 ? study["title"].get<std::string>()
                                 : "jamscope study, reanalysed";
   std::vector<report::MeasuredLayer> measured;
+  std::optional<report::ReferenceStudy> reference;
   if (study.is_object() && study.contains("measured"))
     measured = report::measured_from_json(study["measured"], (dir / "study.json").string());
+  if (study.is_object() && study.contains("reference"))
+    reference = report::reference_from_json(study["reference"], (dir / "study.json").string());
 
   if (options.study_scale) {
     std::vector<double> sigmas;
@@ -148,7 +151,7 @@ ReanalyseOutcome reanalyse_study(const fs::path& dir, const std::string& self, c
       report::write_pool_outputs(dir / "pooled_study_scale", r, title + " (one jam scale for the study)", measured);
     }
   }
-  out.report = report::write_study_report(dir, all, title, measured).html;
+  out.report = report::write_study_report(dir, all, title, measured, reference).html;
   return out;
 }
 

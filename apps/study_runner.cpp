@@ -80,6 +80,15 @@ void validate_plan(const StudyPlan& plan) {
   if (plan.jobs < 1) throw ConfigError("study", "jobs", "expected >= 1");
 }
 
+// A resumed study keeps the study its last report drew beside (jamscope report --beside).
+std::optional<report::ReferenceStudy> reference_of(const fs::path& dir) {
+  std::ifstream last(dir / "study.json");
+  if (!last) return std::nullopt;
+  const nlohmann::json j = nlohmann::json::parse(last, nullptr, false);
+  if (!j.is_object() || !j.contains("reference")) return std::nullopt;
+  return report::reference_from_json(j["reference"], (dir / "study.json").string());
+}
+
 // Read before any case runs: a bad file must not wait for hours of simulation to be found.
 // Without --measured, a resumed study keeps the measured layers of its last report.
 std::vector<report::MeasuredLayer> measured_layers_of(const StudyPlan& plan, const fs::path& dir) {
@@ -287,6 +296,7 @@ StudyPlan parse_study_text(const std::string& text, const std::string& path) {
 StudyOutcome run_study(const StudyPlan& plan, const fs::path& dir, const std::string& self) {
   validate_plan(plan);
   const std::vector<report::MeasuredLayer> measured = measured_layers_of(plan, dir);
+  const std::optional<report::ReferenceStudy> reference = reference_of(dir);
   schema::require_output_folder(dir, "write the study");
   schema::require_output_folder(dir / "cases", "write the study's cases");
   std::vector<Entry> entries = expand_matrix(plan, dir);
@@ -305,7 +315,7 @@ StudyOutcome run_study(const StudyPlan& plan, const fs::path& dir, const std::st
   const std::string title = plan.title.empty() ? "jamscope study: " + plan.preset + " preset, " +
                                                      std::to_string(entries.size()) + " cases"
                                                : plan.title;
-  out.report = report::write_study_report(dir, dirs, title, measured).html;
+  out.report = report::write_study_report(dir, dirs, title, measured, reference).html;
   return out;
 }
 

@@ -14,6 +14,7 @@
 #include "analysis/report/case_report.hpp"
 #include "analysis/formats/html.hpp"
 #include "analysis/report/paper_values.hpp"
+#include "analysis/report/reference_study.hpp"
 #include "analysis/report/case_explorer.hpp"
 #include "analysis/report/study_explorer.hpp"
 #include "analysis/formats/vega_bundle.hpp"
@@ -102,9 +103,31 @@ Color base_colour(const std::string& base) { return base == "rough" ? palette::v
 // x of a group: gap / D90 when the heap's D90 is known, else the gap in um.
 double gap_x(const Group& g, bool in_d90) { return in_d90 ? g.gap / g.d90 : g.gap * 1e6; }
 
-// Mean +- sd against the gap for each base, with the paper's values.
+// Another study's (base, gap) means in a figure's units: x as gap_x, y, and the sd (NaN
+// for one seed).
+struct ReferencePoint {
+  double x, y, sd;
+};
+
+std::vector<ReferencePoint> reference_points(const ReferenceStudy& r, const std::string& base, bool empty, bool in_d90) {
+  std::vector<ReferencePoint> out;
+  for (const ReferenceGroup& g : r.groups) {
+    if (g.base != base || g.cases == 0 || (in_d90 && !g.gap_over_d90)) continue;
+    const double y = empty ? 100.0 * g.empty_mean : g.phi_mean ? 1e6 * *g.phi_mean : kNaN;
+    if (!std::isfinite(y)) continue;
+    const double sd = empty && g.empty_sd ? 100.0 * *g.empty_sd : kNaN;
+    out.push_back({in_d90 ? *g.gap_over_d90 : g.gap_height * 1e6, y, sd});
+  }
+  std::sort(out.begin(), out.end(), [](const ReferencePoint& a, const ReferencePoint& b) { return a.x < b.x; });
+  return out;
+}
+
+// Mean +- sd against the gap for each base, with the paper's values, the layers measured on
+// photos and another study (dashed, hollow markers) where given. `key`: a layer key of
+// summary.json; a reference study gives empty_area_fraction and phi.
 Figure versus_gap(const std::vector<Group>& groups, const char* key, double scale, const std::string& ylabel,
-                  const std::string& title, bool with_paper, const std::vector<MeasuredPoint>& measured = {}) {
+                  const std::string& title, bool with_paper, const std::vector<MeasuredPoint>& measured = {},
+                  const std::optional<ReferenceStudy>& reference = std::nullopt) {
   const bool in_d90 = std::all_of(groups.begin(), groups.end(), [](const Group& g) { return g.d90 > 0.0; });
   Figure fig(1100, 560);
   fig.title(title);
@@ -139,6 +162,24 @@ Figure versus_gap(const std::vector<Group>& groups, const char* key, double scal
     ax.scatter(sx, sy, {MarkerShape::square, palette::blue, 11, false}, "paper, smooth base");
     ax.scatter(ux, uy, {MarkerShape::triangle_down, palette::blue, 11, false}, "paper, smooth: below this");
   }
+  if (reference)
+    for (const std::string base : {"rough", "smooth"}) {
+      const auto pts = reference_points(*reference, base, std::string(key) == "empty_area_fraction", in_d90);
+      if (pts.empty()) continue;
+      std::vector<double> x, y, ex, ey;
+      for (const ReferencePoint& p : pts) {
+        x.push_back(p.x);
+        y.push_back(p.y);
+        if (std::isfinite(p.sd)) {
+          ex.insert(ex.end(), {p.x, p.x, kNaN});
+          ey.insert(ey.end(), {p.y - p.sd, p.y + p.sd, kNaN});
+        }
+      }
+      const Color c = base_colour(base);
+      ax.plot(x, y, {c, 2, Dash::dashed}, reference->label + ", " + base + " base");
+      if (!ex.empty()) ax.plot(ex, ey, {c, 1, Dash::solid});
+      ax.scatter(x, y, {MarkerShape::circle, c, 9, false});
+    }
   for (const std::string base : {"rough", "smooth"}) {
     std::vector<double> mx, my;
     for (const MeasuredPoint& m : measured)
@@ -253,7 +294,7 @@ void explore_study(Html& h, const fs::path& dir, const std::vector<Case>& cases,
 }  // namespace
 
 StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& case_dirs, const std::string& title,
-                              const std::vector<MeasuredLayer>& measured) {
+                              const std::vector<MeasuredLayer>& measured, const std::optional<ReferenceStudy>& reference) {
   // One unreadable case (a damaged case.json, a deleted analysis) is listed
   // with its reason; it does not cost the report of the others.
   std::vector<Case> cases;
@@ -317,6 +358,14 @@ StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& 
     };
     rows.push_back({g.base, fixed(g.gap * 1e6, 0), g.d90 > 0 ? fixed(g.gap / g.d90, 2) : "-", std::to_string(e.n),
                     pm(np, 0), pm(e, 1), pm(ex, 1), paper(g), pm(phi, 1)});
+    if (reference) {
+      const ReferenceGroup* r =
+          reference_group_at(*reference, g.base, g.gap, g.d90 > 0 ? std::optional<double>(g.gap / g.d90) : std::nullopt);
+      rows.back().push_back(!r || r->cases == 0 ? "-"
+                                                : fixed(100.0 * r->empty_mean, 1) +
+                                                      (r->empty_sd ? " +- " + fixed(100.0 * *r->empty_sd, 1) : "") + " (" +
+                                                      std::to_string(r->cases) + ")");
+    }
     groups_json.push_back({{"base", g.base}, {"gap_height", g.gap}, {"gap_over_d90", g.d90 > 0 ? json(g.gap / g.d90) : json(nullptr)},
                            {"cases", e.n}, {"empty_area_fraction_mean", std::isfinite(e.mean) ? json(e.mean / 100.0) : json(nullptr)},
                            {"empty_area_fraction_sd", std::isfinite(e.sd) ? json(e.sd / 100.0) : json(nullptr)},
@@ -324,21 +373,28 @@ StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& 
                            {"phi_mean", std::isfinite(phi.mean) ? json(phi.mean * 1e-6) : json(nullptr)},
                            {"paper_empty_area", paper(g)}});
   }
-  h.table({"base", "gap [µm]", "gap / D90", "seeds analysed", "particles on layer", "empty [%] image",
-           "empty [%] exact", "paper (Fig. 3)", "phi [µm]"},
-          rows, {false, true, true, true, true, true, true, false, true});
+  std::vector<std::string> head{"base", "gap [µm]", "gap / D90", "seeds analysed", "particles on layer", "empty [%] image",
+                                 "empty [%] exact", "paper (Fig. 3)", "phi [µm]"};
+  std::vector<bool> numeric{false, true, true, true, true, true, true, false, true};
+  if (reference) {
+    head.push_back("empty [%] " + reference->label + " (seeds)");
+    numeric.push_back(true);
+    h.p("Beside: " + reference->label + " (" + reference->source + "), each gap and base as its mean +- sd over seeds.");
+  }
+  h.table(head, rows, numeric);
 
   const bool in_d90 = std::all_of(groups.begin(), groups.end(), [](const Group& g) { return g.d90 > 0.0; });
   const std::vector<MeasuredPoint> measured_points = place_measured(measured, cases, in_d90, h);
   explore_study(h, dir, cases, measured_points, in_d90);
   h.figure(versus_gap(groups, "empty_area_fraction", 100.0, "empty area [%]",
-                      "Empty area of the layer against the gap (paper Fig. 3)", true, measured_points)
+                      "Empty area of the layer against the gap (paper Fig. 3)", true, measured_points, reference)
                .encode_png(),
            "Empty-area percentage against the gap height, rough and smooth base (mean +- sd over seeds), with the "
-           "paper's values (paper Fig. 3)" + std::string(measured_points.empty() ? "" : " and the layers measured on photos"));
+           "paper's values (paper Fig. 3)" + std::string(measured_points.empty() ? "" : " and the layers measured on photos") +
+               (reference ? "; dashed: " + reference->label : std::string()));
   h.figure(psd_figure(groups).encode_png(), "Number fraction per size class in the layer for each gap, against the heap (paper Fig. 4)");
   h.figure(versus_gap(groups, "phi", 1e6, "phi = V_p / (L W) [µm]", "Particle volume per area of the layer (paper Fig. 5)",
-                      false)
+                      false, {}, reference)
                .encode_png(),
            "phi = V_p/(L W) against the gap height (paper Fig. 5)");
 
@@ -453,7 +509,8 @@ StudyFiles write_study_report(const fs::path& dir, const std::vector<fs::path>& 
   schema::write_file_atomically(files.csv, csv);
   schema::write_file_atomically(files.events_csv, events_csv);
   schema::write_file_atomically(files.json, json{{"schema", "jamscope.study/1"}, {"title", title}, {"groups", groups_json},
-                                          {"cases", cases_json}, {"measured", measured_json(measured)}}
+                                          {"cases", cases_json}, {"measured", measured_json(measured)},
+                                                 {"reference", reference_json(reference)}}
                                             .dump(2) +
                                         "\n");
   if (pooled) {

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "analysis/report/measured_layers.hpp"
+#include "analysis/report/reference_study.hpp"
 
 namespace jam::report {
 
@@ -30,9 +31,11 @@ struct StudyFiles {
 
 // case_dirs: every case folder of the study (finished or not: unfinished
 // and failed ones are listed as such, with their error). measured: empty areas of real
-// layers, drawn beside the cases (kept in study.json for a later `jamscope report`).
+// layers, drawn beside the cases; reference: another study drawn beside them (both kept in
+// study.json for a later `jamscope report`).
 StudyFiles write_study_report(const std::filesystem::path& study_dir,
                               const std::vector<std::filesystem::path>& case_dirs, const std::string& title,
-                              const std::vector<MeasuredLayer>& measured = {});
+                              const std::vector<MeasuredLayer>& measured = {},
+                              const std::optional<ReferenceStudy>& reference = std::nullopt);
 
 }  // namespace jam::report

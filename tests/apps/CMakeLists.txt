@@ -284,5 +284,12 @@ add_test(NAME cli_study_measured_bad_row
 set_tests_properties(cli_study_measured_bad_row PROPERTIES
   PASS_REGULAR_EXPRESSION "PASS: a bad measured row stops the study before any case")
 
+# jamscope report --beside: another study's means in the table and figures, kept for the
+# next report; bad folders named.
+add_test(NAME cli_report_beside
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_beside.sh $<TARGET_FILE:jamscope>
+          ${PROJECT_SOURCE_DIR}/notebooks_data/smoke-rough-400um ${CMAKE_CURRENT_BINARY_DIR}/report_beside)
+set_tests_properties(cli_report_beside PROPERTIES PASS_REGULAR_EXPRESSION "PASS: another study drawn beside" TIMEOUT 300)
+
 # C++ tests of the command line's own code.
 jamscope_test(apps_tests apps test_analyse_options.cpp test_study_text.cpp test_case_options.cpp LIBS jamscope::cli)
