@@ -20,7 +20,7 @@ namespace jam::app {
 namespace {
 
 struct LayerImageOptions {
-  std::string photo, out, roi_text, particles = "dark", threshold = "auto";
+  std::string photo, out, roi_text, particles = "dark", threshold = "auto", blur_reference;
   double pixel_size = 0.0, speck_size = -1.0, profile_bin = -1.0, blur_sigma = -1.0;
   bool speck_given = false, bin_given = false, blur_given = false;
 };
@@ -63,8 +63,23 @@ void run_layer_image(const LayerImageOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw Error(e.what());
   }
-  layer::write_photo_outputs(o.out, image, l, {o.photo, o.particles, o.threshold, o.speck_given, o.bin_given},
-                             o.pixel_size);
+  layer::PhotoChoices choices{o.photo, o.particles, o.threshold, o.speck_given, o.bin_given, o.blur_reference, {}, {}};
+  if (!o.blur_reference.empty()) {
+    if (l.blur_sigma_used > 0.0) {
+      const layer::GreyImage reference = layer::read_grey_image(o.blur_reference);
+      try {
+        choices.calibration =
+            layer::calibrate_blur_level_shift(reference, params, l.blur_sigma_used, l.base_noise_grey, o.blur_reference);
+        params.level_shift = choices.calibration->level_shift;
+        l = layer::analyse_photo(image, params, o.photo);
+      } catch (const std::invalid_argument& e) {
+        throw Error(std::string("--blur-reference: ") + e.what());
+      }
+    } else {
+      choices.calibration_skipped = "the photo was not deconvolved (blur below 0.5 px, or --blur-sigma 0): nothing to calibrate";
+    }
+  }
+  layer::write_photo_outputs(o.out, image, l, choices, o.pixel_size);
 
   const int w = l.roi[2] - l.roi[0], h = l.roi[3] - l.roi[1];
   std::printf("%s: %d x %d px of %.3g um (%.3f x %.3f mm)\n", o.photo.c_str(), w, h, o.pixel_size * 1e6,
@@ -83,6 +98,13 @@ void run_layer_image(const LayerImageOptions& o) {
                                  : std::string("below 0.5 px or switched off: not deconvolved");
     std::printf("  edge blur      sigma %.2f px (%.3g um) from %zu edge pixels; %s\n", *l.blur_sigma_found,
                 *l.blur_sigma_found * o.pixel_size * 1e6, l.blur_edges, what.c_str());
+  }
+  if (choices.calibration) {
+    const layer::BlurCalibration& c = *choices.calibration;
+    std::printf("  blur reference %s: %.2f %% empty sharp, %.2f %% blurred as this photo; level shifted by %+.1f grey\n",
+                o.blur_reference.c_str(), 100.0 * c.reference_empty, 100.0 * c.blurred_empty_unshifted, l.level_shift_grey);
+  } else if (!o.blur_reference.empty()) {
+    std::printf("  blur reference not used: %s\n", choices.calibration_skipped.c_str());
   }
   std::printf("  empty area     %.2f %% in %zu patches (largest %.4g mm2)\n", 100.0 * l.patches.empty_fraction,
               l.patches.patches.size(), l.patches.patches.empty() ? 0.0 : l.patches.patches.front().area * 1e6);
@@ -104,7 +126,8 @@ void add_layer_image_command(CLI::App& app) {
       "Examples:\n"
       "  jamscope layer-image layer.jpg --pixel-size 5e-6 --out photo1\n"
       "  jamscope layer-image layer.tif --pixel-size 5e-6 --roi 100,50,1900,650 --particles light --out photo2\n"
-      "  jamscope layer-image run1/analysis/layer_render.png --pixel-size 4.2e-6 --out render-check");
+      "  jamscope layer-image run1/analysis/layer_render.png --pixel-size 4.2e-6 --out render-check\n"
+      "  jamscope layer-image blurred.png --pixel-size 5e-6 --particles light --blur-reference sharp.png --out photo3");
   cmd->add_option("photo", o->photo, "the image (PNG, JPEG, TIFF, BMP; read as grey levels)")->required();
   add_exact_number(cmd, "--pixel-size", o->pixel_size, "edge of one pixel on the layer [m]")->required();
   cmd->add_option("--roi", o->roi_text, "the part to measure, pixels X0,Y0,X1,Y1 (X1, Y1 excluded); default the whole image");
@@ -121,6 +144,10 @@ void add_layer_image_command(CLI::App& app) {
   add_exact_number(cmd, "--blur-sigma", o->blur_sigma,
                    "Gaussian blur of the photo to deconvolve [px]; default the one measured on its edges (0: none)")
       ->each([o](const std::string&) { o->blur_given = true; });
+  cmd->add_option("--blur-reference", o->blur_reference,
+                  "a sharp photo of the same powder under the same light and pixel size: blurred as this photo is, it "
+                  "tells how far the blur moves the reading, and the edges' level is shifted to undo it")
+      ->check(CLI::ExistingFile);
   add_exact_number(cmd, "--profile-bin", o->profile_bin, "x bin of layer_profile.csv [m]; default twice the particle size found")
       ->each([o](const std::string&) { o->bin_given = true; });
   cmd->add_option("--out", o->out, "output folder (created when missing)")->required();

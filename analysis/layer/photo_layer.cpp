@@ -381,6 +381,36 @@ struct Specks {
 // those whose brightest grey in `grey` lies in `keep` (inclusive): there, small empty
 // components that look like the open base (real patches between grains) stay.
 
+// The noise of the open base in raw grey levels under any light: the median over tiles of
+// 32 x 32 px of each tile's 1.4826 x MAD of its open base (more than `clear` px from a grain),
+// so a light that varies across the photo does not count as noise. 0 with no tile of at least
+// 64 such pixels.
+double tiled_base_noise(const cv::Mat& grey, const cv::Mat& mask, int clear) {
+  constexpr int tile = 32;
+  cv::Mat base = mask == 0, inner;
+  cv::erode(base, inner, cv::Mat::ones(2 * clear + 1, 2 * clear + 1, CV_8U));
+  std::vector<double> mads;
+  std::vector<float> v;
+  for (int y0 = 0; y0 < grey.rows; y0 += tile)
+    for (int x0 = 0; x0 < grey.cols; x0 += tile) {
+      v.clear();
+      for (int j = y0; j < std::min(grey.rows, y0 + tile); ++j)
+        for (int i = x0; i < std::min(grey.cols, x0 + tile); ++i)
+          if (inner.at<std::uint8_t>(j, i)) v.push_back(grey.at<std::uint8_t>(j, i));
+      if (v.size() < 64) continue;
+      auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+      std::nth_element(v.begin(), mid, v.end());
+      const float med = *mid;
+      for (float& x : v) x = std::abs(x - med);
+      std::nth_element(v.begin(), mid, v.end());
+      mads.push_back(1.4826 * static_cast<double>(*mid));
+    }
+  if (mads.empty()) return 0.0;
+  auto mid = mads.begin() + static_cast<std::ptrdiff_t>(mads.size() / 2);
+  std::nth_element(mads.begin(), mid, mads.end());
+  return *mid;
+}
+
 Specks remove_specks(cv::Mat& mask, bool phase_is_particles, double min_pixels, const cv::Mat& grey,
                      std::optional<std::pair<double, double>> keep) {
   cv::Mat phase = phase_is_particles ? mask.clone() : (mask == 0);
@@ -515,6 +545,8 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
   if (params.blur_sigma && !(std::isfinite(*params.blur_sigma) && *params.blur_sigma >= 0.0 && *params.blur_sigma <= 20.0))
     throw std::invalid_argument("--blur-sigma: expected a width in [0, 20] px (0: no deconvolution), got " +
                                 general(*params.blur_sigma));
+  if (!(std::isfinite(params.level_shift) && std::abs(params.level_shift) <= 0.5))
+    throw std::invalid_argument("level shift: expected a fraction in [-0.5, 0.5], got " + general(params.level_shift));
   if (params.profile_bin && !(std::isfinite(*params.profile_bin) && *params.profile_bin > 0.0))
     throw std::invalid_argument("--profile-bin: expected a finite length > 0 [m], got " + general(*params.profile_bin));
 
@@ -588,6 +620,25 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
       }
     }
   }
+  out.base_noise_grey = tiled_base_noise(grey, mask, 3);
+  if (params.level_shift != 0.0) {
+    // The medians of the open base and of the grains' insides (more than 2 px from the base)
+    // set the grey scale of the shift, so that a shift found on another photo applies here.
+    const auto base = open_base_grey(measured, mask, 2);
+    cv::Mat inner;
+    cv::erode(mask, inner, cv::Mat::ones(5, 5, CV_8U));
+    std::vector<float> g;
+    for (int j = 0; j < measured.rows; ++j)
+      for (int i = 0; i < measured.cols; ++i)
+        if (inner.at<std::uint8_t>(j, i)) g.push_back(measured.at<std::uint8_t>(j, i));
+    if (base && g.size() >= 100) {
+      auto mid = g.begin() + static_cast<std::ptrdiff_t>(g.size() / 2);
+      std::nth_element(g.begin(), mid, g.end());
+      out.level_shift_grey = params.level_shift * (base->median - static_cast<double>(*mid));
+      out.threshold_grey += out.level_shift_grey;
+      refine_edges(measured, boundary_band(mask), mask, out.threshold_grey);
+    }
+  }
   // Two equal classes D apart under noise sigma put D^2 / (D^2 + 4 sigma^2) of the variance
   // between them: 0.7 is D = 3 sigma, below which a pixel's class is a guess (a single
   // Gaussian cut in two gives 2/pi = 0.64).
@@ -643,6 +694,66 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
     out.profile_x.push_back(r.region.x_min + 0.5 * (i0 + i1) * params.pixel_size);
     out.profile_empty.push_back(static_cast<double>(empty) / (static_cast<double>(i1 - i0) * r.ny));
   }
+  return out;
+}
+
+BlurCalibration calibrate_blur_level_shift(const GreyImage& reference, const PhotoParams& params, double sigma,
+                                           double noise, const std::string& source) {
+  if (!(std::isfinite(sigma) && sigma > 0.0 && sigma <= 20.0))
+    throw std::invalid_argument("blur calibration: expected a blur in (0, 20] px, got " + general(sigma));
+  // The whole reference, whatever the photo's ROI; the photo's other choices.
+  PhotoParams sharp_params = params;
+  sharp_params.roi.reset();
+  sharp_params.blur_sigma.reset();
+  sharp_params.level_shift = 0.0;
+  const PhotoLayer sharp = analyse_photo(reference, sharp_params, source);
+  BlurCalibration out;
+  out.reference_empty = sharp.patches.empty_fraction;
+  out.reference_blur_px = sharp.blur_sigma_found.value_or(0.0);
+  // The reference blurred as the photo is, with noise up to the photo's: a Gaussian blur of
+  // sigma takes white noise's variance down by 4 pi sigma^2.
+  const cv::Mat whole(reference.height, reference.width, CV_8U, const_cast<std::uint8_t*>(reference.pixels.data()));
+  cv::Mat f;
+  whole.convertTo(f, CV_32F);
+  cv::GaussianBlur(f, f, cv::Size(0, 0), sigma);
+  const double left = sharp.base_noise_grey * sharp.base_noise_grey / (4.0 * std::numbers::pi * sigma * sigma);
+  out.noise_added = std::sqrt(std::max(0.0, noise * noise - left));
+  if (out.noise_added > 0.0) {
+    cv::Mat n(f.size(), CV_32F);
+    cv::RNG rng(0x6a616d73);  // fixed: the same photos give the same shift
+    rng.fill(n, cv::RNG::NORMAL, 0.0, out.noise_added);
+    f += n;
+  }
+  GreyImage blurred;
+  blurred.width = reference.width;
+  blurred.height = reference.height;
+  cv::Mat b8;
+  f.convertTo(b8, CV_8U);
+  blurred.pixels.assign(b8.datastart, b8.dataend);
+  PhotoParams p = sharp_params;
+  p.blur_sigma = sigma;
+  const auto empty_at = [&](double shift) {
+    p.level_shift = shift;
+    return analyse_photo(blurred, p, source + " (blurred)").patches.empty_fraction;
+  };
+  out.blurred_empty_unshifted = empty_at(0.0);
+  // A higher level makes more grain: the empty fraction falls with the shift.
+  double lo = -0.5, hi = 0.5;
+  if (empty_at(lo) < out.reference_empty || empty_at(hi) > out.reference_empty)
+    throw std::invalid_argument(source + ": no level shift in [-0.5, 0.5] gives the blurred reference its sharp empty fraction " +
+                                schema::fixed(100.0 * out.reference_empty, 2) + " %");
+  // Within 0.01 point of the reference's reading, or the shift known to 0.001.
+  for (out.rounds = 1; out.rounds <= 30; ++out.rounds) {
+    const double mid = 0.5 * (lo + hi);
+    const double e = empty_at(mid);
+    if (std::abs(e - out.reference_empty) < 1e-4) {
+      out.level_shift = mid;
+      return out;
+    }
+    (e > out.reference_empty ? lo : hi) = mid;
+    if (hi - lo < 1e-3) break;
+  }
+  out.level_shift = 0.5 * (lo + hi);
   return out;
 }
 

@@ -58,6 +58,9 @@ struct PhotoParams {
   std::optional<double> speck_size;         // [m] diameter; default a quarter of the particle size found
   std::optional<double> profile_bin;        // [m] x bins of the profile; default twice the particle size found
   std::optional<double> blur_sigma;         // [px] Gaussian blur to undo, in [0, 20]; default the one found (0.5-3 px); 0: none
+  // Added to the edges' level, as a fraction of (open base's median - grains' median grey)
+  // of the image classified; in [-0.5, 0.5]. Found by calibrate_blur_level_shift.
+  double level_shift = 0.0;
 };
 
 struct GreyImage {
@@ -74,7 +77,9 @@ struct PhotoLayer {
 
   PhotoThreshold threshold_used = PhotoThreshold::otsu;
   double threshold_otsu = 0.0;            // Otsu's level, 0-255, on the image it thresholded
-  double threshold_grey = 0.0;            // the level used: the edges' own (see the .cpp), or Otsu's
+  double threshold_grey = 0.0;            // the level used: the edges' own (see the .cpp), or Otsu's, shifted
+  double level_shift_grey = 0.0;          // of it, the shift (level_shift x the classes' medians' distance)
+  double base_noise_grey = 0.0;           // the open base's raw noise, median over 32 px tiles of 1.4826 x MAD (0: none)
   double separability_grey = 0.0;         // Otsu's between-class share of the variance, raw grey
   double separability_flat = 0.0;         // the same after the flat-field correction
   double illumination_range = 1.0;        // max / min of the fitted light over the roi
@@ -91,6 +96,24 @@ struct PhotoLayer {
   double profile_bin = 0.0;               // [m]
   std::vector<double> profile_x, profile_empty;  // bin centres [m], empty fraction per bin
 };
+
+// A sharp photo of the same powder under the same light (a reference) tells how blur moves
+// this pipeline's reading, which a blurred photo alone cannot (docs/layer-image.md): the
+// reference is measured as it is, then blurred by `sigma` px with noise added up to
+// `noise` grey levels (the blurred photo's base_noise_grey), and the level_shift that gives
+// the blurred reference the sharp one's empty fraction is found by bisection. The blur found
+// on the reference is reported (a reference that is not sharp calibrates less well). Throws
+// std::invalid_argument when no shift in [-0.5, 0.5] reaches it.
+struct BlurCalibration {
+  double level_shift = 0.0;
+  double reference_empty = 0.0;        // the sharp reference's empty fraction
+  double blurred_empty_unshifted = 0.0;  // the blurred reference's, without the shift
+  double reference_blur_px = 0.0;      // the blur found on the reference
+  double noise_added = 0.0;            // [grey levels]
+  int rounds = 0;
+};
+BlurCalibration calibrate_blur_level_shift(const GreyImage& reference, const PhotoParams& params, double sigma,
+                                           double noise, const std::string& source);
 
 // Throws jam::IoError naming the file for an image that cannot be read.
 GreyImage read_grey_image(const std::filesystem::path& path);

@@ -67,6 +67,24 @@ nlohmann::json photo_summary_json(const PhotoLayer& l, const PhotoChoices& o, do
       {"specks_cleared", l.specks_cleared},
       {"patch_connectivity", 4},
       {"profile_bin_from", o.bin_given ? "--profile-bin" : "twice particle_diameter"}};
+  if (!o.blur_reference.empty()) {
+    nlohmann::json r = {{"photo", o.blur_reference}};
+    if (o.calibration) {
+      const BlurCalibration& c = *o.calibration;
+      r.update({{"empty_area_fraction", c.reference_empty},
+                {"blur_sigma_px", c.reference_blur_px},
+                {"blurred_by_px", l.blur_sigma_used},
+                {"noise_added", c.noise_added},
+                {"blurred_empty_area_fraction_unshifted", c.blurred_empty_unshifted},
+                {"level_shift", c.level_shift},
+                {"level_shift_grey", l.level_shift_grey},
+                {"rounds", c.rounds},
+                {"from", "the level shift that gives the reference, blurred as this photo is, its sharp empty fraction"}});
+    } else {
+      r["skipped"] = o.calibration_skipped;
+    }
+    j["choices"]["blur_reference"] = r;
+  }
   j["outputs"] = {{"patches", "patches.csv"}, {"profile", "layer_profile.csv"}, {"overlay", "overlay.png"}};
   return j;
 }

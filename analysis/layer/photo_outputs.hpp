@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "analysis/layer/photo_layer.hpp"
@@ -18,6 +19,9 @@ struct PhotoChoices {
   std::string threshold_asked;  // "auto", "otsu" or "flat-field"
   bool speck_given = false;     // --speck-size was given
   bool bin_given = false;       // --profile-bin was given
+  std::string blur_reference;   // --blur-reference, the sharp photo; empty: none
+  std::optional<BlurCalibration> calibration;  // what it gave
+  std::string calibration_skipped;             // why it was not used, when given
 };
 
 // "input", "layer" (the keys of a simulated layer's summary where they mean the same),

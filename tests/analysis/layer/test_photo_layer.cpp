@@ -238,6 +238,54 @@ TEST(PhotoLayer, ErrorAgainstBlurCoverAndCamera) {
     }
 }
 
+TEST(PhotoLayer, ASharpReferenceCalibratesTheBlur) {
+  // The cells of ErrorAgainstBlurCoverAndCamera that read more than 1 point off without a
+  // reference, and a dense one: with a sharp photo of another scene at 60 % cover under the
+  // same camera as the reference (--blur-reference), each within 1 point (docs/layer-image.md
+  // has the whole table: all 54 cells within 0.73). Without it four of the six are not.
+  struct Cell {
+    const char* name;
+    double cover, sigma;
+    Camera camera;
+  };
+  const Camera uneven{.light_left = 0.5, .light_right = 1.1, .light_bow = 0.25, .noise_sigma = 8.0, .jpeg_quality = 70};
+  const Camera light{.noise_sigma = 6.0, .jpeg_quality = 80, .light_particles = true};
+  const Cell cells[] = {{"light 25 %", 0.25, 2.0, light},  {"light 60 %", 0.6, 1.5, light},
+                        {"light 60 %", 0.6, 2.0, light},   {"light 90 %", 0.9, 2.0, light},
+                        {"uneven 60 %", 0.6, 2.0, uneven}, {"dark 90 %", 0.9, 2.0, {}}};
+  int off_without = 0;
+  for (const Cell& cell : cells) {
+    const Scene s = make_scene(480, 320, cell.cover, 11);
+    Camera c = cell.camera;
+    c.blur_sigma = cell.sigma;
+    const GreyImage img = photograph(s, c, 5);
+    PhotoParams p = params(!c.light_particles);
+    const PhotoLayer plain = analyse_photo(img, p, "blurred");
+    ASSERT_GT(plain.blur_sigma_used, 0.0) << cell.name;
+    const GreyImage reference = photograph(make_scene(480, 320, 0.6, 21), cell.camera, 7);
+    const BlurCalibration cal = calibrate_blur_level_shift(reference, p, plain.blur_sigma_used, plain.base_noise_grey, "ref");
+    p.level_shift = cal.level_shift;
+    const PhotoLayer calibrated = analyse_photo(img, p, "blurred");
+    const double before = 100.0 * (plain.patches.empty_fraction - s.empty_truth);
+    const double after = 100.0 * (calibrated.patches.empty_fraction - s.empty_truth);
+    EXPECT_LE(std::abs(after), 1.0) << cell.name << ", sigma " << cell.sigma << ": " << before << " -> " << after
+                                    << " points (shift " << cal.level_shift << ")";
+    EXPECT_LT(std::abs(after), std::abs(before)) << cell.name << ", sigma " << cell.sigma;
+    off_without += std::abs(before) > 1.0 ? 1 : 0;
+    EXPECT_NE(calibrated.level_shift_grey, 0.0);
+  }
+  EXPECT_GE(off_without, 4);
+  // The same photos give the same shift; a blur that is no blur is refused.
+  const GreyImage reference = photograph(make_scene(480, 320, 0.6, 21), light, 7);
+  const PhotoParams p = params(false);
+  EXPECT_EQ(calibrate_blur_level_shift(reference, p, 2.0, 6.0, "ref").level_shift,
+            calibrate_blur_level_shift(reference, p, 2.0, 6.0, "ref").level_shift);
+  EXPECT_THROW(calibrate_blur_level_shift(reference, p, 0.0, 6.0, "ref"), std::invalid_argument);
+  PhotoParams bad = params();
+  bad.level_shift = 0.7;
+  EXPECT_THROW(analyse_photo(reference, bad, "bad"), std::invalid_argument);
+}
+
 TEST(PhotoLayer, DeconvolutionCutsTheBlursBias) {
   // At sigma = 2 px on half-covered layers the empty fraction reads 1.1-1.4 points low
   // without the deconvolution; with it, within 0.8 and at most 0.7 of that. Switched off
