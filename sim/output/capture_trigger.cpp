@@ -39,11 +39,21 @@ CaptureTrigger::Phase CaptureTrigger::feed(double force) {
   // A force that is not finite (a run that diverged) would break the sorted windows: it is
   // not a sample, and the phase stays as it was.
   if (!std::isfinite(force)) return phase_;
-  push(forces_, sorted_forces_, force, window_);
-  baseline_ = median(sorted_forces_);
-  const double r = force - baseline_;
-  push(residuals_, sorted_abs_, std::abs(r), window_);
-  noise_ = 1.4826 * median(sorted_abs_);
+  // The detector's second pass leaves its events out of the baseline and the noise: here the
+  // samples of a capture stay out of the windows, for at most a quarter of the window (a
+  // capture that long is a new level, which the baseline has to follow). Frequent jams
+  // would otherwise lift the noise over the window and hide the next one.
+  const bool held_out = phase_ != Phase::idle && held_ < window_ / 4;
+  double r = force - baseline_;
+  if (held_out) {
+    ++held_;
+  } else {
+    push(forces_, sorted_forces_, force, window_);
+    baseline_ = median(sorted_forces_);
+    r = force - baseline_;
+    push(residuals_, sorted_abs_, std::abs(r), window_);
+    noise_ = 1.4826 * median(sorted_abs_);
+  }
   const bool ready = forces_.size() >= std::max<std::size_t>(8, window_ / 4) && noise_ > 0.0;
   const bool above = ready && r > sigmas_ * noise_;
   switch (phase_) {
@@ -51,6 +61,7 @@ CaptureTrigger::Phase CaptureTrigger::feed(double force) {
       if (above) {
         phase_ = Phase::active;
         started_ = true;
+        held_ = 0;
         ++captures_;
       }
       break;
@@ -89,21 +100,23 @@ std::vector<std::int64_t> CaptureTrigger::state_ints() const {
   return {static_cast<std::int64_t>(window_),    static_cast<std::int64_t>(post_samples_),
           static_cast<std::int64_t>(phase_),     static_cast<std::int64_t>(post_left_),
           captures_,                             static_cast<std::int64_t>(forces_.size()),
-          static_cast<std::int64_t>(residuals_.size())};
+          static_cast<std::int64_t>(residuals_.size()), static_cast<std::int64_t>(held_)};
 }
 
 void CaptureTrigger::restore(const std::vector<double>& reals, const std::vector<std::int64_t>& ints) {
-  if (ints.size() != 7 || ints[0] < 1 || ints[1] < 0 || ints[2] < 0 || ints[2] > 2 || ints[3] < 0 || ints[3] > ints[1] ||
+  // 7 integers: a checkpoint from before 2026-12-24 (no held-out count: 0).
+  if ((ints.size() != 7 && ints.size() != 8) || (ints.size() == 8 && ints[7] < 0) || ints[0] < 1 || ints[1] < 0 || ints[2] < 0 || ints[2] > 2 || ints[3] < 0 || ints[3] > ints[1] ||
       ints[4] < 0 || ints[5] < 0 || ints[5] != ints[6] || ints[5] > ints[0] ||
       reals.size() != 4 + static_cast<std::size_t>(ints[5] + ints[6]))
     throw std::invalid_argument(
-        "capture trigger state: expected 7 integers (window >= 1, post, phase 0-2, post left <= post, captures, and as "
-        "many forces as residuals, at most the window) and 4 + 2 x samples reals");
+        "capture trigger state: expected 8 integers (window >= 1, post, phase 0-2, post left <= post, captures, as "
+        "many forces as residuals, at most the window, samples held out >= 0) and 4 + 2 x samples reals");
   window_ = static_cast<std::size_t>(ints[0]);
   post_samples_ = static_cast<std::size_t>(ints[1]);
   phase_ = static_cast<Phase>(ints[2]);
   post_left_ = static_cast<std::size_t>(ints[3]);
   captures_ = ints[4];
+  held_ = ints.size() == 8 ? static_cast<std::size_t>(ints[7]) : 0;
   baseline_ = reals[0];
   noise_ = reals[1];
   sigmas_ = reals[2];

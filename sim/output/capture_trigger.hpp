@@ -6,8 +6,10 @@
 // median, made causal), the noise 1.4826 x the median absolute residual over the same
 // samples (the detector's residual MAD). A capture starts when the force rises above the
 // baseline by `sigmas` noise levels (the detector's height_sigmas) and holds until it falls
-// below `off_sigmas` (its edge_sigmas); `post` more time is kept after the fall. Until a
-// quarter of the window is filled the trigger stays idle: too few samples for a median.
+// below `off_sigmas` (its edge_sigmas); `post` more time is kept after the fall. The samples
+// of a capture stay out of the windows, up to a quarter of the window (the detector's second
+// pass, which leaves its events out of the baseline and the noise). Until a quarter of the
+// window is filled the trigger stays idle: too few samples for a median.
 //
 // The state is plain numbers, so a checkpoint can store it and a resumed run continue it
 // bit for bit.
@@ -47,6 +49,7 @@ class CaptureTrigger {
   std::vector<double> sorted_forces_, sorted_abs_;  // the same, sorted
   Phase phase_ = Phase::idle;
   std::size_t post_left_ = 0;
+  std::size_t held_ = 0;  // samples of the current capture kept out of the windows
   bool started_ = false;
   double baseline_ = 0.0, noise_ = 0.0;
   std::int64_t captures_ = 0;

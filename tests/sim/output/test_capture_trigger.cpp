@@ -1,9 +1,11 @@
 // The online trigger of jam-triggered capture (capture_trigger.hpp) on signals with known
 // answers: planted pulses 20 noise levels high start a capture at their first sample, hold
-// it to their end and add `post` after; Gaussian noise alone never starts one; a state saved
-// and restored continues bit for bit; bad settings are named.
+// it to their end and add `post` after; frequent 6-sigma pulses are all caught, their samples
+// kept out of the noise; a lasting rise ends its capture; Gaussian noise alone never starts
+// one; a state saved and restored continues bit for bit; bad settings are named.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -60,6 +62,50 @@ TEST(CaptureTrigger, PlantedPulsesStartAndEndCaptures) {
   // The noise estimate is the planted 10 uN within 10 %, the baseline the 1 mN load.
   EXPECT_NEAR(trig.noise(), 1e-5, 1e-6);
   EXPECT_NEAR(trig.baseline(), 1e-3, 2e-6);
+}
+
+TEST(CaptureTrigger, FrequentJamsStayOutOfTheNoise) {
+  // Pulses of 6 noise levels for 2 ms every 6 ms from 0.2 s on: a third of the samples. Were
+  // they in the windows, the residuals' MAD would read some 1.8 noise levels and the 5-sigma
+  // threshold stand at about 9: no pulse would start a capture. Kept out, every one does.
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 1e-5);
+  std::vector<double> f(10000);
+  std::vector<std::size_t> starts;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    f[k] = 1e-3 + noise(rng);
+    if (k >= 2000 && k < 9000 && (k - 2000) % 60 < 20) f[k] += 6e-5;
+    if (k >= 2000 && k < 9000 && (k - 2000) % 60 == 0) starts.push_back(k);
+  }
+  CaptureTrigger trig(settings());
+  std::vector<std::size_t> started;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    trig.feed(f[k]);
+    if (trig.started()) started.push_back(k);
+  }
+  std::size_t caught = 0;
+  for (std::size_t k0 : starts)
+    caught += std::count_if(started.begin(), started.end(), [&](std::size_t k) { return k >= k0 && k < k0 + 20; }) > 0;
+  EXPECT_EQ(caught, starts.size());
+  EXPECT_LE(started.size(), starts.size() + 2);  // and hardly any capture of noise
+  EXPECT_NEAR(trig.noise(), 1e-5, 1.5e-6);
+}
+
+TEST(CaptureTrigger, ALastingRiseBecomesTheBaseline) {
+  // The load steps up by 20 noise levels at 0.5 s and stays: one capture, which ends once
+  // the held-out quarter window is over and the median has followed (within 0.1 s).
+  std::mt19937_64 rng(12);
+  std::normal_distribution<double> noise(0.0, 1e-5);
+  CaptureTrigger trig(settings());
+  std::size_t last_active = 0;
+  for (std::size_t k = 0; k < 10000; ++k) {
+    const Phase p = trig.feed(1e-3 + (k >= 5000 ? 2e-4 : 0.0) + noise(rng));
+    if (p != Phase::idle) last_active = k;
+  }
+  EXPECT_EQ(trig.captures(), 1);
+  EXPECT_GT(last_active, 5000u + 250u);
+  EXPECT_LT(last_active, 6000u);
+  EXPECT_NEAR(trig.baseline(), 1.2e-3, 5e-6);
 }
 
 TEST(CaptureTrigger, NoiseAloneStartsNothingAndTheWarmUpWaits) {
