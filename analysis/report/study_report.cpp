@@ -146,7 +146,8 @@ Figure versus_gap(const std::vector<Group>& groups, const char* key, double scal
     }
     if (x.empty()) continue;
     const Color c = base_colour(base);
-    ax.plot(x, y, {c, 2, Dash::solid}, base + " base (jamscope, mean +- sd over seeds)");
+    ax.plot(x, y, {c, 2, Dash::solid},
+            base + " base (" + (reference ? std::string("this study") : std::string("jamscope")) + ", mean +- sd over seeds)");
     ax.plot(ex, ey, {c, 2, Dash::solid});
     ax.scatter(x, y, {MarkerShape::circle, c, 9, true});
   }
