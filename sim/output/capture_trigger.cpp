@@ -106,8 +106,8 @@ std::vector<std::int64_t> CaptureTrigger::state_ints() const {
 void CaptureTrigger::restore(const std::vector<double>& reals, const std::vector<std::int64_t>& ints) {
   // 7 integers: a checkpoint from before 2026-12-24 (no held-out count: 0).
   if ((ints.size() != 7 && ints.size() != 8) || (ints.size() == 8 && ints[7] < 0) || ints[0] < 1 || ints[1] < 0 ||
-      ints[2] < 0 || ints[2] > 2 || ints[3] < 0 || ints[3] > ints[1] || ints[4] < 0 || ints[5] < 0 || ints[5] != ints[6] || ints[5] > ints[0] ||
-      reals.size() != 4 + static_cast<std::size_t>(ints[5] + ints[6]))
+      ints[2] < 0 || ints[2] > 2 || ints[3] < 0 || ints[3] > ints[1] || ints[4] < 0 || ints[5] < 0 ||
+      ints[5] != ints[6] || ints[5] > ints[0] || reals.size() != 4 + static_cast<std::size_t>(ints[5] + ints[6]))
     throw std::invalid_argument(
         "capture trigger state: expected 8 integers (window >= 1, post, phase 0-2, post left <= post, captures, as "
         "many forces as residuals, at most the window, samples held out >= 0) and 4 + 2 x samples reals");
