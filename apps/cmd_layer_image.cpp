@@ -65,8 +65,9 @@ void run_layer_image(const LayerImageOptions& o) {
   }
   layer::PhotoChoices choices{o.photo, o.particles, o.threshold, o.speck_given, o.bin_given, o.blur_reference, {}, {}};
   if (!o.blur_reference.empty()) {
+    // Read also when the photo turns out sharp: a bad reference is an error either way.
+    const layer::GreyImage reference = layer::read_grey_image(o.blur_reference);
     if (l.blur_sigma_used > 0.0) {
-      const layer::GreyImage reference = layer::read_grey_image(o.blur_reference);
       try {
         choices.calibration =
             layer::calibrate_blur_level_shift(reference, params, l.blur_sigma_used, l.base_noise_grey, o.blur_reference);

@@ -377,9 +377,6 @@ struct Specks {
   std::size_t removed = 0, kept = 0;
 };
 
-// Components of `phase` (255) smaller than `min_pixels` become the other phase, except
-// those whose brightest grey in `grey` lies in `keep` (inclusive): there, small empty
-// components that look like the open base (real patches between grains) stay.
 
 // The noise of the open base in raw grey levels under any light: the median over tiles of
 // 32 x 32 px of each tile's 1.4826 x MAD of its open base (more than `clear` px from a grain),
@@ -411,6 +408,9 @@ double tiled_base_noise(const cv::Mat& grey, const cv::Mat& mask, int clear) {
   return *mid;
 }
 
+// Components of `phase` (255) smaller than `min_pixels` become the other phase, except
+// those whose brightest grey in `grey` lies in `keep` (inclusive): there, small empty
+// components that look like the open base (real patches between grains) stay.
 Specks remove_specks(cv::Mat& mask, bool phase_is_particles, double min_pixels, const cv::Mat& grey,
                      std::optional<std::pair<double, double>> keep) {
   cv::Mat phase = phase_is_particles ? mask.clone() : (mask == 0);
@@ -631,13 +631,16 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
     for (int j = 0; j < measured.rows; ++j)
       for (int i = 0; i < measured.cols; ++i)
         if (inner.at<std::uint8_t>(j, i)) g.push_back(measured.at<std::uint8_t>(j, i));
-    if (base && g.size() >= 100) {
-      auto mid = g.begin() + static_cast<std::ptrdiff_t>(g.size() / 2);
-      std::nth_element(g.begin(), mid, g.end());
-      out.level_shift_grey = params.level_shift * (base->median - static_cast<double>(*mid));
-      out.threshold_grey += out.level_shift_grey;
-      refine_edges(measured, boundary_band(mask), mask, out.threshold_grey);
-    }
+    if (!base || g.size() < 100)
+      throw std::invalid_argument(source + ": a level shift needs at least 100 pixels of open base (more than 2 px from "
+                                  "any grain) and of grain inside, to set its grey scale; found " +
+                                  std::string(base ? "enough base" : "too little base") + " and " +
+                                  std::to_string(g.size()) + " grain pixels");
+    auto mid = g.begin() + static_cast<std::ptrdiff_t>(g.size() / 2);
+    std::nth_element(g.begin(), mid, g.end());
+    out.level_shift_grey = params.level_shift * (base->median - static_cast<double>(*mid));
+    out.threshold_grey += out.level_shift_grey;
+    refine_edges(measured, boundary_band(mask), mask, out.threshold_grey);
   }
   // Two equal classes D apart under noise sigma put D^2 / (D^2 + 4 sigma^2) of the variance
   // between them: 0.7 is D = 3 sigma, below which a pixel's class is a guess (a single

@@ -24,21 +24,28 @@ ReferenceGroup group_from_json(const json& g, const std::string& where) {
   };
   need("base", false);
   need("gap_height", true);
-  need("cases", true);
+  if (!g.contains("cases") || !g["cases"].is_number_unsigned())
+    throw IoError(where + ": a group lacks 'cases' (expected a whole number >= 0)");
   ReferenceGroup r;
   r.base = g["base"].get<std::string>();
   r.gap_height = g["gap_height"].get<double>();
-  r.gap_over_d90 = number_or_none(g, "gap_over_d90");
-  const double n = g["cases"].get<double>();
-  if (!(n >= 0.0 && std::isfinite(r.gap_height) && r.gap_height > 0.0))
-    throw IoError(where + ": a group has cases < 0 or a gap_height that is not a length > 0");
-  r.cases = static_cast<std::size_t>(n);
+  r.cases = g["cases"].get<std::size_t>();
+  if (!(std::isfinite(r.gap_height) && r.gap_height > 0.0))
+    throw IoError(where + ": a group's 'gap_height' is not a length > 0 [m]");
+  // Null or absent: unknown; a number must lie in its range (a fraction of 65 for 0.65 would
+  // draw at 6500 %).
+  const auto checked = [&](const char* key, bool ok(double), const char* expected) {
+    const auto v = number_or_none(g, key);
+    if (v && !ok(*v)) throw IoError(where + ": a group's '" + key + "' is " + std::to_string(*v) + ", expected " + expected);
+    return v;
+  };
+  r.gap_over_d90 = checked("gap_over_d90", [](double v) { return std::isfinite(v) && v > 0.0; }, "a ratio > 0");
   // A group none of whose seeds was analysed has no empty area; it is kept, and not drawn.
-  const auto e = number_or_none(g, "empty_area_fraction_mean");
+  const auto e = checked("empty_area_fraction_mean", [](double v) { return v >= 0.0 && v <= 1.0; }, "a fraction in [0, 1]");
   if (r.cases > 0 && !e) throw IoError(where + ": a group with analysed cases lacks 'empty_area_fraction_mean'");
   r.empty_mean = e.value_or(std::nan(""));
-  r.empty_sd = number_or_none(g, "empty_area_fraction_sd");
-  r.phi_mean = number_or_none(g, "phi_mean");
+  r.empty_sd = checked("empty_area_fraction_sd", [](double v) { return v >= 0.0 && v <= 1.0; }, "a fraction in [0, 1]");
+  r.phi_mean = checked("phi_mean", [](double v) { return std::isfinite(v) && v >= 0.0; }, "a length >= 0 [m]");
   return r;
 }
 
@@ -78,6 +85,8 @@ std::optional<ReferenceStudy> reference_from_json(const json& j, const std::stri
   if (j.is_null()) return std::nullopt;
   if (!j.is_object() || !j.contains("groups") || !j["groups"].is_array())
     throw IoError(where + ": 'reference' is not an object with a 'groups' array");
+  for (const char* key : {"label", "source"})
+    if (j.contains(key) && !j[key].is_string()) throw IoError(where + ": 'reference' '" + key + "' is not a string");
   ReferenceStudy r;
   r.label = j.value("label", std::string("reference study"));
   r.source = j.value("source", std::string());

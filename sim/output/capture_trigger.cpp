@@ -109,7 +109,7 @@ void CaptureTrigger::restore(const std::vector<double>& reals, const std::vector
       ints[2] < 0 || ints[2] > 2 || ints[3] < 0 || ints[3] > ints[1] || ints[4] < 0 || ints[5] < 0 ||
       ints[5] != ints[6] || ints[5] > ints[0] || reals.size() != 4 + static_cast<std::size_t>(ints[5] + ints[6]))
     throw std::invalid_argument(
-        "capture trigger state: expected 8 integers (window >= 1, post, phase 0-2, post left <= post, captures, as "
+        "capture trigger state: expected 7 or 8 integers (window >= 1, post, phase 0-2, post left <= post, captures, as "
         "many forces as residuals, at most the window, samples held out >= 0) and 4 + 2 x samples reals");
   window_ = static_cast<std::size_t>(ints[0]);
   post_samples_ = static_cast<std::size_t>(ints[1]);

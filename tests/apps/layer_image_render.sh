@@ -48,6 +48,11 @@ PY
 "$jamscope" layer-image "$dir/analysis/layer_render.png" --pixel-size "$px" --blur-reference "$dir/blurred.png" \
   --out "$dir/sharp-ref" > "$dir/sharp-ref.txt" 2>&1 || { cat "$dir/sharp-ref.txt"; fail "layer-image of a sharp photo with a reference"; }
 grep -q "blur reference not used: the photo was not deconvolved" "$dir/sharp-ref.txt" || { cat "$dir/sharp-ref.txt"; fail "a sharp photo did not skip the calibration"; }
+printf 'not an image\n' > "$dir/notimage.png"
+"$jamscope" layer-image "$dir/analysis/layer_render.png" --pixel-size "$px" --blur-reference "$dir/notimage.png" \
+  --out "$dir/bad-ref" > "$dir/bad-ref.txt" 2>&1 && fail "a reference that is no image was accepted"
+grep -q "notimage.png: not an image OpenCV can read" "$dir/bad-ref.txt" || { cat "$dir/bad-ref.txt"; fail "no clear message for a bad reference"; }
+[ -e "$dir/bad-ref" ] && fail "bad-ref: an output folder was written"
 # Bad input: each message names what is wrong, and nothing is written.
 printf 'not an image\n' > "$dir/text.png"
 "$jamscope" layer-image "$dir/text.png" --pixel-size 5e-6 --out "$dir/bad1" > "$dir/bad1.txt" 2>&1 && fail "a text file was read as an image"

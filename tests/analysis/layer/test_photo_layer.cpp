@@ -275,12 +275,26 @@ TEST(PhotoLayer, ASharpReferenceCalibratesTheBlur) {
     EXPECT_NE(calibrated.level_shift_grey, 0.0);
   }
   EXPECT_GE(off_without, 4);
-  // The same photos give the same shift; a blur that is no blur is refused.
+  // A blur that is no blur is refused; so is a shift on a layer with too little open base
+  // to set its grey scale.
   const GreyImage reference = photograph(make_scene(480, 320, 0.6, 21), light, 7);
   const PhotoParams p = params(false);
-  EXPECT_EQ(calibrate_blur_level_shift(reference, p, 2.0, 6.0, "ref").level_shift,
-            calibrate_blur_level_shift(reference, p, 2.0, 6.0, "ref").level_shift);
   EXPECT_THROW(calibrate_blur_level_shift(reference, p, 0.0, 6.0, "ref"), std::invalid_argument);
+  PhotoParams shifted = params();
+  shifted.level_shift = 0.05;
+  GreyImage covered;  // one grain over all but an 8 x 8 px patch of base
+  covered.width = 200;
+  covered.height = 100;
+  covered.pixels.assign(200 * 100, 40);
+  for (int j = 40; j < 48; ++j)
+    for (int i = 90; i < 98; ++i) covered.pixels[static_cast<std::size_t>(j) * 200 + i] = 220;
+  try {
+    analyse_photo(covered, shifted, "full.png");
+    ADD_FAILURE() << "a shift on a layer without open base was applied";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("full.png: a level shift needs at least 100 pixels of open base"), std::string::npos)
+        << e.what();
+  }
   PhotoParams bad = params();
   bad.level_shift = 0.7;
   EXPECT_THROW(analyse_photo(reference, bad, "bad"), std::invalid_argument);

@@ -99,9 +99,16 @@ TEST(ReferenceStudy, BadInputNamesTheFileAndTheKey) {
   EXPECT_NE(message(study_with("noempty", {{"groups", g}})).find("lacks 'empty_area_fraction_mean'"), std::string::npos);
   g = quick_groups();
   g[0]["gap_height"] = -1.0;
-  EXPECT_NE(message(study_with("negative", {{"groups", g}})).find("gap_height that is not a length > 0"),
+  EXPECT_NE(message(study_with("negative", {{"groups", g}})).find("'gap_height' is not a length > 0"),
             std::string::npos);
+  g = quick_groups();
+  g[0]["empty_area_fraction_mean"] = 63.3;  // a percentage for a fraction
+  EXPECT_NE(message(study_with("percent", {{"groups", g}})).find("'empty_area_fraction_mean' is 63.3"), std::string::npos);
+  g = quick_groups();
+  g[0]["cases"] = 2.5;
+  EXPECT_NE(message(study_with("halfcase", {{"groups", g}})).find("'cases' (expected a whole number >= 0)"), std::string::npos);
   EXPECT_THROW(reference_from_json(json::array(), "study.json"), jam::IoError);
+  EXPECT_THROW(reference_from_json({{"label", 3}, {"groups", json::array()}}, "study.json"), jam::IoError);
 }
 
 }  // namespace test_reference_study

@@ -108,6 +108,40 @@ TEST(CaptureTrigger, ALastingRiseBecomesTheBaseline) {
   EXPECT_NEAR(trig.baseline(), 1.2e-3, 5e-6);
 }
 
+TEST(CaptureTrigger, ARestoreInsideALongCaptureKeepsItsHeldOutCount) {
+  // Stopped 200 samples into the lasting rise's capture, 51 short of the quarter window: a
+  // restored trigger that lost the count would hold the next 250 samples out, not 51.
+  std::mt19937_64 rng(13);
+  std::normal_distribution<double> noise(0.0, 1e-5);
+  std::vector<double> f(8000);
+  for (std::size_t k = 0; k < f.size(); ++k) f[k] = 1e-3 + (k >= 5000 ? 2e-4 : 0.0) + noise(rng);
+  CaptureTrigger whole(settings()), first(settings());
+  std::vector<Phase> a, b;
+  std::vector<double> ba, bb;
+  for (double v : f) a.push_back(whole.feed(v)), ba.push_back(whole.baseline());
+  for (std::size_t k = 0; k < 5200; ++k) b.push_back(first.feed(f[k])), bb.push_back(first.baseline());
+  CaptureTrigger second(settings());
+  second.restore(first.state_reals(), first.state_ints());
+  for (std::size_t k = 5200; k < f.size(); ++k) b.push_back(second.feed(f[k])), bb.push_back(second.baseline());
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(ba, bb);
+  // The same state without its last integer (a checkpoint from before the count) restores
+  // with a count of 0: its baseline starts to follow 200 samples early.
+  std::vector<std::int64_t> seven = first.state_ints();
+  ASSERT_EQ(seven.size(), 8u);
+  EXPECT_EQ(seven[7], 199);  // the capture's first sample entered the windows
+  seven.pop_back();
+  CaptureTrigger old(settings());
+  old.restore(first.state_reals(), seven);
+  std::vector<double> bo;
+  for (std::size_t k = 5200; k < 5460; ++k) old.feed(f[k]), bo.push_back(old.baseline());
+  EXPECT_EQ(bo[10], bb[5210]);   // still held out: the frozen baseline
+  EXPECT_NE(bo[255], bb[5455]);  // held out longer than the whole trigger's 50 samples
+  std::vector<std::int64_t> bad = first.state_ints();
+  bad[7] = -1;
+  EXPECT_THROW(old.restore(first.state_reals(), bad), std::invalid_argument);
+}
+
 TEST(CaptureTrigger, NoiseAloneStartsNothingAndTheWarmUpWaits) {
   for (unsigned seed : {2u, 3u, 4u}) {
     const std::vector<double> f = signal({}, seed);
