@@ -19,6 +19,22 @@ namespace {
 
 using schema::general;
 
+// The element at size / 2 of v once sorted (the upper median), reordering v; v not empty.
+template <class T>
+T upper_median(std::vector<T>& v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+// The upper median of v and 1.4826 x the upper median of |v - it| (a Gaussian's sigma),
+// reordering v; v not empty.
+std::pair<float, double> median_and_mad_sigma(std::vector<float>& v) {
+  const float med = upper_median(v);
+  for (float& x : v) x = std::abs(x - med);
+  return {med, 1.4826 * static_cast<double>(upper_median(v))};
+}
+
 // Otsu's level of an 8-bit image and the share of its variance between the two classes
 // (1: two spikes, 2/pi for one Gaussian cut in two).
 struct Otsu {
@@ -209,9 +225,7 @@ std::optional<double> edge_level(const cv::Mat& grey, const cv::Mat& band) {
       if (b[i]) mids.push_back(0.5f * (static_cast<float>(l[i]) + static_cast<float>(h[i])));
   }
   if (mids.empty()) return std::nullopt;
-  auto mid = mids.begin() + static_cast<std::ptrdiff_t>(mids.size() / 2);
-  std::nth_element(mids.begin(), mid, mids.end());
-  return static_cast<double>(*mid);
+  return static_cast<double>(upper_median(mids));
 }
 
 // Only the pixels along the class boundary move to the edge's level: the grains' insides
@@ -285,9 +299,7 @@ BlurFound blur_from_edges(const cv::Mat& grey, const cv::Mat& band) {
   BlurFound out;
   if (steps.empty()) return out;
   std::vector<float> sorted = steps;
-  auto mid = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
-  std::nth_element(sorted.begin(), mid, sorted.end());
-  const float min_step = 0.5f * *mid;
+  const float min_step = 0.5f * upper_median(sorted);
   std::vector<double> ratios;
   for (int j = 0; j < grey.rows; ++j) {
     const auto* b = band.ptr<std::uint8_t>(j);
@@ -299,17 +311,16 @@ BlurFound blur_from_edges(const cv::Mat& grey, const cv::Mat& band) {
   }
   if (ratios.empty()) return out;
   out.edges = ratios.size();
-  auto r = ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2);
-  std::nth_element(ratios.begin(), r, ratios.end());
+  const double r = upper_median(ratios);
   // box_blur_slope falls monotonically; bisect for the sigma that gives the median slope.
   double a = 0.0, z = 20.0;
-  if (*r >= box_blur_slope(0.0)) {
+  if (r >= box_blur_slope(0.0)) {
     out.sigma = 0.0;
     return out;
   }
   for (int it = 0; it < 60; ++it) {
     const double m = 0.5 * (a + z);
-    (box_blur_slope(m) > *r ? a : z) = m;
+    (box_blur_slope(m) > r ? a : z) = m;
   }
   out.sigma = 0.5 * (a + z);
   return out;
@@ -331,14 +342,8 @@ std::optional<BaseGrey> open_base_grey(const cv::Mat& grey, const cv::Mat& mask,
     for (int i = 0; i < grey.cols; ++i)
       if (inner.at<std::uint8_t>(j, i)) v.push_back(grey.at<std::uint8_t>(j, i));
   if (v.size() < 100) return std::nullopt;
-  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  BaseGrey out;
-  out.median = *mid;
-  for (float& x : v) x = std::abs(x - static_cast<float>(out.median));
-  std::nth_element(v.begin(), mid, v.end());
-  out.noise = std::max(1.0 / std::sqrt(12.0), 1.4826 * static_cast<double>(*mid));
-  return out;
+  const auto [median, sigma] = median_and_mad_sigma(v);
+  return BaseGrey{median, std::max(1.0 / std::sqrt(12.0), sigma)};
 }
 
 // Wiener deconvolution by a Gaussian of `sigma` px: W = H / (H^2 + K), H = exp(-2 pi^2
@@ -394,18 +399,9 @@ double tiled_base_noise(const cv::Mat& grey, const cv::Mat& mask, int clear) {
       for (int j = y0; j < std::min(grey.rows, y0 + tile); ++j)
         for (int i = x0; i < std::min(grey.cols, x0 + tile); ++i)
           if (inner.at<std::uint8_t>(j, i)) v.push_back(grey.at<std::uint8_t>(j, i));
-      if (v.size() < 64) continue;
-      auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-      std::nth_element(v.begin(), mid, v.end());
-      const float med = *mid;
-      for (float& x : v) x = std::abs(x - med);
-      std::nth_element(v.begin(), mid, v.end());
-      mads.push_back(1.4826 * static_cast<double>(*mid));
+      if (v.size() >= 64) mads.push_back(median_and_mad_sigma(v).second);
     }
-  if (mads.empty()) return 0.0;
-  auto mid = mads.begin() + static_cast<std::ptrdiff_t>(mads.size() / 2);
-  std::nth_element(mads.begin(), mid, mads.end());
-  return *mid;
+  return mads.empty() ? 0.0 : upper_median(mads);
 }
 
 // Components of `phase` (255) smaller than `min_pixels` become the other phase, except
@@ -636,9 +632,7 @@ PhotoLayer analyse_photo(const GreyImage& image, const PhotoParams& params, cons
                                   "any grain) and of grain inside, to set its grey scale; found " +
                                   std::string(base ? "enough base" : "too little base") + " and " +
                                   std::to_string(g.size()) + " grain pixels");
-    auto mid = g.begin() + static_cast<std::ptrdiff_t>(g.size() / 2);
-    std::nth_element(g.begin(), mid, g.end());
-    out.level_shift_grey = params.level_shift * (base->median - static_cast<double>(*mid));
+    out.level_shift_grey = params.level_shift * (base->median - static_cast<double>(upper_median(g)));
     out.threshold_grey += out.level_shift_grey;
     refine_edges(measured, boundary_band(mask), mask, out.threshold_grey);
   }
