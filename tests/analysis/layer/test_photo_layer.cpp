@@ -238,6 +238,28 @@ TEST(PhotoLayer, ErrorAgainstBlurCoverAndCamera) {
     }
 }
 
+TEST(PhotoLayer, ASmallCalibration) {
+  // One small photo (light grains, 60 % cover, blur 2 px) and a small reference: the shift
+  // moves the reading towards the truth. ASharpReferenceCalibratesTheBlur holds the larger
+  // cells to 1 point; this one is short enough for the sanitizer stage.
+  const Camera light{.blur_sigma = 2.0, .noise_sigma = 6.0, .jpeg_quality = 80, .light_particles = true};
+  const Scene s = make_scene(240, 160, 0.6, 11);
+  const GreyImage img = photograph(s, light, 5);
+  PhotoParams p = params(false);
+  const PhotoLayer plain = analyse_photo(img, p, "blurred");
+  ASSERT_GT(plain.blur_sigma_used, 0.0);
+  Camera sharp = light;
+  sharp.blur_sigma = 0.0;
+  const BlurCalibration cal =
+      calibrate_blur_level_shift(photograph(make_scene(240, 160, 0.6, 21), sharp, 7), p, plain.blur_sigma_used,
+                                 plain.base_noise_grey, "ref");
+  p.level_shift = cal.level_shift;
+  const PhotoLayer calibrated = analyse_photo(img, p, "blurred");
+  EXPECT_GT(cal.level_shift, 0.0);  // light grains read high: the level goes up
+  EXPECT_GE(cal.rounds, 1);
+  EXPECT_LT(std::abs(calibrated.patches.empty_fraction - s.empty_truth), std::abs(plain.patches.empty_fraction - s.empty_truth));
+}
+
 TEST(PhotoLayer, ASharpReferenceCalibratesTheBlur) {
   // The cells of ErrorAgainstBlurCoverAndCamera that read more than 1 point off without a
   // reference, and a dense one: with a sharp photo of another scene at 60 % cover under the
