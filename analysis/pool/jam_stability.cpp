@@ -42,7 +42,7 @@ Stability jam_stability(const std::vector<const PoolCase*>& cases, std::size_t p
       is_long.push_back(e.jam_class == "long");
       persistent.push_back(e.primary->persistent);
       s.points.push_back({c->name, c->base, e.jam_class, e.primary->size_ratio, e.duration, e.primary->largest_to_gap,
-                          e.primary->ids.size()});
+                          e.primary->ids.size(), e.primary->persistent});
     }
     if (!members.empty()) {
       strata.push_back(std::move(members));

@@ -27,6 +27,7 @@ struct StabilityPoint {
   double size_ratio = 1.0, duration = 0.0;  // [s]
   double largest_to_gap = 0.0;
   std::size_t chain_size = 0;
+  bool persistent = false;  // the same particles in >= 2 of the event's frames
 };
 
 // Which events' primary chains enter: all, or only chains of 2 particles

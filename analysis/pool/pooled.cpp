@@ -26,6 +26,9 @@ namespace {
 
 using schema::kNaN;
 
+// The paper's Fig. 7: size ratio about 2 in a long jam against 1.3 in a short one.
+constexpr double kPaperFig7Factor = 2.0 / 1.3;
+
 std::string p_clause(double p) { return "p = " + p_number(p); }
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
@@ -152,6 +155,26 @@ bool jamming_limited(const std::vector<CaseRegime>& regimes, const std::string& 
   return n > 0 && 2 * k > n;
 }
 
+// What the stability test could have seen in these events (jam_stability_power.hpp), for its verdict's detail.
+std::string power_clause(const StabilityPower& sp, const std::string& test, double paper_effect) {
+  for (const StabilityPowerCurve& c : sp.curves) {
+    if (c.test != test) continue;
+    std::string t = "; power on these events (planted, p < " + fixed_or_dash(sp.alpha, 2) + "): ";
+    if (test == "size_ratio_duration") {
+      t += c.min_detectable_realised ? fixed_or_dash(100 * sp.target, 0) + " % at a within-case rho of " +
+                                           fixed_or_dash(*c.min_detectable_realised, 2)
+                                     : "below " + fixed_or_dash(100 * sp.target, 0) + " % up to a planted rho of " +
+                                           fixed_or_dash(c.effects.empty() ? kNaN : c.effects.back(), 1);
+    } else {
+      t += fixed_or_dash(100 * power_at(c, paper_effect), 0) + " % at the paper's factor " + fixed_or_dash(paper_effect, 2) +
+           ", " + fixed_or_dash(100 * sp.target, 0) + " % at " +
+           (c.min_detectable ? fixed_or_dash(*c.min_detectable, 2) : "none up to " + fixed_or_dash(c.effects.back(), 1));
+    }
+    return t + " (" + std::to_string(c.cases) + " cases can move it)";
+  }
+  return "";
+}
+
 std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const PoolCase*>& cases) {
   std::vector<Verdict> out;
   {
@@ -207,7 +230,7 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
                            s.cases, s.points.size());
     v.detail = "rho = " + fixed_or_dash(s.rho, 3) + " over " + std::to_string(s.points.size()) + " events, within cases " +
                fixed_or_dash(s.rho_within, 3) + " (" + std::to_string(s.rho_within_cases) + " cases); opposite " +
-               p_clause(s.p_rho_negative);
+               p_clause(s.p_rho_negative) + power_clause(r.stability_power, "size_ratio_duration", kNaN);
     out.push_back(v);
     Verdict w = claim_line("Long jams have larger size ratios than short ones (paper Fig. 7: about 2 against 1.3)",
                            "Mann-Whitney U, permutations within cases (one-sided each way)", "events",
@@ -216,7 +239,7 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
     w.detail = "median size ratio long " + fixed_or_dash(s.median_long, 2) + " (" + std::to_string(s.n_long) + " events), short " +
                fixed_or_dash(s.median_short, 2) + " (" + std::to_string(s.n_short) + "); per case the median difference " +
                fixed_or_dash(s.long_minus_short_per_case, 2) + " over " + std::to_string(s.long_short_cases) + " cases; opposite " +
-               p_clause(s.p_long_smaller);
+               p_clause(s.p_long_smaller) + power_clause(r.stability_power, "long_short", kPaperFig7Factor);
     out.push_back(w);
     Verdict q = claim_line("Persistent chains (the paper's stable jams) have larger size ratios than chains seen once",
                            "Mann-Whitney U, persistent against not, labels permuted within cases (one-sided each way)",
@@ -224,7 +247,8 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
                            s.p_persistent_smaller, s.median_persistent - s.median_fleeting, s.cases,
                            s.n_persistent + s.n_fleeting);
     q.detail = "median size ratio persistent " + fixed_or_dash(s.median_persistent, 2) + " (" + std::to_string(s.n_persistent) +
-               " events), not " + fixed_or_dash(s.median_fleeting, 2) + " (" + std::to_string(s.n_fleeting) + ")";
+               " events), not " + fixed_or_dash(s.median_fleeting, 2) + " (" + std::to_string(s.n_fleeting) + ")" +
+               power_clause(r.stability_power, "persistent", kPaperFig7Factor);
     out.push_back(q);
     // The same on 2-particle chains alone (Fig. 7's kind), reported beside: a chain's length sets d_max/d_min too.
     const Stability& t = r.stability_two;
@@ -478,6 +502,14 @@ PooledResult pool_cases(const PoolInputs& inputs, const PoolParams& params) {
   r.lag = lag_scan(cases, params.lag, r.notes);
   r.stability = jam_stability(cases, params.permutations, params.seed);
   r.stability_two = jam_stability(cases, params.permutations, params.seed, StabilityFilter{true});
+  if (params.power_curve) {
+    StabilityPowerParams sp;
+    sp.resamples = params.power.resamples;
+    sp.permutations = params.power.permutations;
+    sp.alpha = params.alpha;
+    sp.seed = params.power.seed + 2;
+    r.stability_power = jam_stability_power(r.stability, sp);
+  }
   r.large = large_particles(cases, params.permutations, params.seed);
   r.jam_rate = jam_rate_by_base(cases, r.regimes, params.permutations, params.seed);
   r.survival = jam_survival(cases, params.survival);
@@ -523,6 +555,21 @@ json survival_json(const SurvivalPool& s) {
           {"by_base", std::move(by_base)},
           {"per_case", std::move(per_case)},
           {"heterogeneity", {{"cases", s.heterogeneity_cases}, {"lr", opt(s.heterogeneity_lr)}, {"p_value", opt(s.heterogeneity_p)}}}};
+}
+
+json stability_power_json(const StabilityPower& sp) {
+  json curves = json::array();
+  for (const StabilityPowerCurve& c : sp.curves) {
+    json rows = json::array();
+    for (std::size_t k = 0; k < c.effects.size(); ++k)
+      rows.push_back({{"effect", c.effects[k]}, {"detection_rate", c.detection[k]}, {"realised", num(c.realised[k])}});
+    curves.push_back({{"test", c.test}, {"effect_unit", c.effect_unit}, {"events", c.events}, {"cases", c.cases},
+                      {"by_effect", std::move(rows)}, {"min_detectable", opt(c.min_detectable)},
+                      {"min_detectable_realised", opt(c.min_detectable_realised)}});
+  }
+  return {{"method", sp.method.empty() ? json(nullptr) : json(sp.method)}, {"alpha", sp.alpha},
+          {"target_power", sp.target}, {"resamples", sp.resamples}, {"permutations", sp.permutations},
+          {"curves", std::move(curves)}};
 }
 
 json over_json(const OverCases& o) { return {{"n", o.n}, {"mean", opt(o.mean)}, {"sd", opt(o.sd)}}; }
@@ -619,6 +666,7 @@ json pooled_json(const PooledResult& r) {
                       {"p_value_opposite", num(r.stability_two.p_rho_negative)},
                       {"mann_whitney_p", num(r.stability_two.p_long_larger)},
                       {"mann_whitney_p_opposite", num(r.stability_two.p_long_smaller)}}},
+                    {"power", stability_power_json(r.stability_power)},
                     {"method", "primary chain (peak_chain: the frame nearest the peak; else the strongest bottleneck) of each event at constant speed; Spearman rho of size ratio and duration, "
                                "Mann-Whitney U of long against short size ratios; p-values from permutations within "
                                "each case, one-sided in the paper's direction"},

@@ -23,7 +23,8 @@
 // adjusts them over every claim that has one; "supported" when the adjusted
 // p is below alpha (0.05) and the effect lies in the paper's direction,
 // "contradicted" when it lies the other way, "not shown" otherwise (with the
-// power section saying whether the main test could have seen the effect),
+// power sections saying whether the jam -> defect test and the stability
+// tests could have seen the effect),
 // "not testable" when the data cannot answer, "not applicable" where the
 // claim's regime is absent (jam -> defect on a base without jamming-limited
 // cases; full-slip cases never enter it). Each line names its test, n, the
@@ -40,6 +41,7 @@
 #include "analysis/pool/jam_layer_power.hpp"
 #include "analysis/pool/jam_windows_2d.hpp"
 #include "analysis/pool/jam_stability.hpp"
+#include "analysis/pool/jam_stability_power.hpp"
 #include "analysis/pool/jam_survival.hpp"
 #include "analysis/pool/large_particles.hpp"
 #include "analysis/pool/layer_vs_gap.hpp"
@@ -111,6 +113,7 @@ struct PooledResult {
   LagScan lag;
   Stability stability;
   Stability stability_two;  // 2-particle chains alone
+  StabilityPower stability_power;  // of the stability tests, on the events of `stability`
   LargeParticles large;
   std::vector<CaseRegime> regimes;
   JamRateByBase jam_rate;

@@ -171,6 +171,12 @@ TEST(Pool, PlantedSizeRatioDurationRelationIsRecovered) {
   EXPECT_GT(s.n_short, 5u);
   EXPECT_GT(s.median_long, s.median_short);
   EXPECT_LT(s.p_long_larger, 0.01);
+  // Each stability verdict says what its test could have seen in these events.
+  ASSERT_EQ(r.stability_power.curves.size(), 3u);
+  std::size_t with_power = 0;
+  for (const pool::Verdict& v : r.verdicts)
+    if (v.detail.find("power on these events") != std::string::npos) ++with_power;
+  EXPECT_EQ(with_power, 3u);
 
   const pool::PooledResult u = pool::pool_cases(pool::read_pool_inputs(unrelated), quick_params());
   // No relation planted: nothing strong found (rho 0.17, p 0.06 for these seeds).
