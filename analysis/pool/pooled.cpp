@@ -61,6 +61,13 @@ JamRateByBase jam_rate_by_base(const std::vector<const PoolCase*>& cases, const 
     kept.push_back(std::move(idx));
   }
   out.strata = kept.size();
+  out.arrangements = 1.0;
+  for (const auto& idx : kept) {
+    std::size_t k = 0;
+    for (std::size_t i : idx) k += rough[i] ? 1 : 0;
+    const double n = static_cast<double>(idx.size()), r = static_cast<double>(k);
+    out.arrangements *= std::round(std::exp(std::lgamma(n + 1.0) - std::lgamma(r + 1.0) - std::lgamma(n - r + 1.0)));
+  }
   auto split = [&](const std::vector<bool>& labels) {
     std::pair<std::vector<double>, std::vector<double>> rs;
     for (std::size_t i = 0; i < rate.size(); ++i) (labels[i] ? rs.first : rs.second).push_back(rate[i]);
@@ -153,6 +160,17 @@ bool jamming_limited(const std::vector<CaseRegime>& regimes, const std::string& 
   }
   why = std::to_string(k) + " of " + std::to_string(n) + " " + base + "-base cases are jamming-limited";
   return n > 0 && 2 * k > n;
+}
+
+// A test whose smallest attainable two-sided p (one-sided `floor`, doubled)
+// is not below alpha cannot support or contradict anything, whatever the
+// cases do: a property of the design, said as such and kept out of the family.
+void not_testable_by_design(Verdict& v, double floor, double alpha) {
+  const double two_sided = std::min(1.0, 2.0 * floor);
+  if (!v.p_value || two_sided < alpha) return;
+  v.verdict = "not testable";
+  v.detail += "; the smallest two-sided p these cases allow is " + p_number(two_sided) + ", not below alpha = " +
+              p_number(alpha) + ": no outcome could decide it (more cases needed)";
 }
 
 // What the stability test could have seen in these events (jam_stability_power.hpp), for its verdict's detail.
@@ -315,6 +333,8 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
       v.effect = static_cast<double>(ks) / static_cast<double>(ns) - static_cast<double>(kr) / static_cast<double>(nr);
       v.detail = std::to_string(ks) + " of " + std::to_string(ns) + " smooth and " + std::to_string(kr) + " of " +
                  std::to_string(nr) + " rough small-gap cases in full slip (Fisher's exact test)";
+      // The most extreme table: every smooth case slips, no rough one does.
+      not_testable_by_design(v, fisher_exact_greater(ns, 0, 0, nr), r.params.alpha);
     }
     out.push_back(v);
   }
@@ -328,6 +348,9 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
                            j.rough_cases + j.smooth_cases);
     v.detail = "median jams per mm of layer rough " + fixed_or_dash(j.rough_median * 1e-3, 2) + ", smooth " + fixed_or_dash(j.smooth_median * 1e-3, 2) +
                " over " + std::to_string(j.strata) + " gaps; opposite " + p_clause(j.p_smooth_more);
+    if (j.arrangements > 0.0)
+      not_testable_by_design(v, std::max(1.0 / j.arrangements, 1.0 / static_cast<double>(r.params.permutations + 1)),
+                             r.params.alpha);
     out.push_back(v);
   }
 
@@ -756,6 +779,7 @@ json pooled_json(const PooledResult& r) {
           {"regime", std::move(regimes)},
           {"jam_rate",
            {{"rough_cases", j.rough_cases}, {"smooth_cases", j.smooth_cases}, {"gaps", j.strata},
+            {"label_arrangements", j.arrangements},
             {"rough_median", num(j.rough_median)}, {"smooth_median", num(j.smooth_median)},
             {"mann_whitney_u", num(j.u)}, {"p_value", num(j.p_rough_more)}, {"p_value_opposite", num(j.p_smooth_more)},
             {"unit", "jams per metre of layer"}}},

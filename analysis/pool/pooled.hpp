@@ -70,6 +70,9 @@ struct JamRateByBase {
   double u = 0.0;             // Mann-Whitney U, rough vs smooth
   double p_rough_more = 1.0;  // permutation of the base labels within each gap
   double p_smooth_more = 1.0;
+  // Distinct base-label arrangements within the gaps: 1 / arrangements is the
+  // smallest one-sided p the permutation test can give, whatever the data.
+  double arrangements = 0.0;
 };
 
 struct Verdict {

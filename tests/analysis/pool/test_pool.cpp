@@ -100,7 +100,23 @@ TEST(Pool, WeakLinkMissedByCasesFoundByThePool) {
   EXPECT_TRUE(j["correlation"]["by_base"].contains("smooth"));
   for (const char* k : {"lag_scan", "stability", "large_particles", "regime", "verdicts"}) EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["regime"].size(), 10u);
+  EXPECT_EQ(j["jam_rate"]["label_arrangements"], 252.0);  // C(10, 5): one gap, 5 cases per base
   EXPECT_GT(fs::file_size(f.html), 20000u);  // four figures embedded
+}
+
+// Two rough and two smooth cases at one gap allow C(4, 2) = 6 arrangements
+// of the base labels: no outcome of the jam-rate test gets below a two-sided
+// p of 1/3, so the claim is not testable here, and out of the Holm family.
+TEST(Pool, AClaimTheDesignCannotDecideIsNotTestable) {
+  const jam::testing::ScratchDir scratch("pool_design");
+  const pool::PooledResult r = pool::pool_cases(pool::read_pool_inputs(cases(scratch.path(), 4, 0.0, 500)), quick_params());
+  EXPECT_DOUBLE_EQ(r.jam_rate.arrangements, 6.0);
+  const pool::Verdict& v = r.verdicts.back();
+  ASSERT_EQ(v.claim, "A rough base jams more often than a smooth one at the same gap");
+  EXPECT_EQ(v.verdict, "not testable");
+  EXPECT_NE(v.detail.find("smallest two-sided p these cases allow is 0.33"), std::string::npos) << v.detail;
+  EXPECT_FALSE(v.p_adjusted);
+  ASSERT_TRUE(v.p_value);  // the p is still given
 }
 
 TEST(Pool, NoLinkNoFinding) {
