@@ -6,8 +6,6 @@
 #include <numeric>
 #include <random>
 
-#include <boost/math/distributions/normal.hpp>
-
 #include "analysis/stats/statistics.hpp"
 #include "sim/schema/number_text.hpp"
 
@@ -38,14 +36,6 @@ Events events_of(const Stability& s) {
   return e;
 }
 
-// A standard normal draw that is the same on every platform: the inverse CDF
-// of a 53-bit uniform in (0, 1) (a <random> distribution's algorithm is the library's).
-double normal_draw(std::mt19937_64& rng) {
-  static const boost::math::normal unit;
-  const double u = (static_cast<double>(rng() >> 11) + 0.5) * 0x1p-53;
-  return boost::math::quantile(unit, u);
-}
-
 template <class T>
 void shuffle_within(std::vector<T>& v, const std::vector<std::vector<std::size_t>>& strata, std::mt19937_64& rng) {
   for (const auto& members : strata)
@@ -68,16 +58,6 @@ double label_sum(const std::vector<double>& rank, const std::vector<bool>& label
   return t;
 }
 
-double detectable(const std::vector<double>& effects, const std::vector<double>& detection, double target) {
-  for (std::size_t k = 0; k < effects.size(); ++k) {
-    if (detection[k] < target) continue;
-    if (k == 0) return effects[0];
-    const double f = (target - detection[k - 1]) / (detection[k] - detection[k - 1]);
-    return effects[k - 1] + f * (effects[k] - effects[k - 1]);
-  }
-  return std::nan("");
-}
-
 // Pooled Spearman with durations permuted within cases: with both rank
 // vectors' multisets fixed, rho is monotone in sum rank_r * rank_d, so that
 // sum is the statistic (the same test as jam_stability's, without re-ranking).
@@ -93,7 +73,6 @@ StabilityPowerCurve ratio_duration_curve(const Events& e, const StabilityPowerPa
   c.events = e.ratio.size();
   const std::vector<double> rank_r = ranks(e.ratio), rank_d = ranks(e.duration);
   // Within each case: normal scores of its size ratios, and its duration ranks in ascending order.
-  static const boost::math::normal unit;
   std::vector<double> score(e.ratio.size());
   std::vector<std::vector<double>> sorted_d(e.strata.size());
   for (std::size_t s = 0; s < e.strata.size(); ++s) {
@@ -105,9 +84,8 @@ StabilityPowerCurve ratio_duration_curve(const Events& e, const StabilityPowerPa
       sorted_d[s].push_back(rank_d[i]);
     }
     std::sort(sorted_d[s].begin(), sorted_d[s].end());
-    const std::vector<double> within = ranks(r);
-    for (std::size_t k = 0; k < members.size(); ++k)
-      score[members[k]] = boost::math::quantile(unit, (within[k] - 0.5) / static_cast<double>(members.size()));
+    const std::vector<double> within = normal_scores(r);
+    for (std::size_t k = 0; k < members.size(); ++k) score[members[k]] = within[k];
   }
   std::mt19937_64 rng(p.seed);
   std::vector<double> null(std::max<std::size_t>(p.permutations, kSharedNull)), shuffled = rank_d;
@@ -233,6 +211,22 @@ double power_at(const StabilityPowerCurve& c, double effect) {
   return c.detection.back();
 }
 
+void set_min_detectable(StabilityPowerCurve& c, double target) {
+  c.min_detectable.reset();
+  c.min_detectable_realised.reset();
+  for (std::size_t k = 0; k < c.effects.size(); ++k) {
+    if (c.detection[k] < target) continue;
+    const double f = k == 0 ? 1.0 : (target - c.detection[k - 1]) / (c.detection[k] - c.detection[k - 1]);
+    const double m = k == 0 ? c.effects[0] : c.effects[k - 1] + f * (c.effects[k] - c.effects[k - 1]);
+    c.min_detectable = m;
+    StabilityPowerCurve as_realised = c;
+    as_realised.detection = c.realised;  // the same interpolation, on the realised effects
+    const double r = power_at(as_realised, m);
+    if (std::isfinite(r)) c.min_detectable_realised = r;
+    return;
+  }
+}
+
 StabilityPower jam_stability_power(const Stability& s, const StabilityPowerParams& p) {
   StabilityPower out;
   out.alpha = p.alpha;
@@ -252,14 +246,7 @@ StabilityPower jam_stability_power(const Stability& s, const StabilityPowerParam
   if (e.ratio.size() < 3) return out;
   for (StabilityPowerCurve c : {ratio_duration_curve(e, p), label_curve(e, e.is_long, "long_short", p, 31),
                                 label_curve(e, e.persistent, "persistent", p, 57)}) {
-    const double m = detectable(c.effects, c.detection, p.target);
-    if (std::isfinite(m)) {
-      c.min_detectable = m;
-      StabilityPowerCurve as_realised = c;
-      as_realised.detection = c.realised;  // the same interpolation, on the realised effects
-      const double r = power_at(as_realised, m);
-      if (std::isfinite(r)) c.min_detectable_realised = r;
-    }
+    set_min_detectable(c, p.target);
     out.curves.push_back(std::move(c));
   }
   return out;

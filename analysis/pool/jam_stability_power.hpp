@@ -63,4 +63,9 @@ StabilityPower jam_stability_power(const Stability& s, const StabilityPowerParam
 // Power of one curve at an effect, linearly interpolated (0 below the grid).
 double power_at(const StabilityPowerCurve& c, double effect);
 
+// Sets c.min_detectable (where c.detection first reaches `target`, linear
+// between grid points) and the realised effect there; both unset when the
+// target is not reached on the grid.
+void set_min_detectable(StabilityPowerCurve& c, double target);
+
 }  // namespace jam::pool

@@ -9,8 +9,9 @@
 #include <set>
 #include <utility>
 
-#include "sim/schema/number_text.hpp"
+#include "analysis/pool/depletion_power.hpp"
 #include "analysis/stats/statistics.hpp"
+#include "sim/schema/number_text.hpp"
 #include "sim/schema/errors.hpp"
 
 namespace jam::pool {
@@ -173,23 +174,31 @@ void not_testable_by_design(Verdict& v, double floor, double alpha) {
               p_number(alpha) + ": no outcome could decide it (more cases needed)";
 }
 
-// What the stability test could have seen in these events (jam_stability_power.hpp), for its verdict's detail.
-std::string power_clause(const StabilityPower& sp, const std::string& test, double paper_effect) {
-  for (const StabilityPowerCurve& c : sp.curves) {
-    if (c.test != test) continue;
-    std::string t = "; power on these events (planted, p < " + fixed_or_dash(sp.alpha, 2) + "): ";
-    if (test == "size_ratio_duration") {
-      t += c.min_detectable_realised ? fixed_or_dash(100 * sp.target, 0) + " % at a within-case rho of " +
-                                           fixed_or_dash(*c.min_detectable_realised, 2)
-                                     : "below " + fixed_or_dash(100 * sp.target, 0) + " % up to a planted rho of " +
-                                           fixed_or_dash(c.effects.empty() ? kNaN : c.effects.back(), 1);
-    } else {
-      t += fixed_or_dash(100 * power_at(c, paper_effect), 0) + " % at the paper's factor " + fixed_or_dash(paper_effect, 2) +
-           ", " + fixed_or_dash(100 * sp.target, 0) + " % at " +
-           (c.min_detectable ? fixed_or_dash(*c.min_detectable, 2) : "none up to " + fixed_or_dash(c.effects.back(), 1));
-    }
-    return t + " (" + std::to_string(c.cases) + " cases can move it)";
+// What a test could have seen in these data (a planted curve of
+// jam_stability_power.hpp or depletion_power.hpp), for its verdict's detail.
+std::string curve_clause(const StabilityPowerCurve& c, double alpha, double target, double paper_effect) {
+  const bool by_rho = c.test == "size_ratio_duration" || c.test == "depletion";
+  std::string t = "; power on these " + std::string(c.test == "depletion" ? "classes" : "events") + " (planted, p < " +
+                  fixed_or_dash(alpha, 2) + "): ";
+  if (by_rho) {
+    t += c.min_detectable_realised ? fixed_or_dash(100 * target, 0) + " % at a" +
+                                         std::string(c.test == "depletion" ? " Spearman" : " within-case") + " rho of " +
+                                         fixed_or_dash(*c.min_detectable_realised, 2)
+                                   : "below " + fixed_or_dash(100 * target, 0) + " % up to a planted rho of " +
+                                         fixed_or_dash(c.effects.empty() ? kNaN : c.effects.back(), 1) + " (realised " +
+                                         fixed_or_dash(c.realised.empty() ? kNaN : c.realised.back(), 2) + ")";
+  } else {
+    t += fixed_or_dash(100 * power_at(c, paper_effect), 0) + " % at the paper's factor " + fixed_or_dash(paper_effect, 2) +
+         ", " + fixed_or_dash(100 * target, 0) + " % at " +
+         (c.min_detectable ? fixed_or_dash(*c.min_detectable, 2) : "none up to " + fixed_or_dash(c.effects.back(), 1));
   }
+  if (c.test == "depletion") return t + " (" + std::to_string(c.events) + " classes)";
+  return t + " (" + std::to_string(c.cases) + " cases can move it)";
+}
+
+std::string power_clause(const StabilityPower& sp, const std::string& test, double paper_effect) {
+  for (const StabilityPowerCurve& c : sp.curves)
+    if (c.test == test) return curve_clause(c, sp.alpha, sp.target, paper_effect);
   return "";
 }
 
@@ -299,7 +308,8 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
                            "Spearman rho (expected < 0)", l.classes_tested >= 3 ? l.p_rho_negative : kNaN,
                            l.p_rho_positive, l.rho, l.cases, l.classes_tested);
     w.detail = "Spearman rho " + fixed_or_dash(l.rho, 3) + " across " + std::to_string(l.classes_tested) +
-               " classes between layer share / heap share and chain share / heap share (expected < 0)";
+               " classes between layer share / heap share and chain share / heap share (expected < 0)" +
+               (r.depletion_power ? curve_clause(*r.depletion_power, r.params.alpha, DepletionPowerParams{}.target, kNaN) : "");
     out.push_back(w);
   }
   {
@@ -534,6 +544,13 @@ PooledResult pool_cases(const PoolInputs& inputs, const PoolParams& params) {
     r.stability_power = jam_stability_power(r.stability, sp);
   }
   r.large = large_particles(cases, params.permutations, params.seed);
+  if (params.power_curve) {
+    DepletionPowerParams dp;
+    dp.resamples = params.power.resamples;
+    dp.alpha = params.alpha;
+    dp.seed = params.power.seed + 3;
+    r.depletion_power = depletion_power(r.large, dp);
+  }
   r.jam_rate = jam_rate_by_base(cases, r.regimes, params.permutations, params.seed);
   r.survival = jam_survival(cases, params.survival);
   r.by_gap = layer_vs_gap(cases, r.regimes, params.survival.level);
@@ -580,19 +597,30 @@ json survival_json(const SurvivalPool& s) {
           {"heterogeneity", {{"cases", s.heterogeneity_cases}, {"lr", opt(s.heterogeneity_lr)}, {"p_value", opt(s.heterogeneity_p)}}}};
 }
 
+json power_curve_json(const StabilityPowerCurve& c) {
+  json rows = json::array();
+  for (std::size_t k = 0; k < c.effects.size(); ++k)
+    rows.push_back({{"effect", c.effects[k]}, {"detection_rate", c.detection[k]}, {"realised", num(c.realised[k])}});
+  return {{"test", c.test}, {"effect_unit", c.effect_unit}, {"events", c.events}, {"cases", c.cases},
+          {"by_effect", std::move(rows)}, {"min_detectable", opt(c.min_detectable)},
+          {"min_detectable_realised", opt(c.min_detectable_realised)}};
+}
+
 json stability_power_json(const StabilityPower& sp) {
   json curves = json::array();
-  for (const StabilityPowerCurve& c : sp.curves) {
-    json rows = json::array();
-    for (std::size_t k = 0; k < c.effects.size(); ++k)
-      rows.push_back({{"effect", c.effects[k]}, {"detection_rate", c.detection[k]}, {"realised", num(c.realised[k])}});
-    curves.push_back({{"test", c.test}, {"effect_unit", c.effect_unit}, {"events", c.events}, {"cases", c.cases},
-                      {"by_effect", std::move(rows)}, {"min_detectable", opt(c.min_detectable)},
-                      {"min_detectable_realised", opt(c.min_detectable_realised)}});
-  }
+  for (const StabilityPowerCurve& c : sp.curves) curves.push_back(power_curve_json(c));
   return {{"method", sp.method.empty() ? json(nullptr) : json(sp.method)}, {"alpha", sp.alpha},
           {"target_power", sp.target}, {"resamples", sp.resamples}, {"permutations", sp.permutations},
           {"curves", std::move(curves)}};
+}
+
+json depletion_power_json(const PooledResult& r) {
+  if (!r.depletion_power) return nullptr;
+  DepletionPowerParams dp;
+  dp.resamples = r.params.power.resamples;
+  dp.alpha = r.params.alpha;
+  return {{"method", depletion_power_method(dp)}, {"alpha", dp.alpha}, {"target_power", dp.target},
+          {"resamples", dp.resamples}, {"permutations", dp.permutations}, {"curve", power_curve_json(*r.depletion_power)}};
 }
 
 json over_json(const OverCases& o) { return {{"n", o.n}, {"mean", opt(o.mean)}, {"sd", opt(o.sd)}}; }
@@ -716,7 +744,7 @@ json pooled_json(const PooledResult& r) {
                            "Spearman across classes, classes permuted"},
                 {"depletion_spearman_rho", num(l.rho)}, {"depletion_p_value", num(l.p_rho_negative)},
                 {"depletion_p_value_opposite", num(l.p_rho_positive)},
-                {"classes_tested", l.classes_tested}};
+                {"classes_tested", l.classes_tested}, {"depletion_power", depletion_power_json(r)}};
 
   json regimes = json::array();
   for (const CaseRegime& g : r.regimes)

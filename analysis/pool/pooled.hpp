@@ -118,6 +118,7 @@ struct PooledResult {
   Stability stability_two;  // 2-particle chains alone
   StabilityPower stability_power;  // of the stability tests, on the events of `stability`
   LargeParticles large;
+  std::optional<StabilityPowerCurve> depletion_power;  // of the depletion test, across large.rows' classes
   std::vector<CaseRegime> regimes;
   JamRateByBase jam_rate;
   SurvivalPool survival;

@@ -6,6 +6,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include <boost/math/distributions/normal.hpp>
+
 #include "sim/schema/number_text.hpp"
 
 namespace jam::stats {
@@ -29,6 +31,12 @@ std::size_t index_below(std::mt19937_64& rng, std::size_t n) {
     r = rng();
   } while (r >= limit);
   return static_cast<std::size_t>(r % un);
+}
+
+double normal_draw(std::mt19937_64& rng) {
+  static const boost::math::normal unit;
+  const double u = (static_cast<double>(rng() >> 11) + 0.5) * 0x1p-53;
+  return boost::math::quantile(unit, u);
 }
 
 std::vector<double> ranks(std::span<const double> v) {
@@ -67,6 +75,13 @@ double student_t_975(std::size_t df) {
   if (df <= 30) return table[df - 1];
   const double z = 1.959964, n = static_cast<double>(df);
   return z + (z * z * z + z) / (4.0 * n) + (5.0 * std::pow(z, 5) + 16.0 * z * z * z + 3.0 * z) / (96.0 * n * n);
+}
+
+std::vector<double> normal_scores(std::span<const double> v) {
+  static const boost::math::normal unit;
+  std::vector<double> s = ranks(v);
+  for (double& x : s) x = boost::math::quantile(unit, (x - 0.5) / static_cast<double>(v.size()));
+  return s;
 }
 
 double pearson(std::span<const double> x, std::span<const double> y) {

@@ -21,6 +21,10 @@ namespace jam::stats {
 // Uniform in [0, n) (n > 0), by rejection so there is no modulo bias.
 std::size_t index_below(std::mt19937_64& rng, std::size_t n);
 
+// A standard normal draw that is the same on every platform: the inverse CDF
+// of a 53-bit uniform in (0, 1) (a <random> distribution's algorithm is the library's).
+double normal_draw(std::mt19937_64& rng);
+
 // Shuffles v in place (Fisher-Yates with index_below).
 template <class T>
 void shuffle(std::vector<T>& v, std::mt19937_64& rng) {
@@ -29,6 +33,10 @@ void shuffle(std::vector<T>& v, std::mt19937_64& rng) {
 
 // Ranks 1..n, ties given their average rank.
 std::vector<double> ranks(std::span<const double> v);
+
+// Van der Waerden's normal scores: the standard normal quantile of
+// (rank - 0.5) / n, ties given the score of their average rank.
+std::vector<double> normal_scores(std::span<const double> v);
 
 // Pearson's r; NaN with fewer than 3 pairs or a constant series.
 double pearson(std::span<const double> x, std::span<const double> y);
