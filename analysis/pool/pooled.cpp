@@ -178,8 +178,16 @@ void not_testable_by_design(Verdict& v, double floor, double alpha) {
 // jam_stability_power.hpp or depletion_power.hpp), for its verdict's detail.
 std::string curve_clause(const StabilityPowerCurve& c, double alpha, double target, double paper_effect) {
   const bool by_rho = c.test == "size_ratio_duration" || c.test == "depletion";
-  std::string t = "; power on these " + std::string(c.test == "depletion" ? "classes" : "events") + " (planted, p < " +
-                  fixed_or_dash(alpha, 2) + "): ";
+  const std::string on = c.test == "depletion" ? "classes" : c.test == "lag_scan" ? "profiles" : "events";
+  std::string t = "; power on these " + on + " (planted, p < " + fixed_or_dash(alpha, 2) + "): ";
+  if (c.test == "lag_scan") {
+    t += c.min_detectable_realised
+             ? fixed_or_dash(100 * target, 0) + " % at a pooled r of " + fixed_or_dash(*c.min_detectable_realised, 3) +
+                   " at half the blade's thickness"
+             : "below " + fixed_or_dash(100 * target, 0) + " % up to a planted r of " +
+                   fixed_or_dash(c.effects.empty() ? kNaN : c.effects.back(), 2);
+    return t + " (" + std::to_string(c.cases) + " cases)";
+  }
   if (by_rho) {
     t += c.min_detectable_realised ? fixed_or_dash(100 * target, 0) + " % at a" +
                                          std::string(c.test == "depletion" ? " Spearman" : " within-case") + " rho of " +
@@ -231,20 +239,16 @@ std::vector<Verdict> verdicts(const PooledResult& r, const std::vector<const Poo
       v.detail = "no case with a signal, a blade path and a layer";
     } else {
       const LagCurve& c = *r.lag.overall;
-      std::vector<double> th, d90;
-      for (const PoolCase* k : cases) {
-        if (k->blade_thickness) th.push_back(*k->blade_thickness);
-        if (k->d90) d90.push_back(*k->d90);
-      }
-      const double t = th.empty() ? 0.0 : median(th), d = d90.empty() ? 0.0 : median(d90);
-      // Under the blade's bottom face (lags 0 .. th) give or take a large particle.
-      const bool under_blade = c.lag_of_max >= -d - 1e-12 && c.lag_of_max <= t + d + 1e-12;
+      const auto [lo, hi] = under_blade_lags(cases);
+      const double d = -lo, t = hi - d;  // the median D90 and blade thickness
+      const bool under_blade = c.lag_of_max >= lo && c.lag_of_max <= hi;
       v.p_value = c.p_max;
       v.cases = v.n = c.cases;
       v.effect = c.r_max;
       v.detail = "pooled r peaks at " + fixed_or_dash(c.r_max, 3) + " at a lag of " + fixed_or_dash(c.lag_of_max * 1e3, 2) +
                  " mm (the blade's bottom face spans 0 .. " + fixed_or_dash(t * 1e3, 2) + " mm, D90 " + fixed_or_dash(d * 1e6, 0) + " µm)" +
-                 (under_blade ? "" : "; the peak is not under the blade");
+                 (under_blade ? "" : "; the peak is not under the blade") +
+                 (r.lag_power ? curve_clause(*r.lag_power, r.params.alpha, LagPowerParams{}.target, kNaN) : "");
       if (!under_blade) v.verdict = "not shown";
     }
     out.push_back(v);
@@ -533,6 +537,12 @@ PooledResult pool_cases(const PoolInputs& inputs, const PoolParams& params) {
     r.power = jam_layer_power(layered, w2, pp, r.notes);
   }
   r.lag = lag_scan(cases, params.lag, r.notes);
+  if (params.power_curve) {
+    LagPowerParams lp;
+    lp.alpha = params.alpha;
+    lp.seed = params.power.seed + 4;
+    r.lag_power = lag_scan_power(cases, params.lag, lp);
+  }
   r.stability = jam_stability(cases, params.permutations, params.seed);
   r.stability_two = jam_stability(cases, params.permutations, params.seed, StabilityFilter{true});
   if (params.power_curve) {
@@ -682,6 +692,15 @@ json pooled_json(const PooledResult& r) {
                "pooled Pearson r (pair-weighted mean over cases) of F(x) = excess force over its baseline laid at "
                "x = x_front(t) - th and the empty fraction e(x + lag); null: each case's profile shifted circularly "
                "at random; band: pointwise 2.5-97.5 %; p_max: observed maximum against the null's maxima over all lags"}};
+  if (r.lag_power) {
+    LagPowerParams lp;
+    lp.alpha = r.params.alpha;
+    lag["power"] = {{"method", lag_power_method(lp)}, {"alpha", lp.alpha}, {"target_power", lp.target},
+                    {"plantings", lp.plantings}, {"null_shifts_per_planting", lp.shifts},
+                    {"curve", power_curve_json(*r.lag_power)}};
+  } else {
+    lag["power"] = nullptr;
+  }
   if (r.lag.overall) {
     lag.update(lag_json(*r.lag.overall));
   } else {

@@ -114,6 +114,7 @@ struct PooledResult {
   std::vector<std::string> correlation_left_out;  // full-slip cases: no jam -> defect test on them
   PowerSection power;
   LagScan lag;
+  std::optional<StabilityPowerCurve> lag_power;  // of the lag scan's claim, on the cases' own profiles
   Stability stability;
   Stability stability_two;  // 2-particle chains alone
   StabilityPower stability_power;  // of the stability tests, on the events of `stability`

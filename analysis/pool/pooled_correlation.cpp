@@ -145,6 +145,15 @@ std::vector<double> pooled_r(const std::vector<const LagSeries*>& series, const 
                              long max_k) {
   std::vector<double> out;
   out.reserve(static_cast<std::size_t>(2 * max_k + 1));
+  // Each profile rotated once, so the lag loop below indexes without a modulo.
+  std::vector<std::vector<double>> rotated(series.size());
+  for (std::size_t c = 0; c < series.size(); ++c) {
+    const std::vector<double>& e = series[c]->empty;
+    const std::size_t sh = e.empty() ? 0 : shift[c] % e.size();
+    rotated[c].reserve(e.size());
+    rotated[c].insert(rotated[c].end(), e.begin() + static_cast<long>(sh), e.end());
+    rotated[c].insert(rotated[c].end(), e.begin(), e.begin() + static_cast<long>(sh));
+  }
   for (long k = -max_k; k <= max_k; ++k) {
     double num = 0.0, weight = 0.0;
     for (std::size_t c = 0; c < series.size(); ++c) {
@@ -153,7 +162,7 @@ std::vector<double> pooled_r(const std::vector<const LagSeries*>& series, const 
       double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
       for (long i = std::max(0L, -k); i < std::min(nb, nb - k); ++i) {
         const double f = s.force[static_cast<std::size_t>(i)];
-        const double e = s.empty[static_cast<std::size_t>((i + k + static_cast<long>(shift[c])) % nb)];
+        const double e = rotated[c][static_cast<std::size_t>(i + k)];
         if (!std::isfinite(f) || !std::isfinite(e)) continue;
         n += 1;
         sx += f;
@@ -173,6 +182,21 @@ std::vector<double> pooled_r(const std::vector<const LagSeries*>& series, const 
   return out;
 }
 
+// A circular shift farther than the scanned lags from 0, so no null curve
+// holds the observed one at any lag; on a layer too short for that, any shift.
+std::size_t null_shift(std::size_t nb, long max_k, std::mt19937_64& rng) {
+  const auto reach = static_cast<std::size_t>(max_k);
+  return nb > 2 * reach + 2 ? reach + 1 + index_below(rng, nb - 2 * reach - 1) : 1 + index_below(rng, nb - 1);
+}
+
+// The index of the largest finite value; v.size() when there is none.
+std::size_t argmax_finite(const std::vector<double>& v) {
+  std::size_t best = v.size();
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (std::isfinite(v[i]) && (best == v.size() || v[i] > v[best])) best = i;
+  return best;
+}
+
 std::optional<LagCurve> lag_curve(const std::vector<const LagSeries*>& series, long max_k, double bin,
                                   const LagParams& p) {
   if (series.empty()) return std::nullopt;
@@ -181,9 +205,7 @@ std::optional<LagCurve> lag_curve(const std::vector<const LagSeries*>& series, l
   const std::vector<std::size_t> none(series.size(), 0);
   c.r = pooled_r(series, none, max_k);
   for (long k = -max_k; k <= max_k; ++k) c.lag.push_back(static_cast<double>(k) * bin);
-  std::size_t best = c.r.size();
-  for (std::size_t i = 0; i < c.r.size(); ++i)
-    if (std::isfinite(c.r[i]) && (best == c.r.size() || c.r[i] > c.r[best])) best = i;
+  const std::size_t best = argmax_finite(c.r);
   if (best == c.r.size()) return std::nullopt;
   c.lag_of_max = c.lag[best];
   c.r_max = c.r[best];
@@ -193,12 +215,7 @@ std::optional<LagCurve> lag_curve(const std::vector<const LagSeries*>& series, l
   std::vector<double> null_max;
   std::vector<std::size_t> shift(series.size());
   for (std::size_t k = 0; k < p.permutations; ++k) {
-    for (std::size_t s = 0; s < series.size(); ++s) {
-      // Shifts farther than the scanned lags from 0, so no null curve holds
-      // the observed one at any lag; on a layer too short for that, any shift.
-      const std::size_t nb = series[s]->empty.size(), reach = static_cast<std::size_t>(max_k);
-      shift[s] = nb > 2 * reach + 2 ? reach + 1 + index_below(rng, nb - 2 * reach - 1) : 1 + index_below(rng, nb - 1);
-    }
+    for (std::size_t s = 0; s < series.size(); ++s) shift[s] = null_shift(series[s]->empty.size(), max_k, rng);
     const std::vector<double> r = pooled_r(series, shift, max_k);
     double m = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < r.size(); ++i) {
@@ -312,10 +329,19 @@ JamLayerPool pool_jam_layer(const std::vector<const PoolCase*>& cases, const Cor
   return out;
 }
 
-LagScan lag_scan(const std::vector<const PoolCase*>& cases, const LagParams& p, std::vector<std::string>& notes) {
-  LagScan out;
+namespace {
+
+// The bin, the lags scanned and each usable case's profiles, as lag_scan and
+// its power use them; no series when the bin is not usable.
+struct LagSetup {
+  double bin = 0.0, max_lag = 0.0, blade_thickness = 0.0;
+  long max_k = 0;
+  std::vector<LagSeries> series;
+};
+
+LagSetup lag_setup(const std::vector<const PoolCase*>& cases, const LagParams& p, std::vector<std::string>& notes) {
+  LagSetup out;
   out.max_lag = p.max_lag;
-  out.permutations = p.permutations;
   if (p.bin) {
     out.bin = *p.bin;
   } else {
@@ -340,26 +366,144 @@ LagScan lag_scan(const std::vector<const PoolCase*>& cases, const LagParams& p, 
     return out;
   }
   const double bins = std::floor(longest / out.bin);
-  const long max_k = static_cast<long>(std::clamp(std::round(p.max_lag / out.bin), 1.0, std::max(1.0, bins - 1.0)));
-  out.max_lag = static_cast<double>(max_k) * out.bin;
-  std::vector<LagSeries> series;
+  out.max_k = static_cast<long>(std::clamp(std::round(p.max_lag / out.bin), 1.0, std::max(1.0, bins - 1.0)));
+  out.max_lag = static_cast<double>(out.max_k) * out.bin;
   std::vector<double> th;
   for (const PoolCase* c : cases)
     if (auto s = lag_series(*c, out.bin, notes)) {
-      series.push_back(std::move(*s));
+      out.series.push_back(std::move(*s));
       th.push_back(*c->blade_thickness);
     }
   out.blade_thickness = th.empty() ? 0.0 : median(th);
+  return out;
+}
+
+// Mean and sd over the finite values of v (sd 0 below 2).
+std::pair<double, double> finite_mean_sd(const std::vector<double>& v) {
+  double n = 0, s = 0, q = 0;
+  for (double x : v)
+    if (std::isfinite(x)) {
+      n += 1;
+      s += x;
+      q += x * x;
+    }
+  if (n < 2) return {0.0, 0.0};
+  const double m = s / n;
+  return {m, std::sqrt(std::max(0.0, (q - n * m * m) / (n - 1)))};
+}
+
+}  // namespace
+
+std::pair<double, double> under_blade_lags(const std::vector<const PoolCase*>& cases) {
+  std::vector<double> th, d90;
+  for (const PoolCase* k : cases) {
+    if (k->blade_thickness) th.push_back(*k->blade_thickness);
+    if (k->d90) d90.push_back(*k->d90);
+  }
+  const double t = th.empty() ? 0.0 : median(th), d = d90.empty() ? 0.0 : median(d90);
+  return {-d - 1e-12, t + d + 1e-12};
+}
+
+LagScan lag_scan(const std::vector<const PoolCase*>& cases, const LagParams& p, std::vector<std::string>& notes) {
+  LagScan out;
+  out.max_lag = p.max_lag;
+  out.permutations = p.permutations;
+  const LagSetup setup = lag_setup(cases, p, notes);
+  out.bin = setup.bin;
+  if (setup.max_k == 0) return out;
+  out.max_lag = setup.max_lag;
+  out.blade_thickness = setup.blade_thickness;
   std::vector<const LagSeries*> all;
   std::map<std::string, std::vector<const LagSeries*>> by_base;
-  for (const LagSeries& s : series) {
+  for (const LagSeries& s : setup.series) {
     all.push_back(&s);
     by_base[s.base].push_back(&s);
   }
-  out.overall = lag_curve(all, max_k, out.bin, p);
+  out.overall = lag_curve(all, setup.max_k, out.bin, p);
   for (const auto& [base, list] : by_base)
-    if (auto c = lag_curve(list, max_k, out.bin, p)) out.by_base.emplace(base, std::move(*c));
+    if (auto c = lag_curve(list, setup.max_k, out.bin, p)) out.by_base.emplace(base, std::move(*c));
   return out;
+}
+
+std::string lag_power_method(const LagPowerParams& p) {
+  return "planted on the study's own profiles: each case's emptiness profile shifted circularly at random (as the "
+         "null does, so none of the real relation is left), standardised, and mixed with the standardised force "
+         "profile placed at half the blade's thickness, e' = r f(x - th/2) + sqrt(1 - r^2) e; each planting through "
+         "the same statistic (maximum over lags of the pooled r), its p against the maxima of " +
+         std::to_string(p.shifts) + " circular shifts of each of the " + std::to_string(p.plantings) +
+         " plantings at that r pooled into one null (one-sided, p < " + schema::p_number(p.alpha) +
+         "), passing only with its maximum under the blade; power = share of plantings that pass; the effect given "
+         "is the pooled r realised at the planted lag";
+}
+
+std::optional<StabilityPowerCurve> lag_scan_power(const std::vector<const PoolCase*>& cases, const LagParams& lp,
+                                                  const LagPowerParams& p) {
+  std::vector<std::string> ignored;  // lag_scan's notes say it already
+  const LagSetup setup = lag_setup(cases, lp, ignored);
+  if (setup.series.empty()) return std::nullopt;
+  const auto [lo, hi] = under_blade_lags(cases);
+  const long k0 = std::lround(0.5 * setup.blade_thickness / setup.bin);
+  StabilityPowerCurve c;
+  c.test = "lag_scan";
+  c.effect_unit = "planted correlation of emptiness with force at half the blade's thickness";
+  c.effects = p.rs;
+  c.cases = setup.series.size();
+  std::vector<LagSeries> planted = setup.series;
+  std::vector<const LagSeries*> list;
+  for (const LagSeries& s : planted) list.push_back(&s);
+  for (const LagSeries& s : setup.series)
+    for (double f : s.force) c.events += std::isfinite(f) ? 1 : 0;
+  const long reach = setup.max_k;
+  const std::vector<std::size_t> none(list.size(), 0);
+  std::vector<std::size_t> shift(list.size());
+  for (std::size_t g = 0; g < p.rs.size(); ++g) {
+    const double r = p.rs[g];
+    std::mt19937_64 rng(p.seed + 7919 * (g + 1));
+    std::size_t hits = 0, realised_n = 0;
+    double realised = 0.0;
+    std::vector<std::pair<double, double>> observed;  // per planting: r_max and its lag
+    std::vector<double> null_max;
+    for (std::size_t draw = 0; draw < p.plantings; ++draw) {
+      for (std::size_t s = 0; s < planted.size(); ++s) {
+        const LagSeries& from = setup.series[s];
+        const std::size_t nb = from.empty.size();
+        const std::size_t by = null_shift(nb, reach, rng);
+        const auto [em, es] = finite_mean_sd(from.empty);
+        const auto [fm, fs] = finite_mean_sd(from.force);
+        std::vector<double>& e = planted[s].empty;
+        for (std::size_t j = 0; j < nb; ++j) {
+          const double base = from.empty[(j + by) % nb];
+          const double ez = es > 0.0 ? (base - em) / es : 0.0;
+          const long i = static_cast<long>(j) - k0;
+          const double f = i >= 0 && i < static_cast<long>(nb) ? from.force[static_cast<std::size_t>(i)] : kNaN;
+          e[j] = !std::isfinite(base) ? kNaN
+                 : std::isfinite(f) && fs > 0.0 ? r * (f - fm) / fs + std::sqrt(1.0 - r * r) * ez
+                                                : ez;
+        }
+      }
+      const std::vector<double> r_obs = pooled_r(list, none, reach);
+      const std::size_t best = argmax_finite(r_obs);
+      if (best == r_obs.size()) continue;
+      const double at = r_obs[static_cast<std::size_t>(std::clamp(k0, -reach, reach) + reach)];
+      if (std::isfinite(at)) {
+        realised += at;
+        ++realised_n;
+      }
+      observed.push_back({r_obs[best], static_cast<double>(static_cast<long>(best) - reach) * setup.bin});
+      for (std::size_t k = 0; k < p.shifts; ++k) {
+        for (std::size_t s = 0; s < list.size(); ++s) shift[s] = null_shift(planted[s].empty.size(), reach, rng);
+        const std::vector<double> r_null = pooled_r(list, shift, reach);
+        const std::size_t m = argmax_finite(r_null);
+        null_max.push_back(m == r_null.size() ? -std::numeric_limits<double>::infinity() : r_null[m]);
+      }
+    }
+    for (const auto& [r_max, lag] : observed)
+      if (permutation_p(null_max, r_max) < p.alpha && lag >= lo && lag <= hi) ++hits;
+    c.detection.push_back(static_cast<double>(hits) / static_cast<double>(p.plantings));
+    c.realised.push_back(realised_n > 0 ? realised / static_cast<double>(realised_n) : kNaN);
+  }
+  set_min_detectable(c, p.target);
+  return c;
 }
 
 }  // namespace jam::pool

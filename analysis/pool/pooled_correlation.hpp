@@ -40,6 +40,7 @@
 #include <vector>
 
 #include "analysis/jam_layer/jam_layer_correlation.hpp"
+#include "analysis/pool/jam_stability_power.hpp"
 #include "analysis/pool/pool_inputs.hpp"
 
 namespace jam::pool {
@@ -141,5 +142,31 @@ struct LagParams {
 };
 
 LagScan lag_scan(const std::vector<const PoolCase*>& cases, const LagParams& p, std::vector<std::string>& notes);
+
+// The lags that lie under the blade's bottom face, 0 .. th, give or take one
+// D90 (medians over the cases): where a lag maximum says x = U t - th.
+std::pair<double, double> under_blade_lags(const std::vector<const PoolCase*>& cases);
+
+// Can the lag scan see a mark where x = U t - th places it? Each case's
+// emptiness profile is first shifted circularly (the real relation gone),
+// then mixed with its force profile at a lag of th / 2 with weight r (both
+// standardised); a planting passes when its maximum over lags has p < alpha
+// and lies under the blade. A full null per planting would cost the scan's
+// null a hundred times over: the plantings at one r are exchangeable, so the
+// null maxima of a few shifts of each are pooled into one null for all of
+// them (its critical value is the marginal one, not each planting's own).
+// Effects are the planted r; realised is the pooled r at the planted lag
+// (mean over plantings).
+struct LagPowerParams {
+  std::vector<double> rs{0.05, 0.1, 0.15, 0.2, 0.3};
+  std::size_t plantings = 50;
+  std::size_t shifts = 9;  // null draws per planting (50 x 9 = 450 per r)
+  double alpha = 0.05;
+  double target = 0.8;
+  std::uint64_t seed = 13;
+};
+std::optional<StabilityPowerCurve> lag_scan_power(const std::vector<const PoolCase*>& cases, const LagParams& lp,
+                                                  const LagPowerParams& p);
+std::string lag_power_method(const LagPowerParams& p);
 
 }  // namespace jam::pool

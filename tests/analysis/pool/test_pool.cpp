@@ -149,6 +149,32 @@ TEST(Pool, LagScanPeaksAtThePlantedOffset) {
                                       std::lround((r.lag.overall->lag_of_max + r.lag.max_lag) / r.lag.bin))]);
   EXPECT_NEAR(r.lag.max_lag, 3e-3, r.lag.bin);  // whole bins
   EXPECT_NEAR(r.lag.overall->lag.front(), -r.lag.overall->lag.back(), 1e-12);
+
+  // The power: it grows with the planted r (0.64 at r = 0.3 on these four
+  // layers of 8 mm) and the realised r follows the planted one; with
+  // nothing planted at most alpha pass (fewer: the maximum must also fall
+  // under the blade).
+  ASSERT_TRUE(r.lag_power);
+  EXPECT_EQ(r.lag_power->cases, 4u);
+  for (std::size_t k = 0; k < r.lag_power->effects.size(); ++k) {
+    EXPECT_NEAR(r.lag_power->realised[k], r.lag_power->effects[k], 0.05) << r.lag_power->effects[k];
+    if (k > 0) {
+      EXPECT_GE(r.lag_power->detection[k], r.lag_power->detection[k - 1] - 0.1);
+    }
+  }
+  EXPECT_GT(r.lag_power->detection.back(), r.lag_power->detection.front() + 0.4);
+  bool clause = false;
+  for (const pool::Verdict& v : r.verdicts) clause |= v.detail.find("power on these profiles") != std::string::npos;
+  EXPECT_TRUE(clause);
+  const pool::PoolInputs in = pool::read_pool_inputs(dirs);
+  std::vector<const pool::PoolCase*> cases;
+  for (const pool::PoolCase& c : in.cases) cases.push_back(&c);
+  pool::LagPowerParams none;
+  none.rs = {0.0};
+  none.plantings = 400;
+  const auto size = pool::lag_scan_power(cases, p.lag, none);
+  ASSERT_TRUE(size);
+  EXPECT_LE(size->detection[0], 0.05 + 0.025);  // binomial SE 0.011
 }
 
 TEST(Pool, PlantedSizeRatioDurationRelationIsRecovered) {
