@@ -453,6 +453,22 @@ std::optional<StabilityPowerCurve> lag_scan_power(const std::vector<const PoolCa
   for (const LagSeries& s : planted) list.push_back(&s);
   for (const LagSeries& s : setup.series)
     for (double f : s.force) c.events += std::isfinite(f) ? 1 : 0;
+  // Each case's emptiness standardised and its force centred once (NaN where
+  // it cannot take part); a planting only shifts and mixes them.
+  std::vector<std::vector<double>> empty_z, force_c;
+  std::vector<double> force_sd;
+  for (const LagSeries& from : setup.series) {
+    const auto [em, es] = finite_mean_sd(from.empty);
+    const auto [fm, fs] = finite_mean_sd(from.force);
+    std::vector<double> ez(from.empty.size()), fz(from.force.size());
+    for (std::size_t j = 0; j < ez.size(); ++j)
+      ez[j] = !std::isfinite(from.empty[j]) ? kNaN : es > 0.0 ? (from.empty[j] - em) / es : 0.0;
+    for (std::size_t j = 0; j < fz.size(); ++j)
+      fz[j] = std::isfinite(from.force[j]) && fs > 0.0 ? from.force[j] - fm : kNaN;
+    empty_z.push_back(std::move(ez));
+    force_c.push_back(std::move(fz));
+    force_sd.push_back(fs);
+  }
   const long reach = setup.max_k;
   const std::vector<std::size_t> none(list.size(), 0);
   std::vector<std::size_t> shift(list.size());
@@ -465,20 +481,17 @@ std::optional<StabilityPowerCurve> lag_scan_power(const std::vector<const PoolCa
     std::vector<double> null_max;
     for (std::size_t draw = 0; draw < p.plantings; ++draw) {
       for (std::size_t s = 0; s < planted.size(); ++s) {
-        const LagSeries& from = setup.series[s];
-        const std::size_t nb = from.empty.size();
+        const std::vector<double>& ez = empty_z[s];
+        const std::vector<double>& fc = force_c[s];
+        const double fs = force_sd[s];
+        const std::size_t nb = ez.size();
         const std::size_t by = null_shift(nb, reach, rng);
-        const auto [em, es] = finite_mean_sd(from.empty);
-        const auto [fm, fs] = finite_mean_sd(from.force);
         std::vector<double>& e = planted[s].empty;
         for (std::size_t j = 0; j < nb; ++j) {
-          const double base = from.empty[(j + by) % nb];
-          const double ez = es > 0.0 ? (base - em) / es : 0.0;
+          const double base = ez[(j + by) % nb];
           const long i = static_cast<long>(j) - k0;
-          const double f = i >= 0 && i < static_cast<long>(nb) ? from.force[static_cast<std::size_t>(i)] : kNaN;
-          e[j] = !std::isfinite(base) ? kNaN
-                 : std::isfinite(f) && fs > 0.0 ? r * (f - fm) / fs + std::sqrt(1.0 - r * r) * ez
-                                                : ez;
+          const double f = i >= 0 && i < static_cast<long>(nb) ? fc[static_cast<std::size_t>(i)] : kNaN;
+          e[j] = !std::isfinite(base) ? kNaN : std::isfinite(f) ? r * f / fs + std::sqrt(1.0 - r * r) * base : base;
         }
       }
       const std::vector<double> r_obs = pooled_r(list, none, reach);
